@@ -1,0 +1,187 @@
+// wallfollow-eval: runs a Q-table's greedy policy on a map's tasks and reports success.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <wallfollow/config.hpp>
+#include <wallfollow/env.hpp>
+#include <wallfollow/evaluate.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/wall_index.hpp>
+
+#include "cli.hpp"
+
+namespace wf = wallfollow;
+
+namespace {
+
+constexpr const char* kUsage = R"(Usage: wallfollow-eval --qtable F --map F [options]
+Runs the greedy policy (epsilon = 0) of a Q-table on each task of a map, prints a table and
+optionally writes JSON.
+
+Options:
+  --qtable F         Q-table (.csv or .npy), required
+  --map F            map with tasks (wallfollow YAML or ROS map_server YAML), required
+  --task NAME        evaluate only this task of the map
+  --start X,Y,YAW    a task of your own (meters, radians) ...
+  --goal X,Y,R       ... its goal circle (meters) ...
+  --time-limit S     ... and its time limit (simulated seconds) [60]
+  --config F         configuration; default: config.yaml beside the Q-table, if present
+  --set KEY=VALUE    override one configuration field (repeatable)
+  --seed N           seeds the range noise, if enabled [0]
+  --json F           write the results as JSON to F
+  --help, --version
+Exit status: 0 when it ran (whatever the outcome), 2 bad input.
+)";
+
+nlohmann::json ToJson(const std::vector<wf::TaskResult>& results) {
+  nlohmann::json tasks = nlohmann::json::array();
+  int passed = 0;
+  for (const auto& r : results) {
+    passed += r.success ? 1 : 0;
+    tasks.push_back({{"name", r.name},
+                     {"success", r.success},
+                     {"collided", r.collided},
+                     {"reached_goal", r.reached_goal},
+                     {"steps", r.steps},
+                     {"sim_time_s", r.sim_time_s},
+                     {"distance_m", r.distance_m},
+                     {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
+                     {"good_fraction", r.good_fraction}});
+  }
+  return {{"tasks", tasks}, {"passed", passed}, {"total", results.size()}};
+}
+
+int Run(int argc, char** argv) {
+  std::string qtable_path, map_path, task_name, config_path, json_path;
+  std::string start_text, goal_text;
+  double time_limit = 60.0;
+  bool time_limit_given = false;
+  long long seed = 0;
+  std::vector<std::string> sets;
+  const option options[] = {{"qtable", required_argument, nullptr, 'q'},
+                            {"map", required_argument, nullptr, 'm'},
+                            {"task", required_argument, nullptr, 't'},
+                            {"start", required_argument, nullptr, 'a'},
+                            {"goal", required_argument, nullptr, 'g'},
+                            {"time-limit", required_argument, nullptr, 'l'},
+                            {"config", required_argument, nullptr, 'c'},
+                            {"set", required_argument, nullptr, 'S'},
+                            {"seed", required_argument, nullptr, 's'},
+                            {"json", required_argument, nullptr, 'j'},
+                            {"help", no_argument, nullptr, 'h'},
+                            {"version", no_argument, nullptr, 'V'},
+                            {nullptr, 0, nullptr, 0}};
+  opterr = 0;
+  int opt;
+  while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
+    switch (opt) {
+      case 'q': qtable_path = optarg; break;
+      case 'm': map_path = optarg; break;
+      case 't': task_name = optarg; break;
+      case 'a': start_text = optarg; break;
+      case 'g': goal_text = optarg; break;
+      case 'l': {
+        time_limit = wf::cli::ParseNumbers("--time-limit", optarg, 1, "a number of seconds")[0];
+        if (!(time_limit > 0) || time_limit > 1e6) {
+          throw wf::InputError("--time-limit", "expected seconds in (0, 1e6]");
+        }
+        time_limit_given = true;
+        break;
+      }
+      case 'c': config_path = optarg; break;
+      case 'S': sets.emplace_back(optarg); break;
+      case 's': seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX); break;
+      case 'j': json_path = optarg; break;
+      case 'h': std::fputs(kUsage, stdout); return 0;
+      case 'V': std::printf("wallfollow-eval %s\n", WALLFOLLOW_VERSION); return 0;
+      default:
+        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
+                             "unknown option or missing value (see --help)");
+    }
+  }
+  if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
+  if (qtable_path.empty()) throw wf::InputError("--qtable", "a Q-table file (required)");
+  if (map_path.empty()) throw wf::InputError("--map", "a map file (required)");
+  if (start_text.empty() != goal_text.empty()) {
+    throw wf::InputError(start_text.empty() ? "--start" : "--goal", "--start and --goal together");
+  }
+  if (!start_text.empty() && !task_name.empty()) {
+    throw wf::InputError("--task", "either --task or --start/--goal, not both");
+  }
+  if (time_limit_given && start_text.empty()) {
+    throw wf::InputError("--time-limit", "goes with --start/--goal");
+  }
+
+  wf::Config config;
+  if (config_path.empty()) {
+    const auto beside = std::filesystem::path(qtable_path).parent_path() / "config.yaml";
+    if (std::filesystem::exists(beside)) {
+      config_path = beside.string();
+      std::fprintf(stderr, "wallfollow-eval: using %s\n", config_path.c_str());
+    }
+  }
+  if (!config_path.empty()) wf::LoadConfigFile(config, config_path);
+  for (const auto& s : sets) wf::ApplySetting(config, s);
+  wf::ValidateConfig(config);
+
+  const wf::QTable q = wf::LoadQTable(qtable_path);
+  const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(map_path));
+  std::vector<wf::Task> tasks;
+  if (!start_text.empty()) {
+    const auto s = wf::cli::ParseNumbers("--start", start_text, 3, "X,Y,YAW");
+    const auto g = wf::cli::ParseNumbers("--goal", goal_text, 3, "X,Y,R");
+    if (!(g[2] > 0)) throw wf::InputError("--goal", "a positive radius");
+    wf::Task t;
+    t.name = "custom";
+    t.start = {s[0], s[1], s[2]};
+    t.goal = {{g[0], g[1]}, g[2]};
+    t.time_limit = time_limit;
+    if (wf::ClearanceBruteForce(map, {t.start.x, t.start.y}) <= 0.0) {
+      throw wf::InputError("--start", "a pose in free space, but it is inside a wall of " + map.source);
+    }
+    tasks.push_back(t);
+  } else {
+    for (const auto& t : map.tasks) {
+      if (task_name.empty() || t.name == task_name) tasks.push_back(t);
+    }
+    if (tasks.empty()) {
+      std::string names;
+      for (const auto& t : map.tasks) names += (names.empty() ? "" : ", ") + t.name;
+      throw wf::InputError(task_name.empty() ? map.source : "--task",
+                           task_name.empty() ? "tasks: at least one task (or use --start/--goal)"
+                                             : "one of the map's tasks: " + names);
+    }
+  }
+
+  const wf::WallIndex index(map);
+  wf::Env env(index, config.env);
+  const auto results = wf::EvaluateAll(env, q, tasks, static_cast<std::uint64_t>(seed));
+
+  std::printf("%-16s %-8s %6s %9s %10s %9s %6s\n", "task", "result", "steps", "sim_s", "dist_m",
+              "err_m", "good");
+  int passed = 0;
+  for (const auto& r : results) {
+    passed += r.success ? 1 : 0;
+    const char* verdict = r.success ? "PASS" : (r.collided ? "COLLIDE" : "TIMEOUT");
+    std::printf("%-16s %-8s %6d %9.1f %10.2f %9.3f %6.2f\n", r.name.c_str(), verdict, r.steps,
+                r.sim_time_s, r.distance_m, r.mean_abs_distance_error_m, r.good_fraction);
+  }
+  std::printf("passed %d/%zu\n", passed, results.size());
+  if (!json_path.empty()) wf::WriteFileAtomic(json_path, ToJson(results).dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const wf::InputError& e) {
+    std::fprintf(stderr, "wallfollow-eval: %s\n", e.what());
+    return wf::cli::kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wallfollow-eval: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+#include <wallfollow/lidar.hpp>
+#include <wallfollow/perception.hpp>
+#include <wallfollow/reward.hpp>
+#include <wallfollow/rng.hpp>
+#include <wallfollow/spaces.hpp>
+#include <wallfollow/wall_index.hpp>
+#include <wallfollow/world.hpp>
+
+namespace wallfollow {
+
+// Where a training episode starts.
+enum class SpawnMode {
+  kOrigin,  // the map's first start pose
+  kStarts,  // uniformly one of the map's start poses
+  kRandom,  // a uniform free pose at least spawn_clearance from walls, uniform yaw
+};
+
+SpawnMode ParseSpawnMode(const std::string& name);  // throws InputError
+const char* SpawnModeName(SpawnMode mode);
+
+// Everything about the simulated robot and its task.
+struct EnvConfig {
+  WorldConfig world;
+  LidarConfig lidar;
+  PerceptionConfig perception;
+  RewardConfig reward;
+  ActionSet actions;
+  double collision_distance = 0.3;  // meters from the robot's centre to a wall surface
+  SpawnMode spawn = SpawnMode::kStarts;
+  double spawn_clearance = 0.6;     // meters, for SpawnMode::kRandom
+};
+
+// The outcome of one control step.
+struct StepResult {
+  const Observation* observation = nullptr;  // valid until the next Reset or Step
+  double reward = 0;
+  bool collided = false;  // terminal
+  int streak = 0;         // consecutive wall-following steps, this one included
+};
+
+// The simulator behind Reset(rng) / Step(action). It knows nothing about learning. One Env per
+// thread; the WallIndex (and its Map) are shared read-only and must outlive it.
+class Env {
+ public:
+  Env(const WallIndex& index, const EnvConfig& config);
+
+  // Starts an episode at a pose drawn by the spawn mode. Throws InputError if the map has no
+  // start poses for kOrigin/kStarts or no free pose for kRandom.
+  const Observation& Reset(Rng& rng);
+  // Starts an episode at `pose`; `noise_seed` seeds the range noise.
+  const Observation& ResetTo(const Pose& pose, std::uint64_t noise_seed = 0);
+
+  // Applies action 0..8 for one control period. Allocation-free.
+  StepResult Step(int action);
+
+  Pose pose() const { return world_.pose(); }
+  std::span<const float> scan() const { return {scan_.data(), scan_.size()}; }
+  const Observation& observation() const { return observation_; }
+  int steps() const { return steps_; }
+  const EnvConfig& config() const { return config_; }
+  const Map& map() const { return index_.map(); }
+
+  // Draws a free pose as SpawnMode::kRandom does (for tests and tools).
+  Pose RandomFreePose(Rng& rng) const;
+  // Whether a robot centred at `p` counts as collided.
+  bool Collides(Vec2 p) const;
+
+ private:
+  void Observe();
+
+  const WallIndex& index_;
+  EnvConfig config_;
+  World world_;
+  Lidar lidar_;
+  Perception perception_;
+  std::vector<float> scan_;
+  Observation observation_;
+  Rng noise_;
+  int steps_ = 0;
+  int streak_ = 0;
+};
+
+}  // namespace wallfollow

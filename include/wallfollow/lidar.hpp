@@ -1,0 +1,60 @@
+#pragma once
+
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <vector>
+#include <wallfollow/map.hpp>
+#include <wallfollow/rng.hpp>
+#include <wallfollow/wall_index.hpp>
+
+namespace wallfollow {
+
+// The simulated 2D LiDAR, in ROS LaserScan conventions: beam i points at angle_min + i *
+// angle_increment in the robot frame (x forward, y left, counter-clockwise positive).
+struct LidarConfig {
+  int num_beams = 360;                                       // beams per scan
+  double angle_min = 0.0;                                    // radians, beam 0 (straight ahead)
+  double angle_increment = std::numbers::pi / 180.0;         // radians between beams
+  double range_min = 0.2;                                    // meters; nearer surfaces are not seen
+  double range_max = 10.0;                                   // meters; no return reads +infinity
+  double noise_stddev = 0.0;                                 // meters, Gaussian range noise (0: off)
+};
+
+// Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
+// little scratch state); the WallIndex is shared read-only.
+class Lidar {
+ public:
+  // `index` must outlive the Lidar.
+  Lidar(const WallIndex& index, const LidarConfig& config);
+
+  const LidarConfig& config() const { return config_; }
+
+  // Writes num_beams ranges (meters; +infinity for no return) for a sensor at `pose` into `out`.
+  // `noise` is used only when noise_stddev > 0. Allocation-free.
+  void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
+
+  // The beam direction table, robot frame.
+  double BeamCos(int i) const { return cos_[i]; }
+  double BeamSin(int i) const { return sin_[i]; }
+
+ private:
+  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out);
+  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out);
+  // Visits beams whose angle lies in [lo, hi] (radians, robot frame, hi >= lo) with `fn(i)`.
+  template <typename Fn>
+  void ForBeams(double lo, double hi, Fn&& fn);
+
+  const WallIndex& index_;
+  LidarConfig config_;
+  bool full_circle_ = true;
+  double inv_increment_ = 0;
+  std::vector<double> cos_, sin_;
+  std::vector<std::uint32_t> stamp_;  // per edge and circle: last scan that cast it
+  std::uint32_t scan_id_ = 0;
+};
+
+// Fast atan2 (max error about 1e-5 rad), exposed for tests.
+double FastAtan2(double y, double x);
+
+}  // namespace wallfollow

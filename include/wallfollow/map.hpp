@@ -1,0 +1,76 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wallfollow {
+
+// A point or vector in the world frame, meters.
+struct Vec2 {
+  double x = 0.0;  // meters
+  double y = 0.0;  // meters
+};
+
+// A planar pose in the world frame.
+struct Pose {
+  double x = 0.0;    // meters
+  double y = 0.0;    // meters
+  double yaw = 0.0;  // radians, counter-clockwise from +x
+};
+
+// A solid oriented rectangle: one straight wall piece, or one merged run of occupied grid cells.
+struct Box {
+  Vec2 center;              // meters
+  double half_length = 0;   // meters, along `angle`
+  double half_width = 0;    // meters, across `angle`
+  double angle = 0;         // radians, direction of the long axis
+};
+
+// A solid round obstacle.
+struct Circle {
+  Vec2 center;        // meters
+  double radius = 0;  // meters
+};
+
+// A one-sided wall surface for the LiDAR: free space lies on the left of a -> b.
+struct Surface {
+  Vec2 a;  // meters
+  Vec2 b;  // meters
+};
+
+// An evaluation course: start pose, goal circle and time limit.
+struct Task {
+  std::string name;
+  Pose start;
+  Circle goal;
+  double time_limit = 60.0;  // simulated seconds
+};
+
+// The immutable model of a world, whatever file format it came from. Built once by a loader and
+// passed by const reference to everything downstream.
+struct Map {
+  std::string name;               // for reports
+  std::string source;             // the file it was loaded from
+  std::vector<Box> boxes;         // solid walls
+  std::vector<Circle> circles;    // solid round obstacles
+  std::vector<Surface> surfaces;  // the boundary of the solids, facing free space
+  std::vector<Pose> starts;       // training spawn poses
+  std::vector<Task> tasks;        // evaluation courses
+  Vec2 lower;                     // meters, bounding box of everything above
+  Vec2 upper;                     // meters
+};
+
+// Appends the four outward-facing sides of `box` to `out`.
+void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out);
+
+// Recomputes `map.lower` / `map.upper` from its solids, starts and tasks.
+void ComputeBounds(Map& map);
+
+// Signed distance from `p` to the solid `box`, meters (negative inside).
+double DistanceToBox(const Box& box, Vec2 p);
+
+// Signed distance from `p` to the nearest solid of `map` by brute force, meters. Used at load and
+// reset time; the step loop uses WallIndex.
+double ClearanceBruteForce(const Map& map, Vec2 p);
+
+}  // namespace wallfollow

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <wallfollow/perception.hpp>
+
+namespace wallfollow {
+
+// R = R_proximity + R_wall_following + R_collision, evaluated on the observation after a step.
+struct RewardConfig {
+  double good_aligned = 10.0;    // reward units: right sector Good and orientation aligned
+  double close = -5.0;           // reward units: otherwise, if any sector is Close
+  double follow_step = 10.0;     // reward units per step of the current wall-following streak
+  double collision = -10000.0;   // reward units on collision
+};
+
+// Wall following: the right sector is Good and the front is not Close.
+constexpr bool IsWallFollowing(const Observation& o) {
+  return o.right_bin == DistanceBin::kGood && o.front_bin != DistanceBin::kClose;
+}
+
+// The streak after a step: one more if the step is wall following (it counts itself), else 0.
+constexpr int NextStreak(const Observation& o, int streak) {
+  return IsWallFollowing(o) ? streak + 1 : 0;
+}
+
+// The reward of a step that ended in `o` with the updated `streak`.
+constexpr double Reward(const RewardConfig& c, const Observation& o, int streak, bool collided) {
+  double proximity = 0.0;
+  if (o.right_bin == DistanceBin::kGood && o.orientation == Orientation::kAligned) {
+    proximity = c.good_aligned;
+  } else if (o.front_bin == DistanceBin::kClose || o.front_right_bin == DistanceBin::kClose ||
+             o.right_bin == DistanceBin::kClose) {
+    proximity = c.close;
+  }
+  return proximity + c.follow_step * streak + (collided ? c.collision : 0.0);
+}
+
+}  // namespace wallfollow

@@ -1,0 +1,99 @@
+#include <cassert>
+#include <cmath>
+#include <wallfollow/env.hpp>
+#include <wallfollow/error.hpp>
+
+namespace wallfollow {
+namespace {
+constexpr int kMaxSpawnTries = 100000;
+}  // namespace
+
+SpawnMode ParseSpawnMode(const std::string& name) {
+  if (name == "origin") return SpawnMode::kOrigin;
+  if (name == "starts") return SpawnMode::kStarts;
+  if (name == "random") return SpawnMode::kRandom;
+  throw InputError("spawn", "one of origin, starts, random; got '" + name + "'");
+}
+
+const char* SpawnModeName(SpawnMode mode) {
+  switch (mode) {
+    case SpawnMode::kOrigin:
+      return "origin";
+    case SpawnMode::kStarts:
+      return "starts";
+    case SpawnMode::kRandom:
+      return "random";
+  }
+  return "?";
+}
+
+Env::Env(const WallIndex& index, const EnvConfig& config)
+    : index_(index),
+      config_(config),
+      world_(index.map(), config.world),
+      lidar_(index, config.lidar),
+      perception_(config.perception, config.lidar),
+      scan_(config.lidar.num_beams) {}
+
+bool Env::Collides(Vec2 p) const { return index_.Clearance(p) < config_.collision_distance; }
+
+Pose Env::RandomFreePose(Rng& rng) const {
+  const Map& m = index_.map();
+  for (int k = 0; k < kMaxSpawnTries; ++k) {
+    const Vec2 p{rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
+    const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    if (ClearanceBruteForce(m, p) >= config_.spawn_clearance) return {p.x, p.y, yaw};
+  }
+  throw InputError(m.source, "a map with free space at least " +
+                                 std::to_string(config_.spawn_clearance) +
+                                 " m from every wall for random spawns");
+}
+
+const Observation& Env::Reset(Rng& rng) {
+  const Map& m = index_.map();
+  Pose pose;
+  if (config_.spawn == SpawnMode::kRandom) {
+    pose = RandomFreePose(rng);
+  } else {
+    if (m.starts.empty()) {
+      throw InputError(m.source, std::string("starts: at least one start pose for spawn mode ") +
+                                     SpawnModeName(config_.spawn));
+    }
+    pose = config_.spawn == SpawnMode::kOrigin
+               ? m.starts.front()
+               : m.starts[rng.Below(static_cast<std::uint32_t>(m.starts.size()))];
+  }
+  return ResetTo(pose, rng.Next());
+}
+
+const Observation& Env::ResetTo(const Pose& pose, std::uint64_t noise_seed) {
+  world_.Reset(pose);
+  noise_.Seed(noise_seed);
+  steps_ = 0;
+  streak_ = 0;
+  Observe();
+  return observation_;
+}
+
+void Env::Observe() {
+  lidar_.Scan(world_.pose(), scan_, &noise_);
+  observation_ = perception_.Perceive(scan_);
+}
+
+StepResult Env::Step(int action) {
+  assert(action >= 0 && action < kNumActions);
+  world_.Step(config_.actions.v(action), config_.actions.w(action));
+  ++steps_;
+  Observe();
+  const Pose p = world_.pose();
+  const bool collided = Collides({p.x, p.y}) || world_.InContact();
+  streak_ = NextStreak(observation_, streak_);
+  StepResult r;
+  r.observation = &observation_;
+  r.collided = collided;
+  r.streak = streak_;
+  r.reward = Reward(config_.reward, observation_, streak_, collided);
+  return r;
+}
+
+}  // namespace wallfollow

@@ -1,0 +1,57 @@
+#include <cmath>
+#include <wallfollow/evaluate.hpp>
+
+namespace wallfollow {
+
+TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64_t seed) {
+  TaskResult r;
+  r.name = task.name;
+  const Observation* obs = &env.ResetTo(task.start, seed);
+  Pose pose = env.pose();
+  r.trajectory.push_back(pose);
+  const double dt = env.config().world.control_period;
+  const int max_steps = static_cast<int>(std::ceil(task.time_limit / dt - 1e-9));
+  double error_sum = 0;
+  int error_count = 0, good = 0;
+  const auto in_goal = [&](const Pose& p) {
+    return std::hypot(p.x - task.goal.center.x, p.y - task.goal.center.y) <= task.goal.radius;
+  };
+  while (r.steps < max_steps) {
+    const StepResult s = env.Step(q.Greedy(obs->state()));
+    obs = s.observation;
+    ++r.steps;
+    const Pose next = env.pose();
+    r.distance_m += std::hypot(next.x - pose.x, next.y - pose.y);
+    pose = next;
+    r.trajectory.push_back(pose);
+    if (std::isfinite(obs->right)) {
+      error_sum += std::abs(obs->right - kTargetWallDistance);
+      ++error_count;
+    }
+    if (obs->right_bin == DistanceBin::kGood) ++good;
+    if (s.collided) {
+      r.collided = true;
+      break;
+    }
+    if (in_goal(pose)) {
+      r.reached_goal = true;
+      break;
+    }
+  }
+  r.success = r.reached_goal && !r.collided;
+  r.sim_time_s = r.steps * dt;
+  r.mean_abs_distance_error_m = error_count > 0 ? error_sum / error_count : 0.0;
+  r.good_fraction = r.steps > 0 ? static_cast<double>(good) / r.steps : 0.0;
+  return r;
+}
+
+std::vector<TaskResult> EvaluateAll(Env& env, const QTable& q, const std::vector<Task>& tasks,
+                                    std::uint64_t seed) {
+  std::vector<TaskResult> out;
+  for (size_t k = 0; k < tasks.size(); ++k) {
+    out.push_back(EvaluateTask(env, q, tasks[k], DeriveSeed(seed, k)));
+  }
+  return out;
+}
+
+}  // namespace wallfollow

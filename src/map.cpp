@@ -1,0 +1,70 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <wallfollow/map.hpp>
+
+namespace wallfollow {
+
+void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out) {
+  const double c = std::cos(box.angle), s = std::sin(box.angle);
+  const Vec2 u{c * box.half_length, s * box.half_length};
+  const Vec2 w{-s * box.half_width, c * box.half_width};
+  const Vec2 k = box.center;
+  // Corners counter-clockwise, so free space is on the right of each CCW edge; emit them reversed
+  // (clockwise) so that free space is on the left of a -> b.
+  const Vec2 p0{k.x - u.x - w.x, k.y - u.y - w.y};
+  const Vec2 p1{k.x + u.x - w.x, k.y + u.y - w.y};
+  const Vec2 p2{k.x + u.x + w.x, k.y + u.y + w.y};
+  const Vec2 p3{k.x - u.x + w.x, k.y - u.y + w.y};
+  out.push_back({p1, p0});
+  out.push_back({p2, p1});
+  out.push_back({p3, p2});
+  out.push_back({p0, p3});
+}
+
+void ComputeBounds(Map& map) {
+  double lx = std::numeric_limits<double>::infinity(), ly = lx, ux = -lx, uy = -lx;
+  auto grow = [&](double x, double y) {
+    lx = std::min(lx, x);
+    ly = std::min(ly, y);
+    ux = std::max(ux, x);
+    uy = std::max(uy, y);
+  };
+  for (const Surface& s : map.surfaces) {
+    grow(s.a.x, s.a.y);
+    grow(s.b.x, s.b.y);
+  }
+  for (const Circle& c : map.circles) {
+    grow(c.center.x - c.radius, c.center.y - c.radius);
+    grow(c.center.x + c.radius, c.center.y + c.radius);
+  }
+  for (const Pose& p : map.starts) grow(p.x, p.y);
+  for (const Task& t : map.tasks) {
+    grow(t.start.x, t.start.y);
+    grow(t.goal.center.x - t.goal.radius, t.goal.center.y - t.goal.radius);
+    grow(t.goal.center.x + t.goal.radius, t.goal.center.y + t.goal.radius);
+  }
+  if (lx > ux) lx = ly = ux = uy = 0.0;
+  map.lower = {lx, ly};
+  map.upper = {ux, uy};
+}
+
+double DistanceToBox(const Box& box, Vec2 p) {
+  const double c = std::cos(box.angle), s = std::sin(box.angle);
+  const double dx = p.x - box.center.x, dy = p.y - box.center.y;
+  const double qu = std::abs(c * dx + s * dy) - box.half_length;
+  const double qw = std::abs(-s * dx + c * dy) - box.half_width;
+  const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
+  return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
+}
+
+double ClearanceBruteForce(const Map& map, Vec2 p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Box& b : map.boxes) best = std::min(best, DistanceToBox(b, p));
+  for (const Circle& c : map.circles) {
+    best = std::min(best, std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius);
+  }
+  return best;
+}
+
+}  // namespace wallfollow

@@ -1,0 +1,489 @@
+#include <png.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <wallfollow/error.hpp>
+#include <wallfollow/map_loader.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kDefaultWallThickness = 0.077;  // meters, the course world's walls
+constexpr double kDefaultTimeLimit = 60.0;       // simulated seconds
+
+// Reads YAML values, turning every problem into an InputError at the node's line.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
+                         const std::string& expected) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw InputError(source_, line, field + ": expected " + expected);
+  }
+
+  double Number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "a number (missing)");
+    if (!node.IsScalar()) Fail(node, field, "a number");
+    double value = 0.0;
+    if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+      Fail(node, field, "a finite number, got '" + node.Scalar() + "'");
+    }
+    return value;
+  }
+
+  double Positive(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (v <= 0.0) Fail(node, field, "a positive number, got " + node.Scalar());
+    return v;
+  }
+
+  std::vector<double> Tuple(const YAML::Node& node, const std::string& field, size_t n,
+                            const std::string& shape) const {
+    if (!node.IsSequence() || node.size() != n) Fail(node, field, shape);
+    std::vector<double> out;
+    for (size_t i = 0; i < n; ++i) out.push_back(Number(node[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  Pose PoseOf(const YAML::Node& node, const std::string& field) const {
+    const auto v = Tuple(node, field, 3, "[x, y, yaw] in meters and radians");
+    return {v[0], v[1], v[2]};
+  }
+
+  Circle CircleOf(const YAML::Node& node, const std::string& field) const {
+    const auto v = Tuple(node, field, 3, "[x, y, r] in meters");
+    if (v[2] <= 0.0) Fail(node, field, "a positive radius");
+    return {{v[0], v[1]}, v[2]};
+  }
+
+  std::string String(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) Fail(node, field, "a string");
+    return node.Scalar();
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) Fail(node, field, "true/false or 0/1");
+    bool b = false;
+    if (YAML::convert<bool>::decode(node, b)) return b;
+    int i = 0;
+    if (YAML::convert<int>::decode(node, i) && (i == 0 || i == 1)) return i == 1;
+    Fail(node, field, "true/false or 0/1, got '" + node.Scalar() + "'");
+  }
+
+  void CheckKeys(const YAML::Node& node, const std::string& field,
+                 std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) Fail(node, field, "a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        Fail(kv.first, field.empty() ? key : field + "." + key, "one of the keys " + list);
+      }
+    }
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");
+  }
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Box SegmentBox(Vec2 a, Vec2 b, double thickness) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len = std::hypot(dx, dy);
+  // Square caps: each piece extends half a thickness past its end points, closing corners.
+  return {{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)},
+          0.5 * len + 0.5 * thickness,
+          0.5 * thickness,
+          std::atan2(dy, dx)};
+}
+
+void CheckStartFree(const Reader& r, const Map& map, const YAML::Node& node, const std::string& field,
+                    const Pose& p) {
+  if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
+    r.Fail(node, field, "a pose in free space, but (" + std::to_string(p.x) + ", " +
+                            std::to_string(p.y) + ") is inside a wall");
+  }
+}
+
+Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& default_name) {
+  r.CheckKeys(root, "", {"name", "wall_thickness", "walls", "obstacles", "starts", "tasks"});
+  Map map;
+  map.source = r.source();
+  map.name = root["name"] ? r.String(root["name"], "name") : default_name;
+  const double thickness =
+      root["wall_thickness"] ? r.Positive(root["wall_thickness"], "wall_thickness")
+                             : kDefaultWallThickness;
+
+  const YAML::Node walls = root["walls"];
+  if (!walls || !walls.IsSequence()) r.Fail(root, "walls", "a list of walls");
+  for (size_t i = 0; i < walls.size(); ++i) {
+    const YAML::Node w = walls[i];
+    const std::string field = "walls[" + std::to_string(i) + "]";
+    r.CheckKeys(w, field, {"points", "center", "length", "angle", "thickness"});
+    const double t = w["thickness"] ? r.Positive(w["thickness"], field + ".thickness") : thickness;
+    std::vector<Vec2> pts;
+    if (w["points"]) {
+      const YAML::Node p = w["points"];
+      if (!p.IsSequence() || p.size() < 2) r.Fail(p, field + ".points", "at least two [x, y] points");
+      for (size_t k = 0; k < p.size(); ++k) {
+        const auto v = r.Tuple(p[k], field + ".points[" + std::to_string(k) + "]", 2, "[x, y]");
+        pts.push_back({v[0], v[1]});
+      }
+    } else if (w["center"]) {
+      const auto c = r.Tuple(w["center"], field + ".center", 2, "[x, y]");
+      const double len = r.Positive(w["length"], field + ".length");
+      const double ang = w["angle"] ? r.Number(w["angle"], field + ".angle") : 0.0;
+      const double hx = 0.5 * len * std::cos(ang), hy = 0.5 * len * std::sin(ang);
+      pts = {{c[0] - hx, c[1] - hy}, {c[0] + hx, c[1] + hy}};
+    } else {
+      r.Fail(w, field, "either points: [[x, y], ...] or center/length/angle");
+    }
+    for (size_t k = 0; k + 1 < pts.size(); ++k) {
+      if (std::hypot(pts[k + 1].x - pts[k].x, pts[k + 1].y - pts[k].y) < 1e-9) {
+        r.Fail(w, field + ".points", "distinct consecutive points");
+      }
+      map.boxes.push_back(SegmentBox(pts[k], pts[k + 1], t));
+    }
+  }
+  if (const YAML::Node obs = root["obstacles"]) {
+    if (!obs.IsSequence()) r.Fail(obs, "obstacles", "a list of [x, y, r]");
+    for (size_t i = 0; i < obs.size(); ++i) {
+      map.circles.push_back(r.CircleOf(obs[i], "obstacles[" + std::to_string(i) + "]"));
+    }
+  }
+  for (const Box& b : map.boxes) AppendBoxSurfaces(b, map.surfaces);
+
+  if (const YAML::Node starts = root["starts"]) {
+    if (!starts.IsSequence()) r.Fail(starts, "starts", "a list of [x, y, yaw]");
+    for (size_t i = 0; i < starts.size(); ++i) {
+      const std::string field = "starts[" + std::to_string(i) + "]";
+      map.starts.push_back(r.PoseOf(starts[i], field));
+      CheckStartFree(r, map, starts[i], field, map.starts.back());
+    }
+  }
+  if (const YAML::Node tasks = root["tasks"]) {
+    if (!tasks.IsSequence()) r.Fail(tasks, "tasks", "a list of tasks");
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      const YAML::Node t = tasks[i];
+      const std::string field = "tasks[" + std::to_string(i) + "]";
+      r.CheckKeys(t, field, {"name", "start", "goal", "time_limit"});
+      Task task;
+      task.name = t["name"] ? r.String(t["name"], field + ".name") : "task" + std::to_string(i);
+      if (!t["start"]) r.Fail(t, field + ".start", "[x, y, yaw] (missing)");
+      if (!t["goal"]) r.Fail(t, field + ".goal", "[x, y, r] (missing)");
+      task.start = r.PoseOf(t["start"], field + ".start");
+      CheckStartFree(r, map, t["start"], field + ".start", task.start);
+      task.goal = r.CircleOf(t["goal"], field + ".goal");
+      task.time_limit =
+          t["time_limit"] ? r.Positive(t["time_limit"], field + ".time_limit") : kDefaultTimeLimit;
+      map.tasks.push_back(task);
+    }
+  }
+  ComputeBounds(map);
+  return map;
+}
+
+RosMapInfo ParseRosInfo(const YAML::Node& root, const Reader& r) {
+  r.CheckKeys(root, "", {"image", "resolution", "origin", "negate", "occupied_thresh",
+                         "free_thresh", "mode", "unknown", "starts", "tasks", "name"});
+  RosMapInfo info;
+  info.image = r.String(root["image"], "image");
+  info.resolution = r.Positive(root["resolution"], "resolution");
+  info.origin = r.PoseOf(root["origin"], "origin");
+  if (root["negate"]) info.negate = r.Bool(root["negate"], "negate");
+  if (root["occupied_thresh"]) info.occupied_thresh = r.Number(root["occupied_thresh"], "occupied_thresh");
+  if (root["free_thresh"]) info.free_thresh = r.Number(root["free_thresh"], "free_thresh");
+  if (info.occupied_thresh <= 0.0 || info.occupied_thresh > 1.0) {
+    r.Fail(root["occupied_thresh"], "occupied_thresh", "a probability in (0, 1]");
+  }
+  if (info.free_thresh < 0.0 || info.free_thresh >= info.occupied_thresh) {
+    r.Fail(root["free_thresh"], "free_thresh", "a probability in [0, occupied_thresh)");
+  }
+  if (root["mode"]) {
+    info.mode = r.String(root["mode"], "mode");
+    if (info.mode != "trinary" && info.mode != "scale" && info.mode != "raw") {
+      r.Fail(root["mode"], "mode", "trinary, scale or raw");
+    }
+  }
+  if (root["unknown"]) {
+    const std::string u = r.String(root["unknown"], "unknown");
+    if (u != "wall" && u != "free") r.Fail(root["unknown"], "unknown", "wall or free");
+    info.unknown_is_wall = u == "wall";
+  }
+  return info;
+}
+
+bool HasSuffix(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+
+void ReadPgm(const std::string& path, const std::string& data, int& width, int& height,
+             std::vector<std::uint8_t>& gray) {
+  size_t pos = 2;
+  auto next_token = [&]() -> long {
+    while (pos < data.size()) {
+      if (data[pos] == '#') {
+        while (pos < data.size() && data[pos] != '\n') ++pos;
+      } else if (std::isspace(static_cast<unsigned char>(data[pos]))) {
+        ++pos;
+      } else {
+        break;
+      }
+    }
+    size_t start = pos;
+    while (pos < data.size() && std::isdigit(static_cast<unsigned char>(data[pos]))) ++pos;
+    if (start == pos) throw InputError(path, "a PGM header of width, height and maxval");
+    return std::stol(data.substr(start, pos - start));
+  };
+  const bool binary = data[1] == '5';
+  const long w = next_token(), h = next_token(), maxval = next_token();
+  if (w <= 0 || h <= 0 || w > 100000 || h > 100000 || maxval <= 0 || maxval > 65535) {
+    throw InputError(path, "a PGM with positive width/height and maxval in 1..65535");
+  }
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  gray.resize(n);
+  auto scale = [&](long v) { return static_cast<std::uint8_t>((v * 255 + maxval / 2) / maxval); };
+  if (binary) {
+    ++pos;  // exactly one whitespace byte separates the header from the raster
+    const size_t bytes = maxval > 255 ? 2 : 1;
+    if (data.size() < pos + n * bytes) throw InputError(path, "a PGM raster of width*height samples (file is truncated)");
+    for (size_t i = 0; i < n; ++i) {
+      long v = static_cast<unsigned char>(data[pos + i * bytes]);
+      if (bytes == 2) v = (v << 8) | static_cast<unsigned char>(data[pos + i * 2 + 1]);
+      gray[i] = scale(std::min(v, maxval));
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) gray[i] = scale(std::min(next_token(), maxval));
+  }
+}
+
+void ReadPng(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& gray) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
+  }
+  image.format = PNG_FORMAT_GA;
+  std::vector<std::uint8_t> ga(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, ga.data(), 0, nullptr)) {
+    png_image_free(&image);
+    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
+  }
+  width = static_cast<int>(image.width);
+  height = static_cast<int>(image.height);
+  gray.resize(static_cast<size_t>(width) * height);
+  for (size_t i = 0; i < gray.size(); ++i) gray[i] = ga[2 * i];
+}
+
+Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
+  const double c = std::cos(origin.yaw), s = std::sin(origin.yaw);
+  const double x = i * res, y = j * res;
+  return {origin.x + c * x - s * y, origin.y + s * x + c * y};
+}
+
+}  // namespace
+
+void ReadGrayImage(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& gray) {
+  if (HasSuffix(path, ".png")) return ReadPng(path, width, height, gray);
+  const std::string data = ReadText(path);
+  if (data.size() >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '2')) {
+    return ReadPgm(path, data, width, height, gray);
+  }
+  if (data.size() >= 8 && png_sig_cmp(reinterpret_cast<png_const_bytep>(data.data()), 0, 8) == 0) {
+    return ReadPng(path, width, height, gray);
+  }
+  throw InputError(path, "a PGM (P2/P5) or PNG image");
+}
+
+OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
+                                 const std::vector<std::uint8_t>& gray) {
+  OccupancyImage grid;
+  grid.width = width;
+  grid.height = height;
+  grid.cells.resize(gray.size());
+  for (size_t i = 0; i < gray.size(); ++i) {
+    const double v = gray[i];
+    bool solid;
+    if (info.mode == "raw") {
+      // Raw: the sample is the occupancy in percent; anything above 100 is unknown.
+      if (v > 100.0) {
+        solid = info.unknown_is_wall;
+      } else {
+        solid = v / 100.0 > info.occupied_thresh ||
+                (v / 100.0 >= info.free_thresh && info.unknown_is_wall);
+      }
+    } else {
+      const double p = info.negate ? v / 255.0 : (255.0 - v) / 255.0;
+      if (p > info.occupied_thresh) {
+        solid = true;
+      } else if (p < info.free_thresh) {
+        solid = false;
+      } else {
+        solid = info.unknown_is_wall;
+      }
+    }
+    grid.cells[i] = solid ? 1 : 0;
+  }
+  return grid;
+}
+
+Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& origin) {
+  const int w = grid.width, h = grid.height;
+  // Cell (i, j) with j counted from the bottom row of the image.
+  auto solid = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= w || j >= h) return false;
+    return grid.cells[static_cast<size_t>(h - 1 - j) * w + i] != 0;
+  };
+  Map map;
+  // Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
+  std::map<std::pair<int, int>, int> open;  // run [i0, i1) -> first row
+  auto emit = [&](int i0, int i1, int j0, int j1) {
+    const Vec2 a = CellCorner(origin, resolution, i0, j0);
+    const Vec2 b = CellCorner(origin, resolution, i1, j1);
+    Box box;
+    box.center = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    box.half_length = 0.5 * (i1 - i0) * resolution;
+    box.half_width = 0.5 * (j1 - j0) * resolution;
+    box.angle = origin.yaw;
+    map.boxes.push_back(box);
+  };
+  for (int j = 0; j <= h; ++j) {
+    std::map<std::pair<int, int>, int> next;
+    for (int i = 0; i < w && j < h;) {
+      if (!solid(i, j)) {
+        ++i;
+        continue;
+      }
+      int k = i;
+      while (k < w && solid(k, j)) ++k;
+      auto it = open.find({i, k});
+      if (it != open.end()) {
+        next[{i, k}] = it->second;
+        open.erase(it);
+      } else {
+        next[{i, k}] = j;
+      }
+      i = k;
+    }
+    for (const auto& [run, j0] : open) emit(run.first, run.second, j0, j);
+    open = std::move(next);
+  }
+  // Boundary surfaces, merged along each grid line; free space on the left of a -> b.
+  auto add = [&](double i0, double j0, double i1, double j1) {
+    map.surfaces.push_back({CellCorner(origin, resolution, i0, j0), CellCorner(origin, resolution, i1, j1)});
+  };
+  for (int j = 0; j <= h; ++j) {
+    for (int i = 0; i < w;) {
+      const bool below = solid(i, j - 1), above = solid(i, j);
+      if (below == above) {
+        ++i;
+        continue;
+      }
+      int k = i;
+      while (k < w && solid(k, j - 1) == below && solid(k, j) == above) ++k;
+      if (below) {
+        add(i, j, k, j);
+      } else {
+        add(k, j, i, j);
+      }
+      i = k;
+    }
+  }
+  for (int i = 0; i <= w; ++i) {
+    for (int j = 0; j < h;) {
+      const bool left = solid(i - 1, j), right = solid(i, j);
+      if (left == right) {
+        ++j;
+        continue;
+      }
+      int k = j;
+      while (k < h && solid(i - 1, k) == left && solid(i, k) == right) ++k;
+      if (left) {
+        add(i, k, i, j);
+      } else {
+        add(i, j, i, k);
+      }
+      j = k;
+    }
+  }
+  return map;
+}
+
+Map ParseMap(const std::string& yaml_text, const std::string& source) {
+  const Reader r(source);
+  const YAML::Node root = ParseYaml(yaml_text, source);
+  if (!root.IsMap()) throw InputError(source, 1, "a YAML mapping with walls (or a ROS map with image)");
+  return ParseMapNode(root, r, std::filesystem::path(source).stem().string());
+}
+
+Map LoadMap(const std::string& path) {
+  const std::string text = ReadText(path);
+  const Reader r(path);
+  const YAML::Node root = ParseYaml(text, path);
+  if (!root.IsMap()) throw InputError(path, 1, "a YAML mapping with walls (or a ROS map with image)");
+  if (!root["image"]) return ParseMapNode(root, r, std::filesystem::path(path).stem().string());
+
+  const RosMapInfo info = ParseRosInfo(root, r);
+  std::filesystem::path image = info.image;
+  if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> gray;
+  ReadGrayImage(image.string(), width, height, gray);
+  Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
+  map.source = path;
+  map.name = root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+  // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
+  if (root["starts"] || root["tasks"]) {
+    YAML::Node extra;
+    extra["walls"] = YAML::Node(YAML::NodeType::Sequence);
+    if (root["starts"]) extra["starts"] = root["starts"];
+    if (root["tasks"]) extra["tasks"] = root["tasks"];
+    Map poses = ParseMapNode(extra, r, map.name);
+    map.starts = poses.starts;
+    map.tasks = poses.tasks;
+    for (size_t i = 0; i < map.starts.size(); ++i) {
+      if (ClearanceBruteForce(map, {map.starts[i].x, map.starts[i].y}) <= 0.0) {
+        r.Fail(root["starts"][i], "starts[" + std::to_string(i) + "]", "a pose in free space, inside a wall");
+      }
+    }
+    for (size_t i = 0; i < map.tasks.size(); ++i) {
+      const Pose& p = map.tasks[i].start;
+      if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
+        r.Fail(root["tasks"][i], "tasks[" + std::to_string(i) + "].start", "a pose in free space, inside a wall");
+      }
+    }
+  }
+  ComputeBounds(map);
+  return map;
+}
+
+}  // namespace wallfollow

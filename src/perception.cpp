@@ -1,0 +1,116 @@
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <wallfollow/perception.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr const char* kBinNames[] = {"Close", "Good", "Far"};
+constexpr const char* kOrientationNames[] = {"left_biased", "aligned", "right_biased"};
+
+// Beams whose angle, wrapped to (-180, 180] degrees, lies in [from, to].
+std::vector<int> BeamsIn(const LidarConfig& lidar, double from_deg, double to_deg) {
+  std::vector<int> out;
+  for (int i = 0; i < lidar.num_beams; ++i) {
+    double a = (lidar.angle_min + i * lidar.angle_increment) / kDegToRad;
+    a = std::remainder(a, 360.0);
+    if (a <= -180.0) a += 360.0;
+    if (a >= from_deg - 1e-9 && a <= to_deg + 1e-9) out.push_back(i);
+  }
+  return out;
+}
+
+double MinOver(std::span<const float> scan, const std::vector<int>& beams) {
+  float m = std::numeric_limits<float>::infinity();
+  for (int i : beams) m = std::min(m, scan[i]);
+  return m;
+}
+
+}  // namespace
+
+std::string StateName(int state) {
+  const int o = state % 3, r = state / 3 % 3, fr = state / 9 % 3, f = state / 27;
+  return std::string(kBinNames[f]) + "/" + kBinNames[fr] + "/" + kBinNames[r] + "/" +
+         kOrientationNames[o];
+}
+
+std::string ActionName(const ActionSet& actions, int action) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "v%.3g_w%+.3f", actions.v(action), actions.w(action));
+  return buf;
+}
+
+Perception::Perception(const PerceptionConfig& config, const LidarConfig& lidar)
+    : config_(config),
+      front_(BeamsIn(lidar, config.front_from, config.front_to)),
+      front_right_(BeamsIn(lidar, config.front_right_from, config.front_right_to)),
+      right_(BeamsIn(lidar, config.right_from, config.right_to)),
+      fit_(BeamsIn(lidar, config.fit_from, config.fit_to)),
+      aligned_(config.aligned_within * kDegToRad) {
+  for (int i : fit_) {
+    const double a = lidar.angle_min + i * lidar.angle_increment;
+    fit_cos_.push_back(std::cos(a));
+    fit_sin_.push_back(std::sin(a));
+  }
+}
+
+DistanceBin Perception::Bin(double range) const {
+  if (range < config_.close_below) return DistanceBin::kClose;
+  if (range > config_.far_above) return DistanceBin::kFar;
+  return DistanceBin::kGood;
+}
+
+Observation Perception::Perceive(std::span<const float> scan) const {
+  Observation o;
+  o.front = MinOver(scan, front_);
+  o.front_right = MinOver(scan, front_right_);
+  o.right = MinOver(scan, right_);
+  o.front_bin = Bin(o.front);
+  o.front_right_bin = Bin(o.front_right);
+  o.right_bin = Bin(o.right);
+
+  // Normal equations of y = m x + c over the near returns.
+  Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d atb = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (size_t k = 0; k < fit_.size(); ++k) {
+    const double r = scan[fit_[k]];
+    if (!(r < config_.fit_max_range)) continue;
+    const double x = r * fit_cos_[k], y = r * fit_sin_[k];
+    ata(0, 0) += x * x;
+    ata(0, 1) += x;
+    ata(1, 1) += 1.0;
+    atb(0) += x * y;
+    atb(1) += y;
+    ++n;
+  }
+  o.fit_points = n;
+  if (n < config_.fit_min_points) {
+    o.phi = 0.0;
+    o.orientation = Orientation::kAligned;
+    return o;
+  }
+  ata(1, 0) = ata(0, 1);
+  const double sxx = ata(0, 0) - ata(0, 1) * ata(0, 1) / n;  // n * variance of x
+  if (sxx <= 1e-12 * std::max(1.0, ata(0, 0))) {
+    // All points at one x: the wall is perpendicular to the heading.
+    o.phi = std::numbers::pi / 2;
+  } else {
+    const Eigen::Vector2d mc = ata.ldlt().solve(atb);
+    o.phi = std::atan(mc(0));
+  }
+  if (o.phi < -aligned_) {
+    o.orientation = Orientation::kLeftBiased;
+  } else if (o.phi > aligned_) {
+    o.orientation = Orientation::kRightBiased;
+  } else {
+    o.orientation = Orientation::kAligned;
+  }
+  return o;
+}
+
+}  // namespace wallfollow

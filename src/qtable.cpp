@@ -1,0 +1,182 @@
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <vector>
+#include <cstring>
+#include <sstream>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/qtable.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr char kNpyMagic[] = "\x93NUMPY";
+constexpr char kNpyHeader[] = "{'descr': '<f8', 'fortran_order': False, 'shape': (81, 9), }";
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+std::string Trim(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  size_t i = 0;
+  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  return s.substr(i);
+}
+
+}  // namespace
+
+int QTable::Greedy(int state) const {
+  int best = 0;
+  for (int a = 1; a < kNumActions; ++a) {
+    if (at(state, a) > at(state, best)) best = a;
+  }
+  return best;
+}
+
+double QTable::MaxValue(int state) const { return at(state, Greedy(state)); }
+
+std::string QTableToCsv(const QTable& q, const ActionSet& actions) {
+  std::string out = "state";
+  for (int a = 0; a < kNumActions; ++a) out += "," + ActionName(actions, a);
+  out += "\n";
+  for (int s = 0; s < kNumStates; ++s) {
+    out += StateName(s);
+    for (int a = 0; a < kNumActions; ++a) out += "," + FormatDouble(q.at(s, a));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string QTableToNpy(const QTable& q) {
+  std::string header = kNpyHeader;
+  // Magic (6) + version (2) + length (2) + header + '\n' is padded to a multiple of 64.
+  const size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
+  header.append(total - 10 - header.size() - 1, ' ');
+  header += '\n';
+  std::string out(kNpyMagic, 6);
+  out += '\x01';
+  out += '\x00';
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  static_assert(std::endian::native == std::endian::little, "NPY output assumes little endian");
+  out.append(reinterpret_cast<const char*>(q.values.data()), sizeof(double) * q.values.size());
+  return out;
+}
+
+QTable ParseQTableCsv(const std::string& text, const std::string& source) {
+  QTable q;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0, row = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (Trim(line).empty()) continue;
+    const auto cells = SplitCsv(line);
+    if (row == -1) {
+      if (cells.size() != 1 + kNumActions || Trim(cells[0]) != "state") {
+        throw InputError(source, line_no, "a header 'state' followed by 9 action columns");
+      }
+      row = 0;
+      continue;
+    }
+    if (row >= kNumStates) throw InputError(source, line_no, "exactly 81 state rows (found more)");
+    if (cells.size() != 1 + kNumActions) {
+      throw InputError(source, line_no, "a state name and 9 values, found " +
+                                            std::to_string(cells.size()) + " columns");
+    }
+    if (Trim(cells[0]) != StateName(row)) {
+      throw InputError(source, line_no, "state '" + StateName(row) + "' (row " +
+                                            std::to_string(row) + "), found '" + cells[0] + "'");
+    }
+    for (int a = 0; a < kNumActions; ++a) {
+      const std::string cell = Trim(cells[1 + a]);
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
+        throw InputError(source, line_no, "a finite number in column " + std::to_string(a + 2) +
+                                              ", found '" + cell + "'");
+      }
+      q.at(row, a) = v;
+    }
+    ++row;
+  }
+  if (row < kNumStates) {
+    throw InputError(source, line_no, "81 state rows after the header, found " +
+                                          std::to_string(std::max(row, 0)));
+  }
+  return q;
+}
+
+QTable ParseQTableNpy(const std::string& bytes, const std::string& source) {
+  if (bytes.size() < 10 || std::memcmp(bytes.data(), kNpyMagic, 6) != 0) {
+    throw InputError(source, "an NPY file (magic \\x93NUMPY)");
+  }
+  const int major = static_cast<unsigned char>(bytes[6]);
+  size_t len = 0, start = 0;
+  if (major == 1) {
+    len = static_cast<unsigned char>(bytes[8]) | static_cast<unsigned char>(bytes[9]) << 8;
+    start = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) throw InputError(source, "an NPY header");
+    for (int k = 0; k < 4; ++k) len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
+    start = 12;
+  } else {
+    throw InputError(source, "NPY format version 1, 2 or 3");
+  }
+  if (bytes.size() < start + len) throw InputError(source, "an NPY header (file is truncated)");
+  std::string header = bytes.substr(start, len);
+  std::string compact;
+  for (char c : header) {
+    if (!std::isspace(static_cast<unsigned char>(c))) compact += c;
+  }
+  if (compact.find("'descr':'<f8'") == std::string::npos) {
+    throw InputError(source, "header field descr: '<f8' (little-endian float64)");
+  }
+  if (compact.find("'fortran_order':False") == std::string::npos) {
+    throw InputError(source, "header field fortran_order: False");
+  }
+  if (compact.find("'shape':(81,9)") == std::string::npos) {
+    throw InputError(source, "header field shape: (81, 9)");
+  }
+  const size_t data = start + len;
+  if (bytes.size() != data + sizeof(double) * kNumStates * kNumActions) {
+    throw InputError(source, "81 * 9 float64 values after the header");
+  }
+  QTable q;
+  std::memcpy(q.values.data(), bytes.data() + data, sizeof(double) * q.values.size());
+  for (size_t i = 0; i < q.values.size(); ++i) {
+    if (!std::isfinite(q.values[i])) {
+      throw InputError(source, "finite values, found a NaN or infinity at state " +
+                                   std::to_string(i / kNumActions) + ", action " +
+                                   std::to_string(i % kNumActions));
+    }
+  }
+  return q;
+}
+
+QTable LoadQTable(const std::string& path) {
+  const std::string bytes = ReadFile(path);
+  const auto ends = [&](const char* s) {
+    const size_t n = std::strlen(s);
+    return path.size() >= n && path.compare(path.size() - n, n, s) == 0;
+  };
+  if (ends(".npy")) return ParseQTableNpy(bytes, path);
+  if (ends(".csv")) return ParseQTableCsv(bytes, path);
+  throw InputError(path, "a Q-table file ending in .csv or .npy");
+}
+
+void SaveQTable(const QTable& q, const ActionSet& actions, const std::string& path) {
+  const bool npy = path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0;
+  WriteFileAtomic(path, npy ? QTableToNpy(q) : QTableToCsv(q, actions));
+}
+
+}  // namespace wallfollow

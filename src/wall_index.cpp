@@ -1,0 +1,140 @@
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <wallfollow/wall_index.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kSurfacesPerCell = 4.0;  // target occupancy of an automatic grid
+constexpr int kMaxCellsPerAxis = 512;
+
+struct Aabb {
+  double x0, y0, x1, y1;
+};
+
+// Fills a CSR cell table from per-item boxes: every item lands in each cell its box overlaps.
+void BuildCsr(const std::vector<Aabb>& boxes, const std::vector<std::int32_t>& ids, Vec2 origin,
+              double cell, int cols, int rows, std::vector<std::int32_t>& start,
+              std::vector<std::int32_t>& items) {
+  auto range = [&](const Aabb& b, int& i0, int& i1, int& j0, int& j1) {
+    i0 = std::clamp(static_cast<int>(std::floor((b.x0 - origin.x) / cell)), 0, cols - 1);
+    i1 = std::clamp(static_cast<int>(std::floor((b.x1 - origin.x) / cell)), 0, cols - 1);
+    j0 = std::clamp(static_cast<int>(std::floor((b.y0 - origin.y) / cell)), 0, rows - 1);
+    j1 = std::clamp(static_cast<int>(std::floor((b.y1 - origin.y) / cell)), 0, rows - 1);
+  };
+  std::vector<std::int32_t> count(static_cast<size_t>(cols) * rows + 1, 0);
+  for (const Aabb& b : boxes) {
+    int i0, i1, j0, j1;
+    range(b, i0, i1, j0, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) ++count[j * cols + i + 1];
+  }
+  for (size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+  start = count;
+  items.assign(count.back() + 1, 0);  // one spare so CellBegin of an empty last cell is valid
+  for (size_t n = 0; n < boxes.size(); ++n) {
+    int i0, i1, j0, j1;
+    range(boxes[n], i0, i1, j0, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) items[count[j * cols + i]++] = ids[n];
+  }
+}
+
+}  // namespace
+
+WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
+  for (const Surface& s : map.surfaces) {
+    const Vec2 e{s.b.x - s.a.x, s.b.y - s.a.y};
+    const double len = std::hypot(e.x, e.y);
+    if (len > 0.0) edges_.push_back({s.a, e, 1.0 / len});
+  }
+  const double pad = 1e-6;
+  origin_ = {map.lower.x - pad, map.lower.y - pad};
+  const double width = map.upper.x - map.lower.x + 2 * pad;
+  const double height = map.upper.y - map.lower.y + 2 * pad;
+  const double items = static_cast<double>(edges_.size() + map.circles.size());
+  cell_ = config.cell_size;
+  if (cell_ <= 0.0) {
+    const double cells = std::max(1.0, items / kSurfacesPerCell);
+    cell_ = std::max(std::sqrt(width * height / cells), 1e-3);
+    // Small maps are cast fastest by one cell holding everything.
+    if (items <= 64) cell_ = std::max(width, height);
+  }
+  cell_ = std::max({cell_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
+  cols_ = std::max(1, static_cast<int>(std::ceil(width / cell_)));
+  rows_ = std::max(1, static_cast<int>(std::ceil(height / cell_)));
+
+  std::vector<Aabb> boxes;
+  std::vector<std::int32_t> ids;
+  for (size_t n = 0; n < edges_.size(); ++n) {
+    const Edge& g = edges_[n];
+    boxes.push_back({std::min(g.a.x, g.a.x + g.e.x), std::min(g.a.y, g.a.y + g.e.y),
+                     std::max(g.a.x, g.a.x + g.e.x), std::max(g.a.y, g.a.y + g.e.y)});
+    ids.push_back(static_cast<std::int32_t>(n));
+  }
+  for (size_t n = 0; n < map.circles.size(); ++n) {
+    const Circle& c = map.circles[n];
+    boxes.push_back({c.center.x - c.radius, c.center.y - c.radius, c.center.x + c.radius,
+                     c.center.y + c.radius});
+    ids.push_back(~static_cast<std::int32_t>(n));
+  }
+  BuildCsr(boxes, ids, origin_, cell_, cols_, rows_, cell_start_, items_);
+
+  // Clearance grid: each solid is listed in every cell within `margin` of it.
+  margin_ = config.clearance_margin;
+  solid_cell_ = std::max({2.0 * margin_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
+  solid_origin_ = origin_;
+  solid_cols_ = std::max(1, static_cast<int>(std::ceil(width / solid_cell_)));
+  solid_rows_ = std::max(1, static_cast<int>(std::ceil(height / solid_cell_)));
+  boxes.clear();
+  ids.clear();
+  for (size_t n = 0; n < map.boxes.size(); ++n) {
+    const Box& b = map.boxes[n];
+    const double r = std::hypot(b.half_length, b.half_width) + margin_;
+    boxes.push_back({b.center.x - r, b.center.y - r, b.center.x + r, b.center.y + r});
+    ids.push_back(static_cast<std::int32_t>(n));
+  }
+  for (size_t n = 0; n < map.circles.size(); ++n) {
+    const Circle& c = map.circles[n];
+    const double r = c.radius + margin_;
+    boxes.push_back({c.center.x - r, c.center.y - r, c.center.x + r, c.center.y + r});
+    ids.push_back(~static_cast<std::int32_t>(n));
+  }
+  BuildCsr(boxes, ids, solid_origin_, solid_cell_, solid_cols_, solid_rows_, solid_start_,
+           solid_items_);
+}
+
+int WallIndex::CellX(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x) / cell_)), 0, cols_ - 1);
+}
+
+int WallIndex::CellY(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y) / cell_)), 0, rows_ - 1);
+}
+
+double WallIndex::Clearance(Vec2 p) const {
+  const double fx = (p.x - solid_origin_.x) / solid_cell_;
+  const double fy = (p.y - solid_origin_.y) / solid_cell_;
+  if (fx < 0 || fy < 0 || fx >= solid_cols_ || fy >= solid_rows_) {
+    // Outside the grid: nothing is within the margin unless the point is near its edge.
+    const double dx = std::max({-fx, fx - solid_cols_, 0.0}) * solid_cell_;
+    const double dy = std::max({-fy, fy - solid_rows_, 0.0}) * solid_cell_;
+    if (std::hypot(dx, dy) >= margin_) return margin_;
+    return ClearanceBruteForce(map_, p);
+  }
+  const int k = static_cast<int>(fy) * solid_cols_ + static_cast<int>(fx);
+  double best = margin_;
+  for (std::int32_t n = solid_start_[k]; n < solid_start_[k + 1]; ++n) {
+    const std::int32_t id = solid_items_[n];
+    if (id >= 0) {
+      best = std::min(best, DistanceToBox(map_.boxes[id], p));
+    } else {
+      const Circle& c = map_.circles[~id];
+      best = std::min(best, std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius);
+    }
+  }
+  return best;
+}
+
+}  // namespace wallfollow
