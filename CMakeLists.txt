@@ -39,6 +39,7 @@ add_library(wallfollow
   src/env.cpp
   src/error.cpp
   src/evaluate.cpp
+  src/image.cpp
   src/io.cpp
   src/lidar.cpp
   src/map.cpp
@@ -69,5 +70,5 @@ endforeach()
 
 if(WALLFOLLOW_BUILD_TESTS)
   enable_testing()
-  #add_subdirectory(tests)
+  add_subdirectory(tests)
 endif()

@@ -17,7 +17,8 @@ namespace wallfollow::cli {
 
 constexpr int kExitInputError = 2;
 
-inline long long ParseInteger(const char* flag, const std::string& text, long long lo, long long hi) {
+inline long long ParseInteger(const char* flag, const std::string& text, long long lo,
+                              long long hi) {
   char* end = nullptr;
   errno = 0;
   const long long v = std::strtoll(text.c_str(), &end, 10);
@@ -41,7 +42,8 @@ inline std::vector<double> ParseNumbers(const char* flag, const std::string& tex
     }
     out.push_back(v);
   }
-  if (out.size() != n) throw InputError(flag, std::string("expected ") + shape + ", got '" + text + "'");
+  if (out.size() != n)
+    throw InputError(flag, std::string("expected ") + shape + ", got '" + text + "'");
   return out;
 }
 

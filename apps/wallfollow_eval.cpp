@@ -1,7 +1,6 @@
 // wallfollow-eval: runs a Q-table's greedy policy on a map's tasks and reports success.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/evaluate.hpp>
@@ -76,11 +75,21 @@ int Run(int argc, char** argv) {
   int opt;
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
     switch (opt) {
-      case 'q': qtable_path = optarg; break;
-      case 'm': map_path = optarg; break;
-      case 't': task_name = optarg; break;
-      case 'a': start_text = optarg; break;
-      case 'g': goal_text = optarg; break;
+      case 'q':
+        qtable_path = optarg;
+        break;
+      case 'm':
+        map_path = optarg;
+        break;
+      case 't':
+        task_name = optarg;
+        break;
+      case 'a':
+        start_text = optarg;
+        break;
+      case 'g':
+        goal_text = optarg;
+        break;
       case 'l': {
         time_limit = wf::cli::ParseNumbers("--time-limit", optarg, 1, "a number of seconds")[0];
         if (!(time_limit > 0) || time_limit > 1e6) {
@@ -89,12 +98,24 @@ int Run(int argc, char** argv) {
         time_limit_given = true;
         break;
       }
-      case 'c': config_path = optarg; break;
-      case 'S': sets.emplace_back(optarg); break;
-      case 's': seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX); break;
-      case 'j': json_path = optarg; break;
-      case 'h': std::fputs(kUsage, stdout); return 0;
-      case 'V': std::printf("wallfollow-eval %s\n", WALLFOLLOW_VERSION); return 0;
+      case 'c':
+        config_path = optarg;
+        break;
+      case 'S':
+        sets.emplace_back(optarg);
+        break;
+      case 's':
+        seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX);
+        break;
+      case 'j':
+        json_path = optarg;
+        break;
+      case 'h':
+        std::fputs(kUsage, stdout);
+        return 0;
+      case 'V':
+        std::printf("wallfollow-eval %s\n", WALLFOLLOW_VERSION);
+        return 0;
       default:
         throw wf::InputError(wf::cli::RejectedOption(argv, optind),
                              "unknown option or missing value (see --help)");
@@ -118,7 +139,7 @@ int Run(int argc, char** argv) {
     const auto beside = std::filesystem::path(qtable_path).parent_path() / "config.yaml";
     if (std::filesystem::exists(beside)) {
       config_path = beside.string();
-      std::fprintf(stderr, "wallfollow-eval: using %s\n", config_path.c_str());
+      std::printf("config: %s\n", config_path.c_str());
     }
   }
   if (!config_path.empty()) wf::LoadConfigFile(config, config_path);
@@ -138,7 +159,8 @@ int Run(int argc, char** argv) {
     t.goal = {{g[0], g[1]}, g[2]};
     t.time_limit = time_limit;
     if (wf::ClearanceBruteForce(map, {t.start.x, t.start.y}) <= 0.0) {
-      throw wf::InputError("--start", "a pose in free space, but it is inside a wall of " + map.source);
+      throw wf::InputError("--start",
+                           "a pose in free space, but it is inside a wall of " + map.source);
     }
     tasks.push_back(t);
   } else {

@@ -1,10 +1,9 @@
 // wallfollow-train: trains a wall-following Q-table on a map and writes the run's folder.
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/io.hpp>
@@ -31,7 +30,7 @@ Options:
   --config F         YAML configuration (sections train, env, world, lidar, perception, reward, actions)
   --seed N           master seed; fixes every random draw [1]
   --max-episodes N   cap on episodes [3000]
-  --spawn MODE       origin | starts | random [starts]
+  --spawn MODE       origin | starts | random [random]
   --init-qtable F    start from this Q-table (.csv or .npy) instead of zeros
   --out DIR          output folder [results/train]
   --set KEY=VALUE    override one configuration field (repeatable), e.g. --set train.alpha=0.3
@@ -93,23 +92,47 @@ int Run(int argc, char** argv) {
   int opt;
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
     switch (opt) {
-      case 'm': map_path = optarg; break;
-      case 'c': config_path = optarg; break;
-      case 's': seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX); break;
-      case 'e': max_episodes = wf::cli::ParseInteger("--max-episodes", optarg, 1, 100000000); break;
-      case 'p': spawn = optarg; break;
-      case 'i': init_path = optarg; break;
-      case 'o': out_dir = optarg; break;
-      case 'S': sets.emplace_back(optarg); break;
-      case 'q': quiet = true; break;
+      case 'm':
+        map_path = optarg;
+        break;
+      case 'c':
+        config_path = optarg;
+        break;
+      case 's':
+        seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX);
+        break;
+      case 'e':
+        max_episodes = wf::cli::ParseInteger("--max-episodes", optarg, 1, 100000000);
+        break;
+      case 'p':
+        spawn = optarg;
+        break;
+      case 'i':
+        init_path = optarg;
+        break;
+      case 'o':
+        out_dir = optarg;
+        break;
+      case 'S':
+        sets.emplace_back(optarg);
+        break;
+      case 'q':
+        quiet = true;
+        break;
       case 'k':
-        for (const auto& f : wf::ConfigFields()) std::printf("%-32s %s\n", f.key.c_str(), f.units.c_str());
+        for (const auto& f : wf::ConfigFields())
+          std::printf("%-32s %s\n", f.key.c_str(), f.units.c_str());
         return 0;
-      case 'h': std::fputs(kUsage, stdout); return 0;
-      case 'V': std::printf("wallfollow-train %s\n", WALLFOLLOW_VERSION); return 0;
+      case 'h':
+        std::fputs(kUsage, stdout);
+        return 0;
+      case 'V':
+        std::printf("wallfollow-train %s\n", WALLFOLLOW_VERSION);
+        return 0;
       default:
-        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
-                             opt == ':' ? "missing value" : "unknown option or missing value (see --help)");
+        throw wf::InputError(
+            wf::cli::RejectedOption(argv, optind),
+            opt == ':' ? "missing value" : "unknown option or missing value (see --help)");
     }
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
@@ -136,7 +159,8 @@ int Run(int argc, char** argv) {
   Progress progress;
   const bool show = !quiet && isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
-  const wf::TrainResult result = wf::Train(env, config.train, initial, show ? &progress : nullptr, &g_stop);
+  const wf::TrainResult result =
+      wf::Train(env, config.train, initial, show ? &progress : nullptr, &g_stop);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (show) std::fputc('\n', stderr);
 

@@ -31,48 +31,74 @@ std::vector<Field> Fields(Config& c) {
   using R = Range;
   return {
       {"train.seed", "integer", nullptr, nullptr, &t.seed},
-      {"train.alpha", "learning rate", &t.learner.alpha, nullptr, nullptr, nullptr, nullptr, R::kProbability},
-      {"train.gamma", "discount", &t.learner.gamma, nullptr, nullptr, nullptr, nullptr, R::kProbability},
-      {"train.epsilon0", "probability", &t.epsilon0, nullptr, nullptr, nullptr, nullptr, R::kProbability},
-      {"train.beta", "decay per episode", &t.beta, nullptr, nullptr, nullptr, nullptr, R::kProbability},
+      {"train.alpha", "learning rate", &t.learner.alpha, nullptr, nullptr, nullptr, nullptr,
+       R::kProbability},
+      {"train.gamma", "discount", &t.learner.gamma, nullptr, nullptr, nullptr, nullptr,
+       R::kProbability},
+      {"train.epsilon0", "probability", &t.epsilon0, nullptr, nullptr, nullptr, nullptr,
+       R::kProbability},
+      {"train.beta", "decay per episode", &t.beta, nullptr, nullptr, nullptr, nullptr,
+       R::kProbability},
       {"train.return_threshold", "reward units", &t.return_threshold},
       {"train.max_steps", "steps", nullptr, &t.max_steps, nullptr, nullptr, nullptr, R::kPositive},
-      {"train.max_episodes", "episodes", nullptr, &t.max_episodes, nullptr, nullptr, nullptr, R::kPositive},
-      {"train.convergence_window", "episodes", nullptr, &t.convergence_window, nullptr, nullptr, nullptr, R::kPositive},
+      {"train.max_episodes", "episodes", nullptr, &t.max_episodes, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"train.convergence_window", "episodes", nullptr, &t.convergence_window, nullptr, nullptr,
+       nullptr, R::kPositive},
       {"env.spawn", "origin|starts|random", nullptr, nullptr, nullptr, &e.spawn},
-      {"env.collision_distance", "m", &e.collision_distance, nullptr, nullptr, nullptr, nullptr, R::kNonNegative},
-      {"env.spawn_clearance", "m", &e.spawn_clearance, nullptr, nullptr, nullptr, nullptr, R::kNonNegative},
-      {"world.robot_radius", "m", &e.world.robot_radius, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"world.robot_density", "kg/m^2", &e.world.robot_density, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"world.control_period", "s", &e.world.control_period, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"world.substeps", "Box2D steps per control period", nullptr, &e.world.substeps, nullptr, nullptr, nullptr, R::kPositive},
-      {"world.velocity_iterations", "iterations", nullptr, &e.world.velocity_iterations, nullptr, nullptr, nullptr, R::kPositive},
-      {"world.position_iterations", "iterations", nullptr, &e.world.position_iterations, nullptr, nullptr, nullptr, R::kPositive},
-      {"lidar.num_beams", "beams", nullptr, &e.lidar.num_beams, nullptr, nullptr, nullptr, R::kPositive},
+      {"env.collision_distance", "m", &e.collision_distance, nullptr, nullptr, nullptr, nullptr,
+       R::kNonNegative},
+      {"env.spawn_clearance", "m", &e.spawn_clearance, nullptr, nullptr, nullptr, nullptr,
+       R::kNonNegative},
+      {"world.robot_radius", "m", &e.world.robot_radius, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"world.robot_density", "kg/m^2", &e.world.robot_density, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"world.control_period", "s", &e.world.control_period, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"world.substeps", "Box2D steps per control period", nullptr, &e.world.substeps, nullptr,
+       nullptr, nullptr, R::kPositive},
+      {"world.velocity_iterations", "iterations", nullptr, &e.world.velocity_iterations, nullptr,
+       nullptr, nullptr, R::kPositive},
+      {"world.position_iterations", "iterations", nullptr, &e.world.position_iterations, nullptr,
+       nullptr, nullptr, R::kPositive},
+      {"lidar.num_beams", "beams", nullptr, &e.lidar.num_beams, nullptr, nullptr, nullptr,
+       R::kPositive},
       {"lidar.angle_min", "rad", &e.lidar.angle_min},
-      {"lidar.angle_increment", "rad", &e.lidar.angle_increment, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"lidar.range_min", "m", &e.lidar.range_min, nullptr, nullptr, nullptr, nullptr, R::kNonNegative},
-      {"lidar.range_max", "m", &e.lidar.range_max, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"lidar.noise_stddev", "m", &e.lidar.noise_stddev, nullptr, nullptr, nullptr, nullptr, R::kNonNegative},
+      {"lidar.angle_increment", "rad", &e.lidar.angle_increment, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"lidar.range_min", "m", &e.lidar.range_min, nullptr, nullptr, nullptr, nullptr,
+       R::kNonNegative},
+      {"lidar.range_max", "m", &e.lidar.range_max, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"lidar.noise_stddev", "m", &e.lidar.noise_stddev, nullptr, nullptr, nullptr, nullptr,
+       R::kNonNegative},
       {"perception.front_from", "deg", &e.perception.front_from},
       {"perception.front_to", "deg", &e.perception.front_to},
       {"perception.front_right_from", "deg", &e.perception.front_right_from},
       {"perception.front_right_to", "deg", &e.perception.front_right_to},
       {"perception.right_from", "deg", &e.perception.right_from},
       {"perception.right_to", "deg", &e.perception.right_to},
-      {"perception.close_below", "m", &e.perception.close_below, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"perception.far_above", "m", &e.perception.far_above, nullptr, nullptr, nullptr, nullptr, R::kPositive},
+      {"perception.close_below", "m", &e.perception.close_below, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
+      {"perception.far_above", "m", &e.perception.far_above, nullptr, nullptr, nullptr, nullptr,
+       R::kPositive},
       {"perception.fit_from", "deg", &e.perception.fit_from},
       {"perception.fit_to", "deg", &e.perception.fit_to},
-      {"perception.fit_max_range", "m", &e.perception.fit_max_range, nullptr, nullptr, nullptr, nullptr, R::kPositive},
-      {"perception.fit_min_points", "points", nullptr, &e.perception.fit_min_points, nullptr, nullptr, nullptr, R::kPositive},
-      {"perception.aligned_within", "deg", &e.perception.aligned_within, nullptr, nullptr, nullptr, nullptr, R::kPositive},
+      {"perception.fit_max_range", "m", &e.perception.fit_max_range, nullptr, nullptr, nullptr,
+       nullptr, R::kPositive},
+      {"perception.fit_min_points", "points", nullptr, &e.perception.fit_min_points, nullptr,
+       nullptr, nullptr, R::kPositive},
+      {"perception.aligned_within", "deg", &e.perception.aligned_within, nullptr, nullptr, nullptr,
+       nullptr, R::kPositive},
       {"reward.good_aligned", "reward units", &e.reward.good_aligned},
       {"reward.close", "reward units", &e.reward.close},
       {"reward.follow_step", "reward units per step", &e.reward.follow_step},
       {"reward.collision", "reward units", &e.reward.collision},
-      {"actions.linear", "m/s, three values", nullptr, nullptr, nullptr, nullptr, &e.actions.linear},
-      {"actions.angular", "rad/s, three values", nullptr, nullptr, nullptr, nullptr, &e.actions.angular},
+      {"actions.linear", "m/s, three values", nullptr, nullptr, nullptr, nullptr,
+       &e.actions.linear},
+      {"actions.angular", "rad/s, three values", nullptr, nullptr, nullptr, nullptr,
+       &e.actions.angular},
   };
 }
 
@@ -116,8 +142,9 @@ void SetConfigValue(Config& config, const std::string& key, const std::string& r
   for (const Field& f : Fields(config)) {
     if (key != f.key) continue;
     if (f.d != nullptr) {
-      *f.d = ParseDouble(value, where, key);
-      CheckRange(*f.d, f.range, where, key);
+      const double v = ParseDouble(value, where, key);
+      CheckRange(v, f.range, where, key);
+      *f.d = v;
     } else if (f.i != nullptr) {
       char* end = nullptr;
       const long v = std::strtol(value.c_str(), &end, 10);
@@ -141,13 +168,15 @@ void SetConfigValue(Config& config, const std::string& key, const std::string& r
       }
     } else if (f.triple != nullptr) {
       std::string list = value;
-      if (!list.empty() && list.front() == '[' && list.back() == ']') list = list.substr(1, list.size() - 2);
+      if (!list.empty() && list.front() == '[' && list.back() == ']')
+        list = list.substr(1, list.size() - 2);
       std::istringstream ss(list);
       std::string item;
       std::vector<double> v;
       while (std::getline(ss, item, ',')) v.push_back(ParseDouble(Trim(item), where, key));
       if (v.size() != 3) {
-        throw InputError(where, key + ": expected three comma-separated numbers, got '" + value + "'");
+        throw InputError(where,
+                         key + ": expected three comma-separated numbers, got '" + value + "'");
       }
       *f.triple = {v[0], v[1], v[2]};
     }
@@ -226,7 +255,8 @@ void ValidateConfig(const Config& c) {
   const auto fail = [](const std::string& key, const std::string& what) {
     throw InputError("config", key + ": expected " + what);
   };
-  if (!(c.env.lidar.range_min < c.env.lidar.range_max)) fail("lidar.range_min", "less than lidar.range_max");
+  if (!(c.env.lidar.range_min < c.env.lidar.range_max))
+    fail("lidar.range_min", "less than lidar.range_max");
   if (!(c.env.perception.close_below <= c.env.perception.far_above)) {
     fail("perception.close_below", "at most perception.far_above");
   }

@@ -23,7 +23,13 @@ double FastAtan2(double y, double x) {
   const double s = a * a;
   // Minimax polynomial for atan on [0, 1].
   double r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
-               0.1390853351) * s + 0.1994653599) * s - 0.3332985605) * s * a + a;
+                0.1390853351) *
+                   s +
+               0.1994653599) *
+                  s -
+              0.3332985605) *
+                 s * a +
+             a;
   if (ay > ax) r = std::numbers::pi / 2 - r;
   if (x < 0) r = std::numbers::pi - r;
   return y < 0 ? -r : r;

@@ -48,7 +48,8 @@ class Reader {
                             const std::string& shape) const {
     if (!node.IsSequence() || node.size() != n) Fail(node, field, shape);
     std::vector<double> out;
-    for (size_t i = 0; i < n; ++i) out.push_back(Number(node[i], field + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < n; ++i)
+      out.push_back(Number(node[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -122,11 +123,12 @@ Box SegmentBox(Vec2 a, Vec2 b, double thickness) {
           std::atan2(dy, dx)};
 }
 
-void CheckStartFree(const Reader& r, const Map& map, const YAML::Node& node, const std::string& field,
-                    const Pose& p) {
+void CheckStartFree(const Reader& r, const Map& map, const YAML::Node& node,
+                    const std::string& field, const Pose& p) {
   if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
-    r.Fail(node, field, "a pose in free space, but (" + std::to_string(p.x) + ", " +
-                            std::to_string(p.y) + ") is inside a wall");
+    r.Fail(node, field,
+           "a pose in free space, but (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
+               ") is inside a wall");
   }
 }
 
@@ -135,9 +137,9 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
   Map map;
   map.source = r.source();
   map.name = root["name"] ? r.String(root["name"], "name") : default_name;
-  const double thickness =
-      root["wall_thickness"] ? r.Positive(root["wall_thickness"], "wall_thickness")
-                             : kDefaultWallThickness;
+  const double thickness = root["wall_thickness"]
+                               ? r.Positive(root["wall_thickness"], "wall_thickness")
+                               : kDefaultWallThickness;
 
   const YAML::Node walls = root["walls"];
   if (!walls || !walls.IsSequence()) r.Fail(root, "walls", "a list of walls");
@@ -149,7 +151,8 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
     std::vector<Vec2> pts;
     if (w["points"]) {
       const YAML::Node p = w["points"];
-      if (!p.IsSequence() || p.size() < 2) r.Fail(p, field + ".points", "at least two [x, y] points");
+      if (!p.IsSequence() || p.size() < 2)
+        r.Fail(p, field + ".points", "at least two [x, y] points");
       for (size_t k = 0; k < p.size(); ++k) {
         const auto v = r.Tuple(p[k], field + ".points[" + std::to_string(k) + "]", 2, "[x, y]");
         pts.push_back({v[0], v[1]});
@@ -209,14 +212,16 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
 }
 
 RosMapInfo ParseRosInfo(const YAML::Node& root, const Reader& r) {
-  r.CheckKeys(root, "", {"image", "resolution", "origin", "negate", "occupied_thresh",
-                         "free_thresh", "mode", "unknown", "starts", "tasks", "name"});
+  r.CheckKeys(root, "",
+              {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
+               "unknown", "starts", "tasks", "name"});
   RosMapInfo info;
   info.image = r.String(root["image"], "image");
   info.resolution = r.Positive(root["resolution"], "resolution");
   info.origin = r.PoseOf(root["origin"], "origin");
   if (root["negate"]) info.negate = r.Bool(root["negate"], "negate");
-  if (root["occupied_thresh"]) info.occupied_thresh = r.Number(root["occupied_thresh"], "occupied_thresh");
+  if (root["occupied_thresh"])
+    info.occupied_thresh = r.Number(root["occupied_thresh"], "occupied_thresh");
   if (root["free_thresh"]) info.free_thresh = r.Number(root["free_thresh"], "free_thresh");
   if (info.occupied_thresh <= 0.0 || info.occupied_thresh > 1.0) {
     r.Fail(root["occupied_thresh"], "occupied_thresh", "a probability in (0, 1]");
@@ -275,7 +280,8 @@ void ReadPgm(const std::string& path, const std::string& data, int& width, int& 
   if (binary) {
     ++pos;  // exactly one whitespace byte separates the header from the raster
     const size_t bytes = maxval > 255 ? 2 : 1;
-    if (data.size() < pos + n * bytes) throw InputError(path, "a PGM raster of width*height samples (file is truncated)");
+    if (data.size() < pos + n * bytes)
+      throw InputError(path, "a PGM raster of width*height samples (file is truncated)");
     for (size_t i = 0; i < n; ++i) {
       long v = static_cast<unsigned char>(data[pos + i * bytes]);
       if (bytes == 2) v = (v << 8) | static_cast<unsigned char>(data[pos + i * 2 + 1]);
@@ -312,7 +318,8 @@ Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
 
 }  // namespace
 
-void ReadGrayImage(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& gray) {
+void ReadGrayImage(const std::string& path, int& width, int& height,
+                   std::vector<std::uint8_t>& gray) {
   if (HasSuffix(path, ".png")) return ReadPng(path, width, height, gray);
   const std::string data = ReadText(path);
   if (data.size() >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '2')) {
@@ -399,7 +406,8 @@ Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& 
   }
   // Boundary surfaces, merged along each grid line; free space on the left of a -> b.
   auto add = [&](double i0, double j0, double i1, double j1) {
-    map.surfaces.push_back({CellCorner(origin, resolution, i0, j0), CellCorner(origin, resolution, i1, j1)});
+    map.surfaces.push_back(
+        {CellCorner(origin, resolution, i0, j0), CellCorner(origin, resolution, i1, j1)});
   };
   for (int j = 0; j <= h; ++j) {
     for (int i = 0; i < w;) {
@@ -441,7 +449,8 @@ Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& 
 Map ParseMap(const std::string& yaml_text, const std::string& source) {
   const Reader r(source);
   const YAML::Node root = ParseYaml(yaml_text, source);
-  if (!root.IsMap()) throw InputError(source, 1, "a YAML mapping with walls (or a ROS map with image)");
+  if (!root.IsMap())
+    throw InputError(source, 1, "a YAML mapping with walls (or a ROS map with image)");
   return ParseMapNode(root, r, std::filesystem::path(source).stem().string());
 }
 
@@ -449,7 +458,8 @@ Map LoadMap(const std::string& path) {
   const std::string text = ReadText(path);
   const Reader r(path);
   const YAML::Node root = ParseYaml(text, path);
-  if (!root.IsMap()) throw InputError(path, 1, "a YAML mapping with walls (or a ROS map with image)");
+  if (!root.IsMap())
+    throw InputError(path, 1, "a YAML mapping with walls (or a ROS map with image)");
   if (!root["image"]) return ParseMapNode(root, r, std::filesystem::path(path).stem().string());
 
   const RosMapInfo info = ParseRosInfo(root, r);
@@ -458,9 +468,11 @@ Map LoadMap(const std::string& path) {
   int width = 0, height = 0;
   std::vector<std::uint8_t> gray;
   ReadGrayImage(image.string(), width, height, gray);
-  Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
+  Map map =
+      MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
   map.source = path;
-  map.name = root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+  map.name =
+      root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
   if (root["starts"] || root["tasks"]) {
     YAML::Node extra;
@@ -472,13 +484,15 @@ Map LoadMap(const std::string& path) {
     map.tasks = poses.tasks;
     for (size_t i = 0; i < map.starts.size(); ++i) {
       if (ClearanceBruteForce(map, {map.starts[i].x, map.starts[i].y}) <= 0.0) {
-        r.Fail(root["starts"][i], "starts[" + std::to_string(i) + "]", "a pose in free space, inside a wall");
+        r.Fail(root["starts"][i], "starts[" + std::to_string(i) + "]",
+               "a pose in free space, inside a wall");
       }
     }
     for (size_t i = 0; i < map.tasks.size(); ++i) {
       const Pose& p = map.tasks[i].start;
       if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
-        r.Fail(root["tasks"][i], "tasks[" + std::to_string(i) + "].start", "a pose in free space, inside a wall");
+        r.Fail(root["tasks"][i], "tasks[" + std::to_string(i) + "].start",
+               "a pose in free space, inside a wall");
       }
     }
   }

@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <vector>
 #include <cstring>
 #include <sstream>
+#include <vector>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/qtable.hpp>
@@ -90,28 +90,31 @@ QTable ParseQTableCsv(const std::string& text, const std::string& source) {
     }
     if (row >= kNumStates) throw InputError(source, line_no, "exactly 81 state rows (found more)");
     if (cells.size() != 1 + kNumActions) {
-      throw InputError(source, line_no, "a state name and 9 values, found " +
-                                            std::to_string(cells.size()) + " columns");
+      throw InputError(
+          source, line_no,
+          "a state name and 9 values, found " + std::to_string(cells.size()) + " columns");
     }
     if (Trim(cells[0]) != StateName(row)) {
-      throw InputError(source, line_no, "state '" + StateName(row) + "' (row " +
-                                            std::to_string(row) + "), found '" + cells[0] + "'");
+      throw InputError(source, line_no,
+                       "expected state '" + StateName(row) + "' in row " + std::to_string(row) +
+                           ", found '" + cells[0] + "'");
     }
     for (int a = 0; a < kNumActions; ++a) {
       const std::string cell = Trim(cells[1 + a]);
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(source, line_no, "a finite number in column " + std::to_string(a + 2) +
-                                              ", found '" + cell + "'");
+        throw InputError(
+            source, line_no,
+            "a finite number in column " + std::to_string(a + 2) + ", found '" + cell + "'");
       }
       q.at(row, a) = v;
     }
     ++row;
   }
   if (row < kNumStates) {
-    throw InputError(source, line_no, "81 state rows after the header, found " +
-                                          std::to_string(std::max(row, 0)));
+    throw InputError(source, line_no,
+                     "81 state rows after the header, found " + std::to_string(std::max(row, 0)));
   }
   return q;
 }
@@ -127,7 +130,8 @@ QTable ParseQTableNpy(const std::string& bytes, const std::string& source) {
     start = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw InputError(source, "an NPY header");
-    for (int k = 0; k < 4; ++k) len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
+    for (int k = 0; k < 4; ++k)
+      len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
     start = 12;
   } else {
     throw InputError(source, "NPY format version 1, 2 or 3");

@@ -51,8 +51,8 @@ void World::Step(double v, double w) {
   const float dt = static_cast<float>(config_.control_period / config_.substeps);
   for (int k = 0; k < config_.substeps; ++k) {
     const float yaw = robot_->GetAngle();
-    robot_->SetLinearVelocity(b2Vec2(static_cast<float>(v) * std::cos(yaw),
-                                     static_cast<float>(v) * std::sin(yaw)));
+    robot_->SetLinearVelocity(
+        b2Vec2(static_cast<float>(v) * std::cos(yaw), static_cast<float>(v) * std::sin(yaw)));
     robot_->SetAngularVelocity(static_cast<float>(w));
     world_->Step(dt, config_.velocity_iterations, config_.position_iterations);
   }

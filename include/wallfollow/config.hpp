@@ -29,7 +29,8 @@ void SetConfigValue(Config& config, const std::string& key, const std::string& v
                     const std::string& where);
 
 // Applies "key=value".
-void ApplySetting(Config& config, const std::string& assignment, const std::string& where = "--set");
+void ApplySetting(Config& config, const std::string& assignment,
+                  const std::string& where = "--set");
 
 // Reads a YAML file of sections ("train: {alpha: 0.3}") onto `config`. Throws InputError.
 void LoadConfigFile(Config& config, const std::string& path);

@@ -32,9 +32,9 @@ struct EnvConfig {
   PerceptionConfig perception;
   RewardConfig reward;
   ActionSet actions;
-  double collision_distance = 0.3;  // meters from the robot's centre to a wall surface
-  SpawnMode spawn = SpawnMode::kStarts;
-  double spawn_clearance = 0.6;     // meters, for SpawnMode::kRandom
+  double collision_distance = 0.3;       // meters from the robot's centre to a wall surface
+  SpawnMode spawn = SpawnMode::kRandom;  // see README "Spawn modes" for why
+  double spawn_clearance = 0.6;          // meters, for SpawnMode::kRandom
 };
 
 // The outcome of one control step.

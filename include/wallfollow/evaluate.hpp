@@ -10,15 +10,15 @@ namespace wallfollow {
 // One greedy (epsilon = 0) run of a policy on a task.
 struct TaskResult {
   std::string name;
-  bool success = false;       // reached the goal before the time limit without a collision
+  bool success = false;  // reached the goal before the time limit without a collision
   bool collided = false;
   bool reached_goal = false;
   int steps = 0;
-  double sim_time_s = 0;      // simulated seconds
-  double distance_m = 0;      // path length
+  double sim_time_s = 0;                 // simulated seconds
+  double distance_m = 0;                 // path length
   double mean_abs_distance_error_m = 0;  // mean |right-sector minimum - target_distance| over steps
-  double good_fraction = 0;   // fraction of steps whose right sector is Good
-  std::vector<Pose> trajectory;  // the start pose, then one pose per step
+  double good_fraction = 0;              // fraction of steps whose right sector is Good
+  std::vector<Pose> trajectory;          // the start pose, then one pose per step
 };
 
 // The distance the wall follower should keep, meters: the middle of the Good band.

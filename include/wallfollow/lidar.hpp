@@ -13,12 +13,12 @@ namespace wallfollow {
 // The simulated 2D LiDAR, in ROS LaserScan conventions: beam i points at angle_min + i *
 // angle_increment in the robot frame (x forward, y left, counter-clockwise positive).
 struct LidarConfig {
-  int num_beams = 360;                                       // beams per scan
-  double angle_min = 0.0;                                    // radians, beam 0 (straight ahead)
-  double angle_increment = std::numbers::pi / 180.0;         // radians between beams
-  double range_min = 0.2;                                    // meters; nearer surfaces are not seen
-  double range_max = 10.0;                                   // meters; no return reads +infinity
-  double noise_stddev = 0.0;                                 // meters, Gaussian range noise (0: off)
+  int num_beams = 360;                                // beams per scan
+  double angle_min = 0.0;                             // radians, beam 0 (straight ahead)
+  double angle_increment = std::numbers::pi / 180.0;  // radians between beams
+  double range_min = 0.2;                             // meters; nearer surfaces are not seen
+  double range_max = 10.0;                            // meters; no return reads +infinity
+  double noise_stddev = 0.0;                          // meters, Gaussian range noise (0: off)
 };
 
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a

@@ -20,10 +20,10 @@ struct Pose {
 
 // A solid oriented rectangle: one straight wall piece, or one merged run of occupied grid cells.
 struct Box {
-  Vec2 center;              // meters
-  double half_length = 0;   // meters, along `angle`
-  double half_width = 0;    // meters, across `angle`
-  double angle = 0;         // radians, direction of the long axis
+  Vec2 center;             // meters
+  double half_length = 0;  // meters, along `angle`
+  double half_width = 0;   // meters, across `angle`
+  double angle = 0;        // radians, direction of the long axis
 };
 
 // A solid round obstacle.

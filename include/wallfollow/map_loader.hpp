@@ -36,7 +36,8 @@ struct RosMapInfo {
 
 // Decodes a PGM (P2/P5) or PNG image to 8-bit gray, row 0 at the top.
 // Throws InputError if the file is neither or is damaged.
-void ReadGrayImage(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& gray);
+void ReadGrayImage(const std::string& path, int& width, int& height,
+                   std::vector<std::uint8_t>& gray);
 
 // Applies map_server's occupancy rule to a gray image.
 OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,

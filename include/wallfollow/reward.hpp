@@ -6,10 +6,10 @@ namespace wallfollow {
 
 // R = R_proximity + R_wall_following + R_collision, evaluated on the observation after a step.
 struct RewardConfig {
-  double good_aligned = 10.0;    // reward units: right sector Good and orientation aligned
-  double close = -5.0;           // reward units: otherwise, if any sector is Close
-  double follow_step = 10.0;     // reward units per step of the current wall-following streak
-  double collision = -10000.0;   // reward units on collision
+  double good_aligned = 10.0;   // reward units: right sector Good and orientation aligned
+  double close = -5.0;          // reward units: otherwise, if any sector is Close
+  double follow_step = 10.0;    // reward units per step of the current wall-following streak
+  double collision = -10000.0;  // reward units on collision
 };
 
 // Wall following: the right sector is Good and the front is not Close.

@@ -21,12 +21,14 @@ constexpr int kNumActions = 9;
 constexpr int StateIndex(DistanceBin front, DistanceBin front_right, DistanceBin right,
                          Orientation orientation) {
   return ((static_cast<int>(front) * 3 + static_cast<int>(front_right)) * 3 +
-          static_cast<int>(right)) * 3 + static_cast<int>(orientation);
+          static_cast<int>(right)) *
+             3 +
+         static_cast<int>(orientation);
 }
 
 // The nine (v, w) commands. Action index 3 * iv + iw.
 struct ActionSet {
-  std::array<double, 3> linear = {0.2, 0.5, 0.8};  // m/s
+  std::array<double, 3> linear = {0.2, 0.5, 0.8};                                      // m/s
   std::array<double, 3> angular = {-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};  // rad/s
 
   double v(int action) const { return linear[action / 3]; }

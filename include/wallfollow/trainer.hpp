@@ -12,13 +12,13 @@ namespace wallfollow {
 // Episodes, exploration schedule and convergence (Table II defaults).
 struct TrainConfig {
   LearnerConfig learner;
-  double epsilon0 = 0.9;             // initial exploration rate
-  double beta = 0.985;               // exploration decay per episode: epsilon_k = epsilon0 * beta^k
-  double return_threshold = 50000;   // reward units; an episode ends once its return exceeds it
-  int max_steps = 50000;             // control steps per episode
-  int max_episodes = 3000;           // cap on a training run
-  int convergence_window = 5;        // converged when this many last episodes exceed the threshold
-  std::uint64_t seed = 1;            // fixes every random draw of the run
+  double epsilon0 = 0.9;            // initial exploration rate
+  double beta = 0.985;              // exploration decay per episode: epsilon_k = epsilon0 * beta^k
+  double return_threshold = 50000;  // reward units; an episode ends once its return exceeds it
+  int max_steps = 50000;            // control steps per episode
+  int max_episodes = 3000;          // cap on a training run
+  int convergence_window = 5;       // converged when this many last episodes exceed the threshold
+  std::uint64_t seed = 1;           // fixes every random draw of the run
 };
 
 // How an episode ended.
@@ -31,7 +31,7 @@ struct EpisodeRecord {
   double episode_return = 0;  // reward units
   int steps = 0;
   Outcome outcome = Outcome::kMaxSteps;
-  int max_streak = 0;         // longest wall-following streak, steps
+  int max_streak = 0;  // longest wall-following streak, steps
   Pose start;
 };
 
@@ -51,7 +51,7 @@ struct TrainResult {
   bool converged = false;
   int converged_episode = -1;  // the episode whose end met the convergence rule
   std::int64_t total_steps = 0;
-  bool interrupted = false;    // stopped by the stop flag
+  bool interrupted = false;  // stopped by the stop flag
 };
 
 // epsilon_k = epsilon0 * beta^k for episode k (0-based). The pseudo-code's line 4 multiplies

@@ -39,8 +39,12 @@ class WallIndex {
   int CellY(double y) const;
 
   // Items in cell (cx, cy): surfaces are indices >= 0 into edges(), circles are ~index (< 0).
-  const std::int32_t* CellBegin(int cx, int cy) const { return &items_[cell_start_[cy * cols_ + cx]]; }
-  const std::int32_t* CellEnd(int cx, int cy) const { return &items_[cell_start_[cy * cols_ + cx + 1]]; }
+  const std::int32_t* CellBegin(int cx, int cy) const {
+    return &items_[cell_start_[cy * cols_ + cx]];
+  }
+  const std::int32_t* CellEnd(int cx, int cy) const {
+    return &items_[cell_start_[cy * cols_ + cx + 1]];
+  }
 
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
   // below `clearance_margin`; otherwise some value >= the margin.

@@ -10,12 +10,12 @@ namespace wallfollow {
 
 // The rigid-body simulation: Box2D with the map's static walls and one dynamic circular robot.
 struct WorldConfig {
-  double robot_radius = 0.10;     // meters, Triton's base
-  double robot_density = 20.0;    // kg/m^2 (mass only matters in contacts)
-  double control_period = 0.1;    // seconds per Step()
-  int substeps = 2;               // Box2D steps per control period
-  int velocity_iterations = 8;    // Box2D solver iterations
-  int position_iterations = 3;    // Box2D solver iterations
+  double robot_radius = 0.10;   // meters, Triton's base
+  double robot_density = 20.0;  // kg/m^2 (mass only matters in contacts)
+  double control_period = 0.1;  // seconds per Step()
+  int substeps = 2;             // Box2D steps per control period
+  int velocity_iterations = 8;  // Box2D solver iterations
+  int position_iterations = 3;  // Box2D solver iterations
 };
 
 // Owns the b2World. The robot is driven by direct velocity control, as the Gazebo planar-move

@@ -1,0 +1,27 @@
+# Sourced by scripts/run and scripts/test: installs the Debian 12 packages wallfollow needs.
+WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev libyaml-cpp-dev
+  nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev parallel)
+
+wallfollow_install_deps() {
+  local missing=()
+  for p in "${WALLFOLLOW_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  else
+    echo "missing Debian packages; run:" >&2
+    echo "  sudo apt-get install -y ${missing[*]}" >&2
+    return 1
+  fi
+}
+
+# Configures and builds into $1 (Release).
+wallfollow_build() {
+  local dir=$1
+  cmake -S "$WALLFOLLOW_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$dir" --parallel "$(nproc)"
+}

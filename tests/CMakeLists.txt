@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(WALLFOLLOW_UNIT_TESTS
+  config
+  e2e
+  env
+  learner
+  lidar
+  map_loader
+  perception
+  qtable
+  reward
+  trainer
+)
+foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
+  add_executable(${name}_test ${name}_test.cpp)
+  target_link_libraries(${name}_test PRIVATE wallfollow wallfollow_warnings GTest::gtest_main)
+  target_compile_definitions(${name}_test PRIVATE WALLFOLLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Command-line smoke tests: each case of cli_test.sh is one ctest test.
+set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_set_key
+    malformed_map start_in_wall bad_qtable no_partial_output ros_map eval_custom_task)
+foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
+  add_test(NAME cli.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>
+                   ${PROJECT_SOURCE_DIR})
+endforeach()

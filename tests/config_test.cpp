@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <wallfollow/config.hpp>
+#include <wallfollow/error.hpp>
+
+namespace wallfollow {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreTableTwo) {
+  const Config c;
+  EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.2);
+  EXPECT_DOUBLE_EQ(c.train.learner.gamma, 0.9);
+  EXPECT_DOUBLE_EQ(c.train.epsilon0, 0.9);
+  EXPECT_DOUBLE_EQ(c.train.beta, 0.985);
+  EXPECT_DOUBLE_EQ(c.train.return_threshold, 50000);
+  EXPECT_EQ(c.train.max_steps, 50000);
+  EXPECT_EQ(c.train.max_episodes, 3000);
+}
+
+TEST(Config, SetParsesEveryKind) {
+  Config c;
+  ApplySetting(c, "train.alpha=0.35");
+  ApplySetting(c, "world.substeps=4");
+  ApplySetting(c, "env.spawn=origin");
+  ApplySetting(c, "actions.linear=0.1,0.3,0.6");
+  ApplySetting(c, "train.seed=12345678901");
+  EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.35);
+  EXPECT_EQ(c.env.world.substeps, 4);
+  EXPECT_EQ(c.env.spawn, SpawnMode::kOrigin);
+  EXPECT_DOUBLE_EQ(c.env.actions.linear[2], 0.6);
+  EXPECT_EQ(c.train.seed, 12345678901ull);
+}
+
+TEST(Config, RejectsUnknownKeysAndNonsenseValues) {
+  Config c;
+  EXPECT_EQ(ErrorOf([&] { ApplySetting(c, "train.alfa=0.3"); }),
+            "--set: unknown key 'train.alfa' (see wallfollow-train --help for the keys)");
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.alpha=nan"); }).find("finite number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.alpha=1.5"); }).find("[0, 1]"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "lidar.range_max=-1"); }).find("positive"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "world.substeps=2.5"); }).find("integer"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ApplySetting(c, "env.spawn=anywhere"); }).find("origin, starts or random"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "alpha"); }).find("key=value"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "actions.linear=1,2"); }).find("three"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.2);
+}
+
+TEST(Config, YamlFileNamesTheLineOfABadValue) {
+  Config c;
+  const std::string e =
+      ErrorOf([&] { ParseConfigYaml(c, "train:\n  alpha: 0.3\n  gamma: lots\n", "run.yaml"); });
+  EXPECT_EQ(e, "run.yaml:3: train.gamma: expected a finite number, got 'lots'");
+  EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
+}
+
+TEST(Config, ResolvedYamlRoundTrips) {
+  Config c;
+  ApplySetting(c, "train.alpha=0.123456789");
+  ApplySetting(c, "lidar.noise_stddev=0.02");
+  ApplySetting(c, "env.spawn=random");
+  ApplySetting(c, "actions.angular=-1,0,1");
+  Config back;
+  ParseConfigYaml(back, ConfigToYaml(c), "resolved.yaml");
+  EXPECT_EQ(ConfigToYaml(back), ConfigToYaml(c));
+  EXPECT_DOUBLE_EQ(back.train.learner.alpha, 0.123456789);
+  EXPECT_EQ(back.env.spawn, SpawnMode::kRandom);
+}
+
+TEST(Config, ValidateCatchesInconsistentRanges) {
+  Config c;
+  ApplySetting(c, "lidar.range_min=5");
+  ApplySetting(c, "lidar.range_max=4");
+  EXPECT_THROW(ValidateConfig(c), InputError);
+}
+
+}  // namespace
+}  // namespace wallfollow

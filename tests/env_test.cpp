@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <wallfollow/env.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/map_loader.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kStraightFast = 7;  // v = 0.8, w = 0
+constexpr int kTurnLeftSlow = 2;  // v = 0.2, w = +pi/4
+
+constexpr const char* kCorridor = R"(
+wall_thickness: 0.1
+walls:
+  - points: [[-10, 0], [10, 0]]
+  - points: [[-10, 3], [10, 3]]
+starts:
+  - [0, 1.5, 0]
+)";
+
+struct Fixture {
+  Map map = ParseMap(kCorridor, "corridor");
+  WallIndex index{map};
+};
+
+TEST(Env, DrivesAtTheCommandedVelocity) {
+  Fixture f;
+  Env env(f.index, EnvConfig{});
+  env.ResetTo({0, 1.5, 0});
+  for (int k = 0; k < 10; ++k) env.Step(kStraightFast);
+  EXPECT_NEAR(env.pose().x, 0.8, 1e-4);
+  EXPECT_NEAR(env.pose().y, 1.5, 1e-5);
+  env.ResetTo({0, 1.5, 0});
+  for (int k = 0; k < 10; ++k) env.Step(kTurnLeftSlow);
+  EXPECT_NEAR(env.pose().yaw, kPi / 4, 1e-4);
+  // Each 0.05 s sub-step moves along the heading it starts with (20 sub-steps in 1 s).
+  double x = 0, y = 1.5;
+  for (int k = 0; k < 20; ++k) {
+    x += 0.05 * 0.2 * std::cos(k * 0.05 * kPi / 4);
+    y += 0.05 * 0.2 * std::sin(k * 0.05 * kPi / 4);
+  }
+  EXPECT_NEAR(env.pose().x, x, 1e-5);
+  EXPECT_NEAR(env.pose().y, y, 1e-5);
+  EXPECT_EQ(env.steps(), 10);
+}
+
+TEST(Env, CollidesWhenTheCentreComesWithinThirtyCentimetres) {
+  Fixture f;
+  Env env(f.index, EnvConfig{});
+  // Heading straight down at the wall face y = 0.05, starting 0.75 m above it.
+  env.ResetTo({0, 0.8, -kPi / 2});
+  int steps = 0;
+  bool collided = false;
+  while (!collided && steps < 20) {
+    collided = env.Step(kStraightFast).collided;
+    ++steps;
+  }
+  EXPECT_TRUE(collided);
+  // 0.08 m per step: after 5 steps the centre is 0.35 m above the face, after 6 it is 0.27 m.
+  EXPECT_EQ(steps, 6);
+  EXPECT_TRUE(env.Collides({0, 0.34}));
+  EXPECT_FALSE(env.Collides({0, 0.36}));
+}
+
+TEST(Env, CollisionStepCarriesThePenalty) {
+  Fixture f;
+  Env env(f.index, EnvConfig{});
+  env.ResetTo({0, 0.4, -kPi / 2});
+  const StepResult r = env.Step(kStraightFast);
+  EXPECT_TRUE(r.collided);
+  EXPECT_LE(r.reward, -10000);
+}
+
+TEST(Env, EpisodesDoNotDependOnHistory) {
+  Fixture f;
+  Env fresh(f.index, EnvConfig{});
+  Env used(f.index, EnvConfig{});
+  used.ResetTo({2, 0.5, -1.0});
+  for (int k = 0; k < 30; ++k) used.Step(k % 9);
+  const Pose start{-1, 1.2, 0.3};
+  fresh.ResetTo(start);
+  used.ResetTo(start);
+  for (int k = 0; k < 50; ++k) {
+    const StepResult a = fresh.Step((k * 5) % 9);
+    const StepResult b = used.Step((k * 5) % 9);
+    ASSERT_EQ(a.reward, b.reward);
+    ASSERT_EQ(fresh.pose().x, used.pose().x);
+    ASSERT_EQ(fresh.pose().yaw, used.pose().yaw);
+  }
+}
+
+TEST(Env, RandomSpawnsKeepTheirClearance) {
+  Fixture f;
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kRandom;
+  Env env(f.index, cfg);
+  Rng rng(9);
+  for (int k = 0; k < 200; ++k) {
+    env.Reset(rng);
+    EXPECT_GE(ClearanceBruteForce(f.map, {env.pose().x, env.pose().y}), 0.6 - 1e-6);
+  }
+}
+
+TEST(Env, StartsModeNeedsStartPoses) {
+  const Map map = ParseMap("walls:\n  - points: [[0, 0], [1, 0]]\n", "nostarts.yaml");
+  const WallIndex index(map);
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kStarts;
+  Env env(index, cfg);
+  Rng rng(1);
+  EXPECT_THROW(env.Reset(rng), InputError);
+}
+
+TEST(Env, OriginModeUsesTheFirstStart) {
+  Fixture f;
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kOrigin;
+  Env env(f.index, cfg);
+  Rng rng(1);
+  env.Reset(rng);
+  EXPECT_NEAR(env.pose().x, 0, 1e-6);
+  EXPECT_NEAR(env.pose().y, 1.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace wallfollow

@@ -1,0 +1,182 @@
+#include <box2d/box2d.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <wallfollow/lidar.hpp>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/rng.hpp>
+#include <wallfollow/world.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A wall along y = 0 (faces at y = +-0.05) from x = -5 to 5, and a post of radius 0.5 at (3, 3).
+constexpr const char* kWallAndPost = R"(
+wall_thickness: 0.1
+walls:
+  - points: [[-5, 0], [5, 0]]
+obstacles:
+  - [3, 3, 0.5]
+)";
+
+TEST(Lidar, HitsWallAtKnownDistance) {
+  const Map m = ParseMap(kWallAndPost, "inline");
+  const WallIndex index(m);
+  Lidar lidar(index, LidarConfig{});
+  std::vector<float> scan(360);
+  // Robot at (0, 1) facing +x: the beam at -90 degrees (index 270) looks straight down.
+  lidar.Scan({0, 1, 0}, scan);
+  EXPECT_NEAR(scan[270], 0.95, 1e-6);
+  // The beam at -45 degrees meets y = 0.05 at distance 0.95 * sqrt(2).
+  EXPECT_NEAR(scan[315], 0.95 * std::sqrt(2.0), 1e-6);
+  // Straight ahead there is nothing within 10 m: no return.
+  EXPECT_TRUE(std::isinf(scan[0]));
+  // Turning the robot by 90 degrees moves the wall to the beam at 180 degrees.
+  lidar.Scan({0, 1, kPi / 2}, scan);
+  EXPECT_NEAR(scan[180], 0.95, 1e-6);
+}
+
+TEST(Lidar, HitsCircleAtKnownDistance) {
+  const Map m = ParseMap(kWallAndPost, "inline");
+  const WallIndex index(m);
+  Lidar lidar(index, LidarConfig{});
+  std::vector<float> scan(360);
+  lidar.Scan({0, 3, 0}, scan);
+  EXPECT_NEAR(scan[0], 2.5, 1e-6);
+  // Beam at 5 degrees: the chord distance b - sqrt(b^2 - (d^2 - r^2)).
+  const double b = 3 * std::cos(5 * kPi / 180);
+  EXPECT_NEAR(scan[5], b - std::sqrt(b * b - (9 - 0.25)), 1e-6);
+}
+
+TEST(Lidar, RespectsRangeLimits) {
+  const Map m = ParseMap(kWallAndPost, "inline");
+  const WallIndex index(m);
+  LidarConfig cfg;
+  cfg.range_max = 0.9;
+  Lidar lidar(index, cfg);
+  std::vector<float> scan(360);
+  lidar.Scan({0, 1, 0}, scan);
+  EXPECT_TRUE(std::isinf(scan[270]));
+  cfg.range_max = 10;
+  cfg.range_min = 1.0;
+  Lidar near_blind(index, cfg);
+  near_blind.Scan({0, 1, 0}, scan);
+  EXPECT_TRUE(std::isinf(scan[270]));  // 0.95 m is inside the blind zone
+  EXPECT_NEAR(scan[315], 0.95 * std::sqrt(2.0), 1e-6);
+}
+
+TEST(Lidar, NoiseIsSeededAndBounded) {
+  const Map m = ParseMap(kWallAndPost, "inline");
+  const WallIndex index(m);
+  LidarConfig cfg;
+  cfg.noise_stddev = 0.01;
+  Lidar lidar(index, cfg);
+  std::vector<float> a(360), b(360);
+  Rng r1(5), r2(5);
+  lidar.Scan({0, 1, 0}, a, &r1);
+  lidar.Scan({0, 1, 0}, b, &r2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a[270], 0.95f);
+  EXPECT_NEAR(a[270], 0.95, 0.06);
+}
+
+TEST(Lidar, FastAtan2IsAccurate) {
+  double worst = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double a = -kPi + 2 * kPi * k / 100000.0;
+    const double r = 0.1 + (k % 7);
+    worst = std::max(worst, std::abs(FastAtan2(r * std::sin(a), r * std::cos(a)) -
+                                     std::atan2(r * std::sin(a), r * std::cos(a))));
+  }
+  EXPECT_LT(worst, 2e-5);
+}
+
+// Closest-hit callback for b2World::RayCast.
+class ClosestHit : public b2RayCastCallback {
+ public:
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
+    if (fixture->GetBody()->GetType() != b2_staticBody) return -1.0f;  // ignore the robot
+    fraction_ = fraction;
+    return fraction;
+  }
+  float fraction_ = 1.0f;
+};
+
+// Checks our caster against Box2D on random free poses of `map`, skipping grazing beams.
+void CompareWithBox2D(const Map& map, int poses, double range_max) {
+  const WallIndex index(map);
+  LidarConfig cfg;
+  cfg.range_max = range_max;
+  Lidar lidar(index, cfg);
+  World world(map, WorldConfig{});
+  std::vector<float> scan(360);
+  Rng rng(42);
+  int compared = 0;
+  double worst = 0;
+  for (int n = 0; n < poses; ++n) {
+    Pose p;
+    do {
+      p = {rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
+           rng.Uniform(-kPi, kPi)};
+    } while (ClearanceBruteForce(map, {p.x, p.y}) < 0.25);
+    lidar.Scan(p, scan);
+    for (int i = 0; i < 360; ++i) {
+      const double a = p.yaw + i * kPi / 180;
+      const b2Vec2 from(static_cast<float>(p.x), static_cast<float>(p.y));
+      const b2Vec2 to(static_cast<float>(p.x + range_max * std::cos(a)),
+                      static_cast<float>(p.y + range_max * std::sin(a)));
+      ClosestHit hit;
+      world.b2().RayCast(&hit, from, to);
+      const double theirs = hit.fraction_ < 1.0f ? hit.fraction_ * range_max : INFINITY;
+      if (std::isinf(theirs) || std::isinf(scan[i])) {
+        EXPECT_EQ(std::isinf(theirs), std::isinf(scan[i])) << "pose " << n << " beam " << i;
+        continue;
+      }
+      // Skip beams within 1 degree of grazing a surface near the hit point or hitting a corner.
+      bool grazing = false;
+      const Vec2 q{p.x + theirs * std::cos(a), p.y + theirs * std::sin(a)};
+      for (const Surface& s : map.surfaces) {
+        const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len = std::hypot(ex, ey);
+        const double u = ((q.x - s.a.x) * ex + (q.y - s.a.y) * ey) / (len * len);
+        const double dist = std::abs((q.x - s.a.x) * ey - (q.y - s.a.y) * ex) / len;
+        if (dist > 1e-3 || u < -1e-3 || u > 1 + 1e-3) continue;
+        const double sin_inc = std::abs(std::cos(a) * ey - std::sin(a) * ex) / len;
+        if (sin_inc < std::sin(kPi / 180) || u < 1e-3 || u > 1 - 1e-3) grazing = true;
+      }
+      if (grazing) continue;
+      ++compared;
+      worst = std::max(worst, std::abs(theirs - scan[i]));
+      EXPECT_NEAR(scan[i], theirs, 1e-4) << "pose " << n << " beam " << i;
+    }
+  }
+  EXPECT_GT(compared, poses * 300);
+  ::testing::Test::RecordProperty("max_abs_diff_m", std::to_string(worst));
+}
+
+TEST(Lidar, AgreesWithBox2DRayCastOnLargeMaze) {
+  CompareWithBox2D(LoadMap(testing::SourcePath("maps/largemaze.yaml")), 200, 10.0);
+}
+
+TEST(Lidar, AgreesWithBox2DRayCastOnAGriddedMap) {
+  // Enough walls that the index uses many cells and the ring search terminates early.
+  std::string yaml = "walls:\n  - points: [[0, 0], [20, 0], [20, 20], [0, 20], [0, 0]]\n";
+  Rng rng(3);
+  for (int k = 0; k < 150; ++k) {
+    const double x = rng.Uniform(1, 19), y = rng.Uniform(1, 19), a = rng.Uniform(0, kPi);
+    yaml += "  - {center: [" + std::to_string(x) + ", " + std::to_string(y) +
+            "], length: 0.8, angle: " + std::to_string(a) + "}\n";
+  }
+  yaml += "obstacles:\n  - [5, 5, 0.4]\n  - [15, 12, 0.3]\n";
+  const Map m = ParseMap(yaml, "inline");
+  const WallIndex index(m);
+  EXPECT_GT(index.cols() * index.rows(), 1);
+  CompareWithBox2D(m, 100, 10.0);
+}
+
+}  // namespace
+}  // namespace wallfollow

@@ -1,0 +1,210 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <wallfollow/error.hpp>
+#include <wallfollow/image.hpp>
+#include <wallfollow/map_loader.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+constexpr const char* kSquare = R"(
+name: square
+wall_thickness: 0.1
+walls:
+  - points: [[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]]
+  - {center: [2, 2], length: 1, angle: 0, thickness: 0.2}
+obstacles:
+  - [1, 3, 0.25]
+starts:
+  - [1, 1, 0]
+tasks:
+  - {name: t, start: [1, 1, 0], goal: [3, 3, 0.5], time_limit: 30}
+)";
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseMap(yaml, "m.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MapLoader, ParsesWallsObstaclesStartsAndTasks) {
+  const Map m = ParseMap(kSquare, "m.yaml");
+  EXPECT_EQ(m.name, "square");
+  ASSERT_EQ(m.boxes.size(), 5u);
+  EXPECT_EQ(m.surfaces.size(), 20u);
+  ASSERT_EQ(m.circles.size(), 1u);
+  EXPECT_DOUBLE_EQ(m.circles[0].radius, 0.25);
+  // Square caps: the bottom wall spans x in [-0.05, 4.05], y in [-0.05, 0.05].
+  EXPECT_NEAR(m.boxes[0].half_length, 2.05, 1e-12);
+  EXPECT_NEAR(m.boxes[0].half_width, 0.05, 1e-12);
+  EXPECT_NEAR(m.boxes[4].half_width, 0.1, 1e-12);
+  EXPECT_NEAR(m.lower.x, -0.05, 1e-12);
+  EXPECT_NEAR(m.upper.y, 4.05, 1e-12);
+  ASSERT_EQ(m.tasks.size(), 1u);
+  EXPECT_EQ(m.tasks[0].name, "t");
+  EXPECT_DOUBLE_EQ(m.tasks[0].goal.radius, 0.5);
+  EXPECT_DOUBLE_EQ(m.tasks[0].time_limit, 30);
+  // The wall's inner face is at y = 0.05, so (1, 1) is 0.95 m from it.
+  EXPECT_NEAR(ClearanceBruteForce(m, {1, 1}), 0.95, 1e-12);
+  EXPECT_LT(ClearanceBruteForce(m, {2, 2}), 0.0);
+}
+
+TEST(MapLoader, SurfacesFaceFreeSpace) {
+  const Map m = ParseMap(kSquare, "m.yaml");
+  // Free space lies on the left of every surface of the outer wall's bottom box.
+  for (int k = 0; k < 4; ++k) {
+    const Surface& s = m.surfaces[k];
+    const Vec2 mid{0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y)};
+    const Vec2 left{mid.x - (s.b.y - s.a.y) * 0.01, mid.y + (s.b.x - s.a.x) * 0.01};
+    EXPECT_GT(ClearanceBruteForce(m, left), 0.0) << k;
+  }
+}
+
+TEST(MapLoader, MalformedYamlNamesTheLine) {
+  const std::string e = ErrorOf("walls:\n  - points: [[0, 0], [1, 1]\n");
+  EXPECT_NE(e.find("m.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
+}
+
+TEST(MapLoader, MissingWallsIsAnError) {
+  const std::string e = ErrorOf("name: x\n");
+  EXPECT_NE(e.find("walls"), std::string::npos) << e;
+}
+
+TEST(MapLoader, NonNumericCoordinateNamesFieldAndLine) {
+  const std::string e = ErrorOf("walls:\n  - points: [[0, 0], [abc, 1]]\n");
+  EXPECT_EQ(e, "m.yaml:2: walls[0].points[1][0]: expected a finite number, got 'abc'");
+}
+
+TEST(MapLoader, RejectsNanAndNegativeThickness) {
+  EXPECT_NE(ErrorOf("walls:\n  - points: [[0, .nan], [1, 1]]\n").find("finite"), std::string::npos);
+  EXPECT_NE(ErrorOf("wall_thickness: -1\nwalls: []\n").find("positive"), std::string::npos);
+  EXPECT_NE(ErrorOf("walls: []\nobstacles: [[0, 0, -1]]\n").find("positive radius"),
+            std::string::npos);
+}
+
+TEST(MapLoader, UnknownKeyIsAnError) {
+  const std::string e = ErrorOf("walls: []\nwal: 3\n");
+  EXPECT_NE(e.find("m.yaml:2: wal: expected one of the keys"), std::string::npos) << e;
+}
+
+TEST(MapLoader, StartInsideWallIsAnError) {
+  const std::string e =
+      ErrorOf("walls:\n  - points: [[0, 0], [4, 0]]\nstarts:\n  - [1, 0.01, 0]\n");
+  EXPECT_NE(e.find("m.yaml:4: starts[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("inside a wall"), std::string::npos) << e;
+}
+
+TEST(MapLoader, LoadsEveryShippedMap) {
+  for (const char* name :
+       {"largemaze", "straight", "inside_corner", "outside_corner", "i_turn", "u_turn"}) {
+    const Map m = LoadMap(testing::SourcePath(std::string("maps/") + name + ".yaml"));
+    EXPECT_FALSE(m.boxes.empty()) << name;
+    EXPECT_FALSE(m.tasks.empty()) << name;
+  }
+}
+
+TEST(MapLoader, LargeMazeMatchesTheCourseWorld) {
+  const Map m = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  EXPECT_EQ(m.boxes.size(), 8u);  // four sides and four interior walls
+  EXPECT_NEAR(m.upper.x, 4.0385, 1e-9);
+  EXPECT_NEAR(m.lower.y, -4.0385, 1e-9);
+  // The 4 m wall at (0, -2): its top face is 0.0385 m above its centreline.
+  EXPECT_NEAR(ClearanceBruteForce(m, {0, -1.5}), 0.5 - 0.0385, 1e-9);
+}
+
+// A 10 x 6 image: a solid 2-cell border of black, one unknown (grey) cell, white inside.
+void WriteTestPgm(const std::string& path, bool binary) {
+  std::ofstream out(path, std::ios::binary);
+  const int w = 10, h = 6;
+  out << (binary ? "P5\n" : "P2\n") << "# test\n" << w << " " << h << "\n255\n";
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      int v = (x < 2 || y < 2 || x >= w - 2 || y >= h - 2) ? 0 : 254;
+      if (x == 5 && y == 3) v = 205;
+      if (binary) {
+        out.put(static_cast<char>(v));
+      } else {
+        out << v << (x + 1 < w ? " " : "\n");
+      }
+    }
+  }
+}
+
+TEST(RosMap, ImportsPgmByTheMapServerRule) {
+  testing::TempDir dir;
+  for (bool binary : {true, false}) {
+    WriteTestPgm(dir / "room.pgm", binary);
+    std::ofstream(dir / "room.yaml")
+        << "image: room.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n"
+           "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    const Map m = LoadMap(dir / "room.yaml");
+    // Free cells x 2..7, y 2..3 (image rows); the grey cell at (5, 3) is unknown, hence a wall.
+    // World: x = -1 + 0.5 i, y = -2 + 0.5 j with j from the bottom, so the free cell (2, row 3)
+    // spans x in [0, 0.5], y in [-0.5, 0].
+    EXPECT_GT(ClearanceBruteForce(m, {0.25, -0.25}), 0.0);
+    EXPECT_LT(ClearanceBruteForce(m, {-0.75, -1.75}), 0.0);  // border cell
+    EXPECT_LT(ClearanceBruteForce(m, {1.75, -0.75}), 0.0);   // the unknown cell (5, row 3)
+    EXPECT_NEAR(ClearanceBruteForce(m, {1.0, -0.25}), 0.25, 1e-9);
+  }
+  std::ofstream(dir / "room.yaml")
+      << "image: room.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n"
+         "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nunknown: free\n";
+  EXPECT_GT(ClearanceBruteForce(LoadMap(dir / "room.yaml"), {1.75, -0.75}), 0.0);
+}
+
+TEST(RosMap, Imports400x400PngToACompactSetOfSegments) {
+  testing::TempDir dir;
+  const int n = 400;
+  std::vector<std::uint8_t> gray(n * n, 254);
+  // A border, a grid of rooms with doorways, and some pillars: a SLAM-like floor plan.
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const bool border = x < 3 || y < 3 || x >= n - 3 || y >= n - 3;
+      const bool wall = (x % 80 < 2 && (y % 80 < 30 || y % 80 > 50)) ||
+                        (y % 80 < 2 && (x % 80 < 30 || x % 80 > 50));
+      const bool pillar = (x % 40 >= 18 && x % 40 < 22 && y % 40 >= 18 && y % 40 < 22);
+      if (border || wall || pillar) gray[y * n + x] = 0;
+    }
+  }
+  WriteGrayPng(dir / "floor.png", n, n, gray);
+  std::ofstream(dir / "floor.yaml") << "image: floor.png\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                       "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const Map m = LoadMap(dir / "floor.yaml");
+  EXPECT_LT(m.surfaces.size(), 2500u);
+  EXPECT_LT(m.boxes.size(), 2500u);
+  EXPECT_GT(m.surfaces.size(), 100u);
+  EXPECT_NEAR(m.upper.x, 20.0, 1e-9);
+  // The centre of a room is free; a pillar's centre is solid.
+  EXPECT_GT(ClearanceBruteForce(m, {2.0, 2.0}), 0.0);
+  EXPECT_LT(ClearanceBruteForce(m, {1.0, 1.0}), 0.0);
+}
+
+TEST(RosMap, RejectsAnImageThatIsNeitherPgmNorPng) {
+  testing::TempDir dir;
+  std::ofstream(dir / "bad.jpg") << "not an image";
+  std::ofstream(dir / "bad.yaml") << "image: bad.jpg\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  try {
+    LoadMap(dir / "bad.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a PGM (P2/P5) or PNG image"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RosMap, RejectsMissingResolution) {
+  testing::TempDir dir;
+  std::ofstream(dir / "m.yaml") << "image: x.pgm\norigin: [0, 0, 0]\n";
+  EXPECT_THROW(LoadMap(dir / "m.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace wallfollow

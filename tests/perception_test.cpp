@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <wallfollow/perception.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// A scan of an infinite straight line through robot-frame point (0, -d) with direction angle psi
+// (so slope tan(psi)): each beam reads its exact intersection distance, or no return.
+std::vector<float> LineScan(double d, double psi) {
+  std::vector<float> scan(360, kInf);
+  const double dx = std::cos(psi), dy = std::sin(psi);
+  for (int i = 0; i < 360; ++i) {
+    const double a = i * kPi / 180, cx = std::cos(a), cy = std::sin(a);
+    // Solve t (cx, cy) = (0, -d) + u (dx, dy).
+    const double denom = cx * dy - cy * dx;
+    if (std::abs(denom) < 1e-12) continue;
+    const double t = (0 * dy - (-d) * dx) / denom;
+    if (t > 0.2 && t < 10) scan[i] = static_cast<float>(t);
+  }
+  return scan;
+}
+
+TEST(Perception, FitRecoversOrientationOfExactLines) {
+  const Perception p(PerceptionConfig{}, LidarConfig{});
+  for (double psi_deg : {-30.0, -10.0, 0.0, 10.0, 20.0, 35.0}) {
+    const double psi = psi_deg * kPi / 180;
+    const Observation o = p.Perceive(LineScan(0.75, psi));
+    EXPECT_NEAR(o.phi, psi, 1e-5) << psi_deg;
+    EXPECT_GE(o.fit_points, 5);
+  }
+}
+
+TEST(Perception, OrientationBinsFollowTheSignConvention) {
+  const Perception p(PerceptionConfig{}, LidarConfig{});
+  // A wall converging ahead (positive slope in the robot frame) means heading into it.
+  EXPECT_EQ(p.Perceive(LineScan(0.75, 0.5)).orientation, Orientation::kRightBiased);
+  EXPECT_EQ(p.Perceive(LineScan(0.75, -0.5)).orientation, Orientation::kLeftBiased);
+  EXPECT_EQ(p.Perceive(LineScan(0.75, 0.3)).orientation, Orientation::kAligned);
+  EXPECT_EQ(p.Perceive(LineScan(0.75, kPi / 8 + 0.01)).orientation, Orientation::kRightBiased);
+}
+
+TEST(Perception, FewerThanFivePointsReadsAligned) {
+  const Perception p(PerceptionConfig{}, LidarConfig{});
+  std::vector<float> scan(360, kInf);
+  for (int i = 230; i < 234; ++i) scan[i] = 1.0f;  // four near returns at about -128 degrees
+  const Observation o = p.Perceive(scan);
+  EXPECT_EQ(o.fit_points, 4);
+  EXPECT_EQ(o.orientation, Orientation::kAligned);
+}
+
+TEST(Perception, FitIgnoresReturnsBeyondThreeMeters) {
+  const Perception p(PerceptionConfig{}, LidarConfig{});
+  std::vector<float> scan = LineScan(0.75, 0.0);
+  for (int i = 225; i <= 315; ++i) {
+    if (scan[i] >= 3.0f) scan[i] = kInf;
+  }
+  const int near = p.Perceive(scan).fit_points;
+  scan = LineScan(0.75, 0.0);
+  EXPECT_EQ(p.Perceive(scan).fit_points, near);
+}
+
+TEST(Perception, SectorMinimaAndBins) {
+  const Perception p(PerceptionConfig{}, LidarConfig{});
+  std::vector<float> scan(360, 5.0f);
+  scan[15] = 0.4f;    // +15 degrees: in the front sector
+  scan[16] = 0.1f;    // +16 degrees: outside every sector
+  scan[300] = 0.7f;   // -60 degrees: front-right
+  scan[255] = 0.99f;  // -105 degrees: right
+  const Observation o = p.Perceive(scan);
+  EXPECT_DOUBLE_EQ(o.front, static_cast<double>(0.4f));
+  EXPECT_DOUBLE_EQ(o.front_right, static_cast<double>(0.7f));
+  EXPECT_DOUBLE_EQ(o.right, static_cast<double>(0.99f));
+  EXPECT_EQ(o.front_bin, DistanceBin::kClose);
+  EXPECT_EQ(o.front_right_bin, DistanceBin::kGood);
+  EXPECT_EQ(o.right_bin, DistanceBin::kGood);
+  EXPECT_EQ(p.Bin(0.5), DistanceBin::kGood);
+  EXPECT_EQ(p.Bin(1.0), DistanceBin::kGood);
+  EXPECT_EQ(p.Bin(1.0001), DistanceBin::kFar);
+  EXPECT_EQ(p.Bin(kInf), DistanceBin::kFar);
+}
+
+TEST(Spaces, StateIndexOrderIsTheFileFormat) {
+  EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kClose,
+                       Orientation::kLeftBiased),
+            0);
+  EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kClose,
+                       Orientation::kAligned),
+            1);
+  EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kGood,
+                       Orientation::kLeftBiased),
+            3);
+  EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kGood, DistanceBin::kClose,
+                       Orientation::kLeftBiased),
+            9);
+  EXPECT_EQ(StateIndex(DistanceBin::kGood, DistanceBin::kClose, DistanceBin::kClose,
+                       Orientation::kLeftBiased),
+            27);
+  EXPECT_EQ(StateIndex(DistanceBin::kFar, DistanceBin::kFar, DistanceBin::kFar,
+                       Orientation::kRightBiased),
+            80);
+  EXPECT_EQ(StateName(1 * 27 + 2 * 9 + 0 * 3 + 1), "Good/Far/Close/aligned");
+}
+
+TEST(Spaces, ActionIndexIsThreeTimesLinearPlusAngular) {
+  const ActionSet a;
+  EXPECT_DOUBLE_EQ(a.v(0), 0.2);
+  EXPECT_DOUBLE_EQ(a.w(0), -kPi / 4);
+  EXPECT_DOUBLE_EQ(a.v(4), 0.5);
+  EXPECT_DOUBLE_EQ(a.w(4), 0.0);
+  EXPECT_DOUBLE_EQ(a.v(8), 0.8);
+  EXPECT_DOUBLE_EQ(a.w(8), kPi / 4);
+  EXPECT_EQ(ActionName(a, 5), "v0.5_w+0.785");
+}
+
+}  // namespace
+}  // namespace wallfollow

@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/qtable.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+QTable Sample() {
+  QTable q;
+  for (int i = 0; i < kNumStates * kNumActions; ++i) q.values[i] = (i - 300) * 1.0 / 7.0;
+  return q;
+}
+
+std::string CsvError(const std::string& text) {
+  try {
+    ParseQTableCsv(text, "q.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(QTable, CsvRoundTripsBitForBit) {
+  const QTable q = Sample();
+  const QTable back = ParseQTableCsv(QTableToCsv(q, ActionSet{}), "q.csv");
+  EXPECT_EQ(q.values, back.values);
+}
+
+TEST(QTable, NpyRoundTripsAndHasTheNumpyHeader) {
+  const QTable q = Sample();
+  const std::string npy = QTableToNpy(q);
+  EXPECT_EQ(npy.substr(1, 5), "NUMPY");
+  EXPECT_EQ((npy.size() - 81 * 9 * 8) % 64, 0u);
+  EXPECT_NE(npy.find("'shape': (81, 9)"), std::string::npos);
+  EXPECT_EQ(ParseQTableNpy(npy, "q.npy").values, q.values);
+}
+
+TEST(QTable, CsvRejectsWrongShape) {
+  std::string csv = QTableToCsv(Sample(), ActionSet{});
+  // Drop the last row.
+  csv.erase(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_NE(CsvError(csv).find("81 state rows"), std::string::npos) << CsvError(csv);
+  // Drop a column from row 3 (line 4).
+  std::string bad = QTableToCsv(Sample(), ActionSet{});
+  size_t line = 0;
+  for (int k = 0; k < 3; ++k) line = bad.find('\n', line) + 1;
+  bad.erase(bad.find(',', line), bad.find(',', bad.find(',', line) + 1) - bad.find(',', line));
+  EXPECT_NE(CsvError(bad).find("q.csv:4: a state name and 9 values"), std::string::npos)
+      << CsvError(bad);
+}
+
+TEST(QTable, CsvRejectsNonNumericAndMisorderedRows) {
+  std::string csv = QTableToCsv(QTable{}, ActionSet{});
+  const size_t at = csv.find(",0", csv.find('\n'));
+  std::string nan_csv = csv;
+  nan_csv.replace(at, 2, ",nan");
+  EXPECT_NE(CsvError(nan_csv).find("q.csv:2: a finite number in column 2"), std::string::npos)
+      << CsvError(nan_csv);
+  std::string text_csv = csv;
+  text_csv.replace(at, 2, ",abc");
+  EXPECT_NE(CsvError(text_csv).find("found 'abc'"), std::string::npos);
+  std::string swapped = csv;
+  swapped.replace(swapped.find("Close/Close/Close/left_biased"), 29,
+                  "Close/Close/Close/right_biased");
+  EXPECT_NE(CsvError(swapped).find("expected"), std::string::npos);
+}
+
+TEST(QTable, NpyRejectsWrongShapeAndType) {
+  std::string npy = QTableToNpy(Sample());
+  std::string shape = npy;
+  shape.replace(shape.find("(81, 9)"), 7, "(9, 81)");
+  EXPECT_THROW(ParseQTableNpy(shape, "q.npy"), InputError);
+  std::string type = npy;
+  type.replace(type.find("<f8"), 3, "<f4");
+  EXPECT_THROW(ParseQTableNpy(type, "q.npy"), InputError);
+  EXPECT_THROW(ParseQTableNpy(npy.substr(0, npy.size() - 8), "q.npy"), InputError);
+  EXPECT_THROW(ParseQTableNpy("hello", "q.npy"), InputError);
+}
+
+TEST(QTable, LoadPicksTheFormatByExtension) {
+  testing::TempDir dir;
+  SaveQTable(Sample(), ActionSet{}, dir / "q.csv");
+  SaveQTable(Sample(), ActionSet{}, dir / "q.npy");
+  EXPECT_EQ(LoadQTable(dir / "q.csv").values, Sample().values);
+  EXPECT_EQ(LoadQTable(dir / "q.npy").values, Sample().values);
+  std::ofstream(dir / "q.txt") << "x";
+  EXPECT_THROW(LoadQTable(dir / "q.txt"), InputError);
+  EXPECT_THROW(LoadQTable(dir / "missing.csv"), InputError);
+}
+
+TEST(Io, AtomicWriteLeavesNoTemporaryFile) {
+  testing::TempDir dir;
+  WriteFileAtomic(dir / "a.txt", "hello");
+  EXPECT_EQ(ReadFile(dir / "a.txt"), "hello");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  EXPECT_THROW(WriteFileAtomic(dir / "no/such/dir/a.txt", "x"), InputError);
+}
+
+}  // namespace
+}  // namespace wallfollow

@@ -1,0 +1,54 @@
+#include <gtest/gtest.h>
+
+#include <wallfollow/reward.hpp>
+
+namespace wallfollow {
+namespace {
+
+Observation Obs(DistanceBin front, DistanceBin front_right, DistanceBin right, Orientation o) {
+  Observation obs;
+  obs.front_bin = front;
+  obs.front_right_bin = front_right;
+  obs.right_bin = right;
+  obs.orientation = o;
+  return obs;
+}
+
+constexpr auto kC = DistanceBin::kClose;
+constexpr auto kG = DistanceBin::kGood;
+constexpr auto kF = DistanceBin::kFar;
+
+TEST(Reward, GoodAndAlignedEarnsTenPlusStreak) {
+  const RewardConfig c;
+  const Observation o = Obs(kF, kG, kG, Orientation::kAligned);
+  EXPECT_TRUE(IsWallFollowing(o));
+  EXPECT_DOUBLE_EQ(Reward(c, o, 1, false), 10 + 10);
+  EXPECT_DOUBLE_EQ(Reward(c, o, 7, false), 10 + 70);
+}
+
+TEST(Reward, CloseSectorCostsFiveUnlessGoodAndAligned) {
+  const RewardConfig c;
+  EXPECT_DOUBLE_EQ(Reward(c, Obs(kC, kF, kF, Orientation::kAligned), 0, false), -5);
+  EXPECT_DOUBLE_EQ(Reward(c, Obs(kF, kC, kF, Orientation::kLeftBiased), 0, false), -5);
+  // Good-and-aligned takes precedence over a Close front.
+  EXPECT_DOUBLE_EQ(Reward(c, Obs(kC, kF, kG, Orientation::kAligned), 0, false), 10);
+  EXPECT_DOUBLE_EQ(Reward(c, Obs(kF, kF, kF, Orientation::kAligned), 0, false), 0);
+}
+
+TEST(Reward, StreakCountsItselfAndResets) {
+  const Observation follow = Obs(kF, kF, kG, Orientation::kRightBiased);
+  const Observation blocked = Obs(kC, kF, kG, Orientation::kAligned);
+  const Observation lost = Obs(kF, kF, kF, Orientation::kAligned);
+  EXPECT_EQ(NextStreak(follow, 0), 1);
+  EXPECT_EQ(NextStreak(follow, 4), 5);
+  EXPECT_EQ(NextStreak(blocked, 4), 0);
+  EXPECT_EQ(NextStreak(lost, 4), 0);
+}
+
+TEST(Reward, CollisionAddsTheBigPenalty) {
+  const RewardConfig c;
+  EXPECT_DOUBLE_EQ(Reward(c, Obs(kC, kC, kC, Orientation::kAligned), 0, true), -5 - 10000);
+}
+
+}  // namespace
+}  // namespace wallfollow

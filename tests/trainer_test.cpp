@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/trainer.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+std::uint64_t Fnv1a(const void* data, size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+std::uint64_t HashOf(const TrainResult& r) {
+  std::uint64_t h = Fnv1a(r.q.values.data(), sizeof(double) * r.q.values.size());
+  for (const auto& e : r.episodes) {
+    h = Fnv1a(&e.episode_return, sizeof e.episode_return, h);
+    h = Fnv1a(&e.steps, sizeof e.steps, h);
+  }
+  return h;
+}
+
+struct LargeMaze {
+  Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  WallIndex index{map};
+};
+
+TrainResult ShortRun(const LargeMaze& m, std::uint64_t seed, int episodes) {
+  Env env(m.index, EnvConfig{});
+  TrainConfig c;
+  c.seed = seed;
+  c.max_episodes = episodes;
+  return Train(env, c);
+}
+
+TEST(Trainer, SameSeedGivesIdenticalRuns) {
+  LargeMaze m;
+  const TrainResult a = ShortRun(m, 3, 60);
+  const TrainResult b = ShortRun(m, 3, 60);
+  EXPECT_EQ(a.q.values, b.q.values);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  EXPECT_EQ(HashOf(a), HashOf(b));
+  EXPECT_NE(HashOf(a), HashOf(ShortRun(m, 4, 60)));
+}
+
+TEST(Trainer, GoldenHashOfAShortRun) {
+  // Pins the whole pipeline (map, physics, LiDAR, perception, reward, RNG, learning rule). If a
+  // change is meant to alter behaviour, update the constant and say so in the commit.
+  LargeMaze m;
+  const TrainResult r = ShortRun(m, 7, 40);
+  EXPECT_EQ(r.episodes.size(), 40u);
+  EXPECT_EQ(HashOf(r), 0x2d709c51443f5aa3ull) << std::hex << HashOf(r);
+}
+
+TEST(Trainer, StopsAtMaxEpisodesWithoutConvergence) {
+  LargeMaze m;
+  const TrainResult r = ShortRun(m, 1, 10);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.episodes.size(), 10u);
+  std::int64_t steps = 0;
+  for (const auto& e : r.episodes) steps += e.steps;
+  EXPECT_EQ(steps, r.total_steps);
+}
+
+TEST(Trainer, EpisodesEndOnThresholdOrCollision) {
+  LargeMaze m;
+  Env env(m.index, EnvConfig{});
+  TrainConfig c;
+  c.return_threshold = 500;
+  c.max_episodes = 50;
+  const TrainResult r = Train(env, c);
+  for (const auto& e : r.episodes) {
+    if (e.outcome == Outcome::kThreshold) {
+      EXPECT_GT(e.episode_return, 500);
+    }
+    if (e.outcome == Outcome::kCollision) {
+      EXPECT_LT(e.episode_return, -9000);
+    }
+    EXPECT_NE(e.outcome, Outcome::kMaxSteps);
+  }
+}
+
+TEST(Trainer, MaxStepsTruncatesAnEpisode) {
+  LargeMaze m;
+  Env env(m.index, EnvConfig{});
+  TrainConfig c;
+  c.max_steps = 3;
+  c.max_episodes = 5;
+  c.epsilon0 = 0;  // greedy on a zero table: action 0, a slow right turn
+  const TrainResult r = Train(env, c);
+  for (const auto& e : r.episodes) EXPECT_LE(e.steps, 3);
+}
+
+TEST(Trainer, StopFlagInterrupts) {
+  LargeMaze m;
+  Env env(m.index, EnvConfig{});
+  std::atomic<bool> stop{true};
+  const TrainResult r = Train(env, TrainConfig{}, QTable{}, nullptr, &stop);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.episodes.empty());
+}
+
+}  // namespace
+}  // namespace wallfollow
