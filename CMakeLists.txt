@@ -58,6 +58,8 @@ target_link_libraries(wallfollow
   PUBLIC box2d::box2d Eigen3::Eigen Threads::Threads
   PRIVATE wallfollow_warnings yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OSMESA)
 target_compile_definitions(wallfollow PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+# errno from sqrt is never read; without it the LiDAR kernels vectorise. Results are unchanged.
+target_compile_options(wallfollow PRIVATE -fno-math-errno)
 set_target_properties(wallfollow PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 foreach(app train eval)

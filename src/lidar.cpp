@@ -37,68 +37,80 @@ double FastAtan2(double y, double x) {
 
 Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index), config_(config) {
   assert(config.num_beams > 0 && config.angle_increment > 0);
-  full_circle_ = config.num_beams * config.angle_increment >= kTwoPi - 1e-9;
   inv_increment_ = 1.0 / config.angle_increment;
   for (int i = 0; i < config.num_beams; ++i) {
     const double a = config.angle_min + i * config.angle_increment;
-    cos_.push_back(std::cos(a));
-    sin_.push_back(std::sin(a));
+    cos_.push_back(static_cast<float>(std::cos(a)));
+    sin_.push_back(static_cast<float>(std::sin(a)));
   }
   stamp_.assign(index.edges().size() + index.map().circles.size(), 0);
 }
 
 template <typename Fn>
-void Lidar::ForBeams(double lo, double hi, Fn&& fn) {
+void Lidar::ForBeamRanges(double lo, double hi, Fn&& fn) const {
   const int n = config_.num_beams;
-  // Beam coordinate of `lo`, shifted into [0, 2pi) past angle_min.
-  double f = (lo - config_.angle_min) * inv_increment_;
+  // Beam coordinates of the interval, with lo shifted into [0, period).
   const double period = kTwoPi * inv_increment_;
+  double f = (lo - config_.angle_min) * inv_increment_;
   f -= std::floor(f / period) * period;
   const double g = f + (hi - lo) * inv_increment_;
-  const int i0 = static_cast<int>(std::ceil(f - kBeamPad));
-  const int i1 = static_cast<int>(std::floor(g + kBeamPad));
-  if (full_circle_) {
-    for (int i = i0; i <= i1; ++i) {
-      int k = i % n;
-      if (k < 0) k += n;
-      fn(k);
-    }
-  } else {
-    const auto wrap = static_cast<int>(std::lround(period));
-    for (int i = i0; i <= i1; ++i) {
-      if (i >= 0 && i < n) fn(i);
-      // An interval near angle_min + 2pi also covers the first beams.
-      if (i - wrap >= 0 && i - wrap < n) fn(i - wrap);
-      if (i + wrap >= 0 && i + wrap < n && i < 0) fn(i + wrap);
-    }
+  // Near angle_min + 2 pi the interval also covers beams one period away.
+  for (int wrap = -1; wrap <= 1; ++wrap) {
+    const int i0 = std::max(static_cast<int>(std::ceil(f + wrap * period - kBeamPad)), 0);
+    const int i1 = std::min(static_cast<int>(std::floor(g + wrap * period + kBeamPad)), n - 1);
+    if (i0 <= i1) fn(i0, i1 + 1);
   }
 }
 
-void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, float* out) {
+namespace {
+
+// Beams [b, e) against one edge, in the robot frame: the edge starts at (ax, ay) and runs along
+// (ex, ey); cross = ax * ey - ay * ex > 0. Branch-free so that the compiler vectorises it.
+void EdgeKernel(const float* __restrict cs, const float* __restrict sn, float* __restrict out,
+                int b, int e, float ax, float ay, float ex, float ey, float cross, float rmin) {
+  for (int i = b; i < e; ++i) {
+    const float denom = cs[i] * ey - sn[i] * ex;
+    const float u = ax * sn[i] - ay * cs[i];  // the hit's edge parameter times denom
+    const float t = cross / denom;
+    const bool hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin);
+    out[i] = std::min(out[i], hit ? t : kNoReturn);
+  }
+}
+
+// Beams [b, e) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
+void CircleKernel(const float* __restrict cs, const float* __restrict sn, float* __restrict out,
+                  int b, int e, float cx, float cy, float d2_minus_r2, float rmin) {
+  for (int i = b; i < e; ++i) {
+    const float proj = cs[i] * cx + sn[i] * cy;
+    const float disc = proj * proj - d2_minus_r2;
+    const float t = proj - std::sqrt(std::max(disc, 0.0f));
+    const bool hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin);
+    out[i] = std::min(out[i], hit ? t : kNoReturn);
+  }
+}
+
+}  // namespace
+
+void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, float* out) const {
   const WallIndex::Edge& g = index_.edges()[id];
   const double rx = g.a.x - p.x, ry = g.a.y - p.y;
-  // Back faces and surfaces beyond range are skipped; h is the perpendicular distance.
+  // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
   const double cross = rx * g.e.y - ry * g.e.x;
   if (cross <= 0.0 || cross * g.inv_length > config_.range_max) return;
-  // The end points and the edge in the robot frame.
+  // The start point and the edge in the robot frame.
   const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
   const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
   const double lo = FastAtan2(ay, ax);
   double hi = FastAtan2(ay + ey, ax + ex);
   if (hi < lo) hi += kTwoPi;
-  const double rmin = config_.range_min;
-  ForBeams(lo, hi, [&](int i) {
-    const double dx = cos_[i], dy = sin_[i];
-    const double denom = dx * ey - dy * ex;
-    if (denom <= 0.0) return;
-    const double u = (ax * dy - ay * dx) / denom;
-    if (u < 0.0 || u > 1.0) return;
-    const double t = cross / denom;
-    if (t >= rmin && t < out[i]) out[i] = static_cast<float>(t);
+  const auto rmin = static_cast<float>(config_.range_min);
+  ForBeamRanges(lo, hi, [&](int b, int e) {
+    EdgeKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(ax), static_cast<float>(ay),
+               static_cast<float>(ex), static_cast<float>(ey), static_cast<float>(cross), rmin);
   });
 }
 
-void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) {
+void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) const {
   const Circle& k = index_.map().circles[id];
   const double rx = k.center.x - p.x, ry = k.center.y - p.y;
   const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
@@ -108,13 +120,10 @@ void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) 
   const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
   const double mid = FastAtan2(cy, cx);
   const double half = std::asin(k.radius / d);
-  const double rmin = config_.range_min;
-  ForBeams(mid - half, mid + half, [&](int i) {
-    const double b = cos_[i] * cx + sin_[i] * cy;
-    const double disc = b * b - (d2 - r2);
-    if (disc < 0.0 || b <= 0.0) return;
-    const double t = b - std::sqrt(disc);
-    if (t >= rmin && t < out[i]) out[i] = static_cast<float>(t);
+  const auto rmin = static_cast<float>(config_.range_min);
+  ForBeamRanges(mid - half, mid + half, [&](int b, int e) {
+    CircleKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(cx),
+                 static_cast<float>(cy), static_cast<float>(d2 - r2), rmin);
   });
 }
 

@@ -36,18 +36,21 @@ TEST(Env, DrivesAtTheCommandedVelocity) {
   for (int k = 0; k < 10; ++k) env.Step(kStraightFast);
   EXPECT_NEAR(env.pose().x, 0.8, 1e-4);
   EXPECT_NEAR(env.pose().y, 1.5, 1e-5);
-  env.ResetTo({0, 1.5, 0});
-  for (int k = 0; k < 10; ++k) env.Step(kTurnLeftSlow);
-  EXPECT_NEAR(env.pose().yaw, kPi / 4, 1e-4);
-  // Each 0.05 s sub-step moves along the heading it starts with (20 sub-steps in 1 s).
+  EnvConfig four;
+  four.world.substeps = 4;
+  Env fine(f.index, four);
+  fine.ResetTo({0, 1.5, 0});
+  for (int k = 0; k < 10; ++k) fine.Step(kTurnLeftSlow);
+  EXPECT_NEAR(fine.pose().yaw, kPi / 4, 1e-4);
+  // Each 0.025 s sub-step moves along the heading it starts with (40 sub-steps in 1 s).
   double x = 0, y = 1.5;
-  for (int k = 0; k < 20; ++k) {
-    x += 0.05 * 0.2 * std::cos(k * 0.05 * kPi / 4);
-    y += 0.05 * 0.2 * std::sin(k * 0.05 * kPi / 4);
+  for (int k = 0; k < 40; ++k) {
+    x += 0.025 * 0.2 * std::cos(k * 0.025 * kPi / 4);
+    y += 0.025 * 0.2 * std::sin(k * 0.025 * kPi / 4);
   }
-  EXPECT_NEAR(env.pose().x, x, 1e-5);
-  EXPECT_NEAR(env.pose().y, y, 1e-5);
-  EXPECT_EQ(env.steps(), 10);
+  EXPECT_NEAR(fine.pose().x, x, 1e-5);
+  EXPECT_NEAR(fine.pose().y, y, 1e-5);
+  EXPECT_EQ(fine.steps(), 10);
 }
 
 TEST(Env, CollidesWhenTheCentreComesWithinThirtyCentimetres) {

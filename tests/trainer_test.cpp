@@ -53,7 +53,7 @@ TEST(Trainer, GoldenHashOfAShortRun) {
   LargeMaze m;
   const TrainResult r = ShortRun(m, 7, 40);
   EXPECT_EQ(r.episodes.size(), 40u);
-  EXPECT_EQ(HashOf(r), 0x2d709c51443f5aa3ull) << std::hex << HashOf(r);
+  EXPECT_EQ(HashOf(r), 0x46662dcf50fa421aull) << std::hex << HashOf(r);
 }
 
 TEST(Trainer, StopsAtMaxEpisodesWithoutConvergence) {

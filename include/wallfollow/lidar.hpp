@@ -39,17 +39,17 @@ class Lidar {
   double BeamSin(int i) const { return sin_[i]; }
 
  private:
-  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out);
-  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out);
-  // Visits beams whose angle lies in [lo, hi] (radians, robot frame, hi >= lo) with `fn(i)`.
+  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out) const;
+  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out) const;
+  // Calls fn(b, e) for each contiguous run [b, e) of beams whose angle lies in [lo, hi] (radians,
+  // robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.
   template <typename Fn>
-  void ForBeams(double lo, double hi, Fn&& fn);
+  void ForBeamRanges(double lo, double hi, Fn&& fn) const;
 
   const WallIndex& index_;
   LidarConfig config_;
-  bool full_circle_ = true;
   double inv_increment_ = 0;
-  std::vector<double> cos_, sin_;
+  std::vector<float> cos_, sin_;      // beam directions, robot frame
   std::vector<std::uint32_t> stamp_;  // per edge and circle: last scan that cast it
   std::uint32_t scan_id_ = 0;
 };

@@ -13,7 +13,7 @@ struct WorldConfig {
   double robot_radius = 0.10;   // meters, Triton's base
   double robot_density = 20.0;  // kg/m^2 (mass only matters in contacts)
   double control_period = 0.1;  // seconds per Step()
-  int substeps = 2;             // Box2D steps per control period
+  int substeps = 1;             // Box2D steps per control period (README "Sub-steps")
   int velocity_iterations = 8;  // Box2D solver iterations
   int position_iterations = 3;  // Box2D solver iterations
 };
