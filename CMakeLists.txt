@@ -46,6 +46,7 @@ add_library(wallfollow
   src/map_loader.cpp
   src/perception.cpp
   src/qtable.cpp
+  src/reference_caster.cpp
   src/trainer.cpp
   src/wall_index.cpp
   src/world.cpp
@@ -62,7 +63,7 @@ target_compile_definitions(wallfollow PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERS
 target_compile_options(wallfollow PRIVATE -fno-math-errno)
 set_target_properties(wallfollow PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-foreach(app train eval)
+foreach(app train eval bench)
   add_executable(wallfollow-${app} apps/wallfollow_${app}.cpp)
   target_link_libraries(wallfollow-${app} PRIVATE wallfollow wallfollow_warnings
                                                   nlohmann_json::nlohmann_json)

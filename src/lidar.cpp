@@ -15,29 +15,10 @@ constexpr float kNoReturn = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
-double FastAtan2(double y, double x) {
-  const double ax = std::abs(x), ay = std::abs(y);
-  const double mx = std::max(ax, ay);
-  if (mx == 0.0) return 0.0;
-  const double a = std::min(ax, ay) / mx;
-  const double s = a * a;
-  // Minimax polynomial for atan on [0, 1].
-  double r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
-                0.1390853351) *
-                   s +
-               0.1994653599) *
-                  s -
-              0.3332985605) *
-                 s * a +
-             a;
-  if (ay > ax) r = std::numbers::pi / 2 - r;
-  if (x < 0) r = std::numbers::pi - r;
-  return y < 0 ? -r : r;
-}
-
 Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index), config_(config) {
   assert(config.num_beams > 0 && config.angle_increment > 0);
   inv_increment_ = 1.0 / config.angle_increment;
+  period_ = kTwoPi * inv_increment_;
   for (int i = 0; i < config.num_beams; ++i) {
     const double a = config.angle_min + i * config.angle_increment;
     cos_.push_back(static_cast<float>(std::cos(a)));
@@ -46,28 +27,53 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   stamp_.assign(index.edges().size() + index.map().circles.size(), 0);
 }
 
+namespace {
+
+// floor and ceil to int without libm (SSE2 has no rounding instruction).
+inline int FloorInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i ? 1 : 0);
+}
+inline int CeilInt(double x) {
+  const int i = static_cast<int>(x);
+  return i + (x > i ? 1 : 0);
+}
+
+}  // namespace
+
 template <typename Fn>
 void Lidar::ForBeamRanges(double lo, double hi, Fn&& fn) const {
   const int n = config_.num_beams;
   // Beam coordinates of the interval, with lo shifted into [0, period).
-  const double period = kTwoPi * inv_increment_;
   double f = (lo - config_.angle_min) * inv_increment_;
-  f -= std::floor(f / period) * period;
+  while (f < 0.0) f += period_;
+  while (f >= period_) f -= period_;
   const double g = f + (hi - lo) * inv_increment_;
-  // Near angle_min + 2 pi the interval also covers beams one period away.
-  for (int wrap = -1; wrap <= 1; ++wrap) {
-    const int i0 = std::max(static_cast<int>(std::ceil(f + wrap * period - kBeamPad)), 0);
-    const int i1 = std::min(static_cast<int>(std::floor(g + wrap * period + kBeamPad)), n - 1);
-    if (i0 <= i1) fn(i0, i1 + 1);
+  int i0 = CeilInt(f - kBeamPad), i1 = std::min(FloorInt(g + kBeamPad), n - 1);
+  if (i0 < 0) {
+    // The padding reaches below beam 0: those beams sit one period up.
+    const int w0 = CeilInt(f - kBeamPad + period_);
+    if (w0 < n) fn(w0, n);
+    i0 = 0;
+  }
+  if (i0 <= i1) fn(i0, i1 + 1);
+  if (g + kBeamPad >= period_) {
+    // Past angle_min + 2 pi the interval continues at beam 0.
+    const int w1 = std::min(FloorInt(g + kBeamPad - period_), n - 1);
+    if (w1 >= 0) fn(0, w1 + 1);
   }
 }
 
 namespace {
 
 // Beams [b, e) against one edge, in the robot frame: the edge starts at (ax, ay) and runs along
-// (ex, ey); cross = ax * ey - ay * ex > 0. Branch-free so that the compiler vectorises it.
-void EdgeKernel(const float* __restrict cs, const float* __restrict sn, float* __restrict out,
-                int b, int e, float ax, float ay, float ex, float ey, float cross, float rmin) {
+// (ex, ey); cross = ax * ey - ay * ex > 0. Branch-free so that the compiler vectorises it; the
+// AVX2 clone is picked at load time where the CPU has it (same IEEE operations, same results).
+[[gnu::target_clones("avx2", "default")]] void EdgeKernel(const float* __restrict cs,
+                                                          const float* __restrict sn,
+                                                          float* __restrict out, int b, int e,
+                                                          float ax, float ay, float ex, float ey,
+                                                          float cross, float rmin) {
   for (int i = b; i < e; ++i) {
     const float denom = cs[i] * ey - sn[i] * ex;
     const float u = ax * sn[i] - ay * cs[i];  // the hit's edge parameter times denom
@@ -78,8 +84,11 @@ void EdgeKernel(const float* __restrict cs, const float* __restrict sn, float* _
 }
 
 // Beams [b, e) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
-void CircleKernel(const float* __restrict cs, const float* __restrict sn, float* __restrict out,
-                  int b, int e, float cx, float cy, float d2_minus_r2, float rmin) {
+[[gnu::target_clones("avx2", "default")]] void CircleKernel(const float* __restrict cs,
+                                                            const float* __restrict sn,
+                                                            float* __restrict out, int b, int e,
+                                                            float cx, float cy, float d2_minus_r2,
+                                                            float rmin) {
   for (int i = b; i < e; ++i) {
     const float proj = cs[i] * cx + sn[i] * cy;
     const float disc = proj * proj - d2_minus_r2;
@@ -156,25 +165,47 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   if (cols * rows == 1) {
     cast_cell(0, 0);
   } else {
-    // Rings of cells around the sensor's cell, nearest first. Everything in ring k + 1 is at
-    // least k cells away, so once every beam has a hit nearer than that, the scan is complete.
+    // Rings of cells around the sensor's cell, nearest first. Every point of a cell in ring k is
+    // at least (k - 1) cells away, so once every beam has a hit nearer than that, the scan is
+    // complete; and from ring 2 on, a cell is skipped when every beam in its angular window
+    // already has a hit nearer than that (it is occluded).
     const int cx = index_.CellX(pose.x), cy = index_.CellY(pose.y);
     const int max_ring = std::max({cx, cols - 1 - cx, cy, rows - 1 - cy});
+    const double size = index_.cell_size();
+    const Vec2 origin = index_.origin();
+    const double half_diagonal = size * std::numbers::sqrt2 / 2;
     for (int k = 0; k <= max_ring; ++k) {
+      const auto near = static_cast<float>(std::max(k - 1, 0) * size);
+      const auto visit = [&](int x, int y) {
+        if (k >= 2) {
+          const double dx = origin.x + (x + 0.5) * size - p.x;
+          const double dy = origin.y + (y + 0.5) * size - p.y;
+          const double ratio = half_diagonal / std::sqrt(dx * dx + dy * dy);  // <= 0.48
+          const double half_width = ratio * (1.0 + 0.2 * ratio * ratio);      // >= asin(ratio)
+          const double mid = FastAtan2(-s * dx + c * dy, c * dx + s * dy);
+          bool open = false;
+          ForBeamRanges(mid - half_width, mid + half_width, [&](int b, int e) {
+            for (int i = b; i < e && !open; ++i) open = r[i] > near;
+          });
+          if (!open) return;
+        }
+        cast_cell(x, y);
+      };
       const int x0 = cx - k, x1 = cx + k, y0 = cy - k, y1 = cy + k;
       for (int x = std::max(x0, 0); x <= std::min(x1, cols - 1); ++x) {
-        if (y0 >= 0) cast_cell(x, y0);
-        if (y1 < rows && k > 0) cast_cell(x, y1);
+        if (y0 >= 0) visit(x, y0);
+        if (y1 < rows && k > 0) visit(x, y1);
       }
       for (int y = std::max(y0 + 1, 0); y <= std::min(y1 - 1, rows - 1); ++y) {
-        if (x0 >= 0) cast_cell(x0, y);
-        if (x1 < cols && k > 0) cast_cell(x1, y);
+        if (x0 >= 0) visit(x0, y);
+        if (x1 < cols && k > 0) visit(x1, y);
       }
-      const double reach = k * index_.cell_size();
+      const double reach = k * size;
       if (reach >= config_.range_max) break;
-      float farthest = 0.0f;
-      for (int i = 0; i < n; ++i) farthest = std::max(farthest, r[i]);
-      if (farthest <= reach) break;
+      const auto reach_f = static_cast<float>(reach);
+      int open = 0;
+      for (int i = 0; i < n; ++i) open += r[i] > reach_f ? 1 : 0;
+      if (open == 0) break;
     }
   }
   for (int i = 0; i < n; ++i) {

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(WALLFOLLOW_UNIT_TESTS
+  alloc
   config
   e2e
   env
@@ -28,3 +29,8 @@ foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>
                    ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# The benchmark must keep running: a tiny smoke run, no thresholds.
+add_test(NAME bench.smoke
+         COMMAND wallfollow-bench --repeats 1 --steps 2000 --poses 50 --threads 2)
+set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "lidar_speedup")

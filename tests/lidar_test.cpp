@@ -1,10 +1,10 @@
-#include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/reference_caster.hpp>
 #include <wallfollow/rng.hpp>
 #include <wallfollow/world.hpp>
 
@@ -96,66 +96,40 @@ TEST(Lidar, FastAtan2IsAccurate) {
   EXPECT_LT(worst, 2e-5);
 }
 
-// Closest-hit callback for b2World::RayCast.
-class ClosestHit : public b2RayCastCallback {
- public:
-  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
-    if (fixture->GetBody()->GetType() != b2_staticBody) return -1.0f;  // ignore the robot
-    fraction_ = fraction;
-    return fraction;
-  }
-  float fraction_ = 1.0f;
-};
-
-// Checks our caster against Box2D on random free poses of `map`, skipping grazing beams.
+// Checks our caster against Box2D on random free poses of `map`, skipping beams within 1 degree
+// of grazing and corner hits.
 void CompareWithBox2D(const Map& map, int poses, double range_max) {
   const WallIndex index(map);
   LidarConfig cfg;
   cfg.range_max = range_max;
   Lidar lidar(index, cfg);
   World world(map, WorldConfig{});
-  std::vector<float> scan(360);
+  std::vector<float> ours(360), theirs(360);
   Rng rng(42);
   int compared = 0;
-  double worst = 0;
   for (int n = 0; n < poses; ++n) {
     Pose p;
     do {
       p = {rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
            rng.Uniform(-kPi, kPi)};
     } while (ClearanceBruteForce(map, {p.x, p.y}) < 0.25);
-    lidar.Scan(p, scan);
+    lidar.Scan(p, ours);
+    Box2DScan(world, p, cfg, theirs);
     for (int i = 0; i < 360; ++i) {
-      const double a = p.yaw + i * kPi / 180;
-      const b2Vec2 from(static_cast<float>(p.x), static_cast<float>(p.y));
-      const b2Vec2 to(static_cast<float>(p.x + range_max * std::cos(a)),
-                      static_cast<float>(p.y + range_max * std::sin(a)));
-      ClosestHit hit;
-      world.b2().RayCast(&hit, from, to);
-      const double theirs = hit.fraction_ < 1.0f ? hit.fraction_ * range_max : INFINITY;
-      if (std::isinf(theirs) || std::isinf(scan[i])) {
-        EXPECT_EQ(std::isinf(theirs), std::isinf(scan[i])) << "pose " << n << " beam " << i;
+      if (std::isinf(theirs[i]) || std::isinf(ours[i])) {
+        EXPECT_EQ(std::isinf(theirs[i]), std::isinf(ours[i])) << "pose " << n << " beam " << i;
         continue;
       }
-      // Skip beams within 1 degree of grazing a surface near the hit point or hitting a corner.
-      bool grazing = false;
-      const Vec2 q{p.x + theirs * std::cos(a), p.y + theirs * std::sin(a)};
-      for (const Surface& s : map.surfaces) {
-        const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len = std::hypot(ex, ey);
-        const double u = ((q.x - s.a.x) * ex + (q.y - s.a.y) * ey) / (len * len);
-        const double dist = std::abs((q.x - s.a.x) * ey - (q.y - s.a.y) * ex) / len;
-        if (dist > 1e-3 || u < -1e-3 || u > 1 + 1e-3) continue;
-        const double sin_inc = std::abs(std::cos(a) * ey - std::sin(a) * ex) / len;
-        if (sin_inc < std::sin(kPi / 180) || u < 1e-3 || u > 1 - 1e-3) grazing = true;
-      }
-      if (grazing) continue;
+      const double a = p.yaw + i * kPi / 180;
+      const Vec2 q{p.x + theirs[i] * std::cos(a), p.y + theirs[i] * std::sin(a)};
+      const Vec2 o{p.x + ours[i] * std::cos(a), p.y + ours[i] * std::sin(a)};
+      if (std::min(IncidenceSine(map, q, a), IncidenceSine(map, o, a)) < std::sin(kPi / 180))
+        continue;
       ++compared;
-      worst = std::max(worst, std::abs(theirs - scan[i]));
-      EXPECT_NEAR(scan[i], theirs, 1e-4) << "pose " << n << " beam " << i;
+      EXPECT_NEAR(ours[i], theirs[i], 1e-4) << "pose " << n << " beam " << i;
     }
   }
   EXPECT_GT(compared, poses * 300);
-  ::testing::Test::RecordProperty("max_abs_diff_m", std::to_string(worst));
 }
 
 TEST(Lidar, AgreesWithBox2DRayCastOnLargeMaze) {

@@ -49,12 +49,30 @@ class Lidar {
   const WallIndex& index_;
   LidarConfig config_;
   double inv_increment_ = 0;
+  double period_ = 0;                 // beams per full turn (2 pi / angle_increment)
   std::vector<float> cos_, sin_;      // beam directions, robot frame
   std::vector<std::uint32_t> stamp_;  // per edge and circle: last scan that cast it
   std::uint32_t scan_id_ = 0;
 };
 
-// Fast atan2 (max error about 1e-5 rad), exposed for tests.
-double FastAtan2(double y, double x);
+// Fast branch-free atan2 (max error about 1e-5 rad); atan2(0, 0) = 0.
+inline double FastAtan2(double y, double x) {
+  const double ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
+  const double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+  const double a = mn / (mx > 0 ? mx : 1.0);
+  const double s = a * a;
+  // Minimax polynomial for atan on [0, 1].
+  double r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
+                0.1390853351) *
+                   s +
+               0.1994653599) *
+                  s -
+              0.3332985605) *
+                 s * a +
+             a;
+  r = ay > ax ? std::numbers::pi / 2 - r : r;
+  r = x < 0 ? std::numbers::pi - r : r;
+  return y < 0 ? -r : r;
+}
 
 }  // namespace wallfollow

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <span>
+#include <wallfollow/lidar.hpp>
+#include <wallfollow/map.hpp>
+#include <wallfollow/world.hpp>
+
+namespace wallfollow {
+
+// The reference our LiDAR is checked and timed against: one b2World::RayCast per beam with a
+// closest-hit callback that ignores the robot (Flatland's method). Same conventions as Lidar::Scan
+// (no return reads +infinity), without range_min and noise.
+void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
+               std::span<float> out);
+
+// The sine of the angle between a beam of world angle `beam_angle` (radians) and the surface of
+// `map` that contains `hit`, or 0 when the hit is within 1 mm of a surface's end (a corner) or on
+// no surface. Used to leave grazing beams out of comparisons.
+double IncidenceSine(const Map& map, Vec2 hit, double beam_angle);
+
+}  // namespace wallfollow

@@ -1,0 +1,59 @@
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <limits>
+#include <wallfollow/reference_caster.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kOnSurface = 1e-3;  // meters
+
+class ClosestStaticHit : public b2RayCastCallback {
+ public:
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
+    if (fixture->GetBody()->GetType() != b2_staticBody) return -1.0f;
+    fraction_ = fraction;
+    return fraction;
+  }
+  float fraction_ = 1.0f;
+};
+
+}  // namespace
+
+void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
+               std::span<float> out) {
+  const b2Vec2 from(static_cast<float>(pose.x), static_cast<float>(pose.y));
+  for (int i = 0; i < config.num_beams; ++i) {
+    const double a = pose.yaw + config.angle_min + i * config.angle_increment;
+    const b2Vec2 to(static_cast<float>(pose.x + config.range_max * std::cos(a)),
+                    static_cast<float>(pose.y + config.range_max * std::sin(a)));
+    ClosestStaticHit hit;
+    world.b2().RayCast(&hit, from, to);
+    out[i] = hit.fraction_ < 1.0f ? static_cast<float>(hit.fraction_ * config.range_max)
+                                  : std::numeric_limits<float>::infinity();
+  }
+}
+
+double IncidenceSine(const Map& map, Vec2 hit, double beam_angle) {
+  double best = 0.0, nearest = kOnSurface;
+  for (const Surface& s : map.surfaces) {
+    const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len = std::hypot(ex, ey);
+    const double u = ((hit.x - s.a.x) * ex + (hit.y - s.a.y) * ey) / (len * len);
+    const double dist = std::abs((hit.x - s.a.x) * ey - (hit.y - s.a.y) * ex) / len;
+    if (dist > nearest || u * len < -kOnSurface || (1 - u) * len < -kOnSurface) continue;
+    if (u * len < kOnSurface || (1 - u) * len < kOnSurface) return 0.0;  // a corner
+    nearest = dist;
+    best = std::abs(std::cos(beam_angle) * ey - std::sin(beam_angle) * ex) / len;
+  }
+  for (const Circle& c : map.circles) {
+    const double dx = hit.x - c.center.x, dy = hit.y - c.center.y, d = std::hypot(dx, dy);
+    if (std::abs(d - c.radius) > nearest) continue;
+    nearest = std::abs(d - c.radius);
+    // The tangent is perpendicular to the radius.
+    best = std::abs(std::cos(beam_angle) * dx + std::sin(beam_angle) * dy) / d;
+  }
+  return best;
+}
+
+}  // namespace wallfollow

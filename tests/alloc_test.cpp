@@ -1,0 +1,76 @@
+// Proves the step loop allocates nothing: malloc and friends are interposed (glibc supports
+// replacing them) and counted while episodes run. This catches Box2D's b2Alloc too.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/trainer.hpp>
+
+#include "test_util.hpp"
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void __libc_free(void*);
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" void* malloc(size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t n, size_t m) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_calloc(n, m);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+
+namespace wallfollow {
+namespace {
+
+TEST(Alloc, CounterSeesAllocations) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* v = new std::vector<int>(1000);
+  g_counting = false;
+  delete v;
+  EXPECT_GE(g_allocations.load(), 1);
+}
+
+TEST(Alloc, StepLoopDoesNotAllocate) {
+  for (const char* name : {"maps/largemaze.yaml", "maps/u_turn.yaml"}) {
+    const Map map = LoadMap(testing::SourcePath(name));
+    const WallIndex index(map);
+    EnvConfig env_config;
+    env_config.lidar.noise_stddev = 0.01;  // the noise path too
+    Env env(index, env_config);
+    QTable q;
+    const TrainConfig c;
+    // Warm up: Box2D's block allocator grows to its working size in the first episodes.
+    for (int k = 0; k < 20; ++k) {
+      Rng rng(DeriveSeed(1, k));
+      RunEpisode(env, q, c, k, rng, nullptr);
+    }
+    g_allocations = 0;
+    g_counting = true;
+    std::int64_t steps = 0;
+    for (int k = 20; k < 220; ++k) {
+      Rng rng(DeriveSeed(1, k));
+      steps += RunEpisode(env, q, c, k, rng, nullptr).steps;
+    }
+    g_counting = false;
+    EXPECT_GT(steps, 5000) << name;
+    EXPECT_EQ(g_allocations.load(), 0) << name << ": allocations in " << steps << " steps";
+  }
+}
+
+}  // namespace
+}  // namespace wallfollow
