@@ -39,6 +39,7 @@ add_library(wallfollow
   src/env.cpp
   src/error.cpp
   src/evaluate.cpp
+  src/figures.cpp
   src/image.cpp
   src/io.cpp
   src/lidar.cpp
@@ -47,6 +48,8 @@ add_library(wallfollow
   src/perception.cpp
   src/qtable.cpp
   src/reference_caster.cpp
+  src/render/osmesa_canvas.cpp
+  src/sweep.cpp
   src/trainer.cpp
   src/wall_index.cpp
   src/world.cpp
@@ -59,6 +62,8 @@ target_link_libraries(wallfollow
   PUBLIC box2d::box2d Eigen3::Eigen Threads::Threads
   PRIVATE wallfollow_warnings yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OSMESA)
 target_compile_definitions(wallfollow PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+# Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
+set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 # errno from sqrt is never read; without it the LiDAR kernels vectorise. Results are unchanged.
 target_compile_options(wallfollow PRIVATE -fno-math-errno)
 set_target_properties(wallfollow PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -6,6 +6,7 @@
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/sweep.hpp>
 #include <wallfollow/wall_index.hpp>
 
 #include "cli.hpp"
@@ -32,24 +33,6 @@ Options:
   --help, --version
 Exit status: 0 when it ran (whatever the outcome), 2 bad input.
 )";
-
-nlohmann::json ToJson(const std::vector<wf::TaskResult>& results) {
-  nlohmann::json tasks = nlohmann::json::array();
-  int passed = 0;
-  for (const auto& r : results) {
-    passed += r.success ? 1 : 0;
-    tasks.push_back({{"name", r.name},
-                     {"success", r.success},
-                     {"collided", r.collided},
-                     {"reached_goal", r.reached_goal},
-                     {"steps", r.steps},
-                     {"sim_time_s", r.sim_time_s},
-                     {"distance_m", r.distance_m},
-                     {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
-                     {"good_fraction", r.good_fraction}});
-  }
-  return {{"tasks", tasks}, {"passed", passed}, {"total", results.size()}};
-}
 
 int Run(int argc, char** argv) {
   std::string qtable_path, map_path, task_name, config_path, json_path;
@@ -190,7 +173,7 @@ int Run(int argc, char** argv) {
                 r.sim_time_s, r.distance_m, r.mean_abs_distance_error_m, r.good_fraction);
   }
   std::printf("passed %d/%zu\n", passed, results.size());
-  if (!json_path.empty()) wf::WriteFileAtomic(json_path, ToJson(results).dump(2) + "\n");
+  if (!json_path.empty()) wf::WriteFileAtomic(json_path, wf::EvalJson(results));
   return 0;
 }
 

@@ -1,19 +1,24 @@
-// wallfollow-train: trains a wall-following Q-table on a map and writes the run's folder.
+// wallfollow-train: trains wall-following Q-tables, one learner or a sweep of many.
 #include <chrono>
 #include <csignal>
 #include <filesystem>
-#include <iostream>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
+#include <wallfollow/evaluate.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/sweep.hpp>
 #include <wallfollow/trainer.hpp>
 #include <wallfollow/wall_index.hpp>
 
 #include "cli.hpp"
 
 namespace wf = wallfollow;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -22,41 +27,44 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage = R"(Usage: wallfollow-train [options]
-Trains a tabular Q-learning wall follower (the report's Algorithm 1) and writes to --out:
-qtable.csv, qtable.npy, episodes.csv, summary.json and config.yaml.
+       wallfollow-train --merge --out DIR SHARD_DIR...
+Trains tabular Q-learning wall followers (the report's Algorithm 1).
+
+One learner (the default) writes to --out: qtable.csv, qtable.npy, episodes.csv, summary.json,
+config.yaml (and eval.json with --eval). A sweep (--runs N) writes run-000/, run-001/, ... and
+runs.csv, curve.csv and sweep.json.
 
 Options:
-  --map F            map file (wallfollow YAML or ROS map_server YAML) [maps/largemaze.yaml]
-  --config F         YAML configuration (sections train, env, world, lidar, perception, reward, actions)
-  --seed N           master seed; fixes every random draw [1]
-  --max-episodes N   cap on episodes [3000]
-  --spawn MODE       origin | starts | random [random]
-  --init-qtable F    start from this Q-table (.csv or .npy) instead of zeros
-  --out DIR          output folder [results/train]
-  --set KEY=VALUE    override one configuration field (repeatable), e.g. --set train.alpha=0.3
-  --quiet            no progress on stderr
-  --list-keys        print every configuration key with its units
+  --map F               map file (wallfollow YAML or ROS map_server YAML) [maps/largemaze.yaml]
+  --config F            YAML configuration (sections train, env, world, lidar, perception, reward, actions)
+  --seed N              master seed; a sweep's runs use N, N+1, ... [1]
+  --max-episodes N      cap on episodes per learner [3000]
+  --spawn MODE          origin | starts | random [random]
+  --init-qtable F       start from this Q-table (.csv or .npy) instead of zeros
+  --out DIR             output folder [results/train]
+  --set KEY=VALUE       override one configuration field (repeatable), e.g. --set train.alpha=0.3
+  --runs N              a sweep of N independent learners per grid combination
+  --threads T           threads for a sweep's runs or a learner's batch [all cores]
+  --batch-episodes K    run K episodes at a time on copies of the table, applied in order [1]
+  --grid KEY=V1,V2,...  sweep a field over values (repeatable; combinations x runs)
+  --shard I/N           run only the runs with index % N == I (0-based), for cluster arrays
+  --merge               combine the shard folders given as arguments into --out
+  --eval                evaluate each learner's greedy policy on the shipped courses
+  --eval-maps F,F,...   maps to evaluate on instead of the shipped courses (implies --eval)
+  --quiet               no progress on stderr
+  --list-keys           print every configuration key with its units
   --help, --version
 Exit status: 0 trained (converged or not), 2 bad input, 130 interrupted.
 )";
 
-std::string EpisodesCsv(const wf::TrainResult& r) {
-  std::string out = "episode,epsilon,return,steps,outcome,max_streak,start_x,start_y,start_yaw\n";
-  for (const auto& e : r.episodes) {
-    out += std::to_string(e.episode) + "," + wf::FormatDouble(e.epsilon) + "," +
-           wf::FormatDouble(e.episode_return) + "," + std::to_string(e.steps) + "," +
-           wf::OutcomeName(e.outcome) + "," + std::to_string(e.max_streak) + "," +
-           wf::FormatDouble(e.start.x) + "," + wf::FormatDouble(e.start.y) + "," +
-           wf::FormatDouble(e.start.yaw) + "\n";
-  }
-  return out;
-}
+constexpr const char* kCourses[] = {"straight", "inside_corner", "outside_corner", "i_turn",
+                                    "u_turn"};
 
-// Prints a one-line progress report at most a few times a second, when stderr is a terminal.
+// Prints a one-line progress report at most a few times a second.
 class Progress : public wf::TrainHooks {
  public:
   void OnEpisode(const wf::EpisodeRecord& r, const wf::QTable&) override {
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = Clock::now();
     if (now - last_ < std::chrono::milliseconds(200)) return;
     last_ = now;
     std::fprintf(stderr, "\repisode %5d  epsilon %.3f  return %10.0f  steps %6d  %-9s", r.episode,
@@ -64,17 +72,80 @@ class Progress : public wf::TrainHooks {
   }
 
  private:
-  std::chrono::steady_clock::time_point last_{};
+  Clock::time_point last_{};
 };
 
-int Run(int argc, char** argv) {
-  std::string map_path = "maps/largemaze.yaml", config_path, out_dir = "results/train", init_path;
-  std::vector<std::string> sets;
-  bool quiet = false;
-  wf::Config config;
-  long long seed = -1, max_episodes = -1;
-  std::string spawn;
+// Maps to evaluate on, loaded once and shared read-only by every run.
+struct EvalSet {
+  std::vector<std::unique_ptr<wf::Map>> maps;
+  std::vector<std::unique_ptr<wf::WallIndex>> indices;
 
+  std::vector<wf::TaskResult> Evaluate(const wf::Config& config, const wf::QTable& q) const {
+    std::vector<wf::TaskResult> out;
+    for (size_t k = 0; k < maps.size(); ++k) {
+      wf::Env env(*indices[k], config.env);
+      for (auto& r : wf::EvaluateAll(env, q, maps[k]->tasks, config.train.seed)) {
+        r.trajectory.clear();
+        out.push_back(std::move(r));
+      }
+    }
+    return out;
+  }
+};
+
+struct Options {
+  std::string map_path = "maps/largemaze.yaml", config_path, out_dir = "results/train", init_path;
+  std::vector<std::string> sets, grid, positional;
+  std::string spawn, eval_maps;
+  bool quiet = false, eval = false, merge = false;
+  long long seed = -1, max_episodes = -1, runs = 0, batch = 1, shard_index = 0, shard_count = 1;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+wf::TrainResult TrainOne(const wf::WallIndex& index, const wf::Config& config, long long batch,
+                         int threads, const wf::QTable& initial, wf::TrainHooks* hooks) {
+  if (batch <= 1) {
+    wf::Env env(index, config.env);
+    return wf::Train(env, config.train, initial, hooks, &g_stop);
+  }
+  return wf::TrainBatched(index, config.env, config.train, static_cast<int>(batch), threads,
+                          initial, hooks, &g_stop);
+}
+
+int Merge(const Options& o) {
+  if (o.positional.empty()) throw wf::InputError("--merge", "at least one shard folder");
+  std::vector<wf::RunRecord> records;
+  for (const auto& dir : o.positional) {
+    if (!std::filesystem::is_directory(dir)) throw wf::InputError(dir, "a shard folder");
+    std::vector<std::string> runs;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.is_directory() && e.path().filename().string().rfind("run-", 0) == 0 &&
+          std::filesystem::exists(e.path() / "run.json")) {
+        runs.push_back(e.path().string());
+      }
+    }
+    for (const auto& r : runs) records.push_back(wf::ReadRunRecord(r));
+  }
+  std::sort(records.begin(), records.end(),
+            [](const auto& a, const auto& b) { return a.run < b.run; });
+  for (size_t k = 1; k < records.size(); ++k) {
+    if (records[k].run == records[k - 1].run) {
+      throw wf::InputError("--merge", "each run once, but run " + std::to_string(records[k].run) +
+                                          " is in two shard folders");
+    }
+  }
+  if (records.empty()) throw wf::InputError("--merge", "shard folders holding run-*/run.json");
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) throw wf::InputError(o.out_dir, "a folder that can be created (" + ec.message() + ")");
+  wf::WriteSweepSummaries(o.out_dir, records, 0.0, 0);
+  std::printf("merged %zu runs from %zu folders; wrote %s/\n", records.size(), o.positional.size(),
+              o.out_dir.c_str());
+  return 0;
+}
+
+int Run(int argc, char** argv) {
+  Options o;
   const option options[] = {{"map", required_argument, nullptr, 'm'},
                             {"config", required_argument, nullptr, 'c'},
                             {"seed", required_argument, nullptr, 's'},
@@ -83,6 +154,14 @@ int Run(int argc, char** argv) {
                             {"init-qtable", required_argument, nullptr, 'i'},
                             {"out", required_argument, nullptr, 'o'},
                             {"set", required_argument, nullptr, 'S'},
+                            {"runs", required_argument, nullptr, 'r'},
+                            {"threads", required_argument, nullptr, 't'},
+                            {"batch-episodes", required_argument, nullptr, 'b'},
+                            {"grid", required_argument, nullptr, 'g'},
+                            {"shard", required_argument, nullptr, 'x'},
+                            {"merge", no_argument, nullptr, 'M'},
+                            {"eval", no_argument, nullptr, 'E'},
+                            {"eval-maps", required_argument, nullptr, 'L'},
                             {"quiet", no_argument, nullptr, 'q'},
                             {"list-keys", no_argument, nullptr, 'k'},
                             {"help", no_argument, nullptr, 'h'},
@@ -93,31 +172,62 @@ int Run(int argc, char** argv) {
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
     switch (opt) {
       case 'm':
-        map_path = optarg;
+        o.map_path = optarg;
         break;
       case 'c':
-        config_path = optarg;
+        o.config_path = optarg;
         break;
       case 's':
-        seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX);
+        o.seed = wf::cli::ParseInteger("--seed", optarg, 0, INT64_MAX / 2);
         break;
       case 'e':
-        max_episodes = wf::cli::ParseInteger("--max-episodes", optarg, 1, 100000000);
+        o.max_episodes = wf::cli::ParseInteger("--max-episodes", optarg, 1, 100000000);
         break;
       case 'p':
-        spawn = optarg;
+        o.spawn = optarg;
         break;
       case 'i':
-        init_path = optarg;
+        o.init_path = optarg;
         break;
       case 'o':
-        out_dir = optarg;
+        o.out_dir = optarg;
         break;
       case 'S':
-        sets.emplace_back(optarg);
+        o.sets.emplace_back(optarg);
+        break;
+      case 'r':
+        o.runs = wf::cli::ParseInteger("--runs", optarg, 1, 1000000);
+        break;
+      case 't':
+        o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", optarg, 1, 1024));
+        break;
+      case 'b':
+        o.batch = wf::cli::ParseInteger("--batch-episodes", optarg, 1, 4096);
+        break;
+      case 'g':
+        o.grid.emplace_back(optarg);
+        break;
+      case 'x': {
+        const std::string s = optarg;
+        const size_t slash = s.find('/');
+        if (slash == std::string::npos)
+          throw wf::InputError("--shard", "expected I/N, got '" + s + "'");
+        o.shard_count = wf::cli::ParseInteger("--shard", s.substr(slash + 1), 1, 1000000);
+        o.shard_index = wf::cli::ParseInteger("--shard", s.substr(0, slash), 0, o.shard_count - 1);
+        break;
+      }
+      case 'M':
+        o.merge = true;
+        break;
+      case 'E':
+        o.eval = true;
+        break;
+      case 'L':
+        o.eval_maps = optarg;
+        o.eval = true;
         break;
       case 'q':
-        quiet = true;
+        o.quiet = true;
         break;
       case 'k':
         for (const auto& f : wf::ConfigFields())
@@ -130,64 +240,132 @@ int Run(int argc, char** argv) {
         std::printf("wallfollow-train %s\n", WALLFOLLOW_VERSION);
         return 0;
       default:
-        throw wf::InputError(
-            wf::cli::RejectedOption(argv, optind),
-            opt == ':' ? "missing value" : "unknown option or missing value (see --help)");
+        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
+                             "unknown option or missing value (see --help)");
     }
   }
-  if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
+  for (int k = optind; k < argc; ++k) o.positional.emplace_back(argv[k]);
+  if (o.merge) return Merge(o);
+  if (!o.positional.empty())
+    throw wf::InputError(o.positional[0], "unexpected argument (see --help)");
+  const bool sweep = o.runs > 0;
+  if (!sweep && (!o.grid.empty() || o.shard_count > 1)) {
+    throw wf::InputError(o.grid.empty() ? "--shard" : "--grid", "goes with --runs N");
+  }
 
   // Precedence: defaults < --config < --seed/--max-episodes/--spawn < --set.
-  if (!config_path.empty()) wf::LoadConfigFile(config, config_path);
-  if (seed >= 0) config.train.seed = static_cast<std::uint64_t>(seed);
-  if (max_episodes > 0) config.train.max_episodes = static_cast<int>(max_episodes);
-  if (!spawn.empty()) wf::SetConfigValue(config, "env.spawn", spawn, "--spawn");
-  for (const auto& s : sets) wf::ApplySetting(config, s);
+  wf::Config config;
+  if (!o.config_path.empty()) wf::LoadConfigFile(config, o.config_path);
+  if (o.seed >= 0) config.train.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.max_episodes > 0) config.train.max_episodes = static_cast<int>(o.max_episodes);
+  if (!o.spawn.empty()) wf::SetConfigValue(config, "env.spawn", o.spawn, "--spawn");
+  for (const auto& s : o.sets) wf::ApplySetting(config, s);
   wf::ValidateConfig(config);
+  std::vector<wf::RunSpec> specs;
+  if (sweep) {
+    for (auto& s : wf::PlanSweep(config, o.grid, static_cast<int>(o.runs))) {
+      if (s.run % o.shard_count == o.shard_index) specs.push_back(std::move(s));
+    }
+  }
 
-  const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(map_path));
-  const wf::QTable initial = init_path.empty() ? wf::QTable{} : wf::LoadQTable(init_path);
+  const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
+  const wf::QTable initial = o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path);
   const wf::WallIndex index(map);
-  wf::Env env(index, config.env);
-
+  EvalSet eval_set;
+  if (o.eval) {
+    std::vector<std::string> paths;
+    if (o.eval_maps.empty()) {
+      for (const char* c : kCourses)
+        paths.push_back(wf::cli::ResolveMapPath(std::string("maps/") + c + ".yaml"));
+    } else {
+      std::string item;
+      std::istringstream in(o.eval_maps);
+      while (std::getline(in, item, ',')) paths.push_back(wf::cli::ResolveMapPath(item));
+    }
+    for (const auto& p : paths) {
+      eval_set.maps.push_back(std::make_unique<wf::Map>(wf::LoadMap(p)));
+      eval_set.indices.push_back(std::make_unique<wf::WallIndex>(*eval_set.maps.back()));
+    }
+  }
+  // Fail on a map that cannot spawn before any output exists.
+  {
+    wf::Env probe(index, config.env);
+    wf::Rng rng(0);
+    probe.Reset(rng);
+  }
   std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw wf::InputError(out_dir, "a folder that can be created (" + ec.message() + ")");
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) throw wf::InputError(o.out_dir, "a folder that can be created (" + ec.message() + ")");
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  Progress progress;
-  const bool show = !quiet && isatty(STDERR_FILENO);
-  const auto t0 = std::chrono::steady_clock::now();
-  const wf::TrainResult result =
-      wf::Train(env, config.train, initial, show ? &progress : nullptr, &g_stop);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (show) std::fputc('\n', stderr);
+  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  const auto t0 = Clock::now();
 
-  const std::filesystem::path out(out_dir);
-  wf::SaveQTable(result.q, config.env.actions, (out / "qtable.csv").string());
-  wf::SaveQTable(result.q, config.env.actions, (out / "qtable.npy").string());
-  wf::WriteFileAtomic((out / "episodes.csv").string(), EpisodesCsv(result));
-  wf::WriteFileAtomic((out / "config.yaml").string(), wf::ConfigToYaml(config));
-  nlohmann::json summary = {
-      {"converged", result.converged},
-      {"converged_episode", result.converged_episode},
-      {"episodes", result.episodes.size()},
-      {"total_steps", result.total_steps},
-      {"wall_time_s", wall},
-      {"steps_per_s", wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0},
-      {"seed", config.train.seed},
-      {"map", map.source},
-      {"spawn", wf::SpawnModeName(config.env.spawn)},
-      {"interrupted", result.interrupted},
-      {"version", WALLFOLLOW_VERSION},
-  };
-  wf::WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
-  std::printf("%s after %zu episodes (%lld steps, %.3f s, %.0f steps/s); wrote %s/\n",
-              result.converged ? "converged" : "not converged", result.episodes.size(),
-              static_cast<long long>(result.total_steps), wall,
-              wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0, out_dir.c_str());
-  return result.interrupted ? 130 : 0;
+  if (!sweep) {
+    Progress progress;
+    const wf::TrainResult result =
+        TrainOne(index, config, o.batch, o.threads, initial, show ? &progress : nullptr);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (show) std::fputc('\n', stderr);
+    const auto eval = o.eval ? eval_set.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
+    wf::WriteRunFolder(o.out_dir, config, map, result, wall, eval, nullptr);
+    int passed = 0;
+    for (const auto& t : eval) passed += t.success ? 1 : 0;
+    std::printf("%s after %zu episodes (%lld steps, %.3f s, %.0f steps/s)",
+                result.converged ? "converged" : "not converged", result.episodes.size(),
+                static_cast<long long>(result.total_steps), wall,
+                wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0);
+    if (o.eval) std::printf("; eval passed %d/%zu", passed, eval.size());
+    std::printf("; wrote %s/\n", o.out_dir.c_str());
+    return result.interrupted ? 130 : 0;
+  }
+
+  // A sweep: every run depends only on its spec, so any thread count gives the same files.
+  std::vector<std::unique_ptr<wf::RunRecord>> slots(specs.size());
+  std::mutex progress_mutex;
+  size_t done = 0;
+  std::vector<size_t> slot_of(specs.empty() ? 0 : specs.back().run + 1, 0);
+  for (size_t k = 0; k < specs.size(); ++k) slot_of[specs[k].run] = k;
+  wf::ParallelFor(
+      specs, o.threads,
+      [&](const wf::RunSpec& spec) {
+        const auto r0 = Clock::now();
+        const wf::TrainResult result = TrainOne(index, spec.config, o.batch, 1, initial, nullptr);
+        if (result.interrupted) return;  // unfinished runs leave nothing behind
+        const double wall = std::chrono::duration<double>(Clock::now() - r0).count();
+        const auto eval =
+            o.eval ? eval_set.Evaluate(spec.config, result.q) : std::vector<wf::TaskResult>{};
+        char name[32];
+        std::snprintf(name, sizeof name, "run-%03d", spec.run);
+        const std::string dir = (std::filesystem::path(o.out_dir) / name).string();
+        wf::WriteRunFolder(dir, spec.config, map, result, wall, eval, &spec);
+        auto record = std::make_unique<wf::RunRecord>(wf::ReadRunRecord(dir));
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        slots[slot_of[spec.run]] = std::move(record);
+        ++done;
+        if (show) std::fprintf(stderr, "\rruns done %zu/%zu", done, specs.size());
+      },
+      &g_stop);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (show) std::fputc('\n', stderr);
+  std::vector<wf::RunRecord> records;
+  for (auto& s : slots) {
+    if (s) records.push_back(std::move(*s));
+  }
+  if (!records.empty()) wf::WriteSweepSummaries(o.out_dir, records, wall, o.threads);
+  int converged = 0;
+  std::int64_t steps = 0;
+  for (const auto& r : records) {
+    converged += r.converged ? 1 : 0;
+    steps += r.total_steps;
+  }
+  std::printf(
+      "%zu/%zu runs finished, %d converged (%lld steps, %.3f s, %.0f steps/s, %d threads); wrote "
+      "%s/\n",
+      records.size(), specs.size(), converged, static_cast<long long>(steps), wall,
+      wall > 0 ? static_cast<double>(steps) / wall : 0.0, o.threads, o.out_dir.c_str());
+  return g_stop.load() ? 130 : 0;
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double
 }
 
 EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode, Rng& rng,
-                         TrainHooks* hooks) {
+                         TrainHooks* hooks, std::vector<Transition>* record) {
   EpisodeRecord rec;
   rec.episode = episode;
   rec.epsilon = EpsilonAt(c, episode);
@@ -39,11 +39,18 @@ EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode,
     const StepResult r = env.Step(action);
     const int next = r.observation->state();
     TdUpdate(q, c.learner, state, action, r.reward, next, r.collided);
+    const int state_before = state;
     state = next;
+    if (hooks != nullptr) hooks->OnStep(env.pose(), state_before);
     rec.episode_return += r.reward;
     ++rec.steps;
     if (r.streak > rec.max_streak) rec.max_streak = r.streak;
-    if (hooks != nullptr) hooks->OnStep(env.pose());
+    if (record != nullptr) {
+      const Pose p = env.pose();
+      record->push_back({static_cast<std::int16_t>(state_before), static_cast<std::int16_t>(action),
+                         static_cast<std::int16_t>(next), r.collided, r.reward,
+                         static_cast<float>(p.x), static_cast<float>(p.y)});
+    }
     if (r.collided) {
       rec.outcome = Outcome::kCollision;
       break;

@@ -20,6 +20,16 @@ one_line_error() {
   grep -q "$1" "$tmp/err" || fail "error does not mention '$1': $(cat "$tmp/err")"
 }
 
+# Strips wall-clock fields, which legitimately differ between runs of the same sweep.
+no_clock_csv() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_time_s") skip = i }
+  { out = ""; for (i = 1; i <= NF; i++) if (i != skip) out = out (out == "" ? "" : ",") $i; print out }' "$1"; }
+no_clock_json() { grep -v -E '"(wall_time_s|steps_per_s|run_time_s|threads)"' "$1"; }
+same_sweep() {
+  cmp -s <(no_clock_csv "$1/runs.csv") <(no_clock_csv "$2/runs.csv") || fail "runs.csv differ: $(diff <(no_clock_csv "$1/runs.csv") <(no_clock_csv "$2/runs.csv") | head -5)"
+  cmp -s "$1/curve.csv" "$2/curve.csv" || fail "curve.csv differ"
+  cmp -s <(no_clock_json "$1/sweep.json") <(no_clock_json "$2/sweep.json") || fail "sweep.json differ: $(diff <(no_clock_json "$1/sweep.json") <(no_clock_json "$2/sweep.json") | head -5)"
+}
+
 case $case_name in
   help)
     expect_exit 0 "$train" --help; grep -q -- "--max-episodes" "$tmp/out" || fail "train help"
@@ -92,6 +102,48 @@ case $case_name in
     grep -q '"name": "custom"' "$tmp/e.json" || fail "custom task json"
     expect_exit 2 "$eval" --qtable "$tmp/r/qtable.csv" --map "$src/maps/straight.yaml" --task nope
     one_line_error "one of the map's tasks: straight" ;;
+  sweep_threads)
+    expect_exit 0 "$train" --runs 6 --threads 1 --out "$tmp/t1" --quiet
+    expect_exit 0 "$train" --runs 6 --threads 2 --out "$tmp/t2" --quiet
+    [ "$(wc -l <"$tmp/t1/runs.csv")" -eq 7 ] || fail "runs.csv rows"
+    for k in 000 003 005; do cmp -s "$tmp/t1/run-$k/qtable.npy" "$tmp/t2/run-$k/qtable.npy" || fail "run-$k differs"; done
+    same_sweep "$tmp/t1" "$tmp/t2"
+    grep -q '"convergence_rate"' "$tmp/t1/sweep.json" || fail "sweep.json" ;;
+  sweep_grid_eval)
+    expect_exit 0 "$train" --runs 2 --grid train.alpha=0.2,0.4 --eval --out "$tmp/g" --quiet
+    head -1 "$tmp/g/runs.csv" | grep -q "train.alpha" || fail "grid column"
+    head -1 "$tmp/g/runs.csv" | grep -q "pass_u_turn" || fail "eval columns"
+    [ "$(wc -l <"$tmp/g/runs.csv")" -eq 5 ] || fail "runs.csv rows"
+    grep -q '"pass_rates"' "$tmp/g/sweep.json" || fail "pass rates"
+    [ "$(grep -c '"combo":' "$tmp/g/sweep.json")" -eq 2 ] || fail "two combos"
+    expect_exit 2 "$train" --grid train.alpha=0.1,7 --runs 2 --out "$tmp/x"; one_line_error "train.alpha"
+    expect_exit 2 "$train" --grid train.alpha=0.1 --out "$tmp/x"; one_line_error "goes with --runs" ;;
+  shard_merge)
+    # GNU parallel drives the shards, as on one machine; a Slurm array does the same per task.
+    command -v parallel >/dev/null || fail "GNU parallel is not installed"
+    expect_exit 0 "$train" --runs 5 --threads 2 --out "$tmp/whole" --quiet
+    parallel --will-cite "$train" --runs 5 --threads 1 --shard {}/2 --out "$tmp/shard{}" --quiet ::: 0 1 \
+      >/dev/null 2>&1 || fail "parallel shards"
+    [ -d "$tmp/shard0/run-000" ] && [ -d "$tmp/shard1/run-001" ] && [ ! -d "$tmp/shard0/run-001" ] || fail "shard slices"
+    expect_exit 0 "$train" --merge --out "$tmp/merged" "$tmp/shard0" "$tmp/shard1"
+    same_sweep "$tmp/whole" "$tmp/merged"
+    expect_exit 2 "$train" --merge --out "$tmp/m2" "$tmp/shard0" "$tmp/shard0"; one_line_error "two shard folders"
+    expect_exit 2 "$train" --shard 2/2 --runs 3 --out "$tmp/x"; one_line_error "shard" ;;
+  batch_threads)
+    expect_exit 0 "$train" --batch-episodes 4 --threads 1 --out "$tmp/b1" --quiet
+    expect_exit 0 "$train" --batch-episodes 4 --threads 2 --out "$tmp/b2" --quiet
+    cmp -s "$tmp/b1/qtable.npy" "$tmp/b2/qtable.npy" || fail "batch result depends on threads"
+    cmp -s "$tmp/b1/episodes.csv" "$tmp/b2/episodes.csv" || fail "batch episodes depend on threads" ;;
+  sweep_interrupt)
+    "$train" --runs 2000 --threads 2 --out "$tmp/i" --quiet >"$tmp/out" 2>"$tmp/err" &
+    pid=$!
+    sleep 2; kill -INT "$pid"; wait "$pid"; rc=$?
+    [ "$rc" -eq 130 ] || fail "exit $rc after SIGINT (wanted 130): $(cat "$tmp/err")"
+    finished=$(ls -d "$tmp"/i/run-*/run.json 2>/dev/null | wc -l)
+    [ "$finished" -ge 1 ] && [ "$finished" -lt 2000 ] || fail "$finished runs finished"
+    [ "$(($(wc -l <"$tmp/i/runs.csv") - 1))" -eq "$finished" ] || fail "runs.csv does not cover the finished runs"
+    [ -z "$(find "$tmp/i" -name '*.tmp.*')" ] || fail "half-written files left"
+    for d in "$tmp"/i/run-*; do [ -f "$d/run.json" ] || fail "unfinished run folder $d"; done ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -35,12 +35,20 @@ struct EpisodeRecord {
   Pose start;
 };
 
+// One recorded TD transition, with the robot's position after it (for visit grids).
+struct Transition {
+  std::int16_t state = 0, action = 0, next_state = 0;
+  bool terminal = false;
+  double reward = 0;   // reward units
+  float x = 0, y = 0;  // meters
+};
+
 // Optional observers of a training run, called from the training thread.
 class TrainHooks {
  public:
   virtual ~TrainHooks() = default;
-  // After every control step, with the robot's new pose.
-  virtual void OnStep(const Pose& /*pose*/) {}
+  // After every control step, with the robot's new pose and state.
+  virtual void OnStep(const Pose& /*pose*/, int /*state*/) {}
   // After every episode, with the table as it is then.
   virtual void OnEpisode(const EpisodeRecord& /*record*/, const QTable& /*q*/) {}
 };
@@ -62,9 +70,9 @@ double EpsilonAt(const TrainConfig& c, int episode);
 bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double threshold);
 
 // Runs one episode of Algorithm 1 on `env`, learning online into `q`. The episode's randomness
-// comes only from `rng`.
+// comes only from `rng`. If `record` is given, every transition is appended to it.
 EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode, Rng& rng,
-                         TrainHooks* hooks);
+                         TrainHooks* hooks, std::vector<Transition>* record = nullptr);
 
 // Trains until convergence or max_episodes (or until *stop becomes true). Episode k draws from
 // Rng(DeriveSeed(seed, k)), so the result depends on the seed alone.

@@ -1,0 +1,88 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <wallfollow/evaluate.hpp>
+#include <wallfollow/map.hpp>
+#include <wallfollow/spaces.hpp>
+#include <wallfollow/sweep.hpp>
+#include <wallfollow/trainer.hpp>
+
+namespace wallfollow {
+
+// Visit counts of the robot's centre over a map, accumulated during training.
+class VisitGrid {
+ public:
+  // A grid over `map`'s bounds with about `target_cells` cells along the longer side.
+  explicit VisitGrid(const Map& map, int target_cells = 200);
+
+  void Add(double x, double y) {
+    const auto i = static_cast<int>((x - origin_.x) * inv_cell_);
+    const auto j = static_cast<int>((y - origin_.y) * inv_cell_);
+    if (i >= 0 && j >= 0 && i < cols_ && j < rows_) ++counts_[static_cast<size_t>(j) * cols_ + i];
+  }
+
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  double cell() const { return 1.0 / inv_cell_; }  // meters
+  Vec2 origin() const { return origin_; }
+  std::uint32_t at(int i, int j) const { return counts_[static_cast<size_t>(j) * cols_ + i]; }
+
+ private:
+  Vec2 origin_;
+  double inv_cell_ = 1;  // 1/meters
+  int cols_ = 1, rows_ = 1;
+  std::vector<std::uint32_t> counts_;
+};
+
+// The greedy action of every state at one moment of training; -1 marks a state not yet visited.
+struct QSnapshot {
+  int episode = 0;
+  std::array<int, kNumStates> greedy{};
+};
+
+// Records what the figures need while training runs: the visit grid and Q-table snapshots every
+// `snapshot_every` episodes (and the last one).
+class FigureRecorder : public TrainHooks {
+ public:
+  FigureRecorder(const Map& map, int snapshot_every = 10);
+  void OnStep(const Pose& pose, int state) override {
+    grid_.Add(pose.x, pose.y);
+    visited_[state] = true;
+  }
+  void OnEpisode(const EpisodeRecord& record, const QTable& q) override;
+  // Takes the final snapshot if the last episode was not one.
+  void Finish(int last_episode, const QTable& q);
+
+  const VisitGrid& grid() const { return grid_; }
+  const std::vector<QSnapshot>& snapshots() const { return snapshots_; }
+
+ private:
+  QSnapshot Snapshot(int episode, const QTable& q) const;
+  VisitGrid grid_;
+  int every_;
+  std::array<bool, kNumStates> visited_{};
+  std::vector<QSnapshot> snapshots_;
+};
+
+// Each writer renders off-screen (OSMesa) and writes a PNG atomically. They throw
+// std::runtime_error if rendering is impossible (no OSMesa context); callers warn and go on.
+
+// Fig. 4: return per episode, its moving average, the threshold and the converged episode.
+void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>& episodes,
+                       double threshold, int converged_episode);
+// Fig. 5: the greedy action of each state (rows) at each snapshot (columns).
+void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnapshot>& snapshots,
+                                const ActionSet& actions);
+// Fig. 6: the walls and the visit density (log colour scale, with a colour bar).
+void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid);
+// Fig. 7: a course's walls, start pose, goal circle and the trajectory coloured by time.
+void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
+                           const TaskResult& result);
+// A sweep's mean return per episode with its 95 % confidence band.
+void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& curve,
+                      double threshold);
+
+}  // namespace wallfollow
