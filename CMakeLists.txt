@@ -56,11 +56,13 @@ add_library(wallfollow
 )
 add_library(wallfollow::wallfollow ALIAS wallfollow)
 target_compile_features(wallfollow PUBLIC cxx_std_20)
+# OSMesa is loaded with dlopen at run time (src/render/osmesa_canvas.cpp); only its headers are
+# needed here.
 target_include_directories(wallfollow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                      PRIVATE ${STB_INCLUDE_DIR})
+                                      PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(wallfollow
   PUBLIC box2d::box2d Eigen3::Eigen Threads::Threads
-  PRIVATE wallfollow_warnings yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OSMESA)
+  PRIVATE wallfollow_warnings yaml-cpp nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(wallfollow PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
 # Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
 set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)

@@ -9,6 +9,7 @@
 #include <thread>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
+#include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/reference_caster.hpp>
@@ -149,8 +150,10 @@ class StepBudget : public wf::TrainHooks {
 };
 
 // Full training steps per second of `threads` independent learners, `steps` steps in all.
+// With `figures`, each learner also records what the training figures need (visit grid, Q
+// snapshots), as wallfollow-train does by default.
 double TrainingThroughput(const wf::WallIndex& index, const wf::Config& config, int threads,
-                          std::int64_t steps, std::uint64_t seed_base) {
+                          std::int64_t steps, std::uint64_t seed_base, bool figures = false) {
   std::vector<std::int64_t> done(threads, 0);
   const auto t0 = Clock::now();
   std::vector<std::thread> pool;
@@ -163,7 +166,11 @@ double TrainingThroughput(const wf::WallIndex& index, const wf::Config& config, 
         c.seed = seed_base + run * threads + t;
         std::atomic<bool> stop{false};
         StepBudget budget(share - done[t], stop);
-        done[t] += wf::Train(env, c, wf::QTable{}, &budget, &stop).total_steps;
+        wf::FigureRecorder recorder(index.map());
+        wf::HookList hooks;
+        hooks.Add(&budget);
+        if (figures) hooks.Add(&recorder);
+        done[t] += wf::Train(env, c, wf::QTable{}, &hooks, &stop).total_steps;
       }
     });
   }
@@ -247,6 +254,15 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, int repeats,
   if (sink == 12345.0f) out["sink"] = sink;  // keeps the timed scans from being optimised away
 
   if (s.name == "largemaze") {
+    // Interleaved with and without figure recording, so drift in machine speed hits both.
+    std::vector<double> plain, recorded;
+    for (int r = 0; r < repeats; ++r) {
+      plain.push_back(TrainingThroughput(index, config, 1, steps, 1000 * r + 1, false));
+      recorded.push_back(TrainingThroughput(index, config, 1, steps, 1000 * r + 1, true));
+    }
+    out["env_steps_per_s_1thread_no_figures"] = Median(plain);
+    out["env_steps_per_s_1thread_figures"] = Median(recorded);
+    out["figures_overhead_pct"] = 100.0 * (1.0 - Median(recorded) / Median(plain));
     std::vector<double> walls;
     int episodes = 0;
     for (int r = 0; r < repeats; ++r) {

@@ -4,6 +4,7 @@
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/sweep.hpp>
@@ -30,30 +31,26 @@ Options:
   --set KEY=VALUE    override one configuration field (repeatable)
   --seed N           seeds the range noise, if enabled [0]
   --json F           write the results as JSON to F
+  --out DIR          write eval_<task>.png (walls, start, goal, trajectory) into DIR
   --help, --version
 Exit status: 0 when it ran (whatever the outcome), 2 bad input.
 )";
 
 int Run(int argc, char** argv) {
-  std::string qtable_path, map_path, task_name, config_path, json_path;
+  std::string qtable_path, map_path, task_name, config_path, json_path, out_dir;
   std::string start_text, goal_text;
   double time_limit = 60.0;
   bool time_limit_given = false;
   long long seed = 0;
   std::vector<std::string> sets;
-  const option options[] = {{"qtable", required_argument, nullptr, 'q'},
-                            {"map", required_argument, nullptr, 'm'},
-                            {"task", required_argument, nullptr, 't'},
-                            {"start", required_argument, nullptr, 'a'},
-                            {"goal", required_argument, nullptr, 'g'},
-                            {"time-limit", required_argument, nullptr, 'l'},
-                            {"config", required_argument, nullptr, 'c'},
-                            {"set", required_argument, nullptr, 'S'},
-                            {"seed", required_argument, nullptr, 's'},
-                            {"json", required_argument, nullptr, 'j'},
-                            {"help", no_argument, nullptr, 'h'},
-                            {"version", no_argument, nullptr, 'V'},
-                            {nullptr, 0, nullptr, 0}};
+  const option options[] = {
+      {"qtable", required_argument, nullptr, 'q'}, {"map", required_argument, nullptr, 'm'},
+      {"task", required_argument, nullptr, 't'},   {"start", required_argument, nullptr, 'a'},
+      {"goal", required_argument, nullptr, 'g'},   {"time-limit", required_argument, nullptr, 'l'},
+      {"config", required_argument, nullptr, 'c'}, {"set", required_argument, nullptr, 'S'},
+      {"seed", required_argument, nullptr, 's'},   {"json", required_argument, nullptr, 'j'},
+      {"out", required_argument, nullptr, 'o'},    {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},      {nullptr, 0, nullptr, 0}};
   opterr = 0;
   int opt;
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
@@ -92,6 +89,9 @@ int Run(int argc, char** argv) {
         break;
       case 'j':
         json_path = optarg;
+        break;
+      case 'o':
+        out_dir = optarg;
         break;
       case 'h':
         std::fputs(kUsage, stdout);
@@ -174,6 +174,23 @@ int Run(int argc, char** argv) {
   }
   std::printf("passed %d/%zu\n", passed, results.size());
   if (!json_path.empty()) wf::WriteFileAtomic(json_path, wf::EvalJson(results));
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec) throw wf::InputError(out_dir, "a folder that can be created (" + ec.message() + ")");
+    for (size_t k = 0; k < results.size(); ++k) {
+      const std::string path =
+          (std::filesystem::path(out_dir) / ("eval_" + tasks[k].name + ".png")).string();
+      try {
+        wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]);
+      } catch (const wf::InputError&) {
+        throw;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),
+                     e.what());
+      }
+    }
+  }
   return 0;
 }
 

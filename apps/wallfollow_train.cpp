@@ -2,13 +2,16 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/sweep.hpp>
@@ -51,6 +54,7 @@ Options:
   --merge               combine the shard folders given as arguments into --out
   --eval                evaluate each learner's greedy policy on the shipped courses
   --eval-maps F,F,...   maps to evaluate on instead of the shipped courses (implies --eval)
+  --no-figures          skip the PNG figures (reward, Q-table evolution, heatmap; curve for sweeps)
   --quiet               no progress on stderr
   --list-keys           print every configuration key with its units
   --help, --version
@@ -75,6 +79,15 @@ class Progress : public wf::TrainHooks {
   Clock::time_point last_{};
 };
 
+// Renders figures; a renderer failure is a warning, never a lost training result.
+void TryFigure(const char* what, const std::function<void()>& draw) {
+  try {
+    draw();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wallfollow-train: warning: %s not written (%s)\n", what, e.what());
+  }
+}
+
 // Maps to evaluate on, loaded once and shared read-only by every run.
 struct EvalSet {
   std::vector<std::unique_ptr<wf::Map>> maps;
@@ -97,7 +110,7 @@ struct Options {
   std::string map_path = "maps/largemaze.yaml", config_path, out_dir = "results/train", init_path;
   std::vector<std::string> sets, grid, positional;
   std::string spawn, eval_maps;
-  bool quiet = false, eval = false, merge = false;
+  bool quiet = false, eval = false, merge = false, figures = true;
   long long seed = -1, max_episodes = -1, runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
@@ -110,6 +123,25 @@ wf::TrainResult TrainOne(const wf::WallIndex& index, const wf::Config& config, l
   }
   return wf::TrainBatched(index, config.env, config.train, static_cast<int>(batch), threads,
                           initial, hooks, &g_stop);
+}
+
+// curve.png for a sweep of one combination; curve-<k>.png per combination of a grid.
+void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>& records,
+                       double threshold) {
+  int combos = 0;
+  for (const auto& r : records) combos = std::max(combos, r.combo + 1);
+  for (int k = 0; k < combos; ++k) {
+    std::vector<const wf::RunRecord*> group;
+    for (const auto& r : records) {
+      if (r.combo == k) group.push_back(&r);
+    }
+    if (group.empty()) continue;
+    const std::string name = combos == 1 ? "curve.png" : "curve-" + std::to_string(k) + ".png";
+    TryFigure(name.c_str(), [&] {
+      wf::WriteCurveFigure((std::filesystem::path(dir) / name).string(), wf::LearningCurve(group),
+                           threshold);
+    });
+  }
 }
 
 int Merge(const Options& o) {
@@ -139,6 +171,7 @@ int Merge(const Options& o) {
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) throw wf::InputError(o.out_dir, "a folder that can be created (" + ec.message() + ")");
   wf::WriteSweepSummaries(o.out_dir, records, 0.0, 0);
+  if (o.figures) WriteCurveFigures(o.out_dir, records, wf::TrainConfig{}.return_threshold);
   std::printf("merged %zu runs from %zu folders; wrote %s/\n", records.size(), o.positional.size(),
               o.out_dir.c_str());
   return 0;
@@ -163,6 +196,7 @@ int Run(int argc, char** argv) {
                             {"eval", no_argument, nullptr, 'E'},
                             {"eval-maps", required_argument, nullptr, 'L'},
                             {"quiet", no_argument, nullptr, 'q'},
+                            {"no-figures", no_argument, nullptr, 'F'},
                             {"list-keys", no_argument, nullptr, 'k'},
                             {"help", no_argument, nullptr, 'h'},
                             {"version", no_argument, nullptr, 'V'},
@@ -225,6 +259,9 @@ int Run(int argc, char** argv) {
       case 'L':
         o.eval_maps = optarg;
         o.eval = true;
+        break;
+      case 'F':
+        o.figures = false;
         break;
       case 'q':
         o.quiet = true;
@@ -304,12 +341,31 @@ int Run(int argc, char** argv) {
 
   if (!sweep) {
     Progress progress;
+    wf::FigureRecorder recorder(map);
+    wf::HookList hooks;
+    if (show) hooks.Add(&progress);
+    if (o.figures) hooks.Add(&recorder);
     const wf::TrainResult result =
-        TrainOne(index, config, o.batch, o.threads, initial, show ? &progress : nullptr);
+        TrainOne(index, config, o.batch, o.threads, initial, hooks.empty() ? nullptr : &hooks);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     if (show) std::fputc('\n', stderr);
     const auto eval = o.eval ? eval_set.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
     wf::WriteRunFolder(o.out_dir, config, map, result, wall, eval, nullptr);
+    if (o.figures && !result.episodes.empty()) {
+      const std::filesystem::path out(o.out_dir);
+      recorder.Finish(result.episodes.back().episode, result.q);
+      TryFigure("reward.png", [&] {
+        wf::WriteRewardFigure((out / "reward.png").string(), result.episodes,
+                              config.train.return_threshold, result.converged_episode);
+      });
+      TryFigure("qtable_evolution.png", [&] {
+        wf::WriteQTableEvolutionFigure((out / "qtable_evolution.png").string(),
+                                       recorder.snapshots(), config.env.actions);
+      });
+      TryFigure("heatmap.png", [&] {
+        wf::WriteHeatmapFigure((out / "heatmap.png").string(), map, recorder.grid());
+      });
+    }
     int passed = 0;
     for (const auto& t : eval) passed += t.success ? 1 : 0;
     std::printf("%s after %zu episodes (%lld steps, %.3f s, %.0f steps/s)",
@@ -353,7 +409,10 @@ int Run(int argc, char** argv) {
   for (auto& s : slots) {
     if (s) records.push_back(std::move(*s));
   }
-  if (!records.empty()) wf::WriteSweepSummaries(o.out_dir, records, wall, o.threads);
+  if (!records.empty()) {
+    wf::WriteSweepSummaries(o.out_dir, records, wall, o.threads);
+    if (o.figures) WriteCurveFigures(o.out_dir, records, config.train.return_threshold);
+  }
   int converged = 0;
   std::int64_t steps = 0;
   for (const auto& r : records) {

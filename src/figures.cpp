@@ -21,6 +21,7 @@ constexpr Rgb kGrid{225, 225, 225};
 constexpr Rgb kWall{60, 60, 60};
 constexpr float kFont = 2.0f;       // text scale: 14-pixel glyphs
 constexpr float kSmallFont = 1.5f;  // tick labels
+constexpr double kVisitCell = 0.1;  // meters, the finest heatmap cell
 
 Rgb Lerp(Rgb a, Rgb b, double t) {
   auto mix = [&](std::uint8_t x, std::uint8_t y) {
@@ -152,7 +153,8 @@ Rgb ActionColor(int action) {
 VisitGrid::VisitGrid(const Map& map, int target_cells) {
   const double w = std::max(map.upper.x - map.lower.x, 1e-3);
   const double h = std::max(map.upper.y - map.lower.y, 1e-3);
-  const double cell = std::max(w, h) / std::max(target_cells, 1);
+  // About the robot's size, but no more than target_cells along the longer side.
+  const double cell = std::max(kVisitCell, std::max(w, h) / std::max(target_cells, 1));
   inv_cell_ = 1.0 / cell;
   origin_ = map.lower;
   cols_ = std::max(1, static_cast<int>(std::ceil(w / cell)));
@@ -217,8 +219,9 @@ void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>
     c->Text(ax.X(converged_episode) - 200, ax.top + 8,
             "converged at " + std::to_string(converged_episode), kSmallFont, {44, 120, 44});
   }
-  // Legend.
+  // Legend, on a white box.
   const float lx = ax.left + 14, ly = ax.bottom - 70;
+  c->Rect(lx - 6, ly - 12, lx + 300, ly + 52, kWhite);
   c->Lines({{lx, ly}, {lx + 30, ly}}, 1.0f, {158, 202, 225});
   c->Text(lx + 38, ly - 5, "return", kSmallFont, kAxis);
   c->Lines({{lx, ly + 20}, {lx + 30, ly + 20}}, 2.5f, {8, 81, 156});
@@ -265,7 +268,9 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
         c->Rect(x, y, x + cell_w - 1, y + kRow - 1, ActionColor(a));
       }
     }
-    if (k % std::max<size_t>(1, cols.size() / 8) == 0 || k + 1 == cols.size()) {
+    const size_t every = std::max<size_t>(1, cols.size() / 8);
+    const bool last = k + 1 == cols.size();
+    if ((k % every == 0 && k + every / 2 + 1 < cols.size()) || last) {
       const std::string e = std::to_string(cols[k].episode);
       c->Text(x, kTop + kNumStates * kRow + 6, e, 1.3f, kAxis);
     }
@@ -327,23 +332,14 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
     c->Text(bx + 34, y - 5, Format(t), kSmallFont, kAxis);
   }
   c->Text(bx - 10, by0 - 24, "visits", kSmallFont, kAxis);
-  const std::string scale_label = Format(grid.cell() * 100) + " cm cells";
+  char scale_label[48];
+  std::snprintf(scale_label, sizeof scale_label, "%.1f cm cells", grid.cell() * 100);
   c->Text(40, 60 + kPlot + 12, scale_label, kSmallFont, kAxis);
   Save(*c, path);
 }
 
-void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
-                           const TaskResult& result) {
-  constexpr int kPlot = 600;
-  auto c = render::MakeCanvas(kPlot + 200, kPlot + 100);
-  c->Clear(kWhite);
-  const std::string title = task.name + ": " +
-                            (result.success    ? "reached the goal"
-                             : result.collided ? "collided"
-                                               : "timed out") +
-                            " in " + Format(result.sim_time_s) + " s";
-  c->Text((kPlot + 200) / 2.0f - render::TextWidth(title, kFont) / 2, 14, title, kFont, kBlack);
-  // View: the walls near the path, the start and the goal, with a margin.
+PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& result) {
+  // The walls near the path, the start and the goal, with a margin.
   Vec2 lo{task.goal.center.x - task.goal.radius, task.goal.center.y - task.goal.radius};
   Vec2 hi{task.goal.center.x + task.goal.radius, task.goal.center.y + task.goal.radius};
   auto grow = [&](double x, double y) {
@@ -352,11 +348,38 @@ void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& 
   };
   for (const Pose& p : result.trajectory) grow(p.x, p.y);
   grow(task.start.x, task.start.y);
+  (void)map;  // the view follows the robot, not the whole map
   lo = {lo.x - 1.0, lo.y - 1.0};
   hi = {hi.x + 1.0, hi.y + 1.0};
-  lo = {std::max(lo.x, map.lower.x - 0.5), std::max(lo.y, map.lower.y - 0.5)};
-  hi = {std::min(hi.x, map.upper.x + 0.5), std::min(hi.y, map.upper.y + 0.5)};
+  constexpr int kPlot = 600;
   const WorldView v(lo, hi, 30, 60, kPlot, kPlot);
+  PixelFrame f;
+  f.width = kPlot + 200;
+  f.height = kPlot + 100;
+  f.scale = v.scale;
+  f.ox = v.ox;
+  f.oy = v.oy;
+  f.lower = v.lower;
+  return f;
+}
+
+void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
+                           const TaskResult& result) {
+  const PixelFrame frame = TrajectoryFrame(map, task, result);
+  constexpr int kPlot = 600;
+  auto c = render::MakeCanvas(frame.width, frame.height);
+  c->Clear(kWhite);
+  const std::string title = task.name + ": " +
+                            (result.success    ? "reached the goal"
+                             : result.collided ? "collided"
+                                               : "timed out") +
+                            " in " + Format(result.sim_time_s) + " s";
+  c->Text(frame.width / 2.0f - render::TextWidth(title, kFont) / 2, 14, title, kFont, kBlack);
+  WorldView v({0, 0}, {1, 1}, 0, 0, 1, 1);
+  v.scale = frame.scale;
+  v.ox = static_cast<float>(frame.ox);
+  v.oy = static_cast<float>(frame.oy);
+  v.lower = frame.lower;
   DrawWalls(*c, map, v, kWall);
   // Goal circle.
   std::vector<Point> ring;
@@ -441,6 +464,7 @@ void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& cu
   c->Lines(mean, 2.5f, {8, 81, 156});
   c->Lines({{ax.left, ax.Y(threshold)}, {ax.right, ax.Y(threshold)}}, 1.5f, {214, 39, 40});
   const float lx = ax.left + 14, ly = ax.bottom - 70;
+  c->Rect(lx - 6, ly - 12, lx + 360, ly + 52, kWhite);
   c->Lines({{lx, ly}, {lx + 30, ly}}, 2.5f, {8, 81, 156});
   c->Text(lx + 38, ly - 5, "mean", kSmallFont, kAxis);
   c->Rect(lx, ly + 14, lx + 30, ly + 26, {158, 202, 225});

@@ -6,6 +6,7 @@ set(WALLFOLLOW_UNIT_TESTS
   config
   e2e
   env
+  figures
   learner
   lidar
   map_loader
@@ -25,7 +26,8 @@ endforeach()
 # Command-line smoke tests: each case of cli_test.sh is one ctest test.
 set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_set_key
     malformed_map start_in_wall bad_qtable no_partial_output ros_map eval_custom_task
-    sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt)
+    sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt figures
+    figures_without_osmesa)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>

@@ -144,6 +144,24 @@ case $case_name in
     [ "$(($(wc -l <"$tmp/i/runs.csv") - 1))" -eq "$finished" ] || fail "runs.csv does not cover the finished runs"
     [ -z "$(find "$tmp/i" -name '*.tmp.*')" ] || fail "half-written files left"
     for d in "$tmp"/i/run-*; do [ -f "$d/run.json" ] || fail "unfinished run folder $d"; done ;;
+  figures)
+    env -u DISPLAY "$train" --out "$tmp/f" --quiet >/dev/null 2>"$tmp/err" || fail "train: $(cat "$tmp/err")"
+    for f in reward.png qtable_evolution.png heatmap.png; do
+      [ "$(head -c 8 "$tmp/f/$f" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || fail "$f is not a PNG"
+    done
+    [ ! -s "$tmp/err" ] || fail "warnings: $(cat "$tmp/err")"
+    expect_exit 0 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/e"
+    [ -s "$tmp/e/eval_u_turn.png" ] || fail "eval figure"
+    expect_exit 0 "$train" --runs 3 --out "$tmp/s" --quiet
+    [ -s "$tmp/s/curve.png" ] && [ ! -e "$tmp/s/run-000/heatmap.png" ] || fail "sweep figures"
+    expect_exit 0 "$train" --no-figures --out "$tmp/n" --quiet
+    [ ! -e "$tmp/n/reward.png" ] || fail "--no-figures wrote figures" ;;
+  figures_without_osmesa)
+    # A renderer failure is one warning per figure; the training results still land.
+    WALLFOLLOW_OSMESA=libnonexistent-osmesa.so expect_exit 0 "$train" --out "$tmp/f" --quiet
+    grep -q "warning: reward.png not written (cannot load libOSMesa" "$tmp/err" || fail "no warning: $(cat "$tmp/err")"
+    [ -s "$tmp/f/qtable.npy" ] && [ -s "$tmp/f/summary.json" ] || fail "results missing"
+    [ ! -e "$tmp/f/reward.png" ] || fail "a figure was written" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

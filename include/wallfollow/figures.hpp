@@ -67,6 +67,24 @@ class FigureRecorder : public TrainHooks {
   std::vector<QSnapshot> snapshots_;
 };
 
+// Calls every hook in order (e.g. progress and figures together).
+class HookList : public TrainHooks {
+ public:
+  void Add(TrainHooks* hook) {
+    if (hook != nullptr) hooks_.push_back(hook);
+  }
+  bool empty() const { return hooks_.empty(); }
+  void OnStep(const Pose& pose, int state) override {
+    for (TrainHooks* h : hooks_) h->OnStep(pose, state);
+  }
+  void OnEpisode(const EpisodeRecord& record, const QTable& q) override {
+    for (TrainHooks* h : hooks_) h->OnEpisode(record, q);
+  }
+
+ private:
+  std::vector<TrainHooks*> hooks_;  // non-owning
+};
+
 // Each writer renders off-screen (OSMesa) and writes a PNG atomically. They throw
 // std::runtime_error if rendering is impossible (no OSMesa context); callers warn and go on.
 
@@ -78,6 +96,18 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
                                 const ActionSet& actions);
 // Fig. 6: the walls and the visit density (log colour scale, with a colour bar).
 void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid);
+// Where a trajectory figure puts world points: pixel = (ox + (x - lower.x) * scale,
+// oy - (y - lower.y) * scale), in an image of width x height pixels (row 0 at the top).
+struct PixelFrame {
+  int width = 0, height = 0;  // pixels
+  double scale = 1;           // pixels per meter
+  double ox = 0, oy = 0;      // pixels
+  Vec2 lower;                 // meters
+  double PixelX(double x) const { return ox + (x - lower.x) * scale; }
+  double PixelY(double y) const { return oy - (y - lower.y) * scale; }
+};
+PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& result);
+
 // Fig. 7: a course's walls, start pose, goal circle and the trajectory coloured by time.
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
                            const TaskResult& result);
