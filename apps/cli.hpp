@@ -62,4 +62,29 @@ inline std::string ResolveMapPath(const std::string& path) {
   return path;
 }
 
+// Handles what every program's option loop shares: --help (opt 'h') and --version (opt 'V')
+// print and return; anything else getopt_long rejected throws an InputError naming the option.
+inline void CommonOption(int opt, const char* program, const char* usage, char** argv) {
+  if (opt == 'h') {
+    std::fputs(usage, stdout);
+  } else if (opt == 'V') {
+    std::printf("%s %s\n", program, WALLFOLLOW_VERSION);
+  } else {
+    throw InputError(RejectedOption(argv, optind), "unknown option or missing value (see --help)");
+  }
+}
+
+// Runs a program's body: bad input is one line on stderr and exit 2, anything else exit 1.
+inline int Main(const char* program, int (*run)(int, char**), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
+    return 1;
+  }
+}
+
 }  // namespace wallfollow::cli

@@ -316,15 +316,9 @@ int Run(int argc, char** argv) {
       case 'j':
         json_path = optarg;
         break;
-      case 'h':
-        std::fputs(kUsage, stdout);
-        return 0;
-      case 'V':
-        std::printf("wallfollow-bench %s\n", WALLFOLLOW_VERSION);
-        return 0;
       default:
-        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
-                             "unknown option or missing value (see --help)");
+        wf::cli::CommonOption(opt, "wallfollow-bench", kUsage, argv);
+        return 0;
     }
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
@@ -375,14 +369,4 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const wf::InputError& e) {
-    std::fprintf(stderr, "wallfollow-bench: %s\n", e.what());
-    return wf::cli::kExitInputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wallfollow-bench: internal error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return wf::cli::Main("wallfollow-bench", Run, argc, argv); }

@@ -93,15 +93,9 @@ int Run(int argc, char** argv) {
       case 'o':
         out_dir = optarg;
         break;
-      case 'h':
-        std::fputs(kUsage, stdout);
-        return 0;
-      case 'V':
-        std::printf("wallfollow-eval %s\n", WALLFOLLOW_VERSION);
-        return 0;
       default:
-        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
-                             "unknown option or missing value (see --help)");
+        wf::cli::CommonOption(opt, "wallfollow-eval", kUsage, argv);
+        return 0;
     }
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
@@ -196,14 +190,4 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const wf::InputError& e) {
-    std::fprintf(stderr, "wallfollow-eval: %s\n", e.what());
-    return wf::cli::kExitInputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wallfollow-eval: internal error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return wf::cli::Main("wallfollow-eval", Run, argc, argv); }

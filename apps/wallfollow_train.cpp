@@ -270,15 +270,9 @@ int Run(int argc, char** argv) {
         for (const auto& f : wf::ConfigFields())
           std::printf("%-32s %s\n", f.key.c_str(), f.units.c_str());
         return 0;
-      case 'h':
-        std::fputs(kUsage, stdout);
-        return 0;
-      case 'V':
-        std::printf("wallfollow-train %s\n", WALLFOLLOW_VERSION);
-        return 0;
       default:
-        throw wf::InputError(wf::cli::RejectedOption(argv, optind),
-                             "unknown option or missing value (see --help)");
+        wf::cli::CommonOption(opt, "wallfollow-train", kUsage, argv);
+        return 0;
     }
   }
   for (int k = optind; k < argc; ++k) o.positional.emplace_back(argv[k]);
@@ -429,14 +423,4 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const wf::InputError& e) {
-    std::fprintf(stderr, "wallfollow-train: %s\n", e.what());
-    return wf::cli::kExitInputError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wallfollow-train: internal error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return wf::cli::Main("wallfollow-train", Run, argc, argv); }

@@ -331,6 +331,7 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
     c->Lines({{bx + 24, y}, {bx + 30, y}}, 1, kAxis);
     c->Text(bx + 34, y - 5, Format(t), kSmallFont, kAxis);
   }
+  c->Text(bx + 34, by0 - 5, Format(most) + " (max)", kSmallFont, kAxis);
   c->Text(bx - 10, by0 - 24, "visits", kSmallFont, kAxis);
   char scale_label[48];
   std::snprintf(scale_label, sizeof scale_label, "%.1f cm cells", grid.cell() * 100);
