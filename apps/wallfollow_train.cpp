@@ -147,6 +147,7 @@ void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>&
 int Merge(const Options& o) {
   if (o.positional.empty()) throw wf::InputError("--merge", "at least one shard folder");
   std::vector<wf::RunRecord> records;
+  std::string first_run;
   for (const auto& dir : o.positional) {
     if (!std::filesystem::is_directory(dir)) throw wf::InputError(dir, "a shard folder");
     std::vector<std::string> runs;
@@ -156,7 +157,10 @@ int Merge(const Options& o) {
         runs.push_back(e.path().string());
       }
     }
-    for (const auto& r : runs) records.push_back(wf::ReadRunRecord(r));
+    for (const auto& r : runs) {
+      records.push_back(wf::ReadRunRecord(r));
+      if (first_run.empty()) first_run = r;
+    }
   }
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
@@ -171,7 +175,12 @@ int Merge(const Options& o) {
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) throw wf::InputError(o.out_dir, "a folder that can be created (" + ec.message() + ")");
   wf::WriteSweepSummaries(o.out_dir, records, 0.0, 0);
-  if (o.figures) WriteCurveFigures(o.out_dir, records, wf::TrainConfig{}.return_threshold);
+  if (o.figures) {
+    // The threshold line comes from the runs' own configuration.
+    wf::Config first;
+    wf::LoadConfigFile(first, (std::filesystem::path(first_run) / "config.yaml").string());
+    WriteCurveFigures(o.out_dir, records, first.train.return_threshold);
+  }
   std::printf("merged %zu runs from %zu folders; wrote %s/\n", records.size(), o.positional.size(),
               o.out_dir.c_str());
   return 0;

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -25,6 +26,7 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
     sin_.push_back(static_cast<float>(std::sin(a)));
   }
   stamp_.assign(index.edges().size() + index.map().circles.size(), 0);
+  open_.assign((config.num_beams + 63) / 64, 0);
 }
 
 namespace {
@@ -136,6 +138,17 @@ void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) 
   });
 }
 
+bool Lidar::AnyOpen(int b, int e) const {
+  // Bits [b, e) of open_, a word at a time.
+  for (int w = b >> 6; w <= (e - 1) >> 6; ++w) {
+    std::uint64_t bits = open_[w];
+    if (w == b >> 6) bits &= ~std::uint64_t{0} << (b & 63);
+    if (w == (e - 1) >> 6 && (e & 63) != 0) bits &= (std::uint64_t{1} << (e & 63)) - 1;
+    if (bits != 0) return true;
+  }
+  return false;
+}
+
 void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   assert(static_cast<int>(out.size()) >= config_.num_beams);
   const int n = config_.num_beams;
@@ -174,8 +187,13 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
     const double size = index_.cell_size();
     const Vec2 origin = index_.origin();
     const double half_diagonal = size * std::numbers::sqrt2 / 2;
+    // open_ has a bit per beam whose current range exceeds the nearest distance of the ring
+    // being cast. Ranges only shrink and that distance only grows, so bits only clear, and each
+    // ring's update touches only the beams still open.
+    const size_t words = open_.size();
+    std::fill(open_.begin(), open_.end(), ~std::uint64_t{0});
+    if (n % 64 != 0) open_[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
     for (int k = 0; k <= max_ring; ++k) {
-      const auto near = static_cast<float>(std::max(k - 1, 0) * size);
       const auto visit = [&](int x, int y) {
         if (k >= 2) {
           const double dx = origin.x + (x + 0.5) * size - p.x;
@@ -184,9 +202,8 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
           const double half_width = ratio * (1.0 + 0.2 * ratio * ratio);      // >= asin(ratio)
           const double mid = FastAtan2(-s * dx + c * dy, c * dx + s * dy);
           bool open = false;
-          ForBeamRanges(mid - half_width, mid + half_width, [&](int b, int e) {
-            for (int i = b; i < e && !open; ++i) open = r[i] > near;
-          });
+          ForBeamRanges(mid - half_width, mid + half_width,
+                        [&](int b, int e) { open = open || AnyOpen(b, e); });
           if (!open) return;
         }
         cast_cell(x, y);
@@ -203,9 +220,15 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       const double reach = k * size;
       if (reach >= config_.range_max) break;
       const auto reach_f = static_cast<float>(reach);
-      int open = 0;
-      for (int i = 0; i < n; ++i) open += r[i] > reach_f ? 1 : 0;
-      if (open == 0) break;
+      std::uint64_t any = 0;
+      for (size_t w = 0; w < words; ++w) {
+        for (std::uint64_t bits = open_[w]; bits != 0; bits &= bits - 1) {
+          const int i = static_cast<int>(w * 64) + std::countr_zero(bits);
+          if (r[i] <= reach_f) open_[w] &= ~(std::uint64_t{1} << (i & 63));
+        }
+        any |= open_[w];
+      }
+      if (any == 0) break;
     }
   }
   for (int i = 0; i < n; ++i) {

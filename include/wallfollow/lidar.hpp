@@ -49,9 +49,13 @@ class Lidar {
   const WallIndex& index_;
   LidarConfig config_;
   double inv_increment_ = 0;
-  double period_ = 0;                 // beams per full turn (2 pi / angle_increment)
-  std::vector<float> cos_, sin_;      // beam directions, robot frame
+  double period_ = 0;             // beams per full turn (2 pi / angle_increment)
+  std::vector<float> cos_, sin_;  // beam directions, robot frame
+  // Whether any beam in [b, e) is still open (see Scan).
+  bool AnyOpen(int b, int e) const;
+
   std::vector<std::uint32_t> stamp_;  // per edge and circle: last scan that cast it
+  std::vector<std::uint64_t> open_;   // per beam: not yet known to be hit nearer than the ring
   std::uint32_t scan_id_ = 0;
 };
 
