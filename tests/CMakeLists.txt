@@ -2,7 +2,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(WALLFOLLOW_UNIT_TESTS
-  alloc
   config
   e2e
   env
@@ -16,11 +15,18 @@ set(WALLFOLLOW_UNIT_TESTS
   sweep
   trainer
 )
+# Mesa keeps a few one-time allocations of libOSMesa (never unloaded) alive at exit.
+set(WALLFOLLOW_TEST_ENV
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# The allocation test replaces malloc, which the sanitizers also do.
+if(NOT WALLFOLLOW_SANITIZE)
+  list(APPEND WALLFOLLOW_UNIT_TESTS alloc)
+endif()
 foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE wallfollow wallfollow_warnings GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE WALLFOLLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 endforeach()
 
 # Command-line smoke tests: each case of cli_test.sh is one ctest test.
@@ -32,6 +38,7 @@ foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>
                    ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 endforeach()
 
 # The benchmark must keep running: a tiny smoke run, no thresholds.

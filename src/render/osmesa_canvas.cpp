@@ -128,7 +128,10 @@ class OsMesaCanvas : public Canvas {
     gl_.Enable(GL_BLEND);
     gl_.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   }
-  ~OsMesaCanvas() override { gl_.DestroyContext(context_); }
+  ~OsMesaCanvas() override {
+    gl_.MakeCurrent(nullptr, nullptr, 0, 0, 0);
+    gl_.DestroyContext(context_);
+  }
 
   int width() const override { return width_; }
   int height() const override { return height_; }
