@@ -18,9 +18,12 @@ set(WALLFOLLOW_UNIT_TESTS
 # Mesa keeps a few one-time allocations of libOSMesa (never unloaded) alive at exit.
 set(WALLFOLLOW_TEST_ENV
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-# The allocation test replaces malloc, which the sanitizers also do.
+# The allocation test replaces malloc, which the sanitizers also do. Under the sanitizers, llvmpipe
+# renders on the calling thread: LeakSanitizer's tracer can crash stopping its worker threads.
 if(NOT WALLFOLLOW_SANITIZE)
   list(APPEND WALLFOLLOW_UNIT_TESTS alloc)
+else()
+  list(APPEND WALLFOLLOW_TEST_ENV "LP_NUM_THREADS=0")
 endif()
 foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
