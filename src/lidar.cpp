@@ -75,12 +75,12 @@ namespace {
                                                           const float* __restrict sn,
                                                           float* __restrict out, int b, int e,
                                                           float ax, float ay, float ex, float ey,
-                                                          float cross, float rmin) {
+                                                          float cross, float rmin, float rmax) {
   for (int i = b; i < e; ++i) {
     const float denom = cs[i] * ey - sn[i] * ex;
     const float u = ax * sn[i] - ay * cs[i];  // the hit's edge parameter times denom
     const float t = cross / denom;
-    const bool hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin);
+    const bool hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
     out[i] = std::min(out[i], hit ? t : kNoReturn);
   }
 }
@@ -90,12 +90,12 @@ namespace {
                                                             const float* __restrict sn,
                                                             float* __restrict out, int b, int e,
                                                             float cx, float cy, float d2_minus_r2,
-                                                            float rmin) {
+                                                            float rmin, float rmax) {
   for (int i = b; i < e; ++i) {
     const float proj = cs[i] * cx + sn[i] * cy;
     const float disc = proj * proj - d2_minus_r2;
     const float t = proj - std::sqrt(std::max(disc, 0.0f));
-    const bool hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin);
+    const bool hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
     out[i] = std::min(out[i], hit ? t : kNoReturn);
   }
 }
@@ -115,9 +115,11 @@ void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, float* out) co
   double hi = FastAtan2(ay + ey, ax + ex);
   if (hi < lo) hi += kTwoPi;
   const auto rmin = static_cast<float>(config_.range_min);
+  const auto rmax = static_cast<float>(config_.range_max);
   ForBeamRanges(lo, hi, [&](int b, int e) {
     EdgeKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(ax), static_cast<float>(ay),
-               static_cast<float>(ex), static_cast<float>(ey), static_cast<float>(cross), rmin);
+               static_cast<float>(ex), static_cast<float>(ey), static_cast<float>(cross), rmin,
+               rmax);
   });
 }
 
@@ -132,9 +134,10 @@ void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) 
   const double mid = FastAtan2(cy, cx);
   const double half = std::asin(k.radius / d);
   const auto rmin = static_cast<float>(config_.range_min);
+  const auto rmax = static_cast<float>(config_.range_max);
   ForBeamRanges(mid - half, mid + half, [&](int b, int e) {
     CircleKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(cx),
-                 static_cast<float>(cy), static_cast<float>(d2 - r2), rmin);
+                 static_cast<float>(cy), static_cast<float>(d2 - r2), rmin, rmax);
   });
 }
 
@@ -176,7 +179,10 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   };
   const int cols = index_.cols(), rows = index_.rows();
   if (cols * rows == 1) {
-    cast_cell(0, 0);
+    // One cell holds every item exactly once: no ring search, no stamps.
+    for (std::int32_t e = 0; e < num_edges; ++e) CastEdge(e, p, c, s, r);
+    const auto num_circles = static_cast<std::int32_t>(index_.map().circles.size());
+    for (std::int32_t k = 0; k < num_circles; ++k) CastCircle(k, p, c, s, r);
   } else {
     // Rings of cells around the sensor's cell, nearest first. Every point of a cell in ring k is
     // at least (k - 1) cells away, so once every beam has a hit nearer than that, the scan is
@@ -230,9 +236,6 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       }
       if (any == 0) break;
     }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (r[i] > config_.range_max) r[i] = kNoReturn;
   }
   if (config_.noise_stddev > 0.0 && noise != nullptr) {
     for (int i = 0; i < n; ++i) {

@@ -76,18 +76,24 @@ Observation Perception::Perceive(std::span<const float> scan) const {
   // Normal equations of y = m x + c over the near returns.
   Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
   Eigen::Vector2d atb = Eigen::Vector2d::Zero();
+  // Branch-free: far or missing returns add exact zeros, so the sums are those of the near ones.
+  double sxx = 0, sx = 0, sxy = 0, sy = 0;
   int n = 0;
   for (size_t k = 0; k < fit_.size(); ++k) {
     const double r = scan[fit_[k]];
-    if (!(r < config_.fit_max_range)) continue;
-    const double x = r * fit_cos_[k], y = r * fit_sin_[k];
-    ata(0, 0) += x * x;
-    ata(0, 1) += x;
-    ata(1, 1) += 1.0;
-    atb(0) += x * y;
-    atb(1) += y;
-    ++n;
+    const bool near = r < config_.fit_max_range;
+    const double x = near ? r * fit_cos_[k] : 0.0, y = near ? r * fit_sin_[k] : 0.0;
+    sxx += x * x;
+    sx += x;
+    sxy += x * y;
+    sy += y;
+    n += near ? 1 : 0;
   }
+  ata(0, 0) = sxx;
+  ata(0, 1) = sx;
+  ata(1, 1) = static_cast<double>(n);
+  atb(0) = sxy;
+  atb(1) = sy;
   o.fit_points = n;
   if (n < config_.fit_min_points) {
     o.phi = 0.0;
@@ -95,8 +101,8 @@ Observation Perception::Perceive(std::span<const float> scan) const {
     return o;
   }
   ata(1, 0) = ata(0, 1);
-  const double sxx = ata(0, 0) - ata(0, 1) * ata(0, 1) / n;  // n * variance of x
-  if (sxx <= 1e-12 * std::max(1.0, ata(0, 0))) {
+  const double spread = sxx - sx * sx / n;  // n * variance of x
+  if (spread <= 1e-12 * std::max(1.0, ata(0, 0))) {
     // All points at one x: the wall is perpendicular to the heading.
     o.phi = std::numbers::pi / 2;
   } else {

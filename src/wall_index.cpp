@@ -81,6 +81,10 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   }
   BuildCsr(boxes, ids, origin_, cell_, cols_, rows_, cell_start_, items_);
 
+  for (const Box& b : map.boxes) {
+    box_frames_.push_back({b.center.x, b.center.y, std::cos(b.angle), std::sin(b.angle),
+                           b.half_length, b.half_width});
+  }
   // Clearance grid: each solid is listed in every cell within `margin` of it.
   margin_ = config.clearance_margin;
   solid_cell_ = std::max({2.0 * margin_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
@@ -128,7 +132,13 @@ double WallIndex::Clearance(Vec2 p) const {
   for (std::int32_t n = solid_start_[k]; n < solid_start_[k + 1]; ++n) {
     const std::int32_t id = solid_items_[n];
     if (id >= 0) {
-      best = std::min(best, DistanceToBox(map_.boxes[id], p));
+      // DistanceToBox with the rotation precomputed.
+      const BoxFrame& b = box_frames_[id];
+      const double dx = p.x - b.cx, dy = p.y - b.cy;
+      const double qu = std::abs(b.cos * dx + b.sin * dy) - b.half_length;
+      const double qw = std::abs(-b.sin * dx + b.cos * dy) - b.half_width;
+      const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
+      best = std::min(best, std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0));
     } else {
       const Circle& c = map_.circles[~id];
       best = std::min(best, std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius);

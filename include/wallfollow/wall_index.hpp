@@ -57,6 +57,11 @@ class WallIndex {
   Vec2 origin_;
   int cols_ = 1, rows_ = 1;
   std::vector<std::int32_t> cell_start_, items_;
+  // A box with its rotation precomputed, for Clearance().
+  struct BoxFrame {
+    double cx, cy, cos, sin, half_length, half_width;
+  };
+  std::vector<BoxFrame> box_frames_;
   // The clearance grid: solids (boxes >= 0, circles ~index) near each cell.
   double margin_ = 1.0;
   double solid_cell_ = 1.0;
