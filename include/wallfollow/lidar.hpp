@@ -34,10 +34,6 @@ class Lidar {
   // `noise` is used only when noise_stddev > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
 
-  // The beam direction table, robot frame.
-  double BeamCos(int i) const { return cos_[i]; }
-  double BeamSin(int i) const { return sin_[i]; }
-
  private:
   void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out) const;
   void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out) const;
