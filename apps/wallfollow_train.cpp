@@ -399,6 +399,8 @@ int Run(int argc, char** argv) {
         std::snprintf(name, sizeof name, "run-%03d", spec.run);
         const std::string dir = (std::filesystem::path(o.out_dir) / name).string();
         wf::WriteRunFolder(dir, spec.config, map, result, wall, eval, &spec);
+        // Read back what was written, so a sweep and a --merge of its shards summarise identical
+        // data.
         auto record = std::make_unique<wf::RunRecord>(wf::ReadRunRecord(dir));
         std::lock_guard<std::mutex> lock(progress_mutex);
         slots[slot_of[spec.run]] = std::move(record);
