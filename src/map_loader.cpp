@@ -14,8 +14,9 @@
 namespace wallfollow {
 namespace {
 
-constexpr double kDefaultWallThickness = 0.077;  // meters, the course world's walls
-constexpr double kDefaultTimeLimit = 60.0;       // simulated seconds
+constexpr double kDefaultWallThickness = 0.077;     // meters, the course world's walls
+constexpr double kDefaultTimeLimit = 60.0;          // simulated seconds
+constexpr size_t kMaxImageCells = size_t{1} << 28;  // cells; a 16384 x 16384 map
 
 // Reads YAML values, turning every problem into an InputError at the node's line.
 class Reader {
@@ -275,19 +276,24 @@ void ReadPgm(const std::string& path, const std::string& data, int& width, int& 
   width = static_cast<int>(w);
   height = static_cast<int>(h);
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
-  gray.resize(n);
+  if (n > kMaxImageCells) {
+    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
+  }
   auto scale = [&](long v) { return static_cast<std::uint8_t>((v * 255 + maxval / 2) / maxval); };
   if (binary) {
     ++pos;  // exactly one whitespace byte separates the header from the raster
     const size_t bytes = maxval > 255 ? 2 : 1;
-    if (data.size() < pos + n * bytes)
+    if (data.size() < pos + n * bytes) {
       throw InputError(path, "a PGM raster of width*height samples (file is truncated)");
+    }
+    gray.resize(n);
     for (size_t i = 0; i < n; ++i) {
       long v = static_cast<unsigned char>(data[pos + i * bytes]);
       if (bytes == 2) v = (v << 8) | static_cast<unsigned char>(data[pos + i * 2 + 1]);
       gray[i] = scale(std::min(v, maxval));
     }
   } else {
+    gray.resize(n);
     for (size_t i = 0; i < n; ++i) gray[i] = scale(std::min(next_token(), maxval));
   }
 }
@@ -297,6 +303,10 @@ void ReadPng(const std::string& path, int& width, int& height, std::vector<std::
   image.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_file(&image, path.c_str())) {
     throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
+  }
+  if (static_cast<size_t>(image.width) * image.height > kMaxImageCells) {
+    png_image_free(&image);
+    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
   }
   image.format = PNG_FORMAT_GA;
   std::vector<std::uint8_t> ga(PNG_IMAGE_SIZE(image));

@@ -200,6 +200,25 @@ TEST(RosMap, RejectsAnImageThatIsNeitherPgmNorPng) {
   }
 }
 
+TEST(RosMap, RejectsTruncatedAndHugeImages) {
+  testing::TempDir dir;
+  std::ofstream(dir / "m.yaml") << "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  std::ofstream(dir / "m.pgm", std::ios::binary) << "P5\n10 10\n255\n" << std::string(50, '\0');
+  try {
+    LoadMap(dir / "m.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "m.pgm", std::ios::binary) << "P5\n90000 90000\n255\n";
+  try {
+    LoadMap(dir / "m.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RosMap, RejectsMissingResolution) {
   testing::TempDir dir;
   std::ofstream(dir / "m.yaml") << "image: x.pgm\norigin: [0, 0, 0]\n";
