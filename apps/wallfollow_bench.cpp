@@ -28,7 +28,7 @@ on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan,
 and (largemaze) the wall time of a training run to convergence. A readable table goes to stderr.
 
 Options:
-  --scene NAME   largemaze, maze1000, rosgrid or all [all]
+  --scene NAME   largemaze, maze1000, scatter1000, rosgrid or all [all]
   --repeats N    repeats per measurement; the median is reported [5]
   --threads N    threads for the all-threads measurement [all cores]
   --steps N      training steps per throughput measurement [2000000]
@@ -50,7 +50,7 @@ double Median(std::vector<double> v) {
 }
 
 // A 20 m x 20 m perfect maze of 2 m cells whose walls are drawn as 0.5 m pieces, as a map drawn
-// segment by segment would be: about 2000 surfaces.
+// segment by segment would be: 1,936 surfaces as drawn, about 100 once the index merges them.
 std::string MazeYaml() {
   constexpr int kCells = 10;
   constexpr double kCell = 2.0, kPiece = 0.5;
@@ -103,6 +103,26 @@ std::string MazeYaml() {
         wall(x * kCell, (y + 1) * kCell, (x + 1) * kCell, (y + 1) * kCell);
       }
     }
+  }
+  return yaml;
+}
+
+// A 20 m x 20 m room with 260 free-standing 0.8 m walls at random positions and angles, none
+// touching another: 1,040 wall surfaces that no merging can reduce.
+std::string ScatterYaml() {
+  wf::Rng rng(77);
+  std::string yaml =
+      "name: scatter1000\nwalls:\n  - points: [[0, 0], [20, 0], [20, 20], [0, 20], [0, 0]]\n";
+  std::vector<wf::Vec2> centers;
+  while (centers.size() < 260) {
+    const wf::Vec2 c{rng.Uniform(1.0, 19.0), rng.Uniform(1.0, 19.0)};
+    const bool clear = std::none_of(centers.begin(), centers.end(), [&](const wf::Vec2& o) {
+      return std::hypot(o.x - c.x, o.y - c.y) < 0.9;
+    });
+    if (!clear) continue;
+    centers.push_back(c);
+    yaml += "  - {center: [" + wf::FormatDouble(c.x) + ", " + wf::FormatDouble(c.y) +
+            "], length: 0.8, angle: " + wf::FormatDouble(rng.Uniform(0.0, kPi)) + "}\n";
   }
   return yaml;
 }
@@ -196,6 +216,9 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, int repeats,
                           std::int64_t steps, int num_poses) {
   const wf::WallIndex index(s.map);
   nlohmann::json out;
+  // Surfaces as the map draws them, and as the caster casts them (hidden joints dropped,
+  // collinear pieces merged).
+  out["map_segments"] = static_cast<int>(s.map.surfaces.size());
   out["segments"] = static_cast<int>(index.edges().size());
   out["circles"] = static_cast<int>(s.map.circles.size());
   out["grid_cells"] = index.cols() * index.rows();
@@ -322,9 +345,10 @@ int Run(int argc, char** argv) {
     }
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
-  const std::vector<std::string> known = {"largemaze", "maze1000", "rosgrid"};
+  const std::vector<std::string> known = {"largemaze", "maze1000", "scatter1000", "rosgrid"};
   if (scene != "all" && std::find(known.begin(), known.end(), scene) == known.end()) {
-    throw wf::InputError("--scene", "largemaze, maze1000, rosgrid or all, got '" + scene + "'");
+    throw wf::InputError("--scene",
+                         "largemaze, maze1000, scatter1000, rosgrid or all, got '" + scene + "'");
   }
 
   std::string tmpl = (std::filesystem::temp_directory_path() / "wallfollow-bench-XXXXXX").string();
@@ -335,6 +359,9 @@ int Run(int argc, char** argv) {
   }
   if (scene == "all" || scene == "maze1000")
     scenes.push_back({"maze1000", wf::ParseMap(MazeYaml(), "maze1000")});
+  if (scene == "all" || scene == "scatter1000") {
+    scenes.push_back({"scatter1000", wf::ParseMap(ScatterYaml(), "scatter1000")});
+  }
   if (scene == "all" || scene == "rosgrid") scenes.push_back({"rosgrid", RosGrid(dir)});
   std::filesystem::remove_all(dir);
 

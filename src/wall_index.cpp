@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <tuple>
 #include <wallfollow/wall_index.hpp>
 
 namespace wallfollow {
@@ -8,6 +9,8 @@ namespace {
 
 constexpr double kSurfacesPerCell = 4.0;  // target occupancy of an automatic grid
 constexpr int kMaxCellsPerAxis = 512;
+constexpr double kOnSurface = 1e-9;       // meters: "in or on" a box
+constexpr double kMergeTolerance = 1e-9;  // radians and meters: "the same line"
 
 struct Aabb {
   double x0, y0, x1, y1;
@@ -43,8 +46,59 @@ void BuildCsr(const std::vector<Aabb>& boxes, const std::vector<std::int32_t>& i
 
 }  // namespace
 
-WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
+std::vector<Surface> VisibleSurfaces(const Map& map) {
+  // Drop surfaces inside another box: both ends in or on it and the middle strictly inside (by
+  // convexity the whole surface is then inside, where no ray from free space can reach it). These
+  // are the joints of walls drawn piece by piece and the corners of polylines.
+  std::vector<Surface> kept;
   for (const Surface& s : map.surfaces) {
+    const Vec2 mid{0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y)};
+    const bool covered = std::any_of(map.boxes.begin(), map.boxes.end(), [&](const Box& b) {
+      return DistanceToBox(b, mid) < -kOnSurface && DistanceToBox(b, s.a) <= kOnSurface &&
+             DistanceToBox(b, s.b) <= kOnSurface;
+    });
+    if (!covered) kept.push_back(s);
+  }
+  // Merge surfaces that lie on one line, face the same way and touch or overlap.
+  struct Piece {
+    long long angle, offset;  // the line, quantised
+    double t0, t1;            // extent along the direction, meters
+    Vec2 d;                   // unit direction
+    double c;                 // offset of the line: cross(d, a)
+  };
+  std::vector<Piece> pieces;
+  for (const Surface& s : kept) {
+    const double len = std::hypot(s.b.x - s.a.x, s.b.y - s.a.y);
+    if (len <= 0.0) continue;
+    const Vec2 d{(s.b.x - s.a.x) / len, (s.b.y - s.a.y) / len};
+    const double c = d.x * s.a.y - d.y * s.a.x;
+    const double t0 = d.x * s.a.x + d.y * s.a.y;
+    pieces.push_back({std::llround(std::atan2(d.y, d.x) / kMergeTolerance),
+                      std::llround(c / kMergeTolerance), t0, t0 + len, d, c});
+  }
+  std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+    return std::tie(a.angle, a.offset, a.t0) < std::tie(b.angle, b.offset, b.t0);
+  });
+  std::vector<Surface> out;
+  auto emit = [&](const Piece& p) {
+    // Back from (t, c) to the plane: point = t * d + c * n with n = (-d.y, d.x).
+    const Vec2 n{-p.d.y, p.d.x};
+    out.push_back({{p.t0 * p.d.x + p.c * n.x, p.t0 * p.d.y + p.c * n.y},
+                   {p.t1 * p.d.x + p.c * n.x, p.t1 * p.d.y + p.c * n.y}});
+  };
+  for (size_t k = 0; k < pieces.size();) {
+    Piece run = pieces[k++];
+    while (k < pieces.size() && pieces[k].angle == run.angle && pieces[k].offset == run.offset &&
+           pieces[k].t0 <= run.t1 + kMergeTolerance) {
+      run.t1 = std::max(run.t1, pieces[k++].t1);
+    }
+    emit(run);
+  }
+  return out;
+}
+
+WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
+  for (const Surface& s : VisibleSurfaces(map)) {
     const Vec2 e{s.b.x - s.a.x, s.b.y - s.a.y};
     const double len = std::hypot(e.x, e.y);
     if (len > 0.0) edges_.push_back({s.a, e, 1.0 / len});

@@ -132,6 +132,46 @@ void CompareWithBox2D(const Map& map, int poses, double range_max) {
   EXPECT_GT(compared, poses * 300);
 }
 
+TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {
+  const Map one = ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one");
+  std::string yaml = "walls:\n";
+  for (int k = 0; k < 10; ++k) {
+    yaml += "  - points: [[" + std::to_string(0.5 * k) + ", 0], [" + std::to_string(0.5 * (k + 1)) +
+            ", 0]]\n";
+  }
+  const Map pieces = ParseMap(yaml, "pieces");
+  EXPECT_EQ(pieces.surfaces.size(), 40u);
+  // The hidden joints go, the long faces merge: the same four surfaces as the single wall.
+  const WallIndex a(one), b(pieces);
+  EXPECT_EQ(a.edges().size(), 4u);
+  EXPECT_EQ(b.edges().size(), 4u);
+  Lidar la(a, LidarConfig{}), lb(b, LidarConfig{});
+  std::vector<float> sa(360), sb(360);
+  for (const Pose& p : {Pose{1.3, 0.8, 0.2}, Pose{6.0, -1.0, 2.0}, Pose{-0.7, 0.1, -1.0}}) {
+    la.Scan(p, sa);
+    lb.Scan(p, sb);
+    for (int i = 0; i < 360; ++i) {
+      if (std::isinf(sa[i]) || std::isinf(sb[i])) {
+        EXPECT_EQ(sa[i], sb[i]) << i;
+      } else {
+        EXPECT_NEAR(sa[i], sb[i], 1e-5) << i;
+      }
+    }
+  }
+}
+
+TEST(WallIndex, KeepsSurfacesThatOnlyTouchABox) {
+  // Two boxes side by side: the shared side is on both boxes' boundaries, never strictly inside
+  // one, so both copies stay (a ray cannot reach them anyway; dropping them is not needed).
+  Map m;
+  m.boxes = {{{0.5, 0.5}, 0.5, 0.5, 0.0}, {{1.5, 0.5}, 0.5, 0.5, 0.0}};
+  for (const Box& b : m.boxes) AppendBoxSurfaces(b, m.surfaces);
+  ComputeBounds(m);
+  const auto visible = VisibleSurfaces(m);
+  // Top and bottom faces merge into one each; the two outer ends stay; the shared side stays twice.
+  EXPECT_EQ(visible.size(), 6u);
+}
+
 TEST(Lidar, AgreesWithBox2DRayCastOnLargeMaze) {
   CompareWithBox2D(LoadMap(testing::SourcePath("maps/largemaze.yaml")), 200, 10.0);
 }

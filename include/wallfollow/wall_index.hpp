@@ -12,6 +12,10 @@ struct WallIndexConfig {
   double clearance_margin = 1.0;  // meters, distance up to which Clearance() is exact
 };
 
+// The surfaces a ray from free space can meet: the map's surfaces without those inside another
+// box, with collinear touching pieces merged (a wall drawn in many pieces casts as one).
+std::vector<Surface> VisibleSurfaces(const Map& map);
+
 // A uniform grid over a Map's static geometry, built once and shared read-only by every
 // environment on that map. It answers two questions fast: which surfaces and circles lie in a grid
 // cell (for the LiDAR caster) and how far a point is from the nearest solid (for collisions).
