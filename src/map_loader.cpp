@@ -133,6 +133,37 @@ void CheckStartFree(const Reader& r, const Map& map, const YAML::Node& node,
   }
 }
 
+// Reads `starts` and `tasks` into `map`, whose solids are already loaded, rejecting start poses
+// inside them.
+void ParsePoses(const YAML::Node& root, const Reader& r, Map& map) {
+  if (const YAML::Node starts = root["starts"]) {
+    if (!starts.IsSequence()) r.Fail(starts, "starts", "a list of [x, y, yaw]");
+    for (size_t i = 0; i < starts.size(); ++i) {
+      const std::string field = "starts[" + std::to_string(i) + "]";
+      map.starts.push_back(r.PoseOf(starts[i], field));
+      CheckStartFree(r, map, starts[i], field, map.starts.back());
+    }
+  }
+  if (const YAML::Node tasks = root["tasks"]) {
+    if (!tasks.IsSequence()) r.Fail(tasks, "tasks", "a list of tasks");
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      const YAML::Node t = tasks[i];
+      const std::string field = "tasks[" + std::to_string(i) + "]";
+      r.CheckKeys(t, field, {"name", "start", "goal", "time_limit"});
+      Task task;
+      task.name = t["name"] ? r.String(t["name"], field + ".name") : "task" + std::to_string(i);
+      if (!t["start"]) r.Fail(t, field + ".start", "[x, y, yaw] (missing)");
+      if (!t["goal"]) r.Fail(t, field + ".goal", "[x, y, r] (missing)");
+      task.start = r.PoseOf(t["start"], field + ".start");
+      CheckStartFree(r, map, t["start"], field + ".start", task.start);
+      task.goal = r.CircleOf(t["goal"], field + ".goal");
+      task.time_limit =
+          t["time_limit"] ? r.Positive(t["time_limit"], field + ".time_limit") : kDefaultTimeLimit;
+      map.tasks.push_back(task);
+    }
+  }
+}
+
 Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& default_name) {
   r.CheckKeys(root, "", {"name", "wall_thickness", "walls", "obstacles", "starts", "tasks"});
   Map map;
@@ -182,32 +213,7 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
   }
   for (const Box& b : map.boxes) AppendBoxSurfaces(b, map.surfaces);
 
-  if (const YAML::Node starts = root["starts"]) {
-    if (!starts.IsSequence()) r.Fail(starts, "starts", "a list of [x, y, yaw]");
-    for (size_t i = 0; i < starts.size(); ++i) {
-      const std::string field = "starts[" + std::to_string(i) + "]";
-      map.starts.push_back(r.PoseOf(starts[i], field));
-      CheckStartFree(r, map, starts[i], field, map.starts.back());
-    }
-  }
-  if (const YAML::Node tasks = root["tasks"]) {
-    if (!tasks.IsSequence()) r.Fail(tasks, "tasks", "a list of tasks");
-    for (size_t i = 0; i < tasks.size(); ++i) {
-      const YAML::Node t = tasks[i];
-      const std::string field = "tasks[" + std::to_string(i) + "]";
-      r.CheckKeys(t, field, {"name", "start", "goal", "time_limit"});
-      Task task;
-      task.name = t["name"] ? r.String(t["name"], field + ".name") : "task" + std::to_string(i);
-      if (!t["start"]) r.Fail(t, field + ".start", "[x, y, yaw] (missing)");
-      if (!t["goal"]) r.Fail(t, field + ".goal", "[x, y, r] (missing)");
-      task.start = r.PoseOf(t["start"], field + ".start");
-      CheckStartFree(r, map, t["start"], field + ".start", task.start);
-      task.goal = r.CircleOf(t["goal"], field + ".goal");
-      task.time_limit =
-          t["time_limit"] ? r.Positive(t["time_limit"], field + ".time_limit") : kDefaultTimeLimit;
-      map.tasks.push_back(task);
-    }
-  }
+  ParsePoses(root, r, map);
   ComputeBounds(map);
   return map;
 }
@@ -484,28 +490,7 @@ Map LoadMap(const std::string& path) {
   map.name =
       root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
-  if (root["starts"] || root["tasks"]) {
-    YAML::Node extra;
-    extra["walls"] = YAML::Node(YAML::NodeType::Sequence);
-    if (root["starts"]) extra["starts"] = root["starts"];
-    if (root["tasks"]) extra["tasks"] = root["tasks"];
-    Map poses = ParseMapNode(extra, r, map.name);
-    map.starts = poses.starts;
-    map.tasks = poses.tasks;
-    for (size_t i = 0; i < map.starts.size(); ++i) {
-      if (ClearanceBruteForce(map, {map.starts[i].x, map.starts[i].y}) <= 0.0) {
-        r.Fail(root["starts"][i], "starts[" + std::to_string(i) + "]",
-               "a pose in free space, inside a wall");
-      }
-    }
-    for (size_t i = 0; i < map.tasks.size(); ++i) {
-      const Pose& p = map.tasks[i].start;
-      if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
-        r.Fail(root["tasks"][i], "tasks[" + std::to_string(i) + "].start",
-               "a pose in free space, inside a wall");
-      }
-    }
-  }
+  ParsePoses(root, r, map);
   ComputeBounds(map);
   return map;
 }

@@ -219,6 +219,23 @@ TEST(RosMap, RejectsTruncatedAndHugeImages) {
   }
 }
 
+TEST(RosMap, StartsAndTasksAreCheckedAgainstTheGrid) {
+  testing::TempDir dir;
+  WriteTestPgm(dir / "room.pgm", true);
+  std::ofstream(dir / "room.yaml")
+      << "image: room.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n"
+         "starts:\n  - [0.25, -0.25, 0]\n"
+         "tasks:\n  - {name: t, start: [-0.75, -1.75, 0], goal: [1, -0.25, 0.2]}\n";
+  try {
+    LoadMap(dir / "room.yaml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("room.yaml:7: tasks[0].start"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("inside a wall"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RosMap, RejectsMissingResolution) {
   testing::TempDir dir;
   std::ofstream(dir / "m.yaml") << "image: x.pgm\norigin: [0, 0, 0]\n";
