@@ -50,10 +50,33 @@ std::vector<Surface> VisibleSurfaces(const Map& map) {
   // Drop surfaces inside another box: both ends in or on it and the middle strictly inside (by
   // convexity the whole surface is then inside, where no ray from free space can reach it). These
   // are the joints of walls drawn piece by piece and the corners of polylines.
+  // A box containing the middle overlaps the middle's cell, so a grid of boxes keeps this linear.
+  const double pad = 1e-6;
+  const Vec2 origin{map.lower.x - pad, map.lower.y - pad};
+  const double width = map.upper.x - map.lower.x + 2 * pad;
+  const double height = map.upper.y - map.lower.y + 2 * pad;
+  const double cell = std::max({1.0, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
+  const int cols = std::max(1, static_cast<int>(std::ceil(width / cell)));
+  const int rows = std::max(1, static_cast<int>(std::ceil(height / cell)));
+  std::vector<Aabb> aabbs;
+  std::vector<std::int32_t> ids;
+  for (size_t n = 0; n < map.boxes.size(); ++n) {
+    const Box& b = map.boxes[n];
+    const double r = std::hypot(b.half_length, b.half_width);
+    aabbs.push_back({b.center.x - r, b.center.y - r, b.center.x + r, b.center.y + r});
+    ids.push_back(static_cast<std::int32_t>(n));
+  }
+  std::vector<std::int32_t> start, items;
+  BuildCsr(aabbs, ids, origin, cell, cols, rows, start, items);
   std::vector<Surface> kept;
   for (const Surface& s : map.surfaces) {
     const Vec2 mid{0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y)};
-    const bool covered = std::any_of(map.boxes.begin(), map.boxes.end(), [&](const Box& b) {
+    const int i = std::clamp(static_cast<int>(std::floor((mid.x - origin.x) / cell)), 0, cols - 1);
+    const int j = std::clamp(static_cast<int>(std::floor((mid.y - origin.y) / cell)), 0, rows - 1);
+    const std::int32_t* first = &items[start[j * cols + i]];
+    const std::int32_t* last = &items[start[j * cols + i + 1]];
+    const bool covered = std::any_of(first, last, [&](std::int32_t id) {
+      const Box& b = map.boxes[id];
       return DistanceToBox(b, mid) < -kOnSurface && DistanceToBox(b, s.a) <= kOnSurface &&
              DistanceToBox(b, s.b) <= kOnSurface;
     });
