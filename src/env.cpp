@@ -42,7 +42,12 @@ Pose Env::RandomFreePose(Rng& rng) const {
   for (int k = 0; k < kMaxSpawnTries; ++k) {
     const Vec2 p{rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
-    if (ClearanceBruteForce(m, p) >= config_.spawn_clearance) return {p.x, p.y, yaw};
+    // The index is exact below its margin, which decides ">= spawn_clearance" exactly when the
+    // clearance asked for is within the margin.
+    const double clearance = config_.spawn_clearance <= index_.clearance_margin()
+                                 ? index_.Clearance(p)
+                                 : ClearanceBruteForce(m, p);
+    if (clearance >= config_.spawn_clearance) return {p.x, p.y, yaw};
   }
   throw InputError(m.source, "a map with free space at least " +
                                  std::to_string(config_.spawn_clearance) +

@@ -53,6 +53,7 @@ class WallIndex {
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
   // below `clearance_margin`; otherwise some value >= the margin.
   double Clearance(Vec2 p) const;
+  double clearance_margin() const { return margin_; }  // meters
 
  private:
   const Map& map_;
