@@ -339,7 +339,7 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
   Save(*c, path);
 }
 
-PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& result) {
+PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result) {
   // The walls near the path, the start and the goal, with a margin.
   Vec2 lo{task.goal.center.x - task.goal.radius, task.goal.center.y - task.goal.radius};
   Vec2 hi{task.goal.center.x + task.goal.radius, task.goal.center.y + task.goal.radius};
@@ -349,7 +349,6 @@ PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& r
   };
   for (const Pose& p : result.trajectory) grow(p.x, p.y);
   grow(task.start.x, task.start.y);
-  (void)map;  // the view follows the robot, not the whole map
   lo = {lo.x - 1.0, lo.y - 1.0};
   hi = {hi.x + 1.0, hi.y + 1.0};
   constexpr int kPlot = 600;
@@ -366,7 +365,7 @@ PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& r
 
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
                            const TaskResult& result) {
-  const PixelFrame frame = TrajectoryFrame(map, task, result);
+  const PixelFrame frame = TrajectoryFrame(task, result);
   constexpr int kPlot = 600;
   auto c = render::MakeCanvas(frame.width, frame.height);
   c->Clear(kWhite);

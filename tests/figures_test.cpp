@@ -41,7 +41,7 @@ TEST_F(Figures, TrajectoryPixelsShowWallsPathAndBackground) {
   WriteTrajectoryFigure(dir_ / "t.png", map, task, result);
 
   const RgbImage img = ReadPng(dir_ / "t.png");
-  const PixelFrame f = TrajectoryFrame(map, task, result);
+  const PixelFrame f = TrajectoryFrame(task, result);
   ASSERT_EQ(img.width, f.width);
   ASSERT_EQ(img.height, f.height);
   auto px = [&](double x, double y) {
@@ -70,7 +70,7 @@ TEST_F(Figures, CollisionIsMarkedInRed) {
   result.collided = true;
   WriteTrajectoryFigure(dir_ / "c.png", map, map.tasks[0], result);
   const RgbImage img = ReadPng(dir_ / "c.png");
-  const PixelFrame f = TrajectoryFrame(map, map.tasks[0], result);
+  const PixelFrame f = TrajectoryFrame(map.tasks[0], result);
   const int cx = static_cast<int>(std::lround(f.PixelX(1.0))),
             cy = static_cast<int>(std::lround(f.PixelY(0.3)));
   int red = 0;

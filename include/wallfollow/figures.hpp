@@ -106,7 +106,8 @@ struct PixelFrame {
   double PixelX(double x) const { return ox + (x - lower.x) * scale; }
   double PixelY(double y) const { return oy - (y - lower.y) * scale; }
 };
-PixelFrame TrajectoryFrame(const Map& map, const Task& task, const TaskResult& result);
+// The view follows the robot (start, path and goal with a 1 m margin), not the whole map.
+PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result);
 
 // Fig. 7: a course's walls, start pose, goal circle and the trajectory coloured by time.
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
