@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
@@ -186,10 +187,10 @@ double TrainingThroughput(const wf::WallIndex& index, const wf::Config& config, 
         c.seed = seed_base + run * threads + t;
         std::atomic<bool> stop{false};
         StepBudget budget(share - done[t], stop);
-        wf::FigureRecorder recorder(index.map());
+        std::optional<wf::FigureRecorder> recorder;
         wf::HookList hooks;
         hooks.Add(&budget);
-        if (figures) hooks.Add(&recorder);
+        if (figures) hooks.Add(&recorder.emplace(index.map()));
         done[t] += wf::Train(env, c, wf::QTable{}, &hooks, &stop).total_steps;
       }
     });

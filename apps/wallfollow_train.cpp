@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <wallfollow/config.hpp>
@@ -381,14 +382,12 @@ int Run(int argc, char** argv) {
   }
 
   // A sweep: every run depends only on its spec, so any thread count gives the same files.
-  std::vector<std::unique_ptr<wf::RunRecord>> slots(specs.size());
+  std::vector<std::optional<wf::RunRecord>> slots(specs.size());
   std::mutex progress_mutex;
   size_t done = 0;
-  std::vector<size_t> slot_of(specs.empty() ? 0 : specs.back().run + 1, 0);
-  for (size_t k = 0; k < specs.size(); ++k) slot_of[specs[k].run] = k;
   wf::ParallelFor(
       specs, o.threads,
-      [&](const wf::RunSpec& spec) {
+      [&](size_t slot, const wf::RunSpec& spec) {
         const auto r0 = Clock::now();
         const wf::TrainResult result = TrainOne(index, spec.config, o.batch, 1, initial, nullptr);
         if (result.interrupted) return;  // unfinished runs leave nothing behind
@@ -401,9 +400,8 @@ int Run(int argc, char** argv) {
         wf::WriteRunFolder(dir, spec.config, map, result, wall, eval, &spec);
         // Read back what was written, so a sweep and a --merge of its shards summarise identical
         // data.
-        auto record = std::make_unique<wf::RunRecord>(wf::ReadRunRecord(dir));
+        slots[slot] = wf::ReadRunRecord(dir);
         std::lock_guard<std::mutex> lock(progress_mutex);
-        slots[slot_of[spec.run]] = std::move(record);
         ++done;
         if (show) std::fprintf(stderr, "\rruns done %zu/%zu", done, specs.size());
       },

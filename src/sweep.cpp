@@ -188,12 +188,13 @@ std::vector<RunSpec> PlanSweep(const Config& base, const std::vector<std::string
 }
 
 void ParallelFor(const std::vector<RunSpec>& specs, int threads,
-                 const std::function<void(const RunSpec&)>& fn, const std::atomic<bool>* stop) {
+                 const std::function<void(size_t, const RunSpec&)>& fn,
+                 const std::atomic<bool>* stop) {
   std::atomic<size_t> next{0};
   OnThreads(std::max(1, std::min<int>(threads, static_cast<int>(specs.size()))), [&](int) {
     for (size_t k = next++; k < specs.size(); k = next++) {
       if (stop != nullptr && stop->load()) return;
-      fn(specs[k]);
+      fn(k, specs[k]);
     }
   });
 }

@@ -59,10 +59,12 @@ std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
 std::vector<RunSpec> PlanSweep(const Config& base, const std::vector<std::string>& grid_flags,
                                int runs);
 
-// Runs `fn(spec)` for every spec over `threads` threads (dynamic scheduling). `fn` must depend
-// only on its spec; results are whatever it stores. Stops handing out specs once *stop is set.
+// Runs `fn(k, specs[k])` for every spec over `threads` threads (dynamic scheduling). `fn` must
+// depend only on its spec; it may store results in slot k. Stops handing out specs once *stop is
+// set.
 void ParallelFor(const std::vector<RunSpec>& specs, int threads,
-                 const std::function<void(const RunSpec&)>& fn, const std::atomic<bool>* stop);
+                 const std::function<void(size_t, const RunSpec&)>& fn,
+                 const std::atomic<bool>* stop);
 
 // The per-episode learning curve across runs of one combination. A run that has stopped
 // (converged) contributes its last return to later episodes.
