@@ -5,10 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 
 namespace wallfollow {
@@ -104,14 +103,6 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");
   }
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 Box SegmentBox(Vec2 a, Vec2 b, double thickness) {
@@ -337,7 +328,7 @@ Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
 void ReadGrayImage(const std::string& path, int& width, int& height,
                    std::vector<std::uint8_t>& gray) {
   if (HasSuffix(path, ".png")) return ReadPng(path, width, height, gray);
-  const std::string data = ReadText(path);
+  const std::string data = ReadFile(path);
   if (data.size() >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '2')) {
     return ReadPgm(path, data, width, height, gray);
   }
@@ -471,7 +462,7 @@ Map ParseMap(const std::string& yaml_text, const std::string& source) {
 }
 
 Map LoadMap(const std::string& path) {
-  const std::string text = ReadText(path);
+  const std::string text = ReadFile(path);
   const Reader r(path);
   const YAML::Node root = ParseYaml(text, path);
   if (!root.IsMap())
