@@ -36,20 +36,27 @@ endif()
 
 add_library(wallfollow
   src/config.cpp
+  src/controller.cpp
+  src/course_gen.cpp
   src/env.cpp
+  src/env_set.cpp
   src/error.cpp
   src/evaluate.cpp
   src/figures.cpp
   src/image.cpp
   src/io.cpp
+  src/learner.cpp
   src/lidar.cpp
   src/map.cpp
   src/map_loader.cpp
+  src/parallel.cpp
   src/perception.cpp
   src/qtable.cpp
   src/reference_caster.cpp
   src/render/osmesa_canvas.cpp
+  src/suite.cpp
   src/sweep.cpp
+  src/text.cpp
   src/trainer.cpp
   src/wall_index.cpp
   src/world.cpp
@@ -70,7 +77,7 @@ set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conv
 target_compile_options(wallfollow PRIVATE -fno-math-errno)
 set_target_properties(wallfollow PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-foreach(app train eval bench)
+foreach(app train eval bench gen)
   add_executable(wallfollow-${app} apps/wallfollow_${app}.cpp)
   target_link_libraries(wallfollow-${app} PRIVATE wallfollow wallfollow_warnings
                                                   nlohmann_json::nlohmann_json)

@@ -191,7 +191,10 @@ double TrainingThroughput(const wf::WallIndex& index, const wf::Config& config, 
         wf::HookList hooks;
         hooks.Add(&budget);
         if (figures) hooks.Add(&recorder.emplace(index.map()));
-        done[t] += wf::Train(env, c, wf::QTable{}, &hooks, &stop).total_steps;
+        wf::TrainOptions options;
+        options.hooks = &hooks;
+        options.stop = &stop;
+        done[t] += wf::Train(env, c, options).total_steps;
       }
     });
   }

@@ -15,6 +15,7 @@
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/suite.hpp>
 #include <wallfollow/sweep.hpp>
 #include <wallfollow/trainer.hpp>
 #include <wallfollow/wall_index.hpp>
@@ -39,7 +40,10 @@ config.yaml (and eval.json with --eval). A sweep (--runs N) writes run-000/, run
 runs.csv, curve.csv and sweep.json.
 
 Options:
-  --map F               map file (wallfollow YAML or ROS map_server YAML) [maps/largemaze.yaml]
+  --preset NAME         the recipe to start from: default (README "Training recipes") or report
+                        (the report's experiment, bit for bit) [default]
+  --map F               map to train on (wallfollow YAML or ROS map_server YAML); repeat for
+                        several, each episode draws one [maps/largemaze.yaml]
   --config F            YAML configuration (sections train, env, world, lidar, perception, reward, actions)
   --seed N              master seed; a sweep's runs use N, N+1, ... [1]
   --max-episodes N      cap on episodes per learner [3000]
@@ -55,6 +59,7 @@ Options:
   --merge               combine the shard folders given as arguments into --out
   --eval                evaluate each learner's greedy policy on the shipped courses
   --eval-maps F,F,...   maps to evaluate on instead of the shipped courses (implies --eval)
+  --eval-suite SPEC     also evaluate on a suite: gen:N[:SEED] or a folder of maps (implies --eval)
   --no-figures          skip the PNG figures (reward, Q-table evolution, heatmap; curve for sweeps)
   --quiet               no progress on stderr
   --list-keys           print every configuration key with its units
@@ -62,8 +67,8 @@ Options:
 Exit status: 0 trained (converged or not), 2 bad input, 130 interrupted.
 )";
 
-constexpr const char* kCourses[] = {"straight", "inside_corner", "outside_corner", "i_turn",
-                                    "u_turn"};
+constexpr const char* kCourses[] = {"straight", "inside_corner", "outside_corner",
+                                    "i_turn",   "u_turn",        "largemaze"};
 
 // Prints a one-line progress report at most a few times a second.
 class Progress : public wf::TrainHooks {
@@ -89,17 +94,17 @@ void TryFigure(const char* what, const std::function<void()>& draw) {
   }
 }
 
-// Maps to evaluate on, loaded once and shared read-only by every run.
+// The evaluation sets, loaded once and shared read-only by every run: the shipped courses (or
+// --eval-maps) and an optional suite.
 struct EvalSet {
-  std::vector<std::unique_ptr<wf::Map>> maps;
-  std::vector<std::unique_ptr<wf::WallIndex>> indices;
+  wf::Suite courses, suite;
 
   std::vector<wf::TaskResult> Evaluate(const wf::Config& config, const wf::QTable& q) const {
     std::vector<wf::TaskResult> out;
-    for (size_t k = 0; k < maps.size(); ++k) {
-      wf::Env env(*indices[k], config.env);
-      for (auto& r : wf::EvaluateAll(env, q, maps[k]->tasks, config.train.seed)) {
-        r.trajectory.clear();
+    const wf::Controller greedy = wf::GreedyController(q, config.env.actions);
+    for (const auto* set : {&courses, &suite}) {
+      for (auto& r : wf::EvaluateSuite(*set, config.env, greedy, config.train.seed)) {
+        r.set = set == &courses ? "courses" : "suite";
         out.push_back(std::move(r));
       }
     }
@@ -108,22 +113,23 @@ struct EvalSet {
 };
 
 struct Options {
-  std::string map_path = "maps/largemaze.yaml", config_path, out_dir = "results/train", init_path;
+  std::vector<std::string> map_paths;
+  std::string config_path, out_dir = "results/train", init_path, preset = "default";
   std::vector<std::string> sets, grid, positional;
-  std::string spawn, eval_maps;
+  std::string spawn, eval_maps, eval_suite;
   bool quiet = false, eval = false, merge = false, figures = true;
   long long seed = -1, max_episodes = -1, runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
-wf::TrainResult TrainOne(const wf::WallIndex& index, const wf::Config& config, long long batch,
-                         int threads, const wf::QTable& initial, wf::TrainHooks* hooks) {
-  if (batch <= 1) {
-    wf::Env env(index, config.env);
-    return wf::Train(env, config.train, initial, hooks, &g_stop);
-  }
-  return wf::TrainBatched(index, config.env, config.train, static_cast<int>(batch), threads,
-                          initial, hooks, &g_stop);
+wf::TrainResult TrainOne(const wf::TrainingWorlds& worlds, const wf::Config& config,
+                         long long batch, int threads, const wf::QTable* initial,
+                         wf::TrainHooks* hooks) {
+  wf::TrainOptions options;
+  options.initial = initial;
+  options.hooks = hooks;
+  options.stop = &g_stop;
+  return wf::TrainOn(worlds, config.env, config.train, static_cast<int>(batch), threads, options);
 }
 
 // curve.png for a sweep of one combination; curve-<k>.png per combination of a grid.
@@ -190,6 +196,8 @@ int Merge(const Options& o) {
 int Run(int argc, char** argv) {
   Options o;
   const option options[] = {{"map", required_argument, nullptr, 'm'},
+                            {"preset", required_argument, nullptr, 'P'},
+                            {"eval-suite", required_argument, nullptr, 'U'},
                             {"config", required_argument, nullptr, 'c'},
                             {"seed", required_argument, nullptr, 's'},
                             {"max-episodes", required_argument, nullptr, 'e'},
@@ -216,7 +224,14 @@ int Run(int argc, char** argv) {
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
     switch (opt) {
       case 'm':
-        o.map_path = optarg;
+        o.map_paths.emplace_back(optarg);
+        break;
+      case 'P':
+        o.preset = optarg;
+        break;
+      case 'U':
+        o.eval_suite = optarg;
+        o.eval = true;
         break;
       case 'c':
         o.config_path = optarg;
@@ -278,7 +293,7 @@ int Run(int argc, char** argv) {
         break;
       case 'k':
         for (const auto& f : wf::ConfigFields())
-          std::printf("%-32s %s\n", f.key.c_str(), f.units.c_str());
+          std::printf("%-28s %-22s %s\n", f.key.c_str(), f.default_value.c_str(), f.units.c_str());
         return 0;
       default:
         wf::cli::CommonOption(opt, "wallfollow-train", kUsage, argv);
@@ -294,8 +309,9 @@ int Run(int argc, char** argv) {
     throw wf::InputError(o.grid.empty() ? "--shard" : "--grid", "goes with --runs N");
   }
 
-  // Precedence: defaults < --config < --seed/--max-episodes/--spawn < --set.
+  // Precedence: preset < --config < --seed/--max-episodes/--spawn < --set.
   wf::Config config;
+  wf::ApplyPreset(config, o.preset);
   if (!o.config_path.empty()) wf::LoadConfigFile(config, o.config_path);
   if (o.seed >= 0) config.train.seed = static_cast<std::uint64_t>(o.seed);
   if (o.max_episodes > 0) config.train.max_episodes = static_cast<int>(o.max_episodes);
@@ -309,28 +325,28 @@ int Run(int argc, char** argv) {
     }
   }
 
-  const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
-  const wf::QTable initial = o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path);
-  const wf::WallIndex index(map);
+  if (o.map_paths.empty()) o.map_paths.emplace_back("maps/largemaze.yaml");
+  for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
+  const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
+  const wf::Map& map = worlds->maps.map(0);
+  const wf::QTable initial_table = o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path);
+  const wf::QTable* initial = o.init_path.empty() ? nullptr : &initial_table;
   EvalSet eval_set;
   if (o.eval) {
-    std::vector<std::string> paths;
-    if (o.eval_maps.empty()) {
-      for (const char* c : kCourses)
-        paths.push_back(wf::cli::ResolveMapPath(std::string("maps/") + c + ".yaml"));
-    } else {
-      std::string item;
-      std::istringstream in(o.eval_maps);
-      while (std::getline(in, item, ',')) paths.push_back(wf::cli::ResolveMapPath(item));
+    std::string courses = o.eval_maps;
+    if (courses.empty()) {
+      for (const char* c : kCourses) {
+        courses += (courses.empty() ? "" : ",") +
+                   wf::cli::ResolveMapPath(std::string("maps/") + c + ".yaml");
+      }
     }
-    for (const auto& p : paths) {
-      eval_set.maps.push_back(std::make_unique<wf::Map>(wf::LoadMap(p)));
-      eval_set.indices.push_back(std::make_unique<wf::WallIndex>(*eval_set.maps.back()));
-    }
+    eval_set.courses = wf::Suite::Load(courses, "--eval-maps", config.index);
+    if (!o.eval_suite.empty())
+      eval_set.suite = wf::Suite::Load(o.eval_suite, "--eval-suite", config.index);
   }
   // Fail on a map that cannot spawn before any output exists.
-  {
-    wf::Env probe(index, config.env);
+  for (size_t k = 0; k < worlds->maps.size(); ++k) {
+    wf::Env probe(worlds->maps.index(k), config.env);
     wf::Rng rng(0);
     probe.Reset(rng);
   }
@@ -350,7 +366,7 @@ int Run(int argc, char** argv) {
     if (show) hooks.Add(&progress);
     if (o.figures) hooks.Add(&recorder);
     const wf::TrainResult result =
-        TrainOne(index, config, o.batch, o.threads, initial, hooks.empty() ? nullptr : &hooks);
+        TrainOne(*worlds, config, o.batch, o.threads, initial, hooks.empty() ? nullptr : &hooks);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     if (show) std::fputc('\n', stderr);
     const auto eval = o.eval ? eval_set.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
@@ -389,7 +405,7 @@ int Run(int argc, char** argv) {
       specs, o.threads,
       [&](size_t slot, const wf::RunSpec& spec) {
         const auto r0 = Clock::now();
-        const wf::TrainResult result = TrainOne(index, spec.config, o.batch, 1, initial, nullptr);
+        const wf::TrainResult result = TrainOne(*worlds, spec.config, o.batch, 1, initial, nullptr);
         if (result.interrupted) return;  // unfinished runs leave nothing behind
         const double wall = std::chrono::duration<double>(Clock::now() - r0).count();
         const auto eval =

@@ -1,114 +1,391 @@
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <sstream>
+#include <variant>
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 namespace {
 
 enum class Range { kAny, kPositive, kNonNegative, kProbability };
 
-struct Field {
-  const char* key;
-  const char* units;
-  // Exactly one of these points into the Config.
-  double* d = nullptr;
-  int* i = nullptr;
-  std::uint64_t* u = nullptr;
-  SpawnMode* spawn = nullptr;
-  std::array<double, 3>* triple = nullptr;
+// A typed reference into a Config: how to reach the field, and the range it must lie in.
+template <class T>
+struct Ref {
+  T& (*get)(Config&);
   Range range = Range::kAny;
 };
+// A named choice (an enum): its text form is read and written through these.
+struct Choice {
+  std::string (*get)(const Config&);
+  void (*set)(Config&, const std::string&);  // throws InputError on an unknown name
+  const char* expected;                      // for the error message
+};
+using Triple = std::array<double, 3>;
+using Target =
+    std::variant<Ref<double>, Ref<int>, Ref<std::uint64_t>, Ref<Triple>, Ref<std::string>, Choice>;
 
-std::vector<Field> Fields(Config& c) {
-  EnvConfig& e = c.env;
-  TrainConfig& t = c.train;
+struct Row {
+  const char* key;
+  const char* units;
+  Target target;
+};
+
+// Every field, in the order of --list-keys and config.yaml. Built once.
+const std::vector<Row>& Rows() {
   using R = Range;
-  return {
-      {"train.seed", "integer", nullptr, nullptr, &t.seed},
-      {"train.alpha", "learning rate", &t.learner.alpha, nullptr, nullptr, nullptr, nullptr,
-       R::kProbability},
-      {"train.gamma", "discount", &t.learner.gamma, nullptr, nullptr, nullptr, nullptr,
-       R::kProbability},
-      {"train.epsilon0", "probability", &t.epsilon0, nullptr, nullptr, nullptr, nullptr,
-       R::kProbability},
-      {"train.beta", "decay per episode", &t.beta, nullptr, nullptr, nullptr, nullptr,
-       R::kProbability},
-      {"train.return_threshold", "reward units", &t.return_threshold},
-      {"train.max_steps", "steps", nullptr, &t.max_steps, nullptr, nullptr, nullptr, R::kPositive},
-      {"train.max_episodes", "episodes", nullptr, &t.max_episodes, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"train.convergence_window", "episodes", nullptr, &t.convergence_window, nullptr, nullptr,
-       nullptr, R::kPositive},
-      {"env.spawn", "origin|starts|random", nullptr, nullptr, nullptr, &e.spawn},
-      {"env.collision_distance", "m", &e.collision_distance, nullptr, nullptr, nullptr, nullptr,
-       R::kNonNegative},
-      {"env.spawn_clearance", "m", &e.spawn_clearance, nullptr, nullptr, nullptr, nullptr,
-       R::kNonNegative},
-      {"world.robot_radius", "m", &e.world.robot_radius, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"world.robot_density", "kg/m^2", &e.world.robot_density, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"world.control_period", "s", &e.world.control_period, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"world.substeps", "Box2D steps per control period", nullptr, &e.world.substeps, nullptr,
-       nullptr, nullptr, R::kPositive},
-      {"world.velocity_iterations", "iterations", nullptr, &e.world.velocity_iterations, nullptr,
-       nullptr, nullptr, R::kPositive},
-      {"world.position_iterations", "iterations", nullptr, &e.world.position_iterations, nullptr,
-       nullptr, nullptr, R::kPositive},
-      {"lidar.num_beams", "beams", nullptr, &e.lidar.num_beams, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"lidar.angle_min", "rad", &e.lidar.angle_min},
-      {"lidar.angle_increment", "rad", &e.lidar.angle_increment, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"lidar.range_min", "m", &e.lidar.range_min, nullptr, nullptr, nullptr, nullptr,
-       R::kNonNegative},
-      {"lidar.range_max", "m", &e.lidar.range_max, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"lidar.noise_stddev", "m", &e.lidar.noise_stddev, nullptr, nullptr, nullptr, nullptr,
-       R::kNonNegative},
-      {"perception.front_from", "deg", &e.perception.front_from},
-      {"perception.front_to", "deg", &e.perception.front_to},
-      {"perception.front_right_from", "deg", &e.perception.front_right_from},
-      {"perception.front_right_to", "deg", &e.perception.front_right_to},
-      {"perception.right_from", "deg", &e.perception.right_from},
-      {"perception.right_to", "deg", &e.perception.right_to},
-      {"perception.close_below", "m", &e.perception.close_below, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"perception.far_above", "m", &e.perception.far_above, nullptr, nullptr, nullptr, nullptr,
-       R::kPositive},
-      {"perception.fit_from", "deg", &e.perception.fit_from},
-      {"perception.fit_to", "deg", &e.perception.fit_to},
-      {"perception.fit_max_range", "m", &e.perception.fit_max_range, nullptr, nullptr, nullptr,
-       nullptr, R::kPositive},
-      {"perception.fit_min_points", "points", nullptr, &e.perception.fit_min_points, nullptr,
-       nullptr, nullptr, R::kPositive},
-      {"perception.aligned_within", "deg", &e.perception.aligned_within, nullptr, nullptr, nullptr,
-       nullptr, R::kPositive},
-      {"reward.good_aligned", "reward units", &e.reward.good_aligned},
-      {"reward.close", "reward units", &e.reward.close},
-      {"reward.follow_step", "reward units per step", &e.reward.follow_step},
-      {"reward.collision", "reward units", &e.reward.collision},
-      {"actions.linear", "m/s, three values", nullptr, nullptr, nullptr, nullptr,
-       &e.actions.linear},
-      {"actions.angular", "rad/s, three values", nullptr, nullptr, nullptr, nullptr,
-       &e.actions.angular},
-  };
+  static const std::vector<Row> rows = {
+      {"train.seed", "integer", Ref<std::uint64_t>{[](Config & c) -> auto& {return c.train.seed;
+}
+}  // namespace
+}  // namespace wallfollow
+,
+    {"train.rule", "q|sarsa|expected_sarsa|double_q",
+     Choice{[](const Config& c) { return std::string(LearningRuleName(c.train.learner.rule)); },
+            [](Config& c, const std::string& v) { c.train.learner.rule = ParseLearningRule(v); },
+            "q, sarsa, expected_sarsa or double_q"}},
+    {"train.alpha", "learning rate",
+     Ref<double>{[](Config & c) -> auto& {return c.train.learner.alpha;
+}
+, R::kProbability
+}
+}
+, {"train.gamma", "discount", Ref<double>{[](Config & c) -> auto& {return c.train.learner.gamma;
+}
+, R::kProbability
+}
+}
+, {"train.epsilon0", "probability", Ref<double>{[](Config & c) -> auto& {return c.train.epsilon0;
+}
+, R::kProbability
+}
+}
+, {"train.beta", "decay per episode", Ref<double>{[](Config & c) -> auto& {return c.train.beta;
+}
+, R::kProbability
+}
+}
+, {"train.epsilon_min", "probability, floor of the schedule",
+   Ref<double>{[](Config & c) -> auto& {return c.train.epsilon_min;
+}
+, R::kProbability
+}
+}
+, {"train.q_init", "reward units, initial value of every entry",
+   Ref<double>{[](Config & c) -> auto& {return c.train.q_init;
+}
+}
+}
+, {"train.return_threshold", "reward units",
+   Ref<double>{[](Config & c) -> auto& {return c.train.return_threshold;
+}
+}
+}
+, {"train.max_steps", "steps per episode",
+   Ref<int>{[](Config & c) -> auto& {return c.train.max_steps;
+}
+, R::kPositive
+}
+}
+, {"train.truncate_after", "steps without a wall-following reward, 0: off",
+   Ref<int>{[](Config & c) -> auto& {return c.train.truncate_after;
+}
+, R::kNonNegative
+}
+}
+, {"train.max_episodes", "episodes", Ref<int>{[](Config & c) -> auto& {return c.train.max_episodes;
+}
+, R::kPositive
+}
+}
+, {"train.max_total_steps", "steps per run, 0: no cap",
+   Ref<std::uint64_t>{[](Config & c) -> auto& {return c.train.max_total_steps;
+}
+}
+}
+, {"train.convergence_window", "episodes",
+   Ref<int>{[](Config & c) -> auto& {return c.train.convergence_window;
+}
+, R::kPositive
+}
+}
+, {"train.suite", "generated training courses gen:N:SEED, or empty",
+   Ref<std::string>{[](Config & c) -> auto& {return c.train.suite;
+}
+}
+}
+, {"train.map_weight", "share of episodes on the --map worlds when train.suite is set",
+   Ref<double>{[](Config & c) -> auto& {return c.train.map_weight;
+}
+, R::kProbability
+}
+}
+,
+    {"train.fallback", "none|nearest, for states never visited",
+     Choice{[](const Config& c) { return std::string(FallbackName(c.train.fallback)); },
+            [](Config& c, const std::string& v) { c.train.fallback = ParseFallback(v); },
+            "none or nearest"}},
+    {"validate.every", "episodes between validation checks, 0: off",
+     Ref<int>{[](Config & c) -> auto& {return c.train.validation.every;
+}
+, R::kNonNegative
+}
+}
+, {"validate.patience", "checks in a row passing every course to stop",
+   Ref<int>{[](Config & c) -> auto& {return c.train.validation.patience;
+}
+, R::kPositive
+}
+}
+, {"validate.suite", "validation courses gen:N:SEED",
+   Ref<std::string>{[](Config & c) -> auto& {return c.train.validation.suite;
+}
+}
+}
+,
+    {"env.spawn", "origin|starts|random",
+     Choice{[](const Config& c) { return std::string(SpawnModeName(c.env.spawn)); },
+            [](Config& c, const std::string& v) { c.env.spawn = ParseSpawnMode(v); },
+            "origin, starts or random"}},
+    {"env.collision_distance", "m",
+     Ref<double>{[](Config & c) -> auto& {return c.env.collision_distance;
+}
+, R::kNonNegative
+}
+}
+, {"env.spawn_clearance", "m", Ref<double>{[](Config & c) -> auto& {return c.env.spawn_clearance;
+}
+, R::kNonNegative
+}
+}
+, {"env.start_jitter", "m, uniform +- on x and y of a start pose",
+   Ref<double>{[](Config & c) -> auto& {return c.env.start_jitter;
+}
+, R::kNonNegative
+}
+}
+, {"env.start_jitter_yaw", "rad, uniform +- on the yaw of a start pose",
+   Ref<double>{[](Config & c) -> auto& {return c.env.start_jitter_yaw;
+}
+, R::kNonNegative
+}
+}
+, {"env.v_noise", "fraction, Gaussian stddev of the commanded speed",
+   Ref<double>{[](Config & c) -> auto& {return c.env.v_noise;
+}
+, R::kNonNegative
+}
+}
+, {"env.w_noise", "rad/s, Gaussian stddev added to the commanded turn rate",
+   Ref<double>{[](Config & c) -> auto& {return c.env.w_noise;
+}
+, R::kNonNegative
+}
+}
+, {"world.robot_radius", "m", Ref<double>{[](Config & c) -> auto& {return c.env.world.robot_radius;
+}
+, R::kPositive
+}
+}
+, {"world.robot_density", "kg/m^2",
+   Ref<double>{[](Config & c) -> auto& {return c.env.world.robot_density;
+}
+, R::kPositive
+}
+}
+, {"world.control_period", "s",
+   Ref<double>{[](Config & c) -> auto& {return c.env.world.control_period;
+}
+, R::kPositive
+}
+}
+, {"world.substeps", "Box2D steps per control period",
+   Ref<int>{[](Config & c) -> auto& {return c.env.world.substeps;
+}
+, R::kPositive
+}
+}
+, {"world.velocity_iterations", "iterations",
+   Ref<int>{[](Config & c) -> auto& {return c.env.world.velocity_iterations;
+}
+, R::kPositive
+}
+}
+, {"world.position_iterations", "iterations",
+   Ref<int>{[](Config & c) -> auto& {return c.env.world.position_iterations;
+}
+, R::kPositive
+}
+}
+, {"lidar.num_beams", "beams", Ref<int>{[](Config & c) -> auto& {return c.env.lidar.num_beams;
+}
+, R::kPositive
+}
+}
+, {"lidar.angle_min", "rad", Ref<double>{[](Config & c) -> auto& {return c.env.lidar.angle_min;
+}
+}
+}
+, {"lidar.angle_increment", "rad",
+   Ref<double>{[](Config & c) -> auto& {return c.env.lidar.angle_increment;
+}
+, R::kPositive
+}
+}
+, {"lidar.range_min", "m", Ref<double>{[](Config & c) -> auto& {return c.env.lidar.range_min;
+}
+, R::kNonNegative
+}
+}
+, {"lidar.range_max", "m", Ref<double>{[](Config & c) -> auto& {return c.env.lidar.range_max;
+}
+, R::kPositive
+}
+}
+, {"lidar.noise_stddev", "m", Ref<double>{[](Config & c) -> auto& {return c.env.lidar.noise_stddev;
+}
+, R::kNonNegative
+}
+}
+, {"lidar.dropout", "probability that a beam reports no return",
+   Ref<double>{[](Config & c) -> auto& {return c.env.lidar.dropout;
+}
+, R::kProbability
+}
+}
+,
+    {"lidar.dropout_value", "inf|zero, what a dropped beam reads",
+     Choice{
+         [](const Config& c) { return std::string(DropoutValueName(c.env.lidar.dropout_value)); },
+         [](Config& c, const std::string& v) { c.env.lidar.dropout_value = ParseDropoutValue(v); },
+         "inf or zero"}},
+    {"perception.front_from", "deg",
+     Ref<double>{[](Config & c) -> auto& {return c.env.perception.front_from;
+}
+}
+}
+, {"perception.front_to", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.front_to;
+}
+}
+}
+, {"perception.front_right_from", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.front_right_from;
+}
+}
+}
+, {"perception.front_right_to", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.front_right_to;
+}
+}
+}
+, {"perception.right_from", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.right_from;
+}
+}
+}
+, {"perception.right_to", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.right_to;
+}
+}
+}
+, {"perception.close_below", "m",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.close_below;
+}
+, R::kPositive
+}
+}
+, {"perception.far_above", "m",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.far_above;
+}
+, R::kPositive
+}
+}
+, {"perception.fit_from", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.fit_from;
+}
+}
+}
+, {"perception.fit_to", "deg", Ref<double>{[](Config & c) -> auto& {return c.env.perception.fit_to;
+}
+}
+}
+, {"perception.fit_max_range", "m",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.fit_max_range;
+}
+, R::kPositive
+}
+}
+, {"perception.fit_min_points", "points",
+   Ref<int>{[](Config & c) -> auto& {return c.env.perception.fit_min_points;
+}
+, R::kPositive
+}
+}
+, {"perception.aligned_within", "deg",
+   Ref<double>{[](Config & c) -> auto& {return c.env.perception.aligned_within;
+}
+, R::kPositive
+}
+}
+, {"reward.good_aligned", "reward units",
+   Ref<double>{[](Config & c) -> auto& {return c.env.reward.good_aligned;
+}
+}
+}
+, {"reward.close", "reward units", Ref<double>{[](Config & c) -> auto& {return c.env.reward.close;
+}
+}
+}
+, {"reward.follow_step", "reward units per step",
+   Ref<double>{[](Config & c) -> auto& {return c.env.reward.follow_step;
+}
+}
+}
+, {"reward.collision", "reward units",
+   Ref<double>{[](Config & c) -> auto& {return c.env.reward.collision;
+}
+}
+}
+, {"actions.linear", "m/s, three values",
+   Ref<Triple>{[](Config & c) -> auto& {return c.env.actions.linear;
+}
+}
+}
+, {"actions.angular", "rad/s, three values",
+   Ref<Triple>{[](Config & c) -> auto& {return c.env.actions.angular;
+}
+}
+}
+, {"index.cell_size", "m, 0: chosen from the map",
+   Ref<double>{[](Config & c) -> auto& {return c.index.cell_size;
+}
+, R::kNonNegative
+}
+}
+, {"index.clearance_margin", "m, exact clearance up to this distance",
+   Ref<double>{[](Config & c) -> auto& {return c.index.clearance_margin;
+}
+, R::kPositive
+}
+}
+,
+}
+;
+return rows;
 }
 
-double ParseDouble(const std::string& text, const std::string& where, const std::string& key) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-    throw InputError(where, key + ": expected a finite number, got '" + text + "'");
+const Row* FindRow(const std::string& key) {
+  for (const Row& r : Rows()) {
+    if (key == r.key) return &r;
   }
-  return v;
+  return nullptr;
 }
 
 void CheckRange(double v, Range range, const std::string& where, const std::string& key) {
@@ -121,68 +398,133 @@ void CheckRange(double v, Range range, const std::string& where, const std::stri
   }
 }
 
-std::string Trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
-}
+// Writes one parsed value through its typed reference.
+struct Setter {
+  Config& config;
+  const std::string& key;
+  const std::string& value;
+  const std::string& where;
+
+  void operator()(const Ref<double>& r) const {
+    const double v = ParseFinite(value, where, key);
+    CheckRange(v, r.range, where, key);
+    r.get(config) = v;
+  }
+  void operator()(const Ref<int>& r) const {
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || errno != 0 || v < -1000000000L || v > 1000000000L) {
+      throw InputError(where, key + ": expected an integer, got '" + value + "'");
+    }
+    CheckRange(static_cast<double>(v), r.range, where, key);
+    r.get(config) = static_cast<int>(v);
+  }
+  void operator()(const Ref<std::uint64_t>& r) const {
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || value[0] == '-' || errno != 0) {
+      throw InputError(where, key + ": expected a non-negative integer, got '" + value + "'");
+    }
+    r.get(config) = v;
+  }
+  void operator()(const Ref<Triple>& r) const {
+    std::string list = value;
+    if (!list.empty() && list.front() == '[' && list.back() == ']') {
+      list = list.substr(1, list.size() - 2);
+    }
+    std::vector<double> v;
+    for (const std::string& item : Split(list, ','))
+      v.push_back(ParseFinite(Trim(item), where, key));
+    if (v.size() != 3) {
+      throw InputError(where,
+                       key + ": expected three comma-separated numbers, got '" + value + "'");
+    }
+    r.get(config) = {v[0], v[1], v[2]};
+  }
+  void operator()(const Ref<std::string>& r) const { r.get(config) = value; }
+  void operator()(const Choice& c) const {
+    try {
+      c.set(config, value);
+    } catch (const InputError& e) {
+      throw InputError(where, key + ": expected " + c.expected + ", got '" + value + "'");
+    }
+  }
+};
+
+// The text form of one value.
+struct Getter {
+  Config& config;
+  std::string operator()(const Ref<double>& r) const { return FormatDouble(r.get(config)); }
+  std::string operator()(const Ref<int>& r) const { return std::to_string(r.get(config)); }
+  std::string operator()(const Ref<std::uint64_t>& r) const {
+    return std::to_string(r.get(config));
+  }
+  std::string operator()(const Ref<Triple>& r) const {
+    const Triple& t = r.get(config);
+    return "[" + FormatDouble(t[0]) + ", " + FormatDouble(t[1]) + ", " + FormatDouble(t[2]) + "]";
+  }
+  std::string operator()(const Ref<std::string>& r) const {
+    return r.get(config).empty() ? "\"\"" : r.get(config);
+  }
+  std::string operator()(const Choice& c) const { return c.get(config); }
+};
 
 }  // namespace
 
 std::vector<ConfigField> ConfigFields() {
   Config c;
   std::vector<ConfigField> out;
-  for (const Field& f : Fields(c)) out.push_back({f.key, f.units});
+  for (const Row& r : Rows()) out.push_back({r.key, r.units, std::visit(Getter{c}, r.target)});
   return out;
+}
+
+std::vector<std::string> PresetNames() { return {"report", "default"}; }
+
+void ApplyPreset(Config& config, const std::string& name, const std::string& where) {
+  if (name == "report") {
+    config = Config{};
+    return;
+  }
+  if (name != "default") {
+    throw InputError(where, "expected a preset name (report or default), got '" + name + "'");
+  }
+  // The default recipe (README "Training recipes"): the report's state, action and reward
+  // definitions, trained on generated courses with validation-based selection.
+  Config c;
+  c.train.suite = "gen:90:100000";
+  c.train.map_weight = 0.2;
+  c.train.epsilon_min = 0.05;
+  c.train.truncate_after = 150;
+  c.train.max_steps = 3000;
+  c.train.max_episodes = 6000;
+  c.train.max_total_steps = 300000;
+  c.train.fallback = UnvisitedFallback::kNearest;
+  c.train.validation.every = 50;
+  c.train.validation.patience = 3;
+  c.train.validation.suite = "gen:18:200000";
+  c.env.spawn = SpawnMode::kStarts;
+  c.env.start_jitter = 0.15;
+  c.env.start_jitter_yaw = 0.3;
+  config = c;
 }
 
 void SetConfigValue(Config& config, const std::string& key, const std::string& raw,
                     const std::string& where) {
-  const std::string value = Trim(raw);
-  for (const Field& f : Fields(config)) {
-    if (key != f.key) continue;
-    if (f.d != nullptr) {
-      const double v = ParseDouble(value, where, key);
-      CheckRange(v, f.range, where, key);
-      *f.d = v;
-    } else if (f.i != nullptr) {
-      char* end = nullptr;
-      const long v = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || v < -1000000000L || v > 1000000000L) {
-        throw InputError(where, key + ": expected an integer, got '" + value + "'");
-      }
-      CheckRange(static_cast<double>(v), f.range, where, key);
-      *f.i = static_cast<int>(v);
-    } else if (f.u != nullptr) {
-      char* end = nullptr;
-      const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || value[0] == '-') {
-        throw InputError(where, key + ": expected a non-negative integer, got '" + value + "'");
-      }
-      *f.u = v;
-    } else if (f.spawn != nullptr) {
-      try {
-        *f.spawn = ParseSpawnMode(value);
-      } catch (const InputError&) {
-        throw InputError(where, key + ": expected origin, starts or random, got '" + value + "'");
-      }
-    } else if (f.triple != nullptr) {
-      std::string list = value;
-      if (!list.empty() && list.front() == '[' && list.back() == ']')
-        list = list.substr(1, list.size() - 2);
-      std::istringstream ss(list);
-      std::string item;
-      std::vector<double> v;
-      while (std::getline(ss, item, ',')) v.push_back(ParseDouble(Trim(item), where, key));
-      if (v.size() != 3) {
-        throw InputError(where,
-                         key + ": expected three comma-separated numbers, got '" + value + "'");
-      }
-      *f.triple = {v[0], v[1], v[2]};
-    }
-    return;
+  const Row* row = FindRow(key);
+  if (row == nullptr) {
+    throw InputError(where, "unknown key '" + key + "' (wallfollow-train --list-keys lists them)");
   }
-  throw InputError(where, "unknown key '" + key + "' (see wallfollow-train --help for the keys)");
+  const std::string value = Trim(raw);
+  std::visit(Setter{config, key, value, where}, row->target);
+}
+
+std::string GetConfigValue(const Config& config, const std::string& key) {
+  const Row* row = FindRow(key);
+  if (row == nullptr) throw InputError(key, "a configuration key");
+  Config copy = config;
+  return std::visit(Getter{copy}, row->target);
 }
 
 void ApplySetting(Config& config, const std::string& assignment, const std::string& where) {
@@ -214,6 +556,8 @@ void ParseConfigYaml(Config& config, const std::string& text, const std::string&
         value = kv.second.Scalar();
       } else if (kv.second.IsSequence()) {
         for (const auto& item : kv.second) value += (value.empty() ? "" : ",") + item.Scalar();
+      } else if (kv.second.IsNull()) {
+        value = "";
       } else {
         throw InputError(where, key + ": expected a value");
       }
@@ -230,23 +574,15 @@ std::string ConfigToYaml(const Config& config) {
   Config copy = config;
   std::string out = "# wallfollow resolved configuration\n";
   std::string section;
-  for (const Field& f : Fields(copy)) {
-    const std::string key = f.key;
+  for (const Row& r : Rows()) {
+    const std::string key = r.key;
     const std::string sec = key.substr(0, key.find('.'));
     if (sec != section) {
       out += sec + ":\n";
       section = sec;
     }
-    out += "  " + key.substr(key.find('.') + 1) + ": ";
-    if (f.d != nullptr) out += FormatDouble(*f.d);
-    if (f.i != nullptr) out += std::to_string(*f.i);
-    if (f.u != nullptr) out += std::to_string(*f.u);
-    if (f.spawn != nullptr) out += SpawnModeName(*f.spawn);
-    if (f.triple != nullptr) {
-      out += "[" + FormatDouble((*f.triple)[0]) + ", " + FormatDouble((*f.triple)[1]) + ", " +
-             FormatDouble((*f.triple)[2]) + "]";
-    }
-    out += "  # " + std::string(f.units) + "\n";
+    out += "  " + key.substr(key.find('.') + 1) + ": " + std::visit(Getter{copy}, r.target) +
+           "  # " + r.units + "\n";
   }
   return out;
 }
@@ -267,6 +603,9 @@ void ValidateConfig(const Config& c) {
   }
   if (c.env.world.control_period / c.env.world.substeps > 0.5) {
     fail("world.substeps", "a Box2D step of at most 0.5 s");
+  }
+  if (!(c.train.epsilon_min <= c.train.epsilon0)) {
+    fail("train.epsilon_min", "at most train.epsilon0");
   }
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <wallfollow/env.hpp>
@@ -6,6 +7,7 @@
 namespace wallfollow {
 namespace {
 constexpr int kMaxSpawnTries = 100000;
+constexpr int kMaxJitterTries = 16;
 }  // namespace
 
 SpawnMode ParseSpawnMode(const std::string& name) {
@@ -54,6 +56,18 @@ Pose Env::RandomFreePose(Rng& rng) const {
                                  " m from every wall for random spawns");
 }
 
+Pose Env::Jitter(const Pose& pose, Rng& rng) const {
+  if (config_.start_jitter <= 0.0 && config_.start_jitter_yaw <= 0.0) return pose;
+  const double j = config_.start_jitter, jy = config_.start_jitter_yaw;
+  // A jittered pose that would collide is drawn again; the start itself is known to be free.
+  for (int k = 0; k < kMaxJitterTries; ++k) {
+    const Pose p{pose.x + rng.Uniform(-j, j), pose.y + rng.Uniform(-j, j),
+                 pose.yaw + rng.Uniform(-jy, jy)};
+    if (!Collides({p.x, p.y})) return p;
+  }
+  return pose;
+}
+
 const Observation& Env::Reset(Rng& rng) {
   const Map& m = index_.map();
   Pose pose;
@@ -67,6 +81,7 @@ const Observation& Env::Reset(Rng& rng) {
     pose = config_.spawn == SpawnMode::kOrigin
                ? m.starts.front()
                : m.starts[rng.Below(static_cast<std::uint32_t>(m.starts.size()))];
+    pose = Jitter(pose, rng);
   }
   return ResetTo(pose, rng.Next());
 }
@@ -85,9 +100,10 @@ void Env::Observe() {
   observation_ = perception_.Perceive(scan_);
 }
 
-StepResult Env::Step(int action) {
-  assert(action >= 0 && action < kNumActions);
-  world_.Step(config_.actions.v(action), config_.actions.w(action));
+StepResult Env::StepCommand(double v, double w) {
+  if (config_.v_noise > 0.0) v *= std::max(0.0, 1.0 + config_.v_noise * noise_.Normal());
+  if (config_.w_noise > 0.0) w += config_.w_noise * noise_.Normal();
+  world_.Step(v, w);
   ++steps_;
   Observe();
   const Pose p = world_.pose();

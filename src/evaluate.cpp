@@ -3,12 +3,25 @@
 
 namespace wallfollow {
 
-TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64_t seed) {
+Controller GreedyController(const QTable& q, const ActionSet& actions) {
+  return [&q, actions](const Observation& o) {
+    const int a = q.Greedy(o.state());
+    return Command{actions.v(a), actions.w(a)};
+  };
+}
+
+std::string FamilyOf(const std::string& task_name) {
+  return task_name.substr(0, task_name.find('-'));
+}
+
+TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task,
+                        std::uint64_t seed, bool keep_trajectory) {
   TaskResult r;
   r.name = task.name;
+  r.family = FamilyOf(task.name);
   const Observation* obs = &env.ResetTo(task.start, seed);
   Pose pose = env.pose();
-  r.trajectory.push_back(pose);
+  if (keep_trajectory) r.trajectory.push_back(pose);
   const double dt = env.config().world.control_period;
   const int max_steps = static_cast<int>(std::ceil(task.time_limit / dt - 1e-9));
   double error_sum = 0;
@@ -17,13 +30,14 @@ TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64
     return std::hypot(p.x - task.goal.center.x, p.y - task.goal.center.y) <= task.goal.radius;
   };
   while (r.steps < max_steps) {
-    const StepResult s = env.Step(q.Greedy(obs->state()));
+    const Command cmd = controller(*obs);
+    const StepResult s = env.StepCommand(cmd.v, cmd.w);
     obs = s.observation;
     ++r.steps;
     const Pose next = env.pose();
     r.distance_m += std::hypot(next.x - pose.x, next.y - pose.y);
     pose = next;
-    r.trajectory.push_back(pose);
+    if (keep_trajectory) r.trajectory.push_back(pose);
     if (std::isfinite(obs->right)) {
       error_sum += std::abs(obs->right - kTargetWallDistance);
       ++error_count;
@@ -43,6 +57,10 @@ TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64
   r.mean_abs_distance_error_m = error_count > 0 ? error_sum / error_count : 0.0;
   r.good_fraction = r.steps > 0 ? static_cast<double>(good) / r.steps : 0.0;
   return r;
+}
+
+TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64_t seed) {
+  return EvaluateTask(env, GreedyController(q, env.config().actions), task, seed);
 }
 
 std::vector<TaskResult> EvaluateAll(Env& env, const QTable& q, const std::vector<Task>& tasks,

@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <wallfollow/error.hpp>
 #include <wallfollow/lidar.hpp>
 
 namespace wallfollow {
@@ -244,6 +245,20 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       r[i] = static_cast<float>(std::clamp(v, config_.range_min, config_.range_max));
     }
   }
+  if (config_.dropout > 0.0 && noise != nullptr) {
+    const float dropped = config_.dropout_value == DropoutValue::kZero ? 0.0f : kNoReturn;
+    for (int i = 0; i < n; ++i) {
+      if (noise->Uniform() < config_.dropout) r[i] = dropped;
+    }
+  }
 }
+
+DropoutValue ParseDropoutValue(const std::string& name) {
+  if (name == "inf") return DropoutValue::kInfinity;
+  if (name == "zero") return DropoutValue::kZero;
+  throw InputError("", "inf or zero");
+}
+
+const char* DropoutValueName(DropoutValue v) { return v == DropoutValue::kZero ? "zero" : "inf"; }
 
 }  // namespace wallfollow

@@ -453,6 +453,23 @@ Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& 
   return map;
 }
 
+namespace {
+
+Map RosMapFromNode(const YAML::Node& root, const Reader& r, const RosMapInfo& info, int width,
+                   int height, const std::vector<std::uint8_t>& gray, const std::string& path) {
+  Map map =
+      MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
+  map.source = path;
+  map.name =
+      root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+  // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
+  ParsePoses(root, r, map);
+  ComputeBounds(map);
+  return map;
+}
+
+}  // namespace
+
 Map ParseMap(const std::string& yaml_text, const std::string& source) {
   const Reader r(source);
   const YAML::Node root = ParseYaml(yaml_text, source);
@@ -475,15 +492,15 @@ Map LoadMap(const std::string& path) {
   int width = 0, height = 0;
   std::vector<std::uint8_t> gray;
   ReadGrayImage(image.string(), width, height, gray);
-  Map map =
-      MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
-  map.source = path;
-  map.name =
-      root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
-  // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
-  ParsePoses(root, r, map);
-  ComputeBounds(map);
-  return map;
+  return RosMapFromNode(root, r, info, width, height, gray, path);
+}
+
+Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
+                const std::vector<std::uint8_t>& gray) {
+  const Reader r(source);
+  const YAML::Node root = ParseYaml(yaml_text, source);
+  if (!root.IsMap() || !root["image"]) throw InputError(source, 1, "a ROS map YAML with image");
+  return RosMapFromNode(root, r, ParseRosInfo(root, r), width, height, gray, source);
 }
 
 }  // namespace wallfollow

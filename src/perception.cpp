@@ -24,9 +24,15 @@ std::vector<int> BeamsIn(const LidarConfig& lidar, double from_deg, double to_de
   return out;
 }
 
-double MinOver(std::span<const float> scan, const std::vector<int>& beams) {
-  float m = std::numeric_limits<float>::infinity();
-  for (int i : beams) m = std::min(m, scan[i]);
+// The smallest valid reading; readings below range_min and NaN are ignored (the comparison is
+// false for NaN).
+double MinOver(std::span<const float> scan, const std::vector<int>& beams, float range_min) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float m = kInf;
+  for (int i : beams) {
+    const float v = scan[i];
+    m = std::min(m, v >= range_min ? v : kInf);
+  }
   return m;
 }
 
@@ -50,7 +56,8 @@ Perception::Perception(const PerceptionConfig& config, const LidarConfig& lidar)
       front_right_(BeamsIn(lidar, config.front_right_from, config.front_right_to)),
       right_(BeamsIn(lidar, config.right_from, config.right_to)),
       fit_(BeamsIn(lidar, config.fit_from, config.fit_to)),
-      aligned_(config.aligned_within * kDegToRad) {
+      aligned_(config.aligned_within * kDegToRad),
+      range_min_(static_cast<float>(lidar.range_min)) {
   for (int i : fit_) {
     const double a = lidar.angle_min + i * lidar.angle_increment;
     fit_cos_.push_back(std::cos(a));
@@ -66,9 +73,9 @@ DistanceBin Perception::Bin(double range) const {
 
 Observation Perception::Perceive(std::span<const float> scan) const {
   Observation o;
-  o.front = MinOver(scan, front_);
-  o.front_right = MinOver(scan, front_right_);
-  o.right = MinOver(scan, right_);
+  o.front = MinOver(scan, front_, range_min_);
+  o.front_right = MinOver(scan, front_right_, range_min_);
+  o.right = MinOver(scan, right_, range_min_);
   o.front_bin = Bin(o.front);
   o.front_right_bin = Bin(o.front_right);
   o.right_bin = Bin(o.right);
@@ -81,7 +88,7 @@ Observation Perception::Perceive(std::span<const float> scan) const {
   int n = 0;
   for (size_t k = 0; k < fit_.size(); ++k) {
     const double r = scan[fit_[k]];
-    const bool near = r < config_.fit_max_range;
+    const bool near = r < config_.fit_max_range && r >= range_min_;
     const double x = near ? r * fit_cos_[k] : 0.0, y = near ? r * fit_sin_[k] : 0.0;
     sxx += x * x;
     sx += x;

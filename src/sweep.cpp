@@ -8,38 +8,25 @@
 #include <thread>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/parallel.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/sweep.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 namespace {
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(s);
-  while (std::getline(in, item, sep)) out.push_back(item);
-  return out;
-}
-
 std::string EpisodesCsv(const TrainResult& r) {
-  std::string out = "episode,epsilon,return,steps,outcome,max_streak,start_x,start_y,start_yaw\n";
+  std::string out =
+      "episode,epsilon,return,steps,outcome,max_streak,start_x,start_y,start_yaw,world\n";
   for (const auto& e : r.episodes) {
     out += std::to_string(e.episode) + "," + FormatDouble(e.epsilon) + "," +
            FormatDouble(e.episode_return) + "," + std::to_string(e.steps) + "," +
            OutcomeName(e.outcome) + "," + std::to_string(e.max_streak) + "," +
            FormatDouble(e.start.x) + "," + FormatDouble(e.start.y) + "," +
-           FormatDouble(e.start.yaw) + "\n";
+           FormatDouble(e.start.yaw) + "," + std::to_string(e.world) + "\n";
   }
   return out;
-}
-
-// Runs fn(t) for t in [0, threads), the first on the calling thread.
-void OnThreads(int threads, const std::function<void(int)>& fn) {
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(fn, t);
-  fn(0);
-  for (auto& th : pool) th.join();
 }
 
 struct Episodes {
@@ -73,6 +60,44 @@ nlohmann::json GroupSummary(const std::vector<const RunRecord*>& runs) {
     }
   }
   const Episodes e = EpisodesToConverge(runs);
+  double run_time = 0;
+  for (const RunRecord* r : runs) run_time += r->wall_time_s;
+  j["mean_run_time_s"] = runs.empty() ? 0.0 : run_time / static_cast<double>(runs.size());
+  std::vector<std::string> sets;
+  for (const RunRecord* r : runs) {
+    for (const TaskResult& t : r->eval_detail) {
+      if (std::find(sets.begin(), sets.end(), t.set) == sets.end()) sets.push_back(t.set);
+    }
+  }
+  nlohmann::json scorecards = nlohmann::json::object();
+  for (const std::string& set : sets) {
+    std::vector<TaskResult> pooled;
+    int all_passed = 0;
+    double rate_sum = 0;
+    for (const RunRecord* r : runs) {
+      std::vector<TaskResult> mine;
+      for (const TaskResult& t : r->eval_detail) {
+        if (t.set == set) mine.push_back(t);
+      }
+      const Scorecard s = Score(mine);
+      all_passed += s.all.passed == s.all.total ? 1 : 0;
+      rate_sum += s.all.rate();
+      pooled.insert(pooled.end(), mine.begin(), mine.end());
+    }
+    const Scorecard s = Score(pooled);
+    nlohmann::json families = nlohmann::json::object();
+    for (const auto& [name, c] : s.families) families[name] = c.rate();
+    scorecards[set.empty() ? "tasks" : set] = {
+        {"runs_passing_all", all_passed},
+        {"fraction_passing_all",
+         static_cast<double>(all_passed) / static_cast<double>(runs.size())},
+        {"mean_pass_rate", rate_sum / static_cast<double>(runs.size())},
+        {"family_pass_rates", families},
+        {"worst_family", s.worst_family},
+        {"collisions_per_10k_steps", s.collisions_per_10k_steps()},
+        {"mean_abs_distance_error_m", s.mean_abs_distance_error_m}};
+  }
+  if (!sets.empty()) j["scorecards"] = scorecards;
   j["runs"] = runs.size();
   j["converged_runs"] = converged;
   j["convergence_rate"] =
@@ -91,51 +116,6 @@ nlohmann::json GroupSummary(const std::vector<const RunRecord*>& runs) {
 
 }  // namespace
 
-TrainResult TrainBatched(const WallIndex& index, const EnvConfig& env_config, const TrainConfig& c,
-                         int batch, int threads, const QTable& initial, TrainHooks* hooks,
-                         const std::atomic<bool>* stop) {
-  assert(batch >= 1 && threads >= 1);
-  threads = std::min(threads, batch);
-  std::vector<std::unique_ptr<Env>> envs;
-  for (int t = 0; t < threads; ++t) envs.push_back(std::make_unique<Env>(index, env_config));
-  std::vector<QTable> copies(batch);
-  std::vector<std::vector<Transition>> logs(batch);
-  std::vector<EpisodeRecord> records(batch);
-  TrainResult result;
-  result.q = initial;
-  for (int first = 0; first < c.max_episodes && !result.converged; first += batch) {
-    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
-      result.interrupted = true;
-      break;
-    }
-    const int count = std::min(batch, c.max_episodes - first);
-    std::atomic<int> next{0};
-    OnThreads(threads, [&](int t) {
-      for (int j = next++; j < count; j = next++) {
-        copies[j] = result.q;
-        logs[j].clear();
-        Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(first + j)));
-        records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j]);
-      }
-    });
-    for (int j = 0; j < count; ++j) {
-      for (const Transition& tr : logs[j]) {
-        TdUpdate(result.q, c.learner, tr.state, tr.action, tr.reward, tr.next_state, tr.terminal);
-        if (hooks != nullptr) hooks->OnStep({tr.x, tr.y, 0.0}, tr.state);
-      }
-      result.episodes.push_back(records[j]);
-      result.total_steps += records[j].steps;
-      if (hooks != nullptr) hooks->OnEpisode(records[j], result.q);
-      if (HasConverged(result.episodes, c.convergence_window, c.return_threshold)) {
-        result.converged = true;
-        result.converged_episode = first + j;
-        break;
-      }
-    }
-  }
-  return result;
-}
-
 std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
     const std::vector<std::string>& grid_flags, const Config& base) {
   std::vector<std::vector<std::pair<std::string, std::string>>> combos = {{}};
@@ -145,6 +125,11 @@ std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
       throw InputError("--grid", "expected key=v1,v2,..., got '" + flag + "'");
     }
     const std::string key = flag.substr(0, eq);
+    if (key == "train.suite" || key == "validate.suite" || key.rfind("index.", 0) == 0) {
+      throw InputError("--grid", key +
+                                     ": the worlds are shared by every run of a sweep; run one "
+                                     "sweep per value instead");
+    }
     if (key.rfind("actions.", 0) == 0) {
       throw InputError("--grid",
                        key + ": list-valued keys cannot be swept (values are comma-separated)");
@@ -190,13 +175,8 @@ std::vector<RunSpec> PlanSweep(const Config& base, const std::vector<std::string
 void ParallelFor(const std::vector<RunSpec>& specs, int threads,
                  const std::function<void(size_t, const RunSpec&)>& fn,
                  const std::atomic<bool>* stop) {
-  std::atomic<size_t> next{0};
-  OnThreads(std::max(1, std::min<int>(threads, static_cast<int>(specs.size()))), [&](int) {
-    for (size_t k = next++; k < specs.size(); k = next++) {
-      if (stop != nullptr && stop->load()) return;
-      fn(k, specs[k]);
-    }
-  });
+  ParallelFor(
+      specs.size(), threads, [&](size_t k) { fn(k, specs[k]); }, stop);
 }
 
 double Percentile(std::vector<double> v, double q) {
@@ -322,25 +302,6 @@ void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& r
   WriteFileAtomic((out / "sweep.json").string(), summary.dump(2) + "\n");
 }
 
-std::string EvalJson(const std::vector<TaskResult>& results) {
-  nlohmann::json tasks = nlohmann::json::array();
-  int passed = 0;
-  for (const auto& r : results) {
-    passed += r.success ? 1 : 0;
-    tasks.push_back({{"name", r.name},
-                     {"success", r.success},
-                     {"collided", r.collided},
-                     {"reached_goal", r.reached_goal},
-                     {"steps", r.steps},
-                     {"sim_time_s", r.sim_time_s},
-                     {"distance_m", r.distance_m},
-                     {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
-                     {"good_fraction", r.good_fraction}});
-  }
-  return nlohmann::json{{"tasks", tasks}, {"passed", passed}, {"total", results.size()}}.dump(2) +
-         "\n";
-}
-
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
                     const std::vector<TaskResult>& eval, const RunSpec* spec) {
@@ -366,13 +327,48 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
       {"map", map.source},
       {"spawn", SpawnModeName(config.env.spawn)},
       {"interrupted", result.interrupted},
+      {"stop_reason", result.stop_reason},
+      {"version", WALLFOLLOW_VERSION},
   };
+  int truncated = 0;
+  for (const auto& e : result.episodes) truncated += e.outcome == Outcome::kTruncated ? 1 : 0;
+  summary["truncated_episodes"] = truncated;
+  nlohmann::json unvisited = nlohmann::json::array();
+  for (int st : result.unvisited) unvisited.push_back(StateName(st));
+  summary["unvisited_states"] = unvisited;
+  summary["fallback"] = FallbackName(config.train.fallback);
+  if (!result.checks.empty()) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const auto& c : result.checks) {
+      checks.push_back({{"episode", c.episode},
+                        {"passed", c.score.passed},
+                        {"total", c.score.total},
+                        {"good_fraction", c.score.quality}});
+    }
+    const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
+    summary["validation"] = checks;
+    summary["kept_table"] = {
+        {"check", result.kept_check},
+        {"episode", kept.episode},
+        {"passed", kept.score.passed},
+        {"total", kept.score.total},
+        {"why",
+         "the validation check with the most courses passed (ties: higher mean Good "
+         "fraction, then the later check)"}};
+  } else {
+    summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
+  }
   WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
   if (spec != nullptr) {
     nlohmann::json settings = nlohmann::json::array();
     for (const auto& [k, v] : spec->settings) settings.push_back({k, v});
     nlohmann::json passes = nlohmann::json::array();
-    for (const auto& t : eval) passes.push_back({t.name, t.success});
+    nlohmann::json detail = nlohmann::json::array();
+    for (const auto& t : eval) {
+      passes.push_back({t.name, t.success});
+      detail.push_back(
+          {t.name, t.family, t.success, t.collided, t.steps, t.mean_abs_distance_error_m, t.set});
+    }
     const nlohmann::json run = {{"run", spec->run},
                                 {"combo", spec->combo},
                                 {"settings", settings},
@@ -382,7 +378,8 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
                                 {"episodes", result.episodes.size()},
                                 {"total_steps", result.total_steps},
                                 {"wall_time_s", wall_time_s},
-                                {"eval", passes}};
+                                {"eval", passes},
+                                {"eval_detail", detail}};
     // Written last: a folder with run.json is a finished run.
     WriteFileAtomic((out / "run.json").string(), run.dump(2) + "\n");
   }
@@ -406,6 +403,19 @@ RunRecord ReadRunRecord(const std::string& dir) {
     r.wall_time_s = j.at("wall_time_s").get<double>();
     for (const auto& kv : j.at("eval"))
       r.eval.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<bool>());
+    if (j.contains("eval_detail")) {
+      for (const auto& d : j.at("eval_detail")) {
+        TaskResult t;
+        t.name = d.at(0).get<std::string>();
+        t.family = d.at(1).get<std::string>();
+        t.success = d.at(2).get<bool>();
+        t.collided = d.at(3).get<bool>();
+        t.steps = d.at(4).get<int>();
+        t.mean_abs_distance_error_m = d.at(5).get<double>();
+        t.set = d.at(6).get<std::string>();
+        r.eval_detail.push_back(std::move(t));
+      }
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path,
                      std::string("a run record written by wallfollow-train (") + e.what() + ")");

@@ -1,7 +1,110 @@
+#include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <cstdlib>
+#include <wallfollow/error.hpp>
+#include <wallfollow/parallel.hpp>
 #include <wallfollow/trainer.hpp>
 
 namespace wallfollow {
+namespace {
+
+// The bookkeeping after each episode, shared by serial and batched training: convergence,
+// validation checks, budgets. Returns true when training stops.
+class Stopping {
+ public:
+  Stopping(const TrainConfig& c, const TrainOptions& o) : c_(c), o_(o) {
+    validating_ = o.validator != nullptr && c.validation.every > 0;
+  }
+
+  bool AfterEpisode(TrainResult& result, const Learner& learner) {
+    const EpisodeRecord& rec = result.episodes.back();
+    const int k = rec.episode;
+    if (o_.hooks != nullptr) o_.hooks->OnEpisode(rec, learner.q);
+    if (validating_) {
+      if ((k + 1) % c_.validation.every == 0 && Validate(result, learner, k)) return true;
+    } else if (HasConverged(result.episodes, c_.convergence_window, c_.return_threshold)) {
+      return Stop(result, "converged", true, k);
+    }
+    if (c_.max_total_steps > 0 &&
+        static_cast<std::uint64_t>(result.total_steps) >= c_.max_total_steps) {
+      return Stop(result, "max_total_steps", false, k);
+    }
+    return false;
+  }
+
+  // The table handed out: the best validated one if there was a check, else the final one.
+  void Finish(TrainResult& result, const Learner& learner) {
+    result.q = result.kept_check >= 0 ? best_ : learner.Table(c_.learner.rule);
+    if (result.stop_reason.empty()) result.stop_reason = "max_episodes";
+    result.visits = learner.visits;
+    result.unvisited = ApplyFallback(result.q, learner.visits, c_.fallback);
+  }
+
+ private:
+  bool Validate(TrainResult& result, const Learner& learner, int k) {
+    const QTable table = learner.Table(c_.learner.rule);
+    const int check = static_cast<int>(result.checks.size());
+    const ValidationScore s = o_.validator->Check(table, check);
+    result.checks.push_back({k, s});
+    // Ties keep the later table: it has learned from more experience.
+    if (result.kept_check < 0 || s.passed > best_score_.passed ||
+        (s.passed == best_score_.passed && s.quality >= best_score_.quality)) {
+      best_ = table;
+      best_score_ = s;
+      result.kept_check = check;
+    }
+    passing_ = s.passed == s.total ? passing_ + 1 : 0;
+    return passing_ >= c_.validation.patience && Stop(result, "validated", true, k);
+  }
+
+  static bool Stop(TrainResult& result, const char* reason, bool converged, int k) {
+    result.stop_reason = reason;
+    result.converged = converged;
+    if (converged) result.converged_episode = k;
+    return true;
+  }
+
+  const TrainConfig& c_;
+  const TrainOptions& o_;
+  bool validating_ = false;
+  int passing_ = 0;
+  QTable best_;
+  ValidationScore best_score_;
+};
+
+Learner InitialLearner(const TrainConfig& c, const TrainOptions& o) {
+  Learner l;
+  if (o.initial != nullptr) {
+    l.q = *o.initial;
+  } else {
+    l.q.values.fill(c.q_init);
+  }
+  if (c.learner.rule == LearningRule::kDoubleQ) l.q2 = l.q;
+  return l;
+}
+
+bool StopRequested(const TrainOptions& o) {
+  return o.stop != nullptr && o.stop->load(std::memory_order_relaxed);
+}
+
+int BinDistance(int a, int b) {
+  int d = 0;
+  for (int k = 0; k < 4; ++k, a /= 3, b /= 3) d += std::abs(a % 3 - b % 3);
+  return d;
+}
+
+}  // namespace
+
+UnvisitedFallback ParseFallback(const std::string& name) {
+  if (name == "none") return UnvisitedFallback::kNone;
+  if (name == "nearest") return UnvisitedFallback::kNearest;
+  throw InputError("", "none or nearest");
+}
+
+const char* FallbackName(UnvisitedFallback f) {
+  return f == UnvisitedFallback::kNearest ? "nearest" : "none";
+}
 
 const char* OutcomeName(Outcome o) {
   switch (o) {
@@ -11,12 +114,14 @@ const char* OutcomeName(Outcome o) {
       return "threshold";
     case Outcome::kMaxSteps:
       return "max_steps";
+    case Outcome::kTruncated:
+      return "truncated";
   }
   return "?";
 }
 
 double EpsilonAt(const TrainConfig& c, int episode) {
-  return c.epsilon0 * std::pow(c.beta, episode);
+  return std::max(c.epsilon_min, c.epsilon0 * std::pow(c.beta, episode));
 }
 
 bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double threshold) {
@@ -27,29 +132,71 @@ bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double
   return true;
 }
 
-EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode, Rng& rng,
+std::vector<int> ApplyFallback(QTable& q, const std::array<std::int64_t, kNumStates>& visits,
+                               UnvisitedFallback fallback) {
+  std::vector<int> unvisited;
+  for (int s = 0; s < kNumStates; ++s) {
+    if (visits[s] == 0) unvisited.push_back(s);
+  }
+  if (fallback != UnvisitedFallback::kNearest || unvisited.size() == kNumStates) return unvisited;
+  const QTable learned = q;
+  for (int s : unvisited) {
+    int best = -1, best_d = 1 << 30;
+    for (int t = 0; t < kNumStates; ++t) {
+      if (visits[t] == 0) continue;
+      const int d = BinDistance(s, t);
+      if (d < best_d) {
+        best_d = d;
+        best = t;
+      }
+    }
+    for (int a = 0; a < kNumActions; ++a) q.at(s, a) = learned.at(best, a);
+  }
+  return unvisited;
+}
+
+EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
                          TrainHooks* hooks, std::vector<Transition>* record) {
+  const LearningRule rule = c.learner.rule;
+  const bool sarsa = rule == LearningRule::kSarsa;
   EpisodeRecord rec;
   rec.episode = episode;
   rec.epsilon = EpsilonAt(c, episode);
+  rec.world = static_cast<int>(envs.Draw(rng));
+  Env& env = envs.at(static_cast<size_t>(rec.world));
+  if (hooks != nullptr) hooks->OnEpisodeBegin(episode, rec.world);
   int state = env.Reset(rng).state();
   rec.start = env.pose();
+  // SARSA picks a' before its update; the other rules pick each action after the last update
+  // (Algorithm 1's order, which the report preset's golden hash pins).
+  int action = sarsa ? SelectAction(l, rule, state, rec.epsilon, rng) : 0;
+  int since_follow = 0;
   while (true) {
-    const int action = SelectAction(q, state, rec.epsilon, rng);
+    if (!sarsa) action = SelectAction(l, rule, state, rec.epsilon, rng);
     const StepResult r = env.Step(action);
-    const int next = r.observation->state();
-    TdUpdate(q, c.learner, state, action, r.reward, next, r.collided);
-    const int state_before = state;
-    state = next;
-    if (hooks != nullptr) hooks->OnStep(env.pose(), state_before);
+    TdStep t;
+    t.s = state;
+    t.a = action;
+    t.r = r.reward;
+    t.s_next = r.observation->state();
+    t.terminal = r.collided;
+    t.epsilon = rec.epsilon;
+    if (sarsa && !r.collided) t.a_next = SelectAction(l, rule, t.s_next, rec.epsilon, rng);
+    if (rule == LearningRule::kDoubleQ) t.flip = rng.Uniform() < 0.5;
+    Update(l, c.learner, t);
+    state = t.s_next;
+    action = t.a_next;
+    if (hooks != nullptr) hooks->OnStep(env.pose(), t.s);
     rec.episode_return += r.reward;
     ++rec.steps;
     if (r.streak > rec.max_streak) rec.max_streak = r.streak;
+    since_follow = r.streak > 0 ? 0 : since_follow + 1;
     if (record != nullptr) {
       const Pose p = env.pose();
-      record->push_back({static_cast<std::int16_t>(state_before), static_cast<std::int16_t>(action),
-                         static_cast<std::int16_t>(next), r.collided, r.reward,
-                         static_cast<float>(p.x), static_cast<float>(p.y)});
+      record->push_back({static_cast<std::int16_t>(t.s), static_cast<std::int16_t>(t.a),
+                         static_cast<std::int16_t>(t.s_next), static_cast<std::int16_t>(t.a_next),
+                         t.terminal, t.flip, r.reward, static_cast<float>(p.x),
+                         static_cast<float>(p.y)});
     }
     if (r.collided) {
       rec.outcome = Outcome::kCollision;
@@ -57,6 +204,10 @@ EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode,
     }
     if (rec.episode_return > c.return_threshold) {
       rec.outcome = Outcome::kThreshold;
+      break;
+    }
+    if (c.truncate_after > 0 && since_follow >= c.truncate_after) {
+      rec.outcome = Outcome::kTruncated;
       break;
     }
     if (rec.steps >= c.max_steps) {
@@ -67,25 +218,80 @@ EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode,
   return rec;
 }
 
-TrainResult Train(Env& env, const TrainConfig& c, const QTable& initial, TrainHooks* hooks,
-                  const std::atomic<bool>* stop) {
+TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
   TrainResult result;
-  result.q = initial;
+  Learner learner = InitialLearner(c, o);
+  Stopping stopping(c, o);
   for (int k = 0; k < c.max_episodes; ++k) {
-    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+    if (StopRequested(o)) {
       result.interrupted = true;
+      result.stop_reason = "interrupted";
       break;
     }
     Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(k)));
-    result.episodes.push_back(RunEpisode(env, result.q, c, k, rng, hooks));
+    result.episodes.push_back(RunEpisode(envs, learner, c, k, rng, o.hooks));
     result.total_steps += result.episodes.back().steps;
-    if (hooks != nullptr) hooks->OnEpisode(result.episodes.back(), result.q);
-    if (HasConverged(result.episodes, c.convergence_window, c.return_threshold)) {
-      result.converged = true;
-      result.converged_episode = k;
+    if (stopping.AfterEpisode(result, learner)) break;
+  }
+  stopping.Finish(result, learner);
+  return result;
+}
+
+TrainResult Train(Env& env, const TrainConfig& c, const TrainOptions& o) {
+  EnvSet envs(env);
+  return Train(envs, c, o);
+}
+
+TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, const TrainConfig& c,
+                         int batch, int threads, const TrainOptions& o) {
+  assert(batch >= 1 && threads >= 1);
+  threads = std::min(threads, batch);
+  std::vector<std::unique_ptr<EnvSet>> envs;
+  for (int t = 0; t < threads; ++t) envs.push_back(std::make_unique<EnvSet>(worlds, env_config));
+  std::vector<Learner> copies(batch);
+  std::vector<std::vector<Transition>> logs(batch);
+  std::vector<EpisodeRecord> records(batch);
+  TrainResult result;
+  Learner learner = InitialLearner(c, o);
+  Stopping stopping(c, o);
+  bool done = false;
+  for (int first = 0; first < c.max_episodes && !done; first += batch) {
+    if (StopRequested(o)) {
+      result.interrupted = true;
+      result.stop_reason = "interrupted";
       break;
     }
+    const int count = std::min(batch, c.max_episodes - first);
+    std::atomic<int> next{0};
+    OnThreads(threads, [&](int t) {
+      for (int j = next++; j < count; j = next++) {
+        copies[j] = learner;
+        logs[j].clear();
+        Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(first + j)));
+        records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j]);
+      }
+    });
+    for (int j = 0; j < count && !done; ++j) {
+      if (o.hooks != nullptr) o.hooks->OnEpisodeBegin(first + j, records[j].world);
+      for (const Transition& tr : logs[j]) {
+        TdStep t;
+        t.s = tr.state;
+        t.a = tr.action;
+        t.r = tr.reward;
+        t.s_next = tr.next_state;
+        t.a_next = tr.next_action;
+        t.terminal = tr.terminal;
+        t.epsilon = records[j].epsilon;
+        t.flip = tr.flip;
+        Update(learner, c.learner, t);
+        if (o.hooks != nullptr) o.hooks->OnStep({tr.x, tr.y, 0.0}, tr.state);
+      }
+      result.episodes.push_back(records[j]);
+      result.total_steps += records[j].steps;
+      done = stopping.AfterEpisode(result, learner);
+    }
   }
+  stopping.Finish(result, learner);
   return result;
 }
 

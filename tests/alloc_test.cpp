@@ -50,21 +50,32 @@ TEST(Alloc, StepLoopDoesNotAllocate) {
     const Map map = LoadMap(testing::SourcePath(name));
     const WallIndex index(map);
     EnvConfig env_config;
-    env_config.lidar.noise_stddev = 0.01;  // the noise path too
+    // The noise, dropout, actuation noise and jitter paths too, with every learning rule.
+    env_config.lidar.noise_stddev = 0.01;
+    env_config.lidar.dropout = 0.02;
+    env_config.v_noise = 0.05;
+    env_config.w_noise = 0.05;
+    env_config.start_jitter = 0.1;
+    env_config.spawn = SpawnMode::kRandom;
     Env env(index, env_config);
-    QTable q;
-    const TrainConfig c;
+    EnvSet envs(env);
+    Learner q;
+    TrainConfig c;
+    c.truncate_after = 150;
+    c.epsilon_min = 0.05;
     // Warm up: Box2D's block allocator grows to its working size in the first episodes.
     for (int k = 0; k < 20; ++k) {
       Rng rng(DeriveSeed(1, k));
-      RunEpisode(env, q, c, k, rng, nullptr);
+      c.learner.rule = static_cast<LearningRule>(k % 4);
+      RunEpisode(envs, q, c, k, rng, nullptr);
     }
     g_allocations = 0;
     g_counting = true;
     std::int64_t steps = 0;
     for (int k = 20; k < 220; ++k) {
       Rng rng(DeriveSeed(1, k));
-      steps += RunEpisode(env, q, c, k, rng, nullptr).steps;
+      c.learner.rule = static_cast<LearningRule>(k % 4);
+      steps += RunEpisode(envs, q, c, k, rng, nullptr).steps;
     }
     g_counting = false;
     EXPECT_GT(steps, 5000) << name;

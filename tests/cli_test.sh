@@ -4,7 +4,11 @@ set -u
 case_name=$1 bin=$2 src=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-train="$bin/wallfollow-train" eval="$bin/wallfollow-eval"
+eval="$bin/wallfollow-eval" gen="$bin/wallfollow-gen"
+# Most cases test mechanics, so they train the report's fast recipe; default_recipe trains the default.
+train_default="$bin/wallfollow-train" train="$tmp/train-report"
+printf '#!/bin/sh\nexec "%s" --preset report "$@"\n' "$train_default" >"$train"
+chmod +x "$train"
 
 fail() { echo "FAIL: $*"; exit 1; }
 # expect_exit CODE CMD...: runs CMD, captures stderr in $tmp/err, checks the exit code.
@@ -23,7 +27,7 @@ one_line_error() {
 # Strips wall-clock fields, which legitimately differ between runs of the same sweep.
 no_clock_csv() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_time_s") skip = i }
   { out = ""; for (i = 1; i <= NF; i++) if (i != skip) out = out (out == "" ? "" : ",") $i; print out }' "$1"; }
-no_clock_json() { grep -v -E '"(wall_time_s|steps_per_s|run_time_s|threads)"' "$1"; }
+no_clock_json() { grep -v -E '"(wall_time_s|steps_per_s|run_time_s|mean_run_time_s|threads)"' "$1"; }
 same_sweep() {
   cmp -s <(no_clock_csv "$1/runs.csv") <(no_clock_csv "$2/runs.csv") || fail "runs.csv differ: $(diff <(no_clock_csv "$1/runs.csv") <(no_clock_csv "$2/runs.csv") | head -5)"
   cmp -s "$1/curve.csv" "$2/curve.csv" || fail "curve.csv differ"
@@ -53,6 +57,29 @@ case $case_name in
     expect_exit 0 "$eval" --qtable "$tmp/run/qtable.npy" --map "$src/maps/straight.yaml" --json "$tmp/e.json"
     grep -q '"total": 1' "$tmp/e.json" || fail "eval json"
     grep -q "straight" "$tmp/out" || fail "eval table" ;;
+  default_recipe)
+    # The default recipe: generated training courses, validation-based selection, a fallback.
+    expect_exit 0 "$train_default" --seed 3 --out "$tmp/d" --quiet --no-figures --eval
+    grep -q '"stop_reason"' "$tmp/d/summary.json" || fail "no stop reason"
+    grep -q '"kept_table"' "$tmp/d/summary.json" && grep -q '"validation"' "$tmp/d/summary.json" || fail "no kept table"
+    grep -q '"fallback": "nearest"' "$tmp/d/summary.json" || fail "fallback"
+    grep -q '"total": 6' "$tmp/d/eval.json" || fail "six shipped courses"
+    grep -q "suite: gen:90:100000" "$tmp/d/config.yaml" || fail "training suite in config.yaml"
+    # Its config.yaml repeats it bit for bit, also under the other preset's flag.
+    expect_exit 0 "$train" --config "$tmp/d/config.yaml" --out "$tmp/d2" --quiet --no-figures
+    cmp -s "$tmp/d/qtable.npy" "$tmp/d2/qtable.npy" || fail "rerun from config.yaml differs"
+    expect_exit 2 "$train_default" --preset reprot --out "$tmp/x"; one_line_error "preset" ;;
+  gen_suite)
+    expect_exit 0 "$gen" --out "$tmp/g" --suite gen:9:900000
+    [ "$(ls "$tmp"/g/*.yaml | wc -l)" -eq 9 ] && [ -s "$tmp/g/slam_grid-900008.pgm" ] || fail "nine courses"
+    # The written files evaluate exactly as the in-memory suite of the same spec.
+    expect_exit 0 "$eval" --controller pd --suite "$tmp/g" --json "$tmp/files.json"
+    cp "$tmp/out" "$tmp/files.txt"
+    expect_exit 0 "$eval" --controller pd --suite gen:9:900000 --json "$tmp/mem.json"
+    cmp -s "$tmp/files.txt" "$tmp/out" || fail "files and gen: differ: $(diff "$tmp/files.txt" "$tmp/out" | head -5)"
+    grep -q '"families"' "$tmp/mem.json" && grep -q "passed 9/9" "$tmp/out" || fail "scorecard"
+    expect_exit 2 "$eval" --controller pd --suite gen:0; one_line_error "gen:N"
+    expect_exit 2 "$gen" --out "$tmp/g" --family nope; one_line_error "family" ;;
   bad_flag)
     expect_exit 2 "$train" --frobnicate; one_line_error "frobnicate"
     expect_exit 2 "$eval" --qtable; one_line_error "wallfollow-eval"

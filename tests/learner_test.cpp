@@ -68,5 +68,67 @@ TEST(Learner, ConvergesOnlyWhenTheLastFiveExceedTheThreshold) {
   EXPECT_FALSE(HasConverged(e, 5, 50000));
 }
 
+TEST(Learner, SarsaBootstrapsFromTheNextActionTaken) {
+  Learner l;
+  l.q.at(20, 2) = 3.0;
+  l.q.at(20, 7) = 6.0;
+  const LearnerConfig c{0.5, 0.9, LearningRule::kSarsa};
+  Update(l, c, {.s = 10, .a = 1, .r = 1.0, .s_next = 20, .a_next = 2});
+  EXPECT_DOUBLE_EQ(l.q.at(10, 1), 0.5 * (1.0 + 0.9 * 3.0));
+  EXPECT_EQ(l.visits[10], 1);
+}
+
+TEST(Learner, ExpectedSarsaAveragesUnderEpsilonGreedy) {
+  Learner l;
+  for (int a = 0; a < kNumActions; ++a) l.q.at(20, a) = a;  // max 8, mean 4
+  const LearnerConfig c{1.0, 1.0, LearningRule::kExpectedSarsa};
+  Update(l, c, {.s = 10, .a = 0, .r = 0.0, .s_next = 20, .epsilon = 0.5});
+  EXPECT_DOUBLE_EQ(l.q.at(10, 0), 0.5 * 8.0 + 0.5 * 4.0);
+}
+
+TEST(Learner, DoubleQUpdatesOneTableWithTheOthersValue) {
+  Learner l;
+  l.q.at(20, 3) = 10.0;  // table A prefers action 3 ...
+  l.q2.at(20, 3) = 2.0;  // ... which table B values at 2
+  l.q2.at(20, 5) = 50.0;
+  const LearnerConfig c{1.0, 1.0, LearningRule::kDoubleQ};
+  Update(l, c, {.s = 10, .a = 0, .r = 0.0, .s_next = 20, .flip = false});
+  EXPECT_DOUBLE_EQ(l.q.at(10, 0), 2.0);
+  EXPECT_DOUBLE_EQ(l.q2.at(10, 0), 0.0);
+  EXPECT_EQ(GreedyAction(l, LearningRule::kDoubleQ, 20), 5);  // acts on A + B
+  EXPECT_DOUBLE_EQ(l.Table(LearningRule::kDoubleQ).at(20, 5), 25.0);
+}
+
+TEST(Learner, EpsilonHasAFloor) {
+  TrainConfig c;
+  c.epsilon_min = 0.05;
+  EXPECT_DOUBLE_EQ(EpsilonAt(c, 0), 0.9);
+  EXPECT_DOUBLE_EQ(EpsilonAt(c, 5000), 0.05);
+}
+
+TEST(Learner, NearestFallbackCopiesTheClosestVisitedRow) {
+  QTable q;
+  std::array<std::int64_t, kNumStates> visits{};
+  const int good =
+      StateIndex(DistanceBin::kFar, DistanceBin::kFar, DistanceBin::kGood, Orientation::kAligned);
+  const int far =
+      StateIndex(DistanceBin::kFar, DistanceBin::kFar, DistanceBin::kFar, Orientation::kAligned);
+  const int close = StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kClose,
+                               Orientation::kLeftBiased);
+  visits[good] = 1;
+  visits[close] = 1;
+  q.at(good, 4) = 7.0;
+  q.at(close, 2) = 9.0;
+  QTable none = q;
+  EXPECT_EQ(ApplyFallback(none, visits, UnvisitedFallback::kNone).size(), 79u);
+  EXPECT_EQ(none.values, q.values);
+  const auto filled = ApplyFallback(q, visits, UnvisitedFallback::kNearest);
+  EXPECT_EQ(filled.size(), 79u);
+  EXPECT_EQ(q.Greedy(far), 4);  // one bin step from `good`, six from `close`
+  EXPECT_EQ(q.Greedy(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kGood,
+                                Orientation::kLeftBiased)),
+            2);
+}
+
 }  // namespace
 }  // namespace wallfollow

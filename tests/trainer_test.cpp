@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <wallfollow/config.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/trainer.hpp>
 
@@ -56,6 +57,34 @@ TEST(Trainer, GoldenHashOfAShortRun) {
   EXPECT_EQ(HashOf(r), 0x46662dcf50fa421aull) << std::hex << HashOf(r);
 }
 
+TEST(Trainer, ReportPresetReproducesTheGoldenHash) {
+  LargeMaze m;
+  Config c;
+  ApplyPreset(c, "default");
+  ApplyPreset(c, "report");
+  c.train.seed = 7;
+  c.train.max_episodes = 40;
+  Env env(m.index, c.env);
+  EXPECT_EQ(HashOf(Train(env, c.train)), 0x46662dcf50fa421aull);
+}
+
+TEST(Trainer, TruncationEndsEpisodesWithoutWallFollowing) {
+  LargeMaze m;
+  TrainConfig c;
+  c.max_episodes = 30;
+  c.truncate_after = 40;
+  c.epsilon0 = 0.0;  // action 0 circles in open space: no wall-following reward
+  Env env(m.index, EnvConfig{});
+  const TrainResult r = Train(env, c);
+  int truncated = 0;
+  for (const auto& e : r.episodes) {
+    if (e.outcome != Outcome::kTruncated) continue;
+    ++truncated;
+    EXPECT_GE(e.steps, 40);
+  }
+  EXPECT_GT(truncated, 0);
+}
+
 TEST(Trainer, StopsAtMaxEpisodesWithoutConvergence) {
   LargeMaze m;
   const TrainResult r = ShortRun(m, 1, 10);
@@ -99,7 +128,9 @@ TEST(Trainer, StopFlagInterrupts) {
   LargeMaze m;
   Env env(m.index, EnvConfig{});
   std::atomic<bool> stop{true};
-  const TrainResult r = Train(env, TrainConfig{}, QTable{}, nullptr, &stop);
+  TrainOptions options;
+  options.stop = &stop;
+  const TrainResult r = Train(env, TrainConfig{}, options);
   EXPECT_TRUE(r.interrupted);
   EXPECT_TRUE(r.episodes.empty());
 }

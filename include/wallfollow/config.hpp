@@ -4,29 +4,42 @@
 #include <vector>
 #include <wallfollow/env.hpp>
 #include <wallfollow/trainer.hpp>
+#include <wallfollow/wall_index.hpp>
 
 namespace wallfollow {
 
 // Everything a training or evaluation run is configured by. Every field is addressable as
-// "section.field" (e.g. "train.alpha", "lidar.range_max") from a YAML file or --set.
+// "section.field" (e.g. "train.alpha", "lidar.range_max") from a YAML file or --set. A
+// default-constructed Config is the report's recipe (Table II); presets change it (ApplyPreset).
 struct Config {
   EnvConfig env;
   TrainConfig train;
+  WallIndexConfig index;
 };
 
 // One addressable field of a Config.
 struct ConfigField {
-  std::string key;    // "section.field"
-  std::string units;  // for --help and the README
+  std::string key;            // "section.field"
+  std::string units;          // for --list-keys and the README
+  std::string default_value;  // as ConfigToYaml writes it, for the report preset
 };
 
 // The keys of every field, in a stable order.
 std::vector<ConfigField> ConfigFields();
 
+// The recipes a run can start from: "report" (the report's experiment, bit for bit) and
+// "default" (the measured default recipe, README "Training recipes").
+std::vector<std::string> PresetNames();
+// Replaces `config` by the named preset. Throws InputError naming `where` for an unknown name.
+void ApplyPreset(Config& config, const std::string& name, const std::string& where = "--preset");
+
 // Sets `key` from its text form, checking type and range. `where` names the origin in errors
 // ("--set", "run.yaml:12"). Throws InputError.
 void SetConfigValue(Config& config, const std::string& key, const std::string& value,
                     const std::string& where);
+
+// The text form of `key`'s value, as ConfigToYaml writes it. Throws InputError for an unknown key.
+std::string GetConfigValue(const Config& config, const std::string& key);
 
 // Applies "key=value".
 void ApplySetting(Config& config, const std::string& assignment,

@@ -35,6 +35,10 @@ struct EnvConfig {
   double collision_distance = 0.3;       // meters from the robot's centre to a wall surface
   SpawnMode spawn = SpawnMode::kRandom;  // see README "Spawn modes" for why
   double spawn_clearance = 0.6;          // meters, for SpawnMode::kRandom
+  double start_jitter = 0.0;             // meters, uniform +- on x and y of a start pose (0: off)
+  double start_jitter_yaw = 0.0;         // radians, uniform +- on its yaw (0: off)
+  double v_noise = 0.0;                  // fraction, Gaussian stddev of the commanded speed
+  double w_noise = 0.0;                  // rad/s, Gaussian stddev added to the turn rate
 };
 
 // The outcome of one control step.
@@ -58,7 +62,12 @@ class Env {
   const Observation& ResetTo(const Pose& pose, std::uint64_t noise_seed = 0);
 
   // Applies action 0..8 for one control period. Allocation-free.
-  StepResult Step(int action);
+  StepResult Step(int action) {
+    return StepCommand(config_.actions.v(action), config_.actions.w(action));
+  }
+  // Applies any command (v m/s, w rad/s) for one control period, for controllers that are not a
+  // table. Actuation noise, if configured, is added. Allocation-free.
+  StepResult StepCommand(double v, double w);
 
   Pose pose() const { return world_.pose(); }
   std::span<const float> scan() const { return {scan_.data(), scan_.size()}; }
@@ -74,6 +83,7 @@ class Env {
 
  private:
   void Observe();
+  Pose Jitter(const Pose& pose, Rng& rng) const;
 
   const WallIndex& index_;
   EnvConfig config_;

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+#include <wallfollow/controller.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/qtable.hpp>
 
@@ -10,6 +12,8 @@ namespace wallfollow {
 // One greedy (epsilon = 0) run of a policy on a task.
 struct TaskResult {
   std::string name;
+  std::string family;    // the course family ("inside_corner", ...); the name for hand-made maps
+  std::string set;       // which evaluation set it belongs to ("courses", "suite"), if any
   bool success = false;  // reached the goal before the time limit without a collision
   bool collided = false;
   bool reached_goal = false;
@@ -24,12 +28,24 @@ struct TaskResult {
 // The distance the wall follower should keep, meters: the middle of the Good band.
 constexpr double kTargetWallDistance = 0.75;
 
-// Runs the greedy policy of `q` on `task` in `env` (whose map the task belongs to). `seed` seeds
-// the range noise, if any.
+// What drives the robot in an evaluation: a command for each observation.
+using Controller = std::function<Command(const Observation&)>;
+
+// The greedy policy of a Q-table as a controller.
+Controller GreedyController(const QTable& q, const ActionSet& actions);
+
+// Runs `controller` on `task` in `env` (whose map the task belongs to). `seed` seeds the sensor
+// and actuation noise, if any. Keeps the trajectory only if `keep_trajectory`.
+TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task,
+                        std::uint64_t seed = 0, bool keep_trajectory = true);
+// The greedy policy of `q` on `task`.
 TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64_t seed = 0);
 
-// Evaluates every task and returns the results in order.
+// Evaluates every task and returns the results in order; task k uses DeriveSeed(seed, k).
 std::vector<TaskResult> EvaluateAll(Env& env, const QTable& q, const std::vector<Task>& tasks,
                                     std::uint64_t seed = 0);
+
+// The family of a task name: the part before the first '-' ("u_turn-200004" -> "u_turn").
+std::string FamilyOf(const std::string& task_name);
 
 }  // namespace wallfollow

@@ -48,8 +48,10 @@ struct QSnapshot {
 class FigureRecorder : public TrainHooks {
  public:
   FigureRecorder(const Map& map, int snapshot_every = 10);
+  // The heatmap shows the first world (the first --map); other worlds only mark states.
+  void OnEpisodeBegin(int /*episode*/, int world) override { on_map_ = world == 0; }
   void OnStep(const Pose& pose, int state) override {
-    grid_.Add(pose.x, pose.y);
+    if (on_map_) grid_.Add(pose.x, pose.y);
     visited_[state] = true;
   }
   void OnEpisode(const EpisodeRecord& record, const QTable& q) override;
@@ -64,6 +66,7 @@ class FigureRecorder : public TrainHooks {
   VisitGrid grid_;
   int every_;
   std::array<bool, kNumStates> visited_{};
+  bool on_map_ = true;
   std::vector<QSnapshot> snapshots_;
 };
 
@@ -74,6 +77,9 @@ class HookList : public TrainHooks {
     if (hook != nullptr) hooks_.push_back(hook);
   }
   bool empty() const { return hooks_.empty(); }
+  void OnEpisodeBegin(int episode, int world) override {
+    for (TrainHooks* h : hooks_) h->OnEpisodeBegin(episode, world);
+  }
   void OnStep(const Pose& pose, int state) override {
     for (TrainHooks* h : hooks_) h->OnStep(pose, state);
   }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <numbers>
 #include <span>
+#include <string>
 #include <vector>
 #include <wallfollow/map.hpp>
 #include <wallfollow/rng.hpp>
@@ -10,15 +11,22 @@
 
 namespace wallfollow {
 
+// What a beam without a return reads. Real drivers differ: most report +infinity (REP 117), some 0.
+enum class DropoutValue { kInfinity, kZero };
+DropoutValue ParseDropoutValue(const std::string& name);  // throws InputError("", expectation)
+const char* DropoutValueName(DropoutValue v);
+
 // The simulated 2D LiDAR, in ROS LaserScan conventions: beam i points at angle_min + i *
 // angle_increment in the robot frame (x forward, y left, counter-clockwise positive).
 struct LidarConfig {
-  int num_beams = 360;                                // beams per scan
-  double angle_min = 0.0;                             // radians, beam 0 (straight ahead)
-  double angle_increment = std::numbers::pi / 180.0;  // radians between beams
-  double range_min = 0.2;                             // meters; nearer surfaces are not seen
-  double range_max = 10.0;                            // meters; no return reads +infinity
-  double noise_stddev = 0.0;                          // meters, Gaussian range noise (0: off)
+  int num_beams = 360;                                   // beams per scan
+  double angle_min = 0.0;                                // radians, beam 0 (straight ahead)
+  double angle_increment = std::numbers::pi / 180.0;     // radians between beams
+  double range_min = 0.2;                                // meters; nearer surfaces are not seen
+  double range_max = 10.0;                               // meters; no return reads +infinity
+  double noise_stddev = 0.0;                             // meters, Gaussian range noise (0: off)
+  double dropout = 0.0;                                  // probability that a beam has no return
+  DropoutValue dropout_value = DropoutValue::kInfinity;  // what a dropped beam reads
 };
 
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
@@ -31,7 +39,7 @@ class Lidar {
   const LidarConfig& config() const { return config_; }
 
   // Writes num_beams ranges (meters; +infinity for no return) for a sensor at `pose` into `out`.
-  // `noise` is used only when noise_stddev > 0. Allocation-free.
+  // `noise` is used only when noise_stddev > 0 or dropout > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
 
  private:

@@ -34,6 +34,11 @@ struct RosMapInfo {
   bool unknown_is_wall = true;    // wallfollow extension `unknown: wall|free`
 };
 
+// Builds a ROS map_server map from its YAML text and its already decoded gray image (row 0 at
+// the top), exactly as LoadMap does for files; `source` names it in errors.
+Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
+                const std::vector<std::uint8_t>& gray);
+
 // Decodes a PGM (P2/P5) or PNG image to 8-bit gray, row 0 at the top.
 // Throws InputError if the file is neither or is damaged.
 void ReadGrayImage(const std::string& path, int& width, int& height,

@@ -52,7 +52,8 @@ class Perception {
  public:
   Perception(const PerceptionConfig& config, const LidarConfig& lidar);
 
-  // Allocation-free.
+  // Allocation-free. Readings below the LiDAR's range_min and NaN count as no return, as REP 117
+  // says of invalid measurements; +infinity is no return.
   Observation Perceive(std::span<const float> scan) const;
 
   DistanceBin Bin(double range) const;
@@ -62,7 +63,8 @@ class Perception {
   PerceptionConfig config_;
   std::vector<int> front_, front_right_, right_, fit_;  // beam indices of each sector
   std::vector<double> fit_cos_, fit_sin_;
-  double aligned_ = 0;  // radians
+  double aligned_ = 0;   // radians
+  float range_min_ = 0;  // meters; nearer readings (0, NaN) are invalid (REP 117)
 };
 
 }  // namespace wallfollow

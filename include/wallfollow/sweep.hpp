@@ -7,22 +7,11 @@
 #include <vector>
 #include <wallfollow/config.hpp>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/suite.hpp>
 #include <wallfollow/trainer.hpp>
 #include <wallfollow/wall_index.hpp>
 
 namespace wallfollow {
-
-// ---- Batched episodes of one learner -------------------------------------------------------
-
-// Trains one learner with `batch` episodes at a time spread over `threads` threads. Each episode
-// of a batch learns online on its own copy of the Q-table taken at the start of the batch; when the
-// batch ends its transitions are applied to the master table in episode order, and the convergence
-// rule is checked after each episode in that order (episodes after the converging one are
-// discarded). batch = 1 is exactly Train(). The result depends on (seed, batch), never on threads.
-// Hooks are called on the calling thread, in episode order.
-TrainResult TrainBatched(const WallIndex& index, const EnvConfig& env_config, const TrainConfig& c,
-                         int batch, int threads, const QTable& initial = {},
-                         TrainHooks* hooks = nullptr, const std::atomic<bool>* stop = nullptr);
 
 // ---- Sweeps of many independent learners ----------------------------------------------------
 
@@ -47,6 +36,7 @@ struct RunRecord {
   double wall_time_s = 0;
   std::vector<double> returns;                     // per episode, reward units
   std::vector<std::pair<std::string, bool>> eval;  // task name -> success
+  std::vector<TaskResult> eval_detail;             // the same tasks (no trajectories)
 };
 
 // Expands repeated "key=v1,v2,..." grid flags into combinations (first flag slowest). Each
@@ -96,8 +86,5 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
 
 // Reads the run.json and episodes.csv of a run folder. Throws InputError.
 RunRecord ReadRunRecord(const std::string& dir);
-
-// The evaluation JSON object of wallfollow-eval.
-std::string EvalJson(const std::vector<TaskResult>& results);
 
 }  // namespace wallfollow

@@ -1,32 +1,59 @@
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <vector>
 #include <wallfollow/env.hpp>
+#include <wallfollow/env_set.hpp>
 #include <wallfollow/learner.hpp>
 #include <wallfollow/qtable.hpp>
 
 namespace wallfollow {
 
-// Episodes, exploration schedule and convergence (Table II defaults).
+// What the written table holds for states the learner never visited.
+enum class UnvisitedFallback {
+  kNone,     // the initial values (zeros: the greedy action is action 0)
+  kNearest,  // the row of the nearest visited state (fewest bin steps; ties: lowest index)
+};
+UnvisitedFallback ParseFallback(const std::string& name);  // throws InputError("", expectation)
+const char* FallbackName(UnvisitedFallback f);
+
+// Selection of the table to keep by greedy runs on validation courses during training.
+struct ValidationConfig {
+  int every = 0;                        // episodes between checks (0: no validation)
+  int patience = 3;                     // stop after this many checks in a row passing every course
+  std::string suite = "gen:27:200000";  // the validation courses (a suite spec, see suite.hpp)
+};
+
+// Episodes, exploration schedule and stopping. The defaults are the report's (Table II).
 struct TrainConfig {
   LearnerConfig learner;
   double epsilon0 = 0.9;            // initial exploration rate
   double beta = 0.985;              // exploration decay per episode: epsilon_k = epsilon0 * beta^k
+  double epsilon_min = 0.0;         // floor of the exploration rate
+  double q_init = 0.0;              // reward units, initial value of every entry (optimism > 0)
   double return_threshold = 50000;  // reward units; an episode ends once its return exceeds it
   int max_steps = 50000;            // control steps per episode
+  int truncate_after = 0;           // steps without a wall-following reward that truncate (0: off)
   int max_episodes = 3000;          // cap on a training run
-  int convergence_window = 5;       // converged when this many last episodes exceed the threshold
-  std::uint64_t seed = 1;           // fixes every random draw of the run
+  std::uint64_t max_total_steps = 0;  // cap on a run's control steps (0: none)
+  int convergence_window = 5;         // converged when this many last episodes exceed the threshold
+  std::string suite;                  // generated training courses added to the maps ("": none)
+  double map_weight = 0.2;            // share of episodes on the given maps when `suite` is set
+  UnvisitedFallback fallback = UnvisitedFallback::kNone;
+  ValidationConfig validation;
+  std::uint64_t seed = 1;  // fixes every random draw of the run
 };
 
 // How an episode ended.
-enum class Outcome { kCollision, kThreshold, kMaxSteps };
+enum class Outcome { kCollision, kThreshold, kMaxSteps, kTruncated };
 const char* OutcomeName(Outcome o);
 
 struct EpisodeRecord {
   int episode = 0;
+  int world = 0;  // index of the episode's world in the EnvSet
   double epsilon = 0;
   double episode_return = 0;  // reward units
   int steps = 0;
@@ -37,8 +64,9 @@ struct EpisodeRecord {
 
 // One recorded TD transition, with the robot's position after it (for visit grids).
 struct Transition {
-  std::int16_t state = 0, action = 0, next_state = 0;
+  std::int16_t state = 0, action = 0, next_state = 0, next_action = 0;
   bool terminal = false;
+  bool flip = false;   // Double Q-learning's table choice
   double reward = 0;   // reward units
   float x = 0, y = 0;  // meters
 };
@@ -47,36 +75,85 @@ struct Transition {
 class TrainHooks {
  public:
   virtual ~TrainHooks() = default;
-  // After every control step, with the robot's new pose and state.
+  // Before the steps of an episode, with the index of its world.
+  virtual void OnEpisodeBegin(int /*episode*/, int /*world*/) {}
+  // After every control step, with the robot's new pose and the state the step started in.
   virtual void OnStep(const Pose& /*pose*/, int /*state*/) {}
   // After every episode, with the table as it is then.
   virtual void OnEpisode(const EpisodeRecord& /*record*/, const QTable& /*q*/) {}
 };
 
-struct TrainResult {
-  QTable q;
-  std::vector<EpisodeRecord> episodes;
-  bool converged = false;
-  int converged_episode = -1;  // the episode whose end met the convergence rule
-  std::int64_t total_steps = 0;
-  bool interrupted = false;  // stopped by the stop flag
+// The result of greedy runs of a table on validation courses. Higher is better, compared as
+// (passed, quality).
+struct ValidationScore {
+  int passed = 0;
+  int total = 0;
+  double quality = 0;  // tie-break, e.g. the mean fraction of steps in the Good band
 };
 
-// epsilon_k = epsilon0 * beta^k for episode k (0-based). The pseudo-code's line 4 multiplies
-// epsilon by beta^episode_count at every step; we read it as this per-episode schedule.
+// Judges a table during training (the learning layer provides one over validation courses).
+class Validator {
+ public:
+  virtual ~Validator() = default;
+  // Runs check number `check` of `q`. Must depend only on (q, check).
+  virtual ValidationScore Check(const QTable& q, int check) = 0;
+};
+
+struct ValidationCheck {
+  int episode = 0;  // the check ran after this episode (0-based)
+  ValidationScore score;
+};
+
+struct TrainOptions {
+  const QTable* initial = nullptr;          // start table; nullptr: every entry train.q_init
+  TrainHooks* hooks = nullptr;              // not owned
+  Validator* validator = nullptr;           // not owned; used when validation.every > 0
+  const std::atomic<bool>* stop = nullptr;  // set to stop after the current episode
+};
+
+struct TrainResult {
+  QTable q;  // the table handed to the user: the kept table, with the fallback applied
+  std::vector<EpisodeRecord> episodes;
+  bool converged = false;      // the stopping rule was met (convergence or validation)
+  int converged_episode = -1;  // the episode whose end met it
+  std::int64_t total_steps = 0;
+  bool interrupted = false;  // stopped by the stop flag
+  std::string stop_reason;   // converged, validated, max_episodes, max_total_steps, interrupted
+  std::array<std::int64_t, kNumStates> visits{};  // updates per state
+  std::vector<int> unvisited;                     // states never updated (fallback applied)
+  std::vector<ValidationCheck> checks;
+  int kept_check = -1;  // index into checks of the kept table (-1: the final table)
+};
+
+// max(epsilon_min, epsilon0 * beta^k) for episode k (0-based). The pseudo-code's line 4
+// multiplies epsilon by beta^episode_count at every step; we read it as this per-episode schedule.
 double EpsilonAt(const TrainConfig& c, int episode);
 
 // Whether the last `window` returns all exceed `threshold`.
 bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double threshold);
 
-// Runs one episode of Algorithm 1 on `env`, learning online into `q`. The episode's randomness
-// comes only from `rng`. If `record` is given, every transition is appended to it.
-EpisodeRecord RunEpisode(Env& env, QTable& q, const TrainConfig& c, int episode, Rng& rng,
-                         TrainHooks* hooks, std::vector<Transition>* record = nullptr);
+// Runs one episode: draws its world from `envs` with `rng`, then runs Algorithm 1's inner loop
+// with the configured rule, learning online into `learner`. The episode's randomness comes only
+// from `rng`. If `record` is given, every transition is appended to it.
+EpisodeRecord RunEpisode(EnvSet& envs, Learner& learner, const TrainConfig& c, int episode,
+                         Rng& rng, TrainHooks* hooks, std::vector<Transition>* record = nullptr);
 
-// Trains until convergence or max_episodes (or until *stop becomes true). Episode k draws from
-// Rng(DeriveSeed(seed, k)), so the result depends on the seed alone.
-TrainResult Train(Env& env, const TrainConfig& c, const QTable& initial = {},
-                  TrainHooks* hooks = nullptr, const std::atomic<bool>* stop = nullptr);
+// Trains until the stopping rule, max_episodes or max_total_steps (or *stop). Episode k draws
+// from Rng(DeriveSeed(seed, k)), so the result depends on the seed alone.
+TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& options = {});
+TrainResult Train(Env& env, const TrainConfig& c, const TrainOptions& options = {});
+
+// Trains one learner with `batch` episodes at a time spread over `threads` threads. Each episode
+// of a batch learns online on its own copy of the learner taken at the start of the batch; when
+// the batch ends its transitions are applied to the master in episode order, and the stopping
+// rules are checked after each episode in that order (later episodes are discarded). batch = 1
+// is exactly Train(). The result depends on (seed, batch), never on threads. Hooks and the
+// validator are called on the calling thread, in episode order.
+TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, const TrainConfig& c,
+                         int batch, int threads, const TrainOptions& options = {});
+
+// Fills the rows of states never visited by the fallback rule and returns them.
+std::vector<int> ApplyFallback(QTable& q, const std::array<std::int64_t, kNumStates>& visits,
+                               UnvisitedFallback fallback);
 
 }  // namespace wallfollow

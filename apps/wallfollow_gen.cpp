@@ -1,0 +1,86 @@
+// wallfollow-gen: writes generated courses as ordinary map files, one task each.
+#include <filesystem>
+#include <wallfollow/course_gen.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/suite.hpp>
+
+#include "cli.hpp"
+
+namespace wf = wallfollow;
+
+namespace {
+
+constexpr const char* kUsage =
+    R"(Usage: wallfollow-gen --out DIR [--suite gen:N[:SEED]] [--family NAME]
+Writes generated wall-following courses as map files: wallfollow YAML, or a ROS map_server YAML
+and PGM for the slam_grid family. Each has one start and one task whose goal only following the
+right wall reaches; every course is checked solvable by the classical PD wall follower.
+
+Options:
+  --out DIR            folder for the files (created)
+  --suite gen:N[:SEED] N courses with seeds SEED, SEED+1, ... and families in turn [gen:9:900000]
+  --family NAME        only this family (inside_corner, outside_corner, wall_end, dead_end, pillar,
+                       zigzag, curve, doorway, slam_grid), N courses of it
+  --help, --version
+The same spec given to wallfollow-eval --suite or train.suite generates the same courses.
+)";
+
+int FamilyIndex(const std::string& name) {
+  for (int k = 0; k < wf::kNumCourseFamilies; ++k) {
+    if (name == wf::kCourseFamilies[k]) return k;
+  }
+  throw wf::InputError("--family",
+                       "one of inside_corner, outside_corner, wall_end, dead_end, "
+                       "pillar, zigzag, curve, doorway, slam_grid; got '" +
+                           name + "'");
+}
+
+int Run(int argc, char** argv) {
+  std::string out_dir, spec = "gen:9:900000";
+  int family = -1;
+  const option options[] = {
+      {"out", required_argument, nullptr, 'o'},    {"suite", required_argument, nullptr, 's'},
+      {"family", required_argument, nullptr, 'f'}, {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},      {nullptr, 0, nullptr, 0}};
+  opterr = 0;
+  int opt;
+  while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
+    switch (opt) {
+      case 'o':
+        out_dir = optarg;
+        break;
+      case 's':
+        spec = optarg;
+        break;
+      case 'f':
+        family = FamilyIndex(optarg);
+        break;
+      default:
+        wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv);
+        return 0;
+    }
+  }
+  if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
+  if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
+  const auto gen = wf::ParseGenSpec(spec, "--suite");
+  if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw wf::InputError(out_dir, "a folder that can be created (" + ec.message() + ")");
+  int unsolved = 0;
+  for (int k = 0; k < gen->count; ++k) {
+    const int f = family >= 0 ? family : k % wf::kNumCourseFamilies;
+    const wf::GeneratedCourse c =
+        wf::GenerateCourse(f, gen->first_seed + static_cast<std::uint64_t>(k));
+    const std::string path = wf::WriteCourse(c, out_dir);
+    if (!c.solved) ++unsolved;
+    std::printf("%s  (%s, %d draft%s%s)\n", path.c_str(), c.family.c_str(), c.attempts,
+                c.attempts == 1 ? "" : "s", c.solved ? "" : ", NOT solved by the PD controller");
+  }
+  std::printf("wrote %d courses to %s/\n", gen->count, out_dir.c_str());
+  return unsolved > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return wf::cli::Main("wallfollow-gen", Run, argc, argv); }

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <wallfollow/perception.hpp>
+
+namespace wallfollow {
+
+// A velocity command.
+struct Command {
+  double v = 0;  // m/s along the heading
+  double w = 0;  // rad/s, counter-clockwise positive
+};
+
+// The classical reference: a PD wall follower on the right-wall distance and the fitted wall
+// angle from the same LiDAR perception the learner sees, with a front guard and a search arc
+// when the wall is lost. Not learned; limited to the action set's speed and turn ranges.
+struct PdConfig {
+  double target = 0.75;               // meters from the right wall
+  double kp = 1.6;                    // rad/s per meter of distance error
+  double kd = 1.2;                    // rad/s per radian of wall angle
+  double cruise = 0.5;                // m/s along a wall
+  double slow = 0.2;                  // m/s when the front is close
+  double front_guard = 0.9;           // meters; nearer than this ahead, turn left
+  double lost_above = 1.4;            // meters; a right wall farther than this is lost
+  double search_radius = 0.75;        // meters, radius of the right arc that looks for a lost wall
+  double w_max = 0.7853981633974483;  // rad/s
+  double v_min = 0.2, v_max = 0.8;    // m/s
+};
+
+// The command for one observation.
+Command PdWallFollower(const PdConfig& c, const Observation& o);
+
+}  // namespace wallfollow

@@ -1,0 +1,119 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+#include <wallfollow/env_set.hpp>
+#include <wallfollow/evaluate.hpp>
+#include <wallfollow/map.hpp>
+#include <wallfollow/trainer.hpp>
+#include <wallfollow/wall_index.hpp>
+
+namespace wallfollow {
+
+// A generated suite "gen:N[:SEED]": N courses with seeds SEED, SEED+1, ..., families in turn.
+struct GenSpec {
+  int count = 0;
+  std::uint64_t first_seed = 900000;  // the default is the test suite's range
+};
+// Parses "gen:N[:SEED]"; std::nullopt if `spec` does not start with "gen:". Throws InputError
+// naming `where` for a malformed one.
+std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where);
+
+// A set of maps loaded once and shared read-only (maps with their wall indices).
+class Suite {
+ public:
+  Suite() = default;
+  // Loads `spec`: "gen:N[:SEED]", a folder of map YAML files (in name order) or a comma-separated
+  // list of map files. Throws InputError naming `where`.
+  static Suite Load(const std::string& spec, const std::string& where,
+                    const WallIndexConfig& index = {});
+
+  void Add(Map map, const WallIndexConfig& index = {});
+  size_t size() const { return maps_.size(); }
+  const Map& map(size_t k) const { return *maps_[k]; }
+  const WallIndex& index(size_t k) const { return *indices_[k]; }
+  size_t num_tasks() const;
+
+ private:
+  std::vector<std::unique_ptr<Map>> maps_;
+  std::vector<std::unique_ptr<WallIndex>> indices_;
+};
+
+// One environment per map of a suite, made once, for evaluating many tables on it.
+class SuiteRunner {
+ public:
+  // `suite` must outlive the runner.
+  SuiteRunner(const Suite& suite, const EnvConfig& config);
+  // Runs `controller` on every task of every map, in order; task k (counted over the whole
+  // suite) uses DeriveSeed(seed, k) for its noise. Trajectories are not kept.
+  std::vector<TaskResult> Run(const Controller& controller, std::uint64_t seed = 0);
+
+ private:
+  const Suite& suite_;
+  std::vector<std::unique_ptr<Env>> envs_;
+};
+
+// SuiteRunner(suite, config).Run(controller, seed).
+std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& config,
+                                      const Controller& controller, std::uint64_t seed = 0);
+
+// Pass counts of one group of tasks.
+struct PassCount {
+  int passed = 0;
+  int total = 0;
+  double rate() const { return total > 0 ? static_cast<double>(passed) / total : 0.0; }
+};
+
+// A scorecard of evaluation results: overall, per family, collisions and errors.
+struct Scorecard {
+  PassCount all;
+  std::map<std::string, PassCount> families;
+  int collisions = 0;
+  std::int64_t steps = 0;
+  double mean_abs_distance_error_m = 0;  // mean over tasks
+  std::string worst_family;              // lowest pass rate (first in name order on ties)
+  double collisions_per_10k_steps() const {
+    return steps > 0 ? 1e4 * collisions / static_cast<double>(steps) : 0.0;
+  }
+};
+Scorecard Score(const std::vector<TaskResult>& results);
+
+// The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard.
+std::string EvalJson(const std::vector<TaskResult>& results, bool families = false);
+
+// Judges tables by greedy runs on a validation suite (train.validation.suite), with the training
+// run's environment settings (noise included). Never given evaluation courses.
+class SuiteValidator : public Validator {
+ public:
+  // `suite` must outlive the validator.
+  SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed);
+  ValidationScore Check(const QTable& q, int check) override;
+
+ private:
+  SuiteRunner runner_;
+  ActionSet actions_;
+  std::uint64_t seed_;
+};
+
+// Everything one training configuration needs besides its seed: the given maps, the generated
+// training courses and the validation suite, loaded once and shared read-only by every run.
+struct TrainingWorlds {
+  Suite maps;        // the --map files
+  Suite generated;   // train.suite
+  Suite validation;  // validate.suite (loaded only when validation is on)
+  WorldList worlds;  // maps then generated courses, weighted by train.map_weight
+};
+std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& map_paths,
+                                                const TrainConfig& train,
+                                                const WallIndexConfig& index = {});
+
+// Trains one learner of `config` on `worlds` (serially, or batched over threads when batch > 1),
+// with validation when configured. `options.validator` is filled in here.
+TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
+                    int batch, int threads, TrainOptions options);
+
+}  // namespace wallfollow

@@ -1,0 +1,219 @@
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <wallfollow/course_gen.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/suite.hpp>
+#include <wallfollow/text.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr int kMaxGenerated = 100000;
+// Validation noise streams start here, apart from every episode's stream index.
+constexpr std::uint64_t kValidationStream = 0x5641'4C00'0000'0000ull;
+
+}  // namespace
+
+std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where) {
+  if (spec.rfind("gen:", 0) != 0) return std::nullopt;
+  const std::vector<std::string> parts = Split(spec.substr(4), ':');
+  const auto bad = [&] {
+    return InputError(where, "expected gen:N[:SEED] with 1 <= N <= " +
+                                 std::to_string(kMaxGenerated) + ", got '" + spec + "'");
+  };
+  if (parts.empty() || parts.size() > 2) throw bad();
+  GenSpec g;
+  char* end = nullptr;
+  const long long n = std::strtoll(parts[0].c_str(), &end, 10);
+  if (parts[0].empty() || *end != '\0' || n < 1 || n > kMaxGenerated) throw bad();
+  g.count = static_cast<int>(n);
+  if (parts.size() == 2) {
+    const unsigned long long s = std::strtoull(parts[1].c_str(), &end, 10);
+    if (parts[1].empty() || *end != '\0' || parts[1][0] == '-') throw bad();
+    g.first_seed = s;
+  }
+  return g;
+}
+
+void Suite::Add(Map map, const WallIndexConfig& index) {
+  maps_.push_back(std::make_unique<Map>(std::move(map)));
+  indices_.push_back(std::make_unique<WallIndex>(*maps_.back(), index));
+}
+
+size_t Suite::num_tasks() const {
+  size_t n = 0;
+  for (const auto& m : maps_) n += m->tasks.size();
+  return n;
+}
+
+Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index) {
+  Suite s;
+  if (const auto gen = ParseGenSpec(spec, where)) {
+    for (int k = 0; k < gen->count; ++k) {
+      const GeneratedCourse c =
+          GenerateCourse(k % kNumCourseFamilies, gen->first_seed + static_cast<std::uint64_t>(k));
+      s.Add(CourseMap(c), index);
+    }
+    return s;
+  }
+  std::vector<std::string> paths;
+  if (std::filesystem::is_directory(spec)) {
+    for (const auto& e : std::filesystem::directory_iterator(spec)) {
+      if (e.is_regular_file() && e.path().extension() == ".yaml")
+        paths.push_back(e.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw InputError(where, "a folder holding map .yaml files: " + spec);
+  } else {
+    for (const std::string& p : Split(spec, ',')) {
+      if (!Trim(p).empty()) paths.push_back(Trim(p));
+    }
+    if (paths.empty()) throw InputError(where, "gen:N[:SEED], a folder of maps or map files");
+  }
+  for (const std::string& p : paths) s.Add(LoadMap(p), index);
+  return s;
+}
+
+SuiteRunner::SuiteRunner(const Suite& suite, const EnvConfig& config) : suite_(suite) {
+  for (size_t m = 0; m < suite.size(); ++m) {
+    envs_.push_back(std::make_unique<Env>(suite.index(m), config));
+  }
+}
+
+std::vector<TaskResult> SuiteRunner::Run(const Controller& controller, std::uint64_t seed) {
+  std::vector<TaskResult> out;
+  std::uint64_t k = 0;
+  for (size_t m = 0; m < suite_.size(); ++m) {
+    for (const Task& t : suite_.map(m).tasks) {
+      out.push_back(EvaluateTask(*envs_[m], controller, t, DeriveSeed(seed, k++), false));
+    }
+  }
+  return out;
+}
+
+std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& config,
+                                      const Controller& controller, std::uint64_t seed) {
+  return SuiteRunner(suite, config).Run(controller, seed);
+}
+
+Scorecard Score(const std::vector<TaskResult>& results) {
+  Scorecard s;
+  double error = 0;
+  for (const TaskResult& r : results) {
+    PassCount& f = s.families[r.family];
+    f.passed += r.success ? 1 : 0;
+    ++f.total;
+    s.all.passed += r.success ? 1 : 0;
+    ++s.all.total;
+    s.collisions += r.collided ? 1 : 0;
+    s.steps += r.steps;
+    error += r.mean_abs_distance_error_m;
+  }
+  s.mean_abs_distance_error_m = results.empty() ? 0.0 : error / static_cast<double>(results.size());
+  double worst = 2.0;
+  for (const auto& [name, count] : s.families) {
+    if (count.rate() < worst) {
+      worst = count.rate();
+      s.worst_family = name;
+    }
+  }
+  return s;
+}
+
+std::string EvalJson(const std::vector<TaskResult>& results, bool families) {
+  nlohmann::json tasks = nlohmann::json::array();
+  int passed = 0;
+  for (const auto& r : results) {
+    passed += r.success ? 1 : 0;
+    nlohmann::json t = {{"name", r.name},
+                        {"success", r.success},
+                        {"collided", r.collided},
+                        {"reached_goal", r.reached_goal},
+                        {"steps", r.steps},
+                        {"sim_time_s", r.sim_time_s},
+                        {"distance_m", r.distance_m},
+                        {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
+                        {"good_fraction", r.good_fraction}};
+    if (families) t["family"] = r.family;
+    tasks.push_back(t);
+  }
+  nlohmann::json j = {{"tasks", tasks}, {"passed", passed}, {"total", results.size()}};
+  if (families) {
+    const Scorecard s = Score(results);
+    nlohmann::json f = nlohmann::json::object();
+    for (const auto& [name, c] : s.families) {
+      f[name] = {{"passed", c.passed}, {"total", c.total}, {"pass_rate", c.rate()}};
+    }
+    j["pass_rate"] = s.all.rate();
+    j["families"] = f;
+    j["worst_family"] = s.worst_family;
+    j["collisions"] = s.collisions;
+    j["collisions_per_10k_steps"] = s.collisions_per_10k_steps();
+    j["mean_abs_distance_error_m"] = s.mean_abs_distance_error_m;
+  }
+  return j.dump(2) + "\n";
+}
+
+SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed)
+    : runner_(suite, config), actions_(config.actions), seed_(seed) {}
+
+ValidationScore SuiteValidator::Check(const QTable& q, int check) {
+  const auto results =
+      runner_.Run(GreedyController(q, actions_),
+                  DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check)));
+  ValidationScore s;
+  for (const TaskResult& r : results) {
+    s.passed += r.success ? 1 : 0;
+    s.quality += r.good_fraction;
+  }
+  s.total = static_cast<int>(results.size());
+  if (s.total > 0) s.quality /= s.total;
+  return s;
+}
+
+std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& map_paths,
+                                                const TrainConfig& train,
+                                                const WallIndexConfig& index) {
+  auto w = std::make_unique<TrainingWorlds>();
+  for (const std::string& p : map_paths) w->maps.Add(LoadMap(p), index);
+  if (!train.suite.empty()) {
+    w->generated = Suite::Load(train.suite, "train.suite", index);
+  }
+  if (train.validation.every > 0) {
+    if (!ParseGenSpec(train.validation.suite, "validate.suite")) {
+      throw InputError(
+          "validate.suite",
+          "generated courses gen:N[:SEED] (validation never uses evaluation maps), got '" +
+              train.validation.suite + "'");
+    }
+    w->validation = Suite::Load(train.validation.suite, "validate.suite", index);
+  }
+  const size_t given = w->maps.size(), generated = w->generated.size();
+  const auto given_d = static_cast<double>(given), generated_d = static_cast<double>(generated);
+  for (size_t k = 0; k < given; ++k) w->worlds.indices.push_back(&w->maps.index(k));
+  for (size_t k = 0; k < generated; ++k) w->worlds.indices.push_back(&w->generated.index(k));
+  if (given > 0 && generated > 0) {
+    for (size_t k = 0; k < given; ++k) w->worlds.weights.push_back(train.map_weight / given_d);
+    for (size_t k = 0; k < generated; ++k) {
+      w->worlds.weights.push_back((1.0 - train.map_weight) / generated_d);
+    }
+  }
+  if (w->worlds.indices.empty()) throw InputError("--map", "at least one map to train on");
+  return w;
+}
+
+TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
+                    int batch, int threads, TrainOptions options) {
+  std::unique_ptr<SuiteValidator> validator;
+  if (train.validation.every > 0) {
+    validator = std::make_unique<SuiteValidator>(worlds.validation, env, train.seed);
+    options.validator = validator.get();
+  }
+  if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);
+  EnvSet envs(worlds.worlds, env);
+  return Train(envs, train, options);
+}
+
+}  // namespace wallfollow

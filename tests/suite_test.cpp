@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+
+#include <wallfollow/config.hpp>
+#include <wallfollow/course_gen.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/suite.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+TEST(CourseGen, IsDeterministicAndEveryCourseIsSolvable) {
+  for (int f = 0; f < kNumCourseFamilies; ++f) {
+    for (std::uint64_t seed : {900000ull, 4242ull}) {
+      const GeneratedCourse a = GenerateCourse(f, seed), b = GenerateCourse(f, seed);
+      EXPECT_EQ(a.yaml, b.yaml) << a.name;
+      EXPECT_EQ(a.gray, b.gray) << a.name;
+      EXPECT_TRUE(a.solved) << a.name << " after " << a.attempts << " drafts";
+      EXPECT_EQ(a.family, kCourseFamilies[f]);
+      const Map m = CourseMap(a);
+      ASSERT_EQ(m.tasks.size(), 1u);
+      EXPECT_EQ(m.tasks[0].name, a.name);
+    }
+    EXPECT_NE(GenerateCourse(f, 1).yaml, GenerateCourse(f, 2).yaml) << kCourseFamilies[f];
+  }
+}
+
+TEST(CourseGen, WrittenFilesLoadAsTheSameMap) {
+  testing::TempDir dir;
+  for (int f = 0; f < kNumCourseFamilies; ++f) {
+    const GeneratedCourse c = GenerateCourse(f, 77);
+    const Map written = LoadMap(WriteCourse(c, dir.path().string()));
+    const Map memory = CourseMap(c);
+    EXPECT_EQ(written.surfaces.size(), memory.surfaces.size()) << c.name;
+    EXPECT_EQ(written.boxes.size(), memory.boxes.size()) << c.name;
+    EXPECT_EQ(written.circles.size(), memory.circles.size()) << c.name;
+    EXPECT_DOUBLE_EQ(written.tasks[0].goal.center.x, memory.tasks[0].goal.center.x) << c.name;
+  }
+}
+
+TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
+  // The solvability check can fail: a goal moved into the wall's far side is not reached.
+  GeneratedCourse c = GenerateCourse(2, 5);  // a wall end
+  Map m = CourseMap(c);
+  m.tasks[0].goal.center = {-2.5, -3.0};
+  const WallIndex index(m);
+  Env env(index, EnvConfig{});
+  const PdConfig pd;
+  const TaskResult r = EvaluateTask(
+      env, [&](const Observation& o) { return PdWallFollower(pd, o); }, m.tasks[0], 0, false);
+  EXPECT_FALSE(r.success);
+}
+
+TEST(Suite, GenSpecsParseAndRejectNonsense) {
+  EXPECT_EQ(ParseGenSpec("gen:12", "x")->count, 12);
+  EXPECT_EQ(ParseGenSpec("gen:12", "x")->first_seed, 900000u);
+  EXPECT_EQ(ParseGenSpec("gen:3:7", "x")->first_seed, 7u);
+  EXPECT_FALSE(ParseGenSpec("maps/", "x").has_value());
+  for (const char* bad : {"gen:", "gen:0", "gen:x", "gen:3:-1", "gen:3:4:5", "gen:1000001"}) {
+    EXPECT_THROW(ParseGenSpec(bad, "x"), InputError) << bad;
+  }
+}
+
+TEST(Suite, ScorecardCountsFamiliesAndCollisions) {
+  std::vector<TaskResult> r(3);
+  const auto set = [&](int k, const char* family, bool success, bool collided, int steps) {
+    r[k].family = family;
+    r[k].success = success;
+    r[k].collided = collided;
+    r[k].steps = steps;
+  };
+  set(0, "pillar", true, false, 100);
+  set(1, "pillar", false, true, 50);
+  set(2, "zigzag", true, false, 850);
+  const Scorecard s = Score(r);
+  EXPECT_EQ(s.all.passed, 2);
+  EXPECT_DOUBLE_EQ(s.families.at("pillar").rate(), 0.5);
+  EXPECT_EQ(s.worst_family, "pillar");
+  EXPECT_DOUBLE_EQ(s.collisions_per_10k_steps(), 10.0);
+}
+
+// A small, fast version of the default recipe.
+Config SmallRecipe() {
+  Config c;
+  ApplyPreset(c, "default");
+  c.train.suite = "gen:9:100000";
+  c.train.validation.suite = "gen:9:200000";
+  c.train.validation.every = 10;
+  c.train.max_total_steps = 30000;
+  return c;
+}
+
+TEST(Suite, ValidationUsesOnlyGeneratedCoursesApartFromTraining) {
+  Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  ASSERT_EQ(worlds->validation.size(), 9u);
+  for (size_t k = 0; k < worlds->validation.size(); ++k) {
+    const std::string name = worlds->validation.map(k).name;
+    const auto seed = std::stoull(name.substr(name.find('-') + 1));
+    EXPECT_GE(seed, 200000u) << name;
+    EXPECT_LT(seed, 200009u) << name;
+  }
+  EXPECT_EQ(worlds->worlds.indices.size(), 10u);  // largemaze and nine training courses
+  // Evaluation maps cannot be made the validation set.
+  c.train.validation.suite = testing::SourcePath("maps");
+  EXPECT_THROW(PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index),
+               InputError);
+}
+
+TEST(Suite, RecipeRunKeepsTheBestCheckAndDoesNotDependOnThreads) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const TrainResult serial = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  ASSERT_FALSE(serial.checks.empty());
+  ASSERT_GE(serial.kept_check, 0);
+  for (const auto& check : serial.checks) {
+    EXPECT_LE(check.score.passed, serial.checks[serial.kept_check].score.passed);
+  }
+  EXPECT_FALSE(serial.stop_reason.empty());
+  const TrainResult one = TrainOn(*worlds, c.env, c.train, 3, 1, {});
+  const TrainResult two = TrainOn(*worlds, c.env, c.train, 3, 2, {});
+  EXPECT_EQ(one.q.values, two.q.values);
+  EXPECT_EQ(one.kept_check, two.kept_check);
+  // Batches of one are the serial algorithm, validation included.
+  const TrainResult batch1 = TrainOn(*worlds, c.env, c.train, 1, 2, {});
+  EXPECT_EQ(batch1.q.values, serial.q.values);
+}
+
+TEST(Suite, EveryEpisodeDrawsItsWorldFromItsSeed) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const TrainResult r = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  int on_map = 0;
+  for (const auto& e : r.episodes) on_map += e.world == 0 ? 1 : 0;
+  // map_weight 0.2 of the episodes on largemaze, the rest spread over the training courses.
+  EXPECT_GT(on_map, 0);
+  EXPECT_LT(on_map, static_cast<int>(r.episodes.size()) / 2);
+}
+
+}  // namespace
+}  // namespace wallfollow
