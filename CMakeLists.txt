@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(wallfollow VERSION 0.1.0 LANGUAGES CXX)
+project(wallfollow VERSION 0.2.0 LANGUAGES CXX)
 
 option(WALLFOLLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WALLFOLLOW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
@@ -7,6 +7,9 @@ option(WALLFOLLOW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 find_package(box2d 2.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,56 +37,115 @@ if(WALLFOLLOW_SANITIZE)
   target_link_options(wallfollow_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-add_library(wallfollow
-  src/config.cpp
-  src/controller.cpp
-  src/course_gen.cpp
+# The layers, each a library that links only what it uses (see README "Layout"):
+#   core      maps and their loaders, the wall index, Box2D world, LiDAR, perception, the env
+#   learning  Q-tables, learning rules, the trainer, evaluation, generated courses and suites
+#   io        configuration, sweep planning, the run store and whole experiments
+#   figures   the report's figures; the only code that sees OpenGL (loaded with dlopen)
+function(wallfollow_library name)
+  add_library(wallfollow_${name} ${ARGN})
+  add_library(wallfollow::${name} ALIAS wallfollow_${name})
+  set_target_properties(wallfollow_${name} PROPERTIES EXPORT_NAME ${name}
+                                                      POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(wallfollow_${name} PUBLIC cxx_std_20)
+  target_include_directories(wallfollow_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(wallfollow_${name} PRIVATE $<BUILD_INTERFACE:wallfollow_warnings>)
+  target_compile_definitions(wallfollow_${name} PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+  # errno from sqrt is never read; without it the LiDAR kernels vectorise. Results are unchanged.
+  target_compile_options(wallfollow_${name} PRIVATE -fno-math-errno)
+endfunction()
+
+wallfollow_library(core
   src/env.cpp
   src/env_set.cpp
   src/error.cpp
-  src/evaluate.cpp
-  src/figures.cpp
   src/image.cpp
   src/io.cpp
-  src/learner.cpp
   src/lidar.cpp
   src/map.cpp
   src/map_loader.cpp
   src/parallel.cpp
   src/perception.cpp
-  src/qtable.cpp
   src/reference_caster.cpp
-  src/render/osmesa_canvas.cpp
-  src/suite.cpp
-  src/sweep.cpp
+  src/scenes.cpp
+  src/spaces.cpp
   src/text.cpp
-  src/trainer.cpp
   src/wall_index.cpp
   src/world.cpp
 )
-add_library(wallfollow::wallfollow ALIAS wallfollow)
-target_compile_features(wallfollow PUBLIC cxx_std_20)
+target_link_libraries(wallfollow_core PRIVATE box2d::box2d Eigen3::Eigen yaml-cpp PNG::PNG
+                                              Threads::Threads)
+
+wallfollow_library(learning
+  src/controller.cpp
+  src/course_gen.cpp
+  src/evaluate.cpp
+  src/learner.cpp
+  src/qtable.cpp
+  src/stats.cpp
+  src/suite.cpp
+  src/trainer.cpp
+)
+target_link_libraries(wallfollow_learning PUBLIC wallfollow_core
+                                          PRIVATE nlohmann_json::nlohmann_json)
+
+wallfollow_library(io
+  src/config.cpp
+  src/experiment.cpp
+  src/run_store.cpp
+  src/sweep.cpp
+)
+target_link_libraries(wallfollow_io PUBLIC wallfollow_learning
+                                    PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+wallfollow_library(figures
+  src/figures.cpp
+  src/render/osmesa_canvas.cpp
+)
 # OSMesa is loaded with dlopen at run time (src/render/osmesa_canvas.cpp); only its headers are
 # needed here.
-target_include_directories(wallfollow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                      PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
-target_link_libraries(wallfollow
-  PUBLIC box2d::box2d Eigen3::Eigen Threads::Threads
-  PRIVATE wallfollow_warnings yaml-cpp nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS})
-target_compile_definitions(wallfollow PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+target_include_directories(wallfollow_figures PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(wallfollow_figures PUBLIC wallfollow_learning PRIVATE ${CMAKE_DL_LIBS})
 # Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
 set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)
-# errno from sqrt is never read; without it the LiDAR kernels vectorise. Results are unchanged.
-target_compile_options(wallfollow PRIVATE -fno-math-errno)
-set_target_properties(wallfollow PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-foreach(app train eval bench gen)
-  add_executable(wallfollow-${app} apps/wallfollow_${app}.cpp)
-  target_link_libraries(wallfollow-${app} PRIVATE wallfollow wallfollow_warnings
-                                                  nlohmann_json::nlohmann_json)
-  target_compile_definitions(wallfollow-${app} PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}"
-                                                     WALLFOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The shipped maps, beside the programs in the build tree as in an installed prefix
+# (<bin>/share/wallfollow/maps and <prefix>/share/wallfollow/maps); programs look there.
+set(WALLFOLLOW_MAPS largemaze.yaml straight.yaml inside_corner.yaml outside_corner.yaml
+                    i_turn.yaml u_turn.yaml)
+foreach(map IN LISTS WALLFOLLOW_MAPS)
+  configure_file(maps/${map} ${CMAKE_BINARY_DIR}/share/wallfollow/maps/${map} COPYONLY)
+  install(FILES maps/${map} DESTINATION ${CMAKE_INSTALL_DATADIR}/wallfollow/maps)
 endforeach()
+
+# The programs: flag parsing and calls into the libraries.
+set(WALLFOLLOW_PROGRAMS train eval bench gen)
+foreach(app IN LISTS WALLFOLLOW_PROGRAMS)
+  add_executable(wallfollow-${app} apps/wallfollow_${app}.cpp)
+  target_link_libraries(wallfollow-${app} PRIVATE wallfollow_io wallfollow_figures
+                                                  wallfollow_warnings)
+  target_compile_definitions(wallfollow-${app} PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+endforeach()
+target_link_libraries(wallfollow-bench PRIVATE nlohmann_json::nlohmann_json)
+
+install(TARGETS wallfollow_core wallfollow_learning wallfollow_io wallfollow_figures
+        EXPORT wallfollowTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS wallfollow-train wallfollow-eval wallfollow-bench wallfollow-gen
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/wallfollow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT wallfollowTargets NAMESPACE wallfollow::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wallfollow)
+configure_package_config_file(cmake/wallfollowConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/wallfollowConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wallfollow)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/wallfollowConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/wallfollowConfig.cmake
+              ${CMAKE_BINARY_DIR}/wallfollowConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wallfollow)
 
 if(WALLFOLLOW_BUILD_TESTS)
   enable_testing()

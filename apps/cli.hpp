@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,16 +55,6 @@ inline std::string RejectedOption(char** argv, int opt_index) {
   return opt_index > 0 ? argv[opt_index - 1] : "?";
 }
 
-// Finds a shipped map: as given, or under the source tree's maps/ when run from elsewhere.
-inline std::string ResolveMapPath(const std::string& path) {
-  if (std::filesystem::exists(path)) return path;
-#ifdef WALLFOLLOW_SOURCE_DIR
-  const std::filesystem::path alt = std::filesystem::path(WALLFOLLOW_SOURCE_DIR) / path;
-  if (std::filesystem::exists(alt)) return alt.string();
-#endif
-  return path;
-}
-
 // Handles what every program's option loop shares: --help (opt 'h') and --version (opt 'V')
 // print and return; anything else getopt_long rejected throws an InputError naming the option.
 inline void CommonOption(int opt, const char* program, const char* usage, char** argv) {
@@ -73,6 +65,64 @@ inline void CommonOption(int opt, const char* program, const char* usage, char**
   } else {
     throw InputError(RejectedOption(argv, optind), "unknown option or missing value (see --help)");
   }
+}
+
+// The folder of the running program.
+inline std::filesystem::path ProgramDir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path(".") : exe.parent_path();
+}
+
+// Finds a shipped file such as "maps/largemaze.yaml": as given (relative to the working
+// folder), else in the data folder beside the program: <bin>/share/wallfollow/ in a build tree,
+// <bin>/../share/wallfollow/ in an installed prefix.
+inline std::string ResolveMapPath(const std::string& path) {
+  if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;
+  const std::filesystem::path dir = ProgramDir();
+  for (const auto& base : {dir / "share" / "wallfollow", dir / ".." / "share" / "wallfollow"}) {
+    const auto alt = (base / path).lexically_normal();
+    if (std::filesystem::exists(alt)) return alt.string();
+  }
+  return path;
+}
+
+// One command-line flag: its long name, whether it takes a value, and what it does with it.
+struct Flag {
+  const char* name;
+  bool takes_value;
+  std::function<void(const std::string&)> apply;
+};
+
+// Parses argv by `flags` with getopt_long (plus --help and --version, which print and make it
+// return std::nullopt). Returns the positional arguments. Throws InputError on an unknown flag or
+// a missing value.
+inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
+                                                          const char* program, const char* usage,
+                                                          const std::vector<Flag>& flags) {
+  constexpr int kFirst = 1000;
+  std::vector<option> options;
+  for (size_t k = 0; k < flags.size(); ++k) {
+    options.push_back({flags[k].name, flags[k].takes_value ? required_argument : no_argument,
+                       nullptr, kFirst + static_cast<int>(k)});
+  }
+  options.push_back({"help", no_argument, nullptr, 'h'});
+  options.push_back({"version", no_argument, nullptr, 'V'});
+  options.push_back({nullptr, 0, nullptr, 0});
+  opterr = 0;
+  optind = 1;
+  int opt;
+  while ((opt = getopt_long(argc, argv, "", options.data(), nullptr)) != -1) {
+    if (opt >= kFirst) {
+      flags[static_cast<size_t>(opt - kFirst)].apply(optarg != nullptr ? optarg : "");
+      continue;
+    }
+    CommonOption(opt, program, usage, argv);
+    return std::nullopt;
+  }
+  std::vector<std::string> positional;
+  for (int k = optind; k < argc; ++k) positional.emplace_back(argv[k]);
+  return positional;
 }
 
 // Runs a program's body: bad input is one line on stderr and exit 2, anything else exit 1.

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/suite.hpp>
 
 #include "cli.hpp"
@@ -64,9 +65,7 @@ int Run(int argc, char** argv) {
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw wf::InputError(out_dir, "a folder that can be created (" + ec.message() + ")");
+  wf::CreateFolder(out_dir);
   int unsolved = 0;
   for (int k = 0; k < gen->count; ++k) {
     const int f = family >= 0 ? family : k % wf::kNumCourseFamilies;

@@ -1,10 +1,18 @@
 # Sourced by scripts/run and scripts/test: installs the Debian 12 packages wallfollow needs.
 WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev libyaml-cpp-dev
-  nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev parallel)
+  nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev parallel
+  python3)
+# Extra packages for scripts/check (formatting and static analysis).
+WALLFOLLOW_CHECK_PACKAGES=(clang-format clang-tidy)
 
+# Installs the missing packages of WALLFOLLOW_PACKAGES and of any extra list names given.
 wallfollow_install_deps() {
-  local missing=()
-  for p in "${WALLFOLLOW_PACKAGES[@]}"; do
+  local missing=() wanted=("${WALLFOLLOW_PACKAGES[@]}")
+  for list in "$@"; do
+    local -n extra=$list
+    wanted+=("${extra[@]}")
+  done
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -22,6 +30,7 @@ wallfollow_install_deps() {
 # Configures and builds into $1 (Release).
 wallfollow_build() {
   local dir=$1
-  cmake -S "$WALLFOLLOW_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$WALLFOLLOW_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_EXPORT_COMPILE_COMMANDS=ON "${@:2}" >/dev/null
   cmake --build "$dir" --parallel "$(nproc)"
 }

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <wallfollow/evaluate.hpp>
 
 namespace wallfollow {
@@ -70,6 +71,64 @@ std::vector<TaskResult> EvaluateAll(Env& env, const QTable& q, const std::vector
     out.push_back(EvaluateTask(env, q, tasks[k], DeriveSeed(seed, k)));
   }
   return out;
+}
+
+Scorecard Score(const std::vector<TaskResult>& results) {
+  Scorecard s;
+  double error = 0;
+  for (const TaskResult& r : results) {
+    PassCount& f = s.families[r.family];
+    f.passed += r.success ? 1 : 0;
+    ++f.total;
+    s.all.passed += r.success ? 1 : 0;
+    ++s.all.total;
+    s.collisions += r.collided ? 1 : 0;
+    s.steps += r.steps;
+    error += r.mean_abs_distance_error_m;
+  }
+  s.mean_abs_distance_error_m = results.empty() ? 0.0 : error / static_cast<double>(results.size());
+  double worst = 2.0;
+  for (const auto& [name, count] : s.families) {
+    if (count.rate() < worst) {
+      worst = count.rate();
+      s.worst_family = name;
+    }
+  }
+  return s;
+}
+
+std::string EvalJson(const std::vector<TaskResult>& results, bool families) {
+  nlohmann::json tasks = nlohmann::json::array();
+  int passed = 0;
+  for (const auto& r : results) {
+    passed += r.success ? 1 : 0;
+    nlohmann::json t = {{"name", r.name},
+                        {"success", r.success},
+                        {"collided", r.collided},
+                        {"reached_goal", r.reached_goal},
+                        {"steps", r.steps},
+                        {"sim_time_s", r.sim_time_s},
+                        {"distance_m", r.distance_m},
+                        {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
+                        {"good_fraction", r.good_fraction}};
+    if (families) t["family"] = r.family;
+    tasks.push_back(t);
+  }
+  nlohmann::json j = {{"tasks", tasks}, {"passed", passed}, {"total", results.size()}};
+  if (families) {
+    const Scorecard s = Score(results);
+    nlohmann::json f = nlohmann::json::object();
+    for (const auto& [name, c] : s.families) {
+      f[name] = {{"passed", c.passed}, {"total", c.total}, {"pass_rate", c.rate()}};
+    }
+    j["pass_rate"] = s.all.rate();
+    j["families"] = f;
+    j["worst_family"] = s.worst_family;
+    j["collisions"] = s.collisions;
+    j["collisions_per_10k_steps"] = s.collisions_per_10k_steps();
+    j["mean_abs_distance_error_m"] = s.mean_abs_distance_error_m;
+  }
+  return j.dump(2) + "\n";
 }
 
 }  // namespace wallfollow

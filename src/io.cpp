@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -41,9 +42,16 @@ std::string ReadFile(const std::string& path) {
 }
 
 std::string FormatDouble(double v) {
+  // The shortest text that parses back to the same bits.
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+void CreateFolder(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) throw InputError(path, "a folder that can be created (" + ec.message() + ")");
 }
 
 }  // namespace wallfollow

@@ -153,103 +153,117 @@ bool Lidar::AnyOpen(int b, int e) const {
   return false;
 }
 
+void Lidar::CastCell(int cx, int cy, Vec2 p, double c, double s, float* r) {
+  const auto num_edges = static_cast<std::int32_t>(index_.edges().size());
+  for (const std::int32_t* it = index_.CellBegin(cx, cy); it != index_.CellEnd(cx, cy); ++it) {
+    const std::int32_t id = *it;
+    const std::int32_t slot = id >= 0 ? id : num_edges + ~id;
+    if (stamp_[slot] == scan_id_) continue;
+    stamp_[slot] = scan_id_;
+    if (id >= 0) {
+      CastEdge(id, p, c, s, r);
+    } else {
+      CastCircle(~id, p, c, s, r);
+    }
+  }
+}
+
+void Lidar::CastRings(const Pose& pose, double c, double s, float* r) {
+  const int n = config_.num_beams;
+  const Vec2 p{pose.x, pose.y};
+  const int cols = index_.cols(), rows = index_.rows();
+  // Rings of cells around the sensor's cell, nearest first. Every point of a cell in ring k is
+  // at least (k - 1) cells away, so once every beam has a hit nearer than that, the scan is
+  // complete; and from ring 2 on, a cell is skipped when every beam in its angular window
+  // already has a hit nearer than that (it is occluded).
+  const int cx = index_.CellX(pose.x), cy = index_.CellY(pose.y);
+  const int max_ring = std::max({cx, cols - 1 - cx, cy, rows - 1 - cy});
+  const double size = index_.cell_size();
+  const Vec2 origin = index_.origin();
+  const double half_diagonal = size * std::numbers::sqrt2 / 2;
+  // open_ has a bit per beam whose current range exceeds the nearest distance of the ring
+  // being cast. Ranges only shrink and that distance only grows, so bits only clear, and each
+  // ring's update touches only the beams still open.
+  const size_t words = open_.size();
+  std::fill(open_.begin(), open_.end(), ~std::uint64_t{0});
+  if (n % 64 != 0) open_[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
+  for (int k = 0; k <= max_ring; ++k) {
+    const auto visit = [&](int x, int y) {
+      if (k >= 2) {
+        const double dx = origin.x + (x + 0.5) * size - p.x;
+        const double dy = origin.y + (y + 0.5) * size - p.y;
+        const double ratio = half_diagonal / std::sqrt(dx * dx + dy * dy);  // <= 0.48
+        const double half_width = ratio * (1.0 + 0.2 * ratio * ratio);      // >= asin(ratio)
+        const double mid = FastAtan2(-s * dx + c * dy, c * dx + s * dy);
+        bool open = false;
+        ForBeamRanges(mid - half_width, mid + half_width,
+                      [&](int b, int e) { open = open || AnyOpen(b, e); });
+        if (!open) return;
+      }
+      CastCell(x, y, p, c, s, r);
+    };
+    const int x0 = cx - k, x1 = cx + k, y0 = cy - k, y1 = cy + k;
+    for (int x = std::max(x0, 0); x <= std::min(x1, cols - 1); ++x) {
+      if (y0 >= 0) visit(x, y0);
+      if (y1 < rows && k > 0) visit(x, y1);
+    }
+    for (int y = std::max(y0 + 1, 0); y <= std::min(y1 - 1, rows - 1); ++y) {
+      if (x0 >= 0) visit(x0, y);
+      if (x1 < cols && k > 0) visit(x1, y);
+    }
+    const double reach = k * size;
+    if (reach >= config_.range_max) break;
+    const auto reach_f = static_cast<float>(reach);
+    std::uint64_t any = 0;
+    for (size_t w = 0; w < words; ++w) {
+      for (std::uint64_t bits = open_[w]; bits != 0; bits &= bits - 1) {
+        const int i = static_cast<int>(w * 64) + std::countr_zero(bits);
+        if (r[i] <= reach_f) open_[w] &= ~(std::uint64_t{1} << (i & 63));
+      }
+      any |= open_[w];
+    }
+    if (any == 0) break;
+  }
+}
+
+void Lidar::AddNoise(float* r, Rng& noise) const {
+  const int n = config_.num_beams;
+  if (config_.noise_stddev > 0.0) {
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(r[i])) continue;
+      const double v = r[i] + config_.noise_stddev * noise.Normal();
+      r[i] = static_cast<float>(std::clamp(v, config_.range_min, config_.range_max));
+    }
+  }
+  if (config_.dropout > 0.0) {
+    const float dropped = config_.dropout_value == DropoutValue::kZero ? 0.0f : kNoReturn;
+    for (int i = 0; i < n; ++i) {
+      if (noise.Uniform() < config_.dropout) r[i] = dropped;
+    }
+  }
+}
+
 void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   assert(static_cast<int>(out.size()) >= config_.num_beams);
-  const int n = config_.num_beams;
   float* r = out.data();
-  std::fill(r, r + n, kNoReturn);
+  std::fill(r, r + config_.num_beams, kNoReturn);
   if (++scan_id_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     scan_id_ = 1;
   }
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const Vec2 p{pose.x, pose.y};
-  const auto num_edges = static_cast<std::int32_t>(index_.edges().size());
-  auto cast_cell = [&](int cx, int cy) {
-    for (const std::int32_t* it = index_.CellBegin(cx, cy); it != index_.CellEnd(cx, cy); ++it) {
-      const std::int32_t id = *it;
-      const std::int32_t slot = id >= 0 ? id : num_edges + ~id;
-      if (stamp_[slot] == scan_id_) continue;
-      stamp_[slot] = scan_id_;
-      if (id >= 0) {
-        CastEdge(id, p, c, s, r);
-      } else {
-        CastCircle(~id, p, c, s, r);
-      }
-    }
-  };
-  const int cols = index_.cols(), rows = index_.rows();
-  if (cols * rows == 1) {
+  if (index_.cols() * index_.rows() == 1) {
     // One cell holds every item exactly once: no ring search, no stamps.
+    const Vec2 p{pose.x, pose.y};
+    const auto num_edges = static_cast<std::int32_t>(index_.edges().size());
     for (std::int32_t e = 0; e < num_edges; ++e) CastEdge(e, p, c, s, r);
     const auto num_circles = static_cast<std::int32_t>(index_.map().circles.size());
     for (std::int32_t k = 0; k < num_circles; ++k) CastCircle(k, p, c, s, r);
   } else {
-    // Rings of cells around the sensor's cell, nearest first. Every point of a cell in ring k is
-    // at least (k - 1) cells away, so once every beam has a hit nearer than that, the scan is
-    // complete; and from ring 2 on, a cell is skipped when every beam in its angular window
-    // already has a hit nearer than that (it is occluded).
-    const int cx = index_.CellX(pose.x), cy = index_.CellY(pose.y);
-    const int max_ring = std::max({cx, cols - 1 - cx, cy, rows - 1 - cy});
-    const double size = index_.cell_size();
-    const Vec2 origin = index_.origin();
-    const double half_diagonal = size * std::numbers::sqrt2 / 2;
-    // open_ has a bit per beam whose current range exceeds the nearest distance of the ring
-    // being cast. Ranges only shrink and that distance only grows, so bits only clear, and each
-    // ring's update touches only the beams still open.
-    const size_t words = open_.size();
-    std::fill(open_.begin(), open_.end(), ~std::uint64_t{0});
-    if (n % 64 != 0) open_[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
-    for (int k = 0; k <= max_ring; ++k) {
-      const auto visit = [&](int x, int y) {
-        if (k >= 2) {
-          const double dx = origin.x + (x + 0.5) * size - p.x;
-          const double dy = origin.y + (y + 0.5) * size - p.y;
-          const double ratio = half_diagonal / std::sqrt(dx * dx + dy * dy);  // <= 0.48
-          const double half_width = ratio * (1.0 + 0.2 * ratio * ratio);      // >= asin(ratio)
-          const double mid = FastAtan2(-s * dx + c * dy, c * dx + s * dy);
-          bool open = false;
-          ForBeamRanges(mid - half_width, mid + half_width,
-                        [&](int b, int e) { open = open || AnyOpen(b, e); });
-          if (!open) return;
-        }
-        cast_cell(x, y);
-      };
-      const int x0 = cx - k, x1 = cx + k, y0 = cy - k, y1 = cy + k;
-      for (int x = std::max(x0, 0); x <= std::min(x1, cols - 1); ++x) {
-        if (y0 >= 0) visit(x, y0);
-        if (y1 < rows && k > 0) visit(x, y1);
-      }
-      for (int y = std::max(y0 + 1, 0); y <= std::min(y1 - 1, rows - 1); ++y) {
-        if (x0 >= 0) visit(x0, y);
-        if (x1 < cols && k > 0) visit(x1, y);
-      }
-      const double reach = k * size;
-      if (reach >= config_.range_max) break;
-      const auto reach_f = static_cast<float>(reach);
-      std::uint64_t any = 0;
-      for (size_t w = 0; w < words; ++w) {
-        for (std::uint64_t bits = open_[w]; bits != 0; bits &= bits - 1) {
-          const int i = static_cast<int>(w * 64) + std::countr_zero(bits);
-          if (r[i] <= reach_f) open_[w] &= ~(std::uint64_t{1} << (i & 63));
-        }
-        any |= open_[w];
-      }
-      if (any == 0) break;
-    }
+    CastRings(pose, c, s, r);
   }
-  if (config_.noise_stddev > 0.0 && noise != nullptr) {
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(r[i])) continue;
-      const double v = r[i] + config_.noise_stddev * noise->Normal();
-      r[i] = static_cast<float>(std::clamp(v, config_.range_min, config_.range_max));
-    }
-  }
-  if (config_.dropout > 0.0 && noise != nullptr) {
-    const float dropped = config_.dropout_value == DropoutValue::kZero ? 0.0f : kNoReturn;
-    for (int i = 0; i < n; ++i) {
-      if (noise->Uniform() < config_.dropout) r[i] = dropped;
-    }
+  if (noise != nullptr && (config_.noise_stddev > 0.0 || config_.dropout > 0.0)) {
+    AddNoise(r, *noise);
   }
 }
 

@@ -370,15 +370,23 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
   return grid;
 }
 
-Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& origin) {
+// Cell (i, j) of an occupancy image, j counted from the bottom row; outside is free.
+class Cells {
+ public:
+  explicit Cells(const OccupancyImage& g) : g_(g) {}
+  bool solid(int i, int j) const {
+    if (i < 0 || j < 0 || i >= g_.width || j >= g_.height) return false;
+    return g_.cells[static_cast<size_t>(g_.height - 1 - j) * g_.width + i] != 0;
+  }
+
+ private:
+  const OccupancyImage& g_;
+};
+
+// Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
+void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose& origin, Map& map) {
+  const Cells cells(grid);
   const int w = grid.width, h = grid.height;
-  // Cell (i, j) with j counted from the bottom row of the image.
-  auto solid = [&](int i, int j) {
-    if (i < 0 || j < 0 || i >= w || j >= h) return false;
-    return grid.cells[static_cast<size_t>(h - 1 - j) * w + i] != 0;
-  };
-  Map map;
-  // Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
   std::map<std::pair<int, int>, int> open;  // run [i0, i1) -> first row
   auto emit = [&](int i0, int i1, int j0, int j1) {
     const Vec2 a = CellCorner(origin, resolution, i0, j0);
@@ -393,12 +401,12 @@ Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& 
   for (int j = 0; j <= h; ++j) {
     std::map<std::pair<int, int>, int> next;
     for (int i = 0; i < w && j < h;) {
-      if (!solid(i, j)) {
+      if (!cells.solid(i, j)) {
         ++i;
         continue;
       }
       int k = i;
-      while (k < w && solid(k, j)) ++k;
+      while (k < w && cells.solid(k, j)) ++k;
       auto it = open.find({i, k});
       if (it != open.end()) {
         next[{i, k}] = it->second;
@@ -411,45 +419,47 @@ Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& 
     for (const auto& [run, j0] : open) emit(run.first, run.second, j0, j);
     open = std::move(next);
   }
-  // Boundary surfaces, merged along each grid line; free space on the left of a -> b.
-  auto add = [&](double i0, double j0, double i1, double j1) {
-    map.surfaces.push_back(
-        {CellCorner(origin, resolution, i0, j0), CellCorner(origin, resolution, i1, j1)});
+}
+
+// Boundary surfaces, merged along each grid line; free space on the left of a -> b. `flip`
+// traces the vertical grid lines (i and j swapped).
+void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
+                 Map& map) {
+  const Cells cells(grid);
+  const int lines = flip ? grid.width : grid.height, length = flip ? grid.height : grid.width;
+  // solid(u, v): u along the line, v across it; `before` is the cell on the line's lower side.
+  const auto solid = [&](int u, int v) { return flip ? cells.solid(v, u) : cells.solid(u, v); };
+  const auto add = [&](int u0, int u1, int v) {
+    const auto corner = [&](int u) {
+      return flip ? CellCorner(origin, resolution, v, u) : CellCorner(origin, resolution, u, v);
+    };
+    map.surfaces.push_back({corner(u0), corner(u1)});
   };
-  for (int j = 0; j <= h; ++j) {
-    for (int i = 0; i < w;) {
-      const bool below = solid(i, j - 1), above = solid(i, j);
-      if (below == above) {
-        ++i;
+  for (int v = 0; v <= lines; ++v) {
+    for (int u = 0; u < length;) {
+      const bool before = solid(u, v - 1), after = solid(u, v);
+      if (before == after) {
+        ++u;
         continue;
       }
-      int k = i;
-      while (k < w && solid(k, j - 1) == below && solid(k, j) == above) ++k;
-      if (below) {
-        add(i, j, k, j);
+      int k = u;
+      while (k < length && solid(k, v - 1) == before && solid(k, v) == after) ++k;
+      // Horizontal lines run +x when the solid is below; vertical ones run +y when it is right.
+      if (before != flip) {
+        add(u, k, v);
       } else {
-        add(k, j, i, j);
+        add(k, u, v);
       }
-      i = k;
+      u = k;
     }
   }
-  for (int i = 0; i <= w; ++i) {
-    for (int j = 0; j < h;) {
-      const bool left = solid(i - 1, j), right = solid(i, j);
-      if (left == right) {
-        ++j;
-        continue;
-      }
-      int k = j;
-      while (k < h && solid(i - 1, k) == left && solid(i, k) == right) ++k;
-      if (left) {
-        add(i, k, i, j);
-      } else {
-        add(i, j, i, k);
-      }
-      j = k;
-    }
-  }
+}
+
+Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& origin) {
+  Map map;
+  AddOccupiedBoxes(grid, resolution, origin, map);
+  AddBoundary(grid, resolution, origin, false, map);
+  AddBoundary(grid, resolution, origin, true, map);
   return map;
 }
 

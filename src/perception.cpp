@@ -9,8 +9,6 @@ namespace wallfollow {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr const char* kBinNames[] = {"Close", "Good", "Far"};
-constexpr const char* kOrientationNames[] = {"left_biased", "aligned", "right_biased"};
 
 // Beams whose angle, wrapped to (-180, 180] degrees, lies in [from, to].
 std::vector<int> BeamsIn(const LidarConfig& lidar, double from_deg, double to_deg) {
@@ -37,18 +35,6 @@ double MinOver(std::span<const float> scan, const std::vector<int>& beams, float
 }
 
 }  // namespace
-
-std::string StateName(int state) {
-  const int o = state % 3, r = state / 3 % 3, fr = state / 9 % 3, f = state / 27;
-  return std::string(kBinNames[f]) + "/" + kBinNames[fr] + "/" + kBinNames[r] + "/" +
-         kOrientationNames[o];
-}
-
-std::string ActionName(const ActionSet& actions, int action) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "v%.3g_w%+.3f", actions.v(action), actions.w(action));
-  return buf;
-}
 
 Perception::Perception(const PerceptionConfig& config, const LidarConfig& lidar)
     : config_(config),

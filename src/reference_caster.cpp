@@ -1,7 +1,9 @@
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <wallfollow/reference_caster.hpp>
 
 namespace wallfollow {
@@ -54,6 +56,35 @@ double IncidenceSine(const Map& map, Vec2 hit, double beam_angle) {
     best = std::abs(std::cos(beam_angle) * dx + std::sin(beam_angle) * dy) / d;
   }
   return best;
+}
+
+Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarConfig& config,
+                           const std::vector<Pose>& poses) {
+  Lidar lidar(index, config);
+  const World world(map, WorldConfig{});
+  std::vector<float> ours(config.num_beams), theirs(config.num_beams);
+  Agreement out;
+  for (const Pose& p : poses) {
+    lidar.Scan(p, ours);
+    Box2DScan(world, p, config, theirs);
+    for (int i = 0; i < config.num_beams; ++i) {
+      if (std::isinf(ours[i]) || std::isinf(theirs[i])) {
+        out.return_mismatches += std::isinf(ours[i]) != std::isinf(theirs[i]) ? 1 : 0;
+        continue;
+      }
+      const double a = p.yaw + config.angle_min + i * config.angle_increment;
+      const Vec2 q{p.x + theirs[i] * std::cos(a), p.y + theirs[i] * std::sin(a)};
+      const Vec2 o{p.x + ours[i] * std::cos(a), p.y + ours[i] * std::sin(a)};
+      if (std::min(IncidenceSine(map, q, a), IncidenceSine(map, o, a)) <
+          std::sin(std::numbers::pi / 180)) {
+        continue;
+      }
+      ++out.compared;
+      out.max_abs_diff =
+          std::max(out.max_abs_diff, static_cast<double>(std::abs(ours[i] - theirs[i])));
+    }
+  }
+  return out;
 }
 
 }  // namespace wallfollow

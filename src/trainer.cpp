@@ -267,7 +267,8 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
       for (int j = next++; j < count; j = next++) {
         copies[j] = learner;
         logs[j].clear();
-        Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(first + j)));
+        Rng rng(
+            DeriveSeed(c.seed, static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(j)));
         records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j]);
       }
     });

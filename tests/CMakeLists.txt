@@ -12,6 +12,8 @@ set(WALLFOLLOW_UNIT_TESTS
   perception
   qtable
   reward
+  run_store
+  stats
   suite
   sweep
   trainer
@@ -28,7 +30,8 @@ else()
 endif()
 foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
-  target_link_libraries(${name}_test PRIVATE wallfollow wallfollow_warnings GTest::gtest_main)
+  target_link_libraries(${name}_test PRIVATE wallfollow_io wallfollow_figures wallfollow_warnings
+                                             GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE WALLFOLLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 endforeach()
@@ -49,3 +52,9 @@ endforeach()
 add_test(NAME bench.smoke
          COMMAND wallfollow-bench --repeats 1 --steps 2000 --poses 50 --threads 2)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "lidar_speedup")
+
+# cmake --install, find_package(wallfollow) from a downstream project, installed programs' maps.
+add_test(NAME install.downstream
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.downstream PROPERTIES PASS_REGULAR_EXPRESSION "PASS: install")

@@ -102,34 +102,17 @@ void CompareWithBox2D(const Map& map, int poses, double range_max) {
   const WallIndex index(map);
   LidarConfig cfg;
   cfg.range_max = range_max;
-  Lidar lidar(index, cfg);
-  World world(map, WorldConfig{});
-  std::vector<float> ours(360), theirs(360);
   Rng rng(42);
-  int compared = 0;
-  for (int n = 0; n < poses; ++n) {
-    Pose p;
-    do {
-      p = {rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
-           rng.Uniform(-kPi, kPi)};
-    } while (ClearanceBruteForce(map, {p.x, p.y}) < 0.25);
-    lidar.Scan(p, ours);
-    Box2DScan(world, p, cfg, theirs);
-    for (int i = 0; i < 360; ++i) {
-      if (std::isinf(theirs[i]) || std::isinf(ours[i])) {
-        EXPECT_EQ(std::isinf(theirs[i]), std::isinf(ours[i])) << "pose " << n << " beam " << i;
-        continue;
-      }
-      const double a = p.yaw + i * kPi / 180;
-      const Vec2 q{p.x + theirs[i] * std::cos(a), p.y + theirs[i] * std::sin(a)};
-      const Vec2 o{p.x + ours[i] * std::cos(a), p.y + ours[i] * std::sin(a)};
-      if (std::min(IncidenceSine(map, q, a), IncidenceSine(map, o, a)) < std::sin(kPi / 180))
-        continue;
-      ++compared;
-      EXPECT_NEAR(ours[i], theirs[i], 1e-4) << "pose " << n << " beam " << i;
-    }
+  std::vector<Pose> at;
+  while (static_cast<int>(at.size()) < poses) {
+    const Pose p{rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
+                 rng.Uniform(-kPi, kPi)};
+    if (ClearanceBruteForce(map, {p.x, p.y}) >= 0.25) at.push_back(p);
   }
-  EXPECT_GT(compared, poses * 300);
+  const Agreement a = wallfollow::CompareWithBox2D(map, index, cfg, at);
+  EXPECT_EQ(a.return_mismatches, 0);
+  EXPECT_LE(a.max_abs_diff, 1e-4);
+  EXPECT_GT(a.compared, poses * 300);
 }
 
 TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {

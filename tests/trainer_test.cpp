@@ -135,5 +135,37 @@ TEST(Trainer, StopFlagInterrupts) {
   EXPECT_TRUE(r.episodes.empty());
 }
 
+TEST(Trainer, BatchOfOneIsExactlySerialAlgorithmOne) {
+  LargeMaze m;
+  TrainConfig c;
+  c.seed = 5;
+  c.max_episodes = 120;
+  Env env(m.index, EnvConfig{});
+  const TrainResult serial = Train(env, c);
+  const TrainResult batched = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 1, 1);
+  EXPECT_EQ(serial.q.values, batched.q.values);
+  ASSERT_EQ(serial.episodes.size(), batched.episodes.size());
+  for (size_t k = 0; k < serial.episodes.size(); ++k) {
+    EXPECT_EQ(serial.episodes[k].episode_return, batched.episodes[k].episode_return);
+  }
+  EXPECT_EQ(serial.converged_episode, batched.converged_episode);
+}
+
+TEST(Trainer, BatchResultDoesNotDependOnThreads) {
+  LargeMaze m;
+  TrainConfig c;
+  c.seed = 2;
+  const TrainResult one = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 4, 1);
+  const TrainResult two = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 4, 2);
+  const TrainResult four = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 4, 4);
+  EXPECT_EQ(one.q.values, two.q.values);
+  EXPECT_EQ(one.q.values, four.q.values);
+  EXPECT_EQ(one.episodes.size(), two.episodes.size());
+  EXPECT_EQ(one.converged_episode, four.converged_episode);
+  // A larger batch is a different (stale-table) algorithm: it learns, but not identically.
+  const TrainResult serial = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 1, 1);
+  EXPECT_NE(one.q.values, serial.q.values);
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 #include <wallfollow/env.hpp>
@@ -32,6 +34,19 @@ std::vector<ConfigField> ConfigFields();
 std::vector<std::string> PresetNames();
 // Replaces `config` by the named preset. Throws InputError naming `where` for an unknown name.
 void ApplyPreset(Config& config, const std::string& name, const std::string& where = "--preset");
+
+// Where a program's configuration comes from, lowest precedence first: the preset, the file, the
+// dedicated flags, then every --set in order.
+struct ConfigSources {
+  std::string preset = "default";     // see PresetNames()
+  std::string file;                   // a YAML configuration file ("": none)
+  std::optional<std::uint64_t> seed;  // --seed
+  std::optional<int> max_episodes;    // --max-episodes
+  std::string spawn;                  // --spawn ("": unchanged)
+  std::vector<std::string> sets;      // --set KEY=VALUE, applied in order
+};
+// The resolved and validated configuration. Throws InputError naming the source of a bad value.
+Config ResolveConfig(const ConfigSources& sources);
 
 // Sets `key` from its text form, checking type and range. `where` names the origin in errors
 // ("--set", "run.yaml:12"). Throws InputError.

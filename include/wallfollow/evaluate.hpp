@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 #include <wallfollow/controller.hpp>
@@ -44,6 +46,30 @@ TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64
 // Evaluates every task and returns the results in order; task k uses DeriveSeed(seed, k).
 std::vector<TaskResult> EvaluateAll(Env& env, const QTable& q, const std::vector<Task>& tasks,
                                     std::uint64_t seed = 0);
+
+// Pass counts of one group of tasks.
+struct PassCount {
+  int passed = 0;
+  int total = 0;
+  double rate() const { return total > 0 ? static_cast<double>(passed) / total : 0.0; }
+};
+
+// A scorecard of evaluation results: overall, per family, collisions and errors.
+struct Scorecard {
+  PassCount all;
+  std::map<std::string, PassCount> families;
+  int collisions = 0;
+  std::int64_t steps = 0;
+  double mean_abs_distance_error_m = 0;  // mean over tasks
+  std::string worst_family;              // lowest pass rate (first in name order on ties)
+  double collisions_per_10k_steps() const {
+    return steps > 0 ? 1e4 * collisions / static_cast<double>(steps) : 0.0;
+  }
+};
+Scorecard Score(const std::vector<TaskResult>& results);
+
+// The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard.
+std::string EvalJson(const std::vector<TaskResult>& results, bool families = false);
 
 // The family of a task name: the part before the first '-' ("u_turn-200004" -> "u_turn").
 std::string FamilyOf(const std::string& task_name);

@@ -7,7 +7,7 @@
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/map.hpp>
 #include <wallfollow/spaces.hpp>
-#include <wallfollow/sweep.hpp>
+#include <wallfollow/stats.hpp>
 #include <wallfollow/trainer.hpp>
 
 namespace wallfollow {
@@ -68,27 +68,6 @@ class FigureRecorder : public TrainHooks {
   std::array<bool, kNumStates> visited_{};
   bool on_map_ = true;
   std::vector<QSnapshot> snapshots_;
-};
-
-// Calls every hook in order (e.g. progress and figures together).
-class HookList : public TrainHooks {
- public:
-  void Add(TrainHooks* hook) {
-    if (hook != nullptr) hooks_.push_back(hook);
-  }
-  bool empty() const { return hooks_.empty(); }
-  void OnEpisodeBegin(int episode, int world) override {
-    for (TrainHooks* h : hooks_) h->OnEpisodeBegin(episode, world);
-  }
-  void OnStep(const Pose& pose, int state) override {
-    for (TrainHooks* h : hooks_) h->OnStep(pose, state);
-  }
-  void OnEpisode(const EpisodeRecord& record, const QTable& q) override {
-    for (TrainHooks* h : hooks_) h->OnEpisode(record, q);
-  }
-
- private:
-  std::vector<TrainHooks*> hooks_;  // non-owning
 };
 
 // Each writer renders off-screen (OSMesa) and writes a PNG atomically. They throw

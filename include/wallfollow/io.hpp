@@ -11,7 +11,10 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 // Reads a whole file. Throws InputError if it cannot be opened.
 std::string ReadFile(const std::string& path);
 
-// Formats a double so that it parses back to the same bits.
+// Creates `path` and its parents if missing. Throws InputError naming it otherwise.
+void CreateFolder(const std::string& path);
+
+// Formats a double as the shortest text that parses back to the same bits ("0.2", "1e+300").
 std::string FormatDouble(double v);
 
 }  // namespace wallfollow

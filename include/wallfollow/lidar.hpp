@@ -44,6 +44,12 @@ class Lidar {
 
  private:
   void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out) const;
+  // The items of one grid cell not yet cast this scan.
+  void CastCell(int cx, int cy, Vec2 p, double c, double s, float* out);
+  // Grid cells in rings around the sensor, with occlusion culling and early exit.
+  void CastRings(const Pose& pose, double c, double s, float* out);
+  // Range noise, then dropout, from `noise`.
+  void AddNoise(float* out, Rng& noise) const;
   void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out) const;
   // Calls fn(b, e) for each contiguous run [b, e) of beams whose angle lies in [lo, hi] (radians,
   // robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <span>
+#include <vector>
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/map.hpp>
+#include <wallfollow/wall_index.hpp>
 #include <wallfollow/world.hpp>
 
 namespace wallfollow {
@@ -17,5 +19,15 @@ void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
 // `map` that contains `hit`, or 0 when the hit is within 1 mm of a surface's end (a corner) or on
 // no surface. Used to leave grazing beams out of comparisons.
 double IncidenceSine(const Map& map, Vec2 hit, double beam_angle);
+
+// How our LiDAR and Box2D's ray cast agree over `poses`: the largest |difference| over beams
+// whose hit points, ours and Box2D's, are more than 1 degree from grazing and not at a corner.
+struct Agreement {
+  double max_abs_diff = 0;    // meters
+  int compared = 0;           // beams compared
+  int return_mismatches = 0;  // beams where exactly one caster has no return
+};
+Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarConfig& config,
+                           const std::vector<Pose>& poses);
 
 }  // namespace wallfollow

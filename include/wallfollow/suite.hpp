@@ -61,30 +61,6 @@ class SuiteRunner {
 std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& config,
                                       const Controller& controller, std::uint64_t seed = 0);
 
-// Pass counts of one group of tasks.
-struct PassCount {
-  int passed = 0;
-  int total = 0;
-  double rate() const { return total > 0 ? static_cast<double>(passed) / total : 0.0; }
-};
-
-// A scorecard of evaluation results: overall, per family, collisions and errors.
-struct Scorecard {
-  PassCount all;
-  std::map<std::string, PassCount> families;
-  int collisions = 0;
-  std::int64_t steps = 0;
-  double mean_abs_distance_error_m = 0;  // mean over tasks
-  std::string worst_family;              // lowest pass rate (first in name order on ties)
-  double collisions_per_10k_steps() const {
-    return steps > 0 ? 1e4 * collisions / static_cast<double>(steps) : 0.0;
-  }
-};
-Scorecard Score(const std::vector<TaskResult>& results);
-
-// The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard.
-std::string EvalJson(const std::vector<TaskResult>& results, bool families = false);
-
 // Judges tables by greedy runs on a validation suite (train.validation.suite), with the training
 // run's environment settings (noise included). Never given evaluation courses.
 class SuiteValidator : public Validator {

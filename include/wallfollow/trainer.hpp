@@ -83,6 +83,27 @@ class TrainHooks {
   virtual void OnEpisode(const EpisodeRecord& /*record*/, const QTable& /*q*/) {}
 };
 
+// Calls every hook in order (e.g. progress and figures together).
+class HookList : public TrainHooks {
+ public:
+  void Add(TrainHooks* hook) {
+    if (hook != nullptr) hooks_.push_back(hook);
+  }
+  bool empty() const { return hooks_.empty(); }
+  void OnEpisodeBegin(int episode, int world) override {
+    for (TrainHooks* h : hooks_) h->OnEpisodeBegin(episode, world);
+  }
+  void OnStep(const Pose& pose, int state) override {
+    for (TrainHooks* h : hooks_) h->OnStep(pose, state);
+  }
+  void OnEpisode(const EpisodeRecord& record, const QTable& q) override {
+    for (TrainHooks* h : hooks_) h->OnEpisode(record, q);
+  }
+
+ private:
+  std::vector<TrainHooks*> hooks_;  // non-owning
+};
+
 // The result of greedy runs of a table on validation courses. Higher is better, compared as
 // (passed, quality).
 struct ValidationScore {

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+#include <wallfollow/config.hpp>
+#include <wallfollow/evaluate.hpp>
+#include <wallfollow/map.hpp>
+#include <wallfollow/stats.hpp>
+#include <wallfollow/sweep.hpp>
+#include <wallfollow/trainer.hpp>
+
+namespace wallfollow {
+
+// The run store: the files a training run leaves behind, how they are named, read back and
+// merged. A sweep writes one run folder per run ("run-007/") and summaries beside them.
+
+// What a finished run contributes to a sweep's summaries (also read back from run folders).
+struct RunRecord : ReturnSeries {
+  int run = 0;
+  int combo = 0;
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::uint64_t seed = 0;
+  int episodes = 0;
+  std::int64_t total_steps = 0;
+  double wall_time_s = 0;
+  std::vector<std::pair<std::string, bool>> eval;  // task name -> success
+  std::vector<TaskResult> eval_detail;             // the same tasks (no trajectories)
+};
+
+// The return series of `runs`, for LearningCurve.
+std::vector<const ReturnSeries*> Series(const std::vector<const RunRecord*>& runs);
+
+// The folder name of run `run` of a sweep: "run-007".
+std::string RunFolderName(int run);
+
+// Writes runs.csv, curve.csv and sweep.json for `records` (sorted by run) into `dir`.
+// `wall_time_s` is the sweep's wall time (0 when merged); `threads` is informational.
+void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& records,
+                         double wall_time_s, int threads);
+
+// Writes a run's folder: qtable.csv, qtable.npy, episodes.csv, config.yaml, summary.json and, if
+// there are evaluation results, eval.json; plus run.json (the RunRecord) when `spec` is given.
+void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
+                    const TrainResult& result, double wall_time_s,
+                    const std::vector<TaskResult>& eval, const RunSpec* spec);
+
+// Reads the run.json and episodes.csv of a run folder. Throws InputError.
+RunRecord ReadRunRecord(const std::string& dir);
+
+// Reads every finished run (a run-*/ folder with run.json) of the shard folders `dirs`, sorted by
+// run index. Throws InputError for a folder that is not a shard, a run found twice or no run.
+std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs);
+
+}  // namespace wallfollow

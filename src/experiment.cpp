@@ -1,0 +1,96 @@
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <wallfollow/experiment.hpp>
+#include <wallfollow/parallel.hpp>
+
+namespace wallfollow {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+EvaluationSets EvaluationSets::Load(const std::string& courses, const std::string& suite,
+                                    const std::vector<std::string>& noisy, const Config& config) {
+  EvaluationSets e;
+  if (!courses.empty()) e.courses = Suite::Load(courses, "--eval-maps", config.index);
+  if (!suite.empty()) e.suite = Suite::Load(suite, "--eval-suite", config.index);
+  e.noisy = noisy;
+  Config probe = config;
+  for (const auto& s : noisy) ApplySetting(probe, s, "--eval-noisy");
+  ValidateConfig(probe);
+  return e;
+}
+
+std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTable& q) const {
+  std::vector<TaskResult> out;
+  const Controller greedy = GreedyController(q, config.env.actions);
+  const auto add = [&](const Suite& set, const EnvConfig& env, const char* name) {
+    for (auto& r : EvaluateSuite(set, env, greedy, config.train.seed)) {
+      r.set = name;
+      out.push_back(std::move(r));
+    }
+  };
+  add(courses, config.env, "courses");
+  add(suite, config.env, "suite");
+  if (!noisy.empty()) {
+    Config changed = config;
+    for (const auto& s : noisy) ApplySetting(changed, s, "--eval-noisy");
+    add(courses, changed.env, "courses_noisy");
+  }
+  return out;
+}
+
+SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup) {
+  const auto t0 = Clock::now();
+  std::vector<std::optional<RunRecord>> slots(specs.size());
+  SweepResult progress;
+  progress.planned = specs.size();
+  std::mutex mutex;
+  ParallelFor(
+      specs.size(), setup.threads,
+      [&](size_t slot) {
+        const RunSpec& spec = specs[slot];
+        const auto r0 = Clock::now();
+        TrainOptions options;
+        options.initial = setup.initial;
+        options.stop = setup.stop;
+        const TrainResult result =
+            TrainOn(*setup.worlds, spec.config.env, spec.config.train, setup.batch, 1, options);
+        if (result.interrupted) return;  // unfinished runs leave nothing behind
+        const double wall = SecondsSince(r0);
+        const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
+                                                : std::vector<TaskResult>{};
+        const std::string dir =
+            (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
+        WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
+        // Read back what was written, so a sweep and a --merge of its shards summarise
+        // identical data.
+        slots[slot] = ReadRunRecord(dir);
+        std::lock_guard<std::mutex> lock(mutex);
+        progress.records.push_back(*slots[slot]);
+        progress.converged += result.converged ? 1 : 0;
+        progress.total_steps += result.total_steps;
+        progress.wall_time_s = SecondsSince(t0);
+        if (setup.on_run) setup.on_run(progress);
+      },
+      setup.stop);
+  SweepResult out = progress;
+  out.records.clear();
+  for (auto& s : slots) {
+    if (s) out.records.push_back(std::move(*s));
+  }
+  out.wall_time_s = SecondsSince(t0);
+  if (!out.records.empty()) {
+    WriteSweepSummaries(setup.out_dir, out.records, out.wall_time_s, setup.threads);
+  }
+  return out;
+}
+
+}  // namespace wallfollow
