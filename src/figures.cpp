@@ -120,13 +120,8 @@ struct WorldView {
 
 void DrawWalls(Canvas& c, const Map& map, const WorldView& v, Rgb color) {
   for (const Box& b : map.boxes) {
-    const double cs = std::cos(b.angle), sn = std::sin(b.angle);
-    const double ux = cs * b.half_length, uy = sn * b.half_length;
-    const double wx = -sn * b.half_width, wy = cs * b.half_width;
-    const double cx = b.center.x, cy = b.center.y;
-    c.Polygon({v(cx - ux - wx, cy - uy - wy), v(cx + ux - wx, cy + uy - wy),
-               v(cx + ux + wx, cy + uy + wy), v(cx - ux + wx, cy - uy + wy)},
-              color);
+    const auto k = BoxCorners(b);
+    c.Polygon({v(k[0].x, k[0].y), v(k[1].x, k[1].y), v(k[2].x, k[2].y), v(k[3].x, k[3].y)}, color);
   }
   for (const Circle& k : map.circles) {
     std::vector<Point> pts;

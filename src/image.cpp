@@ -1,5 +1,6 @@
 #include <png.h>
 
+#include <cstdint>
 #include <wallfollow/error.hpp>
 #include <wallfollow/image.hpp>
 #include <wallfollow/io.hpp>
@@ -37,19 +38,45 @@ void WriteGrayPng(const std::string& path, int width, int height,
   WriteFileAtomic(path, Encode(path, width, height, PNG_FORMAT_GRAY, gray.data()));
 }
 
-RgbImage ReadPng(const std::string& path) {
+namespace {
+
+// Decodes a PNG file into `format` (PNG_FORMAT_RGB or PNG_FORMAT_GA), refusing images of more
+// than `max_pixels` pixels before allocating them.
+std::vector<std::uint8_t> Decode(const std::string& path, png_uint_32 format, size_t max_pixels,
+                                 int& width, int& height) {
   png_image image{};
   image.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_file(&image, path.c_str())) {
     throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
   }
-  image.format = PNG_FORMAT_RGB;
-  RgbImage out(static_cast<int>(image.width), static_cast<int>(image.height));
-  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) {
+  if (static_cast<size_t>(image.width) * image.height > max_pixels) {
+    png_image_free(&image);
+    throw InputError(path, "an image of at most " + std::to_string(max_pixels) + " pixels");
+  }
+  image.format = format;
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
     png_image_free(&image);
     throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
   }
+  width = static_cast<int>(image.width);
+  height = static_cast<int>(image.height);
+  return pixels;
+}
+
+}  // namespace
+
+RgbImage ReadPng(const std::string& path) {
+  RgbImage out;
+  out.rgb = Decode(path, PNG_FORMAT_RGB, SIZE_MAX / 4, out.width, out.height);
   return out;
+}
+
+void ReadGrayPng(const std::string& path, size_t max_pixels, int& width, int& height,
+                 std::vector<std::uint8_t>& gray) {
+  const std::vector<std::uint8_t> ga = Decode(path, PNG_FORMAT_GA, max_pixels, width, height);
+  gray.resize(static_cast<size_t>(width) * height);
+  for (size_t i = 0; i < gray.size(); ++i) gray[i] = ga[2 * i];
 }
 
 }  // namespace wallfollow

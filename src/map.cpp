@@ -5,17 +5,21 @@
 
 namespace wallfollow {
 
-void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out) {
+std::array<Vec2, 4> BoxCorners(const Box& box) {
   const double c = std::cos(box.angle), s = std::sin(box.angle);
   const Vec2 u{c * box.half_length, s * box.half_length};
   const Vec2 w{-s * box.half_width, c * box.half_width};
   const Vec2 k = box.center;
+  return {{{k.x - u.x - w.x, k.y - u.y - w.y},
+           {k.x + u.x - w.x, k.y + u.y - w.y},
+           {k.x + u.x + w.x, k.y + u.y + w.y},
+           {k.x - u.x + w.x, k.y - u.y + w.y}}};
+}
+
+void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out) {
   // Corners counter-clockwise, so free space is on the right of each CCW edge; emit them reversed
   // (clockwise) so that free space is on the left of a -> b.
-  const Vec2 p0{k.x - u.x - w.x, k.y - u.y - w.y};
-  const Vec2 p1{k.x + u.x - w.x, k.y + u.y - w.y};
-  const Vec2 p2{k.x + u.x + w.x, k.y + u.y + w.y};
-  const Vec2 p3{k.x - u.x + w.x, k.y - u.y + w.y};
+  const auto [p0, p1, p2, p3] = BoxCorners(box);
   out.push_back({p1, p0});
   out.push_back({p2, p1});
   out.push_back({p3, p2});

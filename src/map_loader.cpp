@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <wallfollow/error.hpp>
+#include <wallfollow/image.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 
@@ -295,28 +296,6 @@ void ReadPgm(const std::string& path, const std::string& data, int& width, int& 
   }
 }
 
-void ReadPng(const std::string& path, int& width, int& height, std::vector<std::uint8_t>& gray) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) {
-    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
-  }
-  if (static_cast<size_t>(image.width) * image.height > kMaxImageCells) {
-    png_image_free(&image);
-    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
-  }
-  image.format = PNG_FORMAT_GA;
-  std::vector<std::uint8_t> ga(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, ga.data(), 0, nullptr)) {
-    png_image_free(&image);
-    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
-  }
-  width = static_cast<int>(image.width);
-  height = static_cast<int>(image.height);
-  gray.resize(static_cast<size_t>(width) * height);
-  for (size_t i = 0; i < gray.size(); ++i) gray[i] = ga[2 * i];
-}
-
 Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
   const double c = std::cos(origin.yaw), s = std::sin(origin.yaw);
   const double x = i * res, y = j * res;
@@ -327,13 +306,13 @@ Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
 
 void ReadGrayImage(const std::string& path, int& width, int& height,
                    std::vector<std::uint8_t>& gray) {
-  if (HasSuffix(path, ".png")) return ReadPng(path, width, height, gray);
+  if (HasSuffix(path, ".png")) return ReadGrayPng(path, kMaxImageCells, width, height, gray);
   const std::string data = ReadFile(path);
   if (data.size() >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '2')) {
     return ReadPgm(path, data, width, height, gray);
   }
   if (data.size() >= 8 && png_sig_cmp(reinterpret_cast<png_const_bytep>(data.data()), 0, 8) == 0) {
-    return ReadPng(path, width, height, gray);
+    return ReadGrayPng(path, kMaxImageCells, width, height, gray);
   }
   throw InputError(path, "a PGM (P2/P5) or PNG image");
 }

@@ -7,6 +7,7 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/qtable.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 namespace {
@@ -21,13 +22,6 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   while (std::getline(ss, cell, ',')) out.push_back(cell);
   if (!line.empty() && line.back() == ',') out.emplace_back();
   return out;
-}
-
-std::string Trim(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  size_t i = 0;
-  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-  return s.substr(i);
 }
 
 }  // namespace

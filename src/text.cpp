@@ -7,9 +7,10 @@
 namespace wallfollow {
 
 std::string Trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t");
+  constexpr const char* kSpace = " \t\r\n\v\f";
+  const size_t a = s.find_first_not_of(kSpace);
   if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+  return s.substr(a, s.find_last_not_of(kSpace) - a + 1);
 }
 
 std::vector<std::string> Split(const std::string& s, char sep) {

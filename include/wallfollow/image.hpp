@@ -28,5 +28,9 @@ void WriteGrayPng(const std::string& path, int width, int height,
                   const std::vector<std::uint8_t>& gray);
 // Decodes a PNG to RGB. Throws InputError if it is not a readable PNG.
 RgbImage ReadPng(const std::string& path);
+// Decodes a PNG (colour converted to gray by libpng) of at most `max_pixels` pixels, refused
+// before decoding. Throws InputError.
+void ReadGrayPng(const std::string& path, size_t max_pixels, int& width, int& height,
+                 std::vector<std::uint8_t>& gray);
 
 }  // namespace wallfollow

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct Map {
   Vec2 lower;                     // meters, bounding box of everything above
   Vec2 upper;                     // meters
 };
+
+// The corners of `box`, counter-clockwise, starting at (-length, -width) in its own frame.
+std::array<Vec2, 4> BoxCorners(const Box& box);
 
 // Appends the four outward-facing sides of `box` to `out`.
 void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out);

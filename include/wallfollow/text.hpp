@@ -7,7 +7,7 @@ namespace wallfollow {
 
 // Small text helpers shared by the parsers.
 
-// `s` without leading and trailing spaces and tabs.
+// `s` without leading and trailing white space (spaces, tabs, CR, LF, VT, FF).
 std::string Trim(const std::string& s);
 
 // `s` split at every `sep` (an empty string gives no items; "a," gives "a").
