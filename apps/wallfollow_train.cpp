@@ -254,7 +254,12 @@ void WriteRunFigures(const std::string& dir, const wf::Config& config, const wf:
 
 // How the run ended, in words: converged, validated, or stopped by a budget.
 std::string Ending(const wf::TrainResult& r) {
-  std::string s = r.stop_reason + " after " + std::to_string(r.episodes.size()) + " episodes";
+  const std::string n = std::to_string(r.episodes.size()) + " episodes";
+  std::string s = r.stop_reason == "converged"         ? "converged after " + n
+                  : r.stop_reason == "validated"       ? "validated after " + n
+                  : r.stop_reason == "max_total_steps" ? "stopped at the step budget after " + n
+                  : r.stop_reason == "interrupted"     ? "interrupted after " + n
+                                                       : "not converged after " + n;
   if (r.kept_check >= 0) {
     const auto& k = r.checks[static_cast<size_t>(r.kept_check)];
     s += "; kept the table of episode " + std::to_string(k.episode + 1) + " (" +

@@ -39,6 +39,11 @@ case $case_name in
     expect_exit 0 "$train" --help; grep -q -- "--max-episodes" "$tmp/out" || fail "train help"
     expect_exit 0 "$eval" --help; grep -q -- "--qtable" "$tmp/out" || fail "eval help"
     expect_exit 0 "$train" --list-keys; grep -q "train.alpha" "$tmp/out" || fail "list keys" ;;
+  readme_keys)
+    # The README's configuration block is --list-keys' output, defaults and units included.
+    expect_exit 0 "$train_default" --list-keys
+    sed -n '/<!-- list-keys -->/,/<!-- \/list-keys -->/p' "$src/README.md" | sed '1,2d;$d' | sed '$d' >"$tmp/readme"
+    cmp -s "$tmp/out" "$tmp/readme" || fail "README keys differ: $(diff "$tmp/out" "$tmp/readme" | head -5)" ;;
   version)
     expect_exit 0 "$train" --version; grep -q "wallfollow-train [0-9]" "$tmp/out" || fail "version"
     expect_exit 0 "$eval" --version ;;
