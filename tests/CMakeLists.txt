@@ -58,3 +58,9 @@ add_test(NAME install.downstream
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.downstream PROPERTIES PASS_REGULAR_EXPRESSION "PASS: install")
+
+# A throw-away single-node Slurm: the README's array submission, a cancelled and resubmitted task,
+# the merge equal to one sweep (scripts/slurm-test; skipped when Slurm is not installed).
+add_test(NAME slurm.array COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-test ${PROJECT_BINARY_DIR})
+set_tests_properties(slurm.array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 400
+                                            RUN_SERIAL TRUE)
