@@ -173,6 +173,16 @@ std::vector<wf::Task> SelectTasks(const Options& o, const wf::Map& map, const wf
     names += (names.empty() ? "" : ", ") + t.name;
   }
   if (tasks.empty()) throw wf::InputError("--task", "one of the map's tasks: " + names);
+  for (const auto& t : tasks) {
+    const double clearance = wf::ClearanceBruteForce(map, {t.start.x, t.start.y});
+    if (clearance < config.env.collision_distance) {
+      throw wf::InputError(map.source, "task " + t.name + ": a start at least " +
+                                           wf::FormatDouble(config.env.collision_distance) +
+                                           " m (env.collision_distance) from every wall, but it "
+                                           "is " +
+                                           wf::FormatDouble(clearance) + " m from one");
+    }
+  }
   return tasks;
 }
 

@@ -1,5 +1,6 @@
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -233,11 +234,43 @@ const std::vector<Row>& Rows() {
   return rows;
 }
 
+// Levenshtein distance, for suggesting the key a typo meant.
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// ", did you mean 'train.alpha'?" for a key within a few edits of a known one, else "".
+std::string ClosestKeyHint(const std::string& key);
+
 const Row* FindRow(const std::string& key) {
   for (const Row& r : Rows()) {
     if (key == r.key) return &r;
   }
   return nullptr;
+}
+
+std::string ClosestKeyHint(const std::string& key) {
+  const Row* best = nullptr;
+  size_t best_d = 4;  // more edits than this is not a typo
+  for (const Row& r : Rows()) {
+    const size_t d = EditDistance(key, r.key);
+    if (d < best_d) {
+      best_d = d;
+      best = &r;
+    }
+  }
+  return best == nullptr ? "" : std::string(", did you mean '") + best->key + "'?";
 }
 
 void CheckRange(double v, Range range, const std::string& where, const std::string& key) {
@@ -378,7 +411,8 @@ void SetConfigValue(Config& config, const std::string& key, const std::string& r
                     const std::string& where) {
   const Row* row = FindRow(key);
   if (row == nullptr) {
-    throw InputError(where, "unknown key '" + key + "' (wallfollow-train --list-keys lists them)");
+    throw InputError(where, "unknown key '" + key + "'" + ClosestKeyHint(key) +
+                                " (wallfollow-train --list-keys lists them)");
   }
   const std::string value = Trim(raw);
   std::visit(Setter{config, key, value, where}, row->target);

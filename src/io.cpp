@@ -34,8 +34,15 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
 }
 
 std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(path, ec).lexically_normal().string();
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "a file, but " + absolute + " is a folder");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "a readable file");
+  if (!in) {
+    throw InputError(path, "a readable file (" + absolute + ": " + std::strerror(errno) + ")");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

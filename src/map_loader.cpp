@@ -2,6 +2,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -469,6 +470,15 @@ Map ParseMap(const std::string& yaml_text, const std::string& source) {
 
 Map LoadMap(const std::string& path) {
   const std::string text = ReadFile(path);
+  // An image given where its map_server YAML belongs.
+  const bool pgm = text.size() > 3 && text[0] == 'P' && (text[1] == '2' || text[1] == '5') &&
+                   std::isspace(static_cast<unsigned char>(text[2]));
+  const bool png = text.rfind("\x89PNG", 0) == 0;
+  if (pgm || png) {
+    throw InputError(path, std::string("a map YAML file, but this is a ") + (pgm ? "PGM" : "PNG") +
+                               " image; give the map_server YAML that names it (image:, "
+                               "resolution:, origin:)");
+  }
   const Reader r(path);
   const YAML::Node root = ParseYaml(text, path);
   if (!root.IsMap())

@@ -24,6 +24,22 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return out;
 }
 
+// The value of 'key' in a compacted NPY header dict ("{'descr':'<f8','shape':(81,9),}"), or "".
+std::string HeaderField(const std::string& header, const std::string& key) {
+  const std::string quoted = "'" + key + "':";
+  const size_t at = header.find(quoted);
+  if (at == std::string::npos) return "";
+  size_t end = at + quoted.size();
+  int depth = 0;
+  for (; end < header.size(); ++end) {
+    const char c = header[end];
+    if (c == '(') ++depth;
+    if (c == ')') --depth;
+    if ((c == ',' && depth == 0) || c == '}') break;
+  }
+  return header.substr(at + quoted.size(), end - at - quoted.size());
+}
+
 }  // namespace
 
 int QTable::Greedy(int state) const {
@@ -136,21 +152,35 @@ QTable ParseQTableNpy(const std::string& bytes, const std::string& source) {
   for (char c : header) {
     if (!std::isspace(static_cast<unsigned char>(c))) compact += c;
   }
-  if (compact.find("'descr':'<f8'") == std::string::npos) {
-    throw InputError(source, "header field descr: '<f8' (little-endian float64)");
+  const std::string descr = HeaderField(compact, "descr");
+  const std::string order = HeaderField(compact, "fortran_order");
+  const std::string shape = HeaderField(compact, "shape");
+  if (descr != "'<f8'" && descr != "'<f4'") {
+    throw InputError(source, "header field descr: '<f8' (little-endian float64) or '<f4', found " +
+                                 (descr.empty() ? std::string("none") : descr));
   }
-  if (compact.find("'fortran_order':False") == std::string::npos) {
-    throw InputError(source, "header field fortran_order: False");
+  if (order != "False") {
+    throw InputError(source, "header field fortran_order: False (C order), found " +
+                                 (order.empty() ? std::string("none") : order));
   }
-  if (compact.find("'shape':(81,9)") == std::string::npos) {
-    throw InputError(source, "header field shape: (81, 9)");
+  if (shape != "(81,9)") {
+    throw InputError(source, "header field shape: (81, 9) (81 states x 9 actions), found " +
+                                 (shape.empty() ? std::string("none") : shape));
   }
   const size_t data = start + len;
-  if (bytes.size() != data + sizeof(double) * kNumStates * kNumActions) {
-    throw InputError(source, "81 * 9 float64 values after the header");
+  const size_t width = descr == "'<f4'" ? sizeof(float) : sizeof(double);
+  if (bytes.size() != data + width * kNumStates * kNumActions) {
+    throw InputError(source, "81 * 9 values after the header, found " +
+                                 std::to_string((bytes.size() - data) / width));
   }
   QTable q;
-  std::memcpy(q.values.data(), bytes.data() + data, sizeof(double) * q.values.size());
+  if (width == sizeof(float)) {
+    std::vector<float> f(q.values.size());
+    std::memcpy(f.data(), bytes.data() + data, sizeof(float) * f.size());
+    std::copy(f.begin(), f.end(), q.values.begin());
+  } else {
+    std::memcpy(q.values.data(), bytes.data() + data, sizeof(double) * q.values.size());
+  }
   for (size_t i = 0; i < q.values.size(); ++i) {
     if (!std::isfinite(q.values[i])) {
       throw InputError(source, "finite values, found a NaN or infinity at state " +

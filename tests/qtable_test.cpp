@@ -70,6 +70,27 @@ TEST(QTable, CsvRejectsNonNumericAndMisorderedRows) {
   EXPECT_NE(CsvError(swapped).find("expected"), std::string::npos);
 }
 
+TEST(QTable, NpyErrorsSayWhatWasFoundAndFloat32Loads) {
+  std::string npy = QTableToNpy(Sample());
+  std::string shape = npy;
+  shape.replace(shape.find("(81, 9)"), 7, "(80, 9)");
+  try {
+    ParseQTableNpy(shape, "q80.npy");
+    FAIL() << "accepted an (80, 9) table";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("found (80,9)"), std::string::npos) << e.what();
+  }
+  // The same table as float32 loads (values converted to double).
+  std::string f32 = npy.substr(0, npy.size() - 81 * 9 * 8);
+  f32.replace(f32.find("'<f8'"), 5, "'<f4'");
+  for (double v : Sample().values) {
+    const auto f = static_cast<float>(v);
+    f32.append(reinterpret_cast<const char*>(&f), sizeof f);
+  }
+  const QTable q = ParseQTableNpy(f32, "q32.npy");
+  EXPECT_EQ(q.values[5], static_cast<double>(static_cast<float>(Sample().values[5])));
+}
+
 TEST(QTable, NpyRejectsWrongShapeAndType) {
   std::string npy = QTableToNpy(Sample());
   std::string shape = npy;
