@@ -121,7 +121,7 @@ foreach(map IN LISTS WALLFOLLOW_MAPS)
 endforeach()
 
 # The programs: flag parsing and calls into the libraries.
-set(WALLFOLLOW_PROGRAMS train eval bench gen)
+set(WALLFOLLOW_PROGRAMS train eval bench gen map)
 foreach(app IN LISTS WALLFOLLOW_PROGRAMS)
   add_executable(wallfollow-${app} apps/wallfollow_${app}.cpp)
   target_link_libraries(wallfollow-${app} PRIVATE wallfollow_io wallfollow_figures
@@ -133,7 +133,7 @@ target_link_libraries(wallfollow-bench PRIVATE nlohmann_json::nlohmann_json)
 install(TARGETS wallfollow_core wallfollow_learning wallfollow_io wallfollow_figures
         EXPORT wallfollowTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS wallfollow-train wallfollow-eval wallfollow-bench wallfollow-gen
+install(TARGETS wallfollow-train wallfollow-eval wallfollow-bench wallfollow-gen wallfollow-map
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/wallfollow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT wallfollowTargets NAMESPACE wallfollow::

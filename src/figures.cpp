@@ -56,6 +56,7 @@ std::vector<double> Ticks(double lo, double hi, int target = 6) {
 }
 
 std::string Format(double v) {
+  if (std::abs(v) < 1e-12) v = 0;  // no "-0" tick labels
   char buf[32];
   if (std::abs(v) >= 1e5 || (std::abs(v) < 1e-3 && v != 0)) {
     std::snprintf(buf, sizeof buf, "%.0e", v);
@@ -118,6 +119,59 @@ struct WorldView {
   }
 };
 
+// A map drawn in metres inside a pixel rectangle: equal scale on both axes, a light grid at
+// "nice" metre ticks, and everything outside the rectangle painted over before the frame, the
+// tick labels, the title and any legend are drawn, so that walls beyond the view never cross them.
+struct MapPlot {
+  float left, top, right, bottom;  // pixels
+  WorldView view;
+
+  MapPlot(Vec2 lo, Vec2 hi, float l, float t, float w, float h)
+      : left(l), top(t), right(l + w), bottom(t + h), view(lo, hi, l, t, w, h) {}
+  double WorldX(float px) const { return view.lower.x + (px - view.ox) / view.scale; }
+  double WorldY(float py) const { return view.lower.y + (view.oy - py) / view.scale; }
+
+  void Grid(Canvas& c, Rgb color) const {
+    for (double t : Ticks(WorldX(left), WorldX(right), 8)) {
+      const float x = view(t, 0).x;
+      c.Lines({{x, top}, {x, bottom}}, 1, color);
+    }
+    for (double t : Ticks(WorldY(bottom), WorldY(top), 8)) {
+      const float y = view(0, t).y;
+      c.Lines({{left, y}, {right, y}}, 1, color);
+    }
+  }
+
+  // Paints the margins white, then draws the frame and the metre tick labels.
+  void Finish(Canvas& c) const {
+    const auto w = static_cast<float>(c.width()), h = static_cast<float>(c.height());
+    c.Rect(0, 0, w, top, kWhite);
+    c.Rect(0, bottom, w, h, kWhite);
+    c.Rect(0, top, left, bottom, kWhite);
+    c.Rect(right, top, w, bottom, kWhite);
+    c.Lines({{left, top}, {left, bottom}, {right, bottom}, {right, top}, {left, top}}, 1.5f, kAxis);
+    for (double t : Ticks(WorldX(left), WorldX(right), 8)) {
+      const float x = view(t, 0).x;
+      const std::string s = Format(t);
+      c.Lines({{x, bottom}, {x, bottom + 5}}, 1, kAxis);
+      c.Text(x - render::TextWidth(s, kSmallFont) / 2, bottom + 9, s, kSmallFont, kAxis);
+    }
+    for (double t : Ticks(WorldY(bottom), WorldY(top), 8)) {
+      const float y = view(0, t).y;
+      const std::string s = Format(t);
+      c.Lines({{left - 5, y}, {left, y}}, 1, kAxis);
+      c.Text(left - 9 - render::TextWidth(s, kSmallFont), y - 5, s, kSmallFont, kAxis);
+    }
+    c.Text((left + right) / 2 - render::TextWidth("x (m)", kSmallFont) / 2, bottom + 26, "x (m)",
+           kSmallFont, kAxis);
+    c.Text(4, top - 18, "y (m)", kSmallFont, kAxis);
+  }
+};
+
+void Title(Canvas& c, const std::string& title) {
+  c.Text(c.width() / 2.0f - render::TextWidth(title, kFont) / 2, 14, title, kFont, kBlack);
+}
+
 void DrawWalls(Canvas& c, const Map& map, const WorldView& v, Rgb color) {
   for (const Box& b : map.boxes) {
     const auto k = BoxCorners(b);
@@ -177,19 +231,82 @@ void FigureRecorder::Finish(int last_episode, const QTable& q) {
   }
 }
 
+constexpr Rgb kRawColor{158, 202, 225};
+constexpr Rgb kMeanColor{8, 81, 156};
+constexpr Rgb kBandColor{230, 236, 245};
+constexpr Rgb kThresholdColor{214, 39, 40};
+
+// The axes of a per-episode figure: episodes 0..n-1 across, the values and the threshold up.
+Axes LineAxes(const std::vector<double>& lo, const std::vector<double>& hi, double threshold) {
+  double min = threshold, max = threshold;
+  for (double v : lo) min = std::min(min, v);
+  for (double v : hi.empty() ? lo : hi) max = std::max(max, v);
+  const double pad = kLinePlotPad * (max - min + 1);
+  const PlotRect r = kLinePlot;
+  return {r.left,    r.top,    r.right,
+          r.bottom,  0,        std::max<double>(1, static_cast<double>(lo.size()) - 1),
+          min - pad, max + pad};
+}
+
+// The threshold, dashed across the plot and labelled in the right margin.
+void ThresholdLine(Canvas& c, const Axes& ax, double threshold) {
+  const float y = ax.Y(threshold);
+  for (double x = ax.left; x < ax.right; x += 16) {
+    c.Lines(
+        {{static_cast<float>(x), y}, {static_cast<float>(std::min<double>(x + 9, ax.right)), y}},
+        2.0f, kThresholdColor);
+  }
+  c.Text(ax.right + 8, y - 14, "threshold", kSmallFont, kThresholdColor);
+  c.Text(ax.right + 8, y + 4, Format(threshold), kSmallFont, kThresholdColor);
+}
+
+struct LegendItem {
+  std::string label;
+  Rgb color;
+  bool box;  // a filled box (a band) rather than a line
+};
+
+// One row of items below the x-axis label, outside the plot area.
+void Legend(Canvas& c, const Axes& ax, const std::vector<LegendItem>& items) {
+  float x = ax.left;
+  const float y = ax.bottom + 62;
+  for (const LegendItem& it : items) {
+    if (it.box) {
+      c.Rect(x, y - 6, x + 30, y + 6, it.color);
+    } else {
+      c.Lines({{x, y}, {x + 30, y}}, 2.5f, it.color);
+    }
+    c.Text(x + 38, y - 5, it.label, kSmallFont, kAxis);
+    x += 38 + render::TextWidth(it.label, kSmallFont) + 28;
+  }
+}
+
+void DrawGoal(Canvas& c, const WorldView& v, const Circle& goal) {
+  std::vector<Point> ring;
+  for (int i = 0; i <= 64; ++i) {
+    const double a = 2 * std::numbers::pi * i / 64;
+    ring.push_back(
+        v(goal.center.x + goal.radius * std::cos(a), goal.center.y + goal.radius * std::sin(a)));
+  }
+  c.Lines(ring, 2.5f, {31, 119, 180});
+}
+
+// A start pose: a triangle pointing along the heading.
+void DrawStart(Canvas& c, const WorldView& v, const Pose& s) {
+  const double r = 0.25, yaw = s.yaw;
+  c.Polygon({v(s.x + r * std::cos(yaw), s.y + r * std::sin(yaw)),
+             v(s.x + r * 0.6 * std::cos(yaw + 2.4), s.y + r * 0.6 * std::sin(yaw + 2.4)),
+             v(s.x + r * 0.6 * std::cos(yaw - 2.4), s.y + r * 0.6 * std::sin(yaw - 2.4))},
+            {44, 160, 44});
+}
+
 void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>& episodes,
                        double threshold, int converged_episode) {
-  auto c = render::MakeCanvas(1000, 560);
+  auto c = render::MakeCanvas(kLineFigureWidth, kLineFigureHeight);
   c->Clear(kWhite);
-  double lo = threshold, hi = threshold;
-  for (const auto& e : episodes) {
-    lo = std::min(lo, e.episode_return);
-    hi = std::max(hi, e.episode_return);
-  }
-  const double pad = 0.05 * (hi - lo + 1);
-  const Axes ax{110,      60,      970,
-                480,      0,       std::max<double>(1, static_cast<double>(episodes.size()) - 1),
-                lo - pad, hi + pad};
+  std::vector<double> returns;
+  for (const auto& e : episodes) returns.push_back(e.episode_return);
+  const Axes ax = LineAxes(returns, {}, threshold);
   ax.Draw(*c, "Cumulative reward per episode", "episode", "return");
   std::vector<Point> raw, avg;
   double window_sum = 0;
@@ -200,32 +317,24 @@ void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>
     if (k >= kWindow) window_sum -= episodes[k - kWindow].episode_return;
     avg.push_back({ax.X(k), ax.Y(window_sum / std::min<size_t>(k + 1, kWindow))});
   }
-  c->Lines(raw, 1.0f, {158, 202, 225});
-  c->Lines(avg, 2.5f, {8, 81, 156});
-  // The threshold, dashed.
-  for (double x = ax.left; x < ax.right; x += 16) {
-    c->Lines({{static_cast<float>(x), ax.Y(threshold)},
-              {static_cast<float>(std::min<double>(x + 9, ax.right)), ax.Y(threshold)}},
-             2.0f, {214, 39, 40});
-  }
+  c->Lines(raw, 1.0f, kRawColor);
+  c->Lines(avg, 2.5f, kMeanColor);
+  ThresholdLine(*c, ax, threshold);
   if (converged_episode >= 0) {
-    c->Lines({{ax.X(converged_episode), ax.top}, {ax.X(converged_episode), ax.bottom}}, 2.0f,
-             {44, 160, 44});
-    c->Text(ax.X(converged_episode) - 200, ax.top + 8,
-            "converged at " + std::to_string(converged_episode), kSmallFont, {44, 120, 44});
+    const float x = ax.X(converged_episode);
+    c->Lines({{x, ax.top}, {x, ax.bottom}}, 2.0f, {44, 160, 44});
+    // Above the plot, in the band between the title and the frame.
+    const std::string s = "converged at episode " + std::to_string(converged_episode);
+    const float w = render::TextWidth(s, kSmallFont);
+    c->Text(std::clamp(x - w / 2, ax.left, ax.right - w), ax.top - 16, s, kSmallFont,
+            {44, 120, 44});
   }
-  // Legend, on a white box.
-  const float lx = ax.left + 14, ly = ax.bottom - 70;
-  c->Rect(lx - 6, ly - 12, lx + 300, ly + 52, kWhite);
-  c->Lines({{lx, ly}, {lx + 30, ly}}, 1.0f, {158, 202, 225});
-  c->Text(lx + 38, ly - 5, "return", kSmallFont, kAxis);
-  c->Lines({{lx, ly + 20}, {lx + 30, ly + 20}}, 2.5f, {8, 81, 156});
-  c->Text(lx + 38, ly + 15, "moving average (20)", kSmallFont, kAxis);
-  c->Lines({{lx, ly + 40}, {lx + 30, ly + 40}}, 2.0f, {214, 39, 40});
-  c->Text(lx + 38, ly + 35, "threshold " + Format(threshold), kSmallFont, kAxis);
+  Legend(*c, ax,
+         {{"return", kRawColor, false},
+          {"moving average (20)", kMeanColor, false},
+          {"threshold", kThresholdColor, false}});
   Save(*c, path);
 }
-
 void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnapshot>& all,
                                 const ActionSet& actions) {
   // At most 30 columns, evenly spaced, always including the last snapshot.
@@ -291,13 +400,14 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
 
 void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid) {
   constexpr int kPlot = 640;
-  auto c = render::MakeCanvas(kPlot + 220, kPlot + 100);
+  auto c = render::MakeCanvas(kPlot + 280, kPlot + 110);
   c->Clear(kWhite);
-  const std::string title = "Robot positions during training (visits, log scale)";
-  c->Text((kPlot + 220) / 2.0f - render::TextWidth(title, kFont) / 2, 14, title, kFont, kBlack);
   const Vec2 hi{grid.origin().x + grid.cols() * grid.cell(),
                 grid.origin().y + grid.rows() * grid.cell()};
-  const WorldView v(grid.origin(), hi, 40, 60, kPlot, kPlot);
+  const double margin = 0.03 * std::max(hi.x - grid.origin().x, hi.y - grid.origin().y);
+  const MapPlot plot({grid.origin().x - margin, grid.origin().y - margin},
+                     {hi.x + margin, hi.y + margin}, 70, 60, kPlot, kPlot);
+  const WorldView& v = plot.view;
   std::uint32_t most = 1;
   for (int j = 0; j < grid.rows(); ++j)
     for (int i = 0; i < grid.cols(); ++i) most = std::max(most, grid.at(i, j));
@@ -314,9 +424,13 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
       c->Rect(a.x, b.y, b.x + 0.5f, a.y + 0.5f, ColorMap(kInferno, std::log1p(n) / log_most));
     }
   }
+  // On the dark background the metre grid is mid-grey.
+  plot.Grid(*c, {70, 70, 80});
   DrawWalls(*c, map, v, {150, 150, 150});
-  // Colour bar with log ticks.
-  const float bx = kPlot + 70, by0 = 80, by1 = 60 + kPlot - 20;
+  plot.Finish(*c);
+  Title(*c, "Robot positions during training (visits, log scale)");
+  // Colour bar with log ticks, right of the plot.
+  const float bx = plot.right + 40, by0 = plot.top + 30, by1 = plot.bottom - 20;
   for (int k = 0; k < 200; ++k) {
     const float y = by1 - (by1 - by0) * k / 200.0f;
     c->Rect(bx, y - (by1 - by0) / 200.0f - 0.5f, bx + 24, y, ColorMap(kInferno, k / 199.0));
@@ -330,10 +444,10 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
   c->Text(bx - 10, by0 - 24, "visits", kSmallFont, kAxis);
   char scale_label[48];
   std::snprintf(scale_label, sizeof scale_label, "%.1f cm cells", grid.cell() * 100);
-  c->Text(40, 60 + kPlot + 12, scale_label, kSmallFont, kAxis);
+  c->Text(plot.right - render::TextWidth(scale_label, kSmallFont), plot.bottom + 26, scale_label,
+          kSmallFont, kAxis);
   Save(*c, path);
 }
-
 PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result) {
   // The walls near the path, the start and the goal, with a margin.
   Vec2 lo{task.goal.center.x - task.goal.radius, task.goal.center.y - task.goal.radius};
@@ -346,44 +460,29 @@ PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result) {
   grow(task.start.x, task.start.y);
   lo = {lo.x - 1.0, lo.y - 1.0};
   hi = {hi.x + 1.0, hi.y + 1.0};
-  constexpr int kPlot = 600;
-  const WorldView v(lo, hi, 30, 60, kPlot, kPlot);
+  const WorldView v(lo, hi, kTrajectoryLeft, kTrajectoryTop, kTrajectoryPlot, kTrajectoryPlot);
   PixelFrame f;
-  f.width = kPlot + 200;
-  f.height = kPlot + 100;
+  f.width = kTrajectoryLeft + kTrajectoryPlot + 190;
+  f.height = kTrajectoryTop + kTrajectoryPlot + 50;
   f.scale = v.scale;
   f.ox = v.ox;
   f.oy = v.oy;
   f.lower = v.lower;
+  f.lower_world = lo;
+  f.upper_world = hi;
   return f;
 }
-
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
                            const TaskResult& result) {
   const PixelFrame frame = TrajectoryFrame(task, result);
-  constexpr int kPlot = 600;
   auto c = render::MakeCanvas(frame.width, frame.height);
   c->Clear(kWhite);
-  const std::string title = task.name + ": " +
-                            (result.success    ? "reached the goal"
-                             : result.collided ? "collided"
-                                               : "timed out") +
-                            " in " + Format(result.sim_time_s) + " s";
-  c->Text(frame.width / 2.0f - render::TextWidth(title, kFont) / 2, 14, title, kFont, kBlack);
-  WorldView v({0, 0}, {1, 1}, 0, 0, 1, 1);
-  v.scale = frame.scale;
-  v.ox = static_cast<float>(frame.ox);
-  v.oy = static_cast<float>(frame.oy);
-  v.lower = frame.lower;
+  const MapPlot plot(frame.lower_world, frame.upper_world, kTrajectoryLeft, kTrajectoryTop,
+                     kTrajectoryPlot, kTrajectoryPlot);
+  const WorldView& v = plot.view;
+  plot.Grid(*c, kGrid);
   DrawWalls(*c, map, v, kWall);
-  // Goal circle.
-  std::vector<Point> ring;
-  for (int i = 0; i <= 64; ++i) {
-    const double a = 2 * std::numbers::pi * i / 64;
-    ring.push_back(v(task.goal.center.x + task.goal.radius * std::cos(a),
-                     task.goal.center.y + task.goal.radius * std::sin(a)));
-  }
-  c->Lines(ring, 2.5f, {31, 119, 180});
+  DrawGoal(*c, v, task.goal);
   // The path, coloured by time.
   std::vector<Point> pts;
   std::vector<Rgb> colors;
@@ -393,21 +492,20 @@ void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& 
     colors.push_back(ColorMap(kViridis, n > 1 ? static_cast<double>(k) / (n - 1) : 0.0));
   }
   c->Lines(pts, 4.0f, kBlack, colors);
-  // Start pose: a triangle pointing along the heading.
-  const double r = 0.25, yaw = task.start.yaw;
-  c->Polygon({v(task.start.x + r * std::cos(yaw), task.start.y + r * std::sin(yaw)),
-              v(task.start.x + r * 0.6 * std::cos(yaw + 2.4),
-                task.start.y + r * 0.6 * std::sin(yaw + 2.4)),
-              v(task.start.x + r * 0.6 * std::cos(yaw - 2.4),
-                task.start.y + r * 0.6 * std::sin(yaw - 2.4))},
-             {44, 160, 44});
+  DrawStart(*c, v, task.start);
   if (result.collided && n > 0) {
     const Point p = pts.back();
     c->Lines({{p.x - 10, p.y - 10}, {p.x + 10, p.y + 10}}, 4.0f, {214, 39, 40});
     c->Lines({{p.x - 10, p.y + 10}, {p.x + 10, p.y - 10}}, 4.0f, {214, 39, 40});
   }
-  // Time colour bar and legend.
-  const float bx = kPlot + 60, by0 = 90, by1 = 400;
+  plot.Finish(*c);
+  Title(*c, task.name + ": " +
+                (result.success    ? "reached the goal"
+                 : result.collided ? "collided"
+                                   : "timed out") +
+                " in " + Format(result.sim_time_s) + " s");
+  // Time colour bar and legend, right of the plot.
+  const float bx = plot.right + 50, by0 = plot.top + 30, by1 = by0 + 300;
   for (int k = 0; k < 100; ++k) {
     const float y = by0 + (by1 - by0) * k / 100.0f;
     c->Rect(bx, y, bx + 22, y + (by1 - by0) / 100.0f + 0.5f, ColorMap(kViridis, k / 99.0));
@@ -415,29 +513,47 @@ void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& 
   c->Text(bx - 6, by0 - 22, "time (s)", kSmallFont, kAxis);
   c->Text(bx + 28, by0 - 4, "0", kSmallFont, kAxis);
   c->Text(bx + 28, by1 - 8, Format(result.sim_time_s), kSmallFont, kAxis);
-  c->Polygon({{bx + 11, 430}, {bx, 446}, {bx + 22, 446}}, {44, 160, 44});
-  c->Text(bx + 30, 434, "start", kSmallFont, kAxis);
-  c->Lines({{bx, 470}, {bx + 22, 470}}, 2.5f, {31, 119, 180});
-  c->Text(bx + 30, 464, "goal", kSmallFont, kAxis);
-  c->Lines({{bx + 4, 490}, {bx + 18, 504}}, 3.0f, {214, 39, 40});
-  c->Lines({{bx + 4, 504}, {bx + 18, 490}}, 3.0f, {214, 39, 40});
-  c->Text(bx + 30, 492, "collision", kSmallFont, kAxis);
+  const float ly = by1 + 30;
+  c->Polygon({{bx + 11, ly}, {bx, ly + 16}, {bx + 22, ly + 16}}, {44, 160, 44});
+  c->Text(bx + 30, ly + 4, "start", kSmallFont, kAxis);
+  c->Lines({{bx, ly + 40}, {bx + 22, ly + 40}}, 2.5f, {31, 119, 180});
+  c->Text(bx + 30, ly + 34, "goal", kSmallFont, kAxis);
+  c->Lines({{bx + 4, ly + 60}, {bx + 18, ly + 74}}, 3.0f, {214, 39, 40});
+  c->Lines({{bx + 4, ly + 74}, {bx + 18, ly + 60}}, 3.0f, {214, 39, 40});
+  c->Text(bx + 30, ly + 62, "collision", kSmallFont, kAxis);
   Save(*c, path);
 }
 
+void WriteMapFigure(const std::string& path, const Map& map) {
+  constexpr float kPlot = 640;
+  auto c = render::MakeCanvas(static_cast<int>(70 + kPlot + 40), static_cast<int>(60 + kPlot + 50));
+  c->Clear(kWhite);
+  const double margin = 0.05 * std::max(map.upper.x - map.lower.x, map.upper.y - map.lower.y) + 0.2;
+  const MapPlot plot({map.lower.x - margin, map.lower.y - margin},
+                     {map.upper.x + margin, map.upper.y + margin}, 70, 60, kPlot, kPlot);
+  plot.Grid(*c, kGrid);
+  DrawWalls(*c, map, plot.view, kWall);
+  for (const Pose& s : map.starts) DrawStart(*c, plot.view, s);
+  for (const Task& t : map.tasks) {
+    DrawGoal(*c, plot.view, t.goal);
+    DrawStart(*c, plot.view, t.start);
+    const Point p = plot.view(t.goal.center.x, t.goal.center.y);
+    c->Text(p.x + 8, p.y - 20, t.name, kSmallFont, {31, 119, 180});
+  }
+  plot.Finish(*c);
+  Title(*c, map.name + ": walls, starts (green) and tasks (blue goal)");
+  Save(*c, path);
+}
 void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& curve,
                       double threshold) {
-  auto c = render::MakeCanvas(1000, 560);
+  auto c = render::MakeCanvas(kLineFigureWidth, kLineFigureHeight);
   c->Clear(kWhite);
-  double lo = threshold, hi = threshold;
+  std::vector<double> lo, hi;
   for (const auto& p : curve) {
-    lo = std::min({lo, p.ci95_lo, p.p2_5});
-    hi = std::max({hi, p.ci95_hi, p.p97_5});
+    lo.push_back(std::min(p.ci95_lo, p.p2_5));
+    hi.push_back(std::max(p.ci95_hi, p.p97_5));
   }
-  const double pad = 0.05 * (hi - lo + 1);
-  const Axes ax{110,      60,      970,
-                480,      0,       std::max<double>(1, static_cast<double>(curve.size()) - 1),
-                lo - pad, hi + pad};
+  const Axes ax = LineAxes(lo, hi, threshold);
   ax.Draw(*c, "Mean return across runs (95% confidence band)", "episode", "return");
   // Bands as quads between consecutive episodes.
   for (size_t k = 1; k < curve.size(); ++k) {
@@ -445,28 +561,24 @@ void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& cu
                 {ax.X(k), ax.Y(curve[k].p2_5)},
                 {ax.X(k), ax.Y(curve[k].p97_5)},
                 {ax.X(k - 1), ax.Y(curve[k - 1].p97_5)}},
-               {230, 236, 245});
+               kBandColor);
   }
   for (size_t k = 1; k < curve.size(); ++k) {
     c->Polygon({{ax.X(k - 1), ax.Y(curve[k - 1].ci95_lo)},
                 {ax.X(k), ax.Y(curve[k].ci95_lo)},
                 {ax.X(k), ax.Y(curve[k].ci95_hi)},
                 {ax.X(k - 1), ax.Y(curve[k - 1].ci95_hi)}},
-               {158, 202, 225});
+               kRawColor);
   }
   std::vector<Point> mean;
   for (size_t k = 0; k < curve.size(); ++k) mean.push_back({ax.X(k), ax.Y(curve[k].mean)});
-  c->Lines(mean, 2.5f, {8, 81, 156});
-  c->Lines({{ax.left, ax.Y(threshold)}, {ax.right, ax.Y(threshold)}}, 1.5f, {214, 39, 40});
-  const float lx = ax.left + 14, ly = ax.bottom - 70;
-  c->Rect(lx - 6, ly - 12, lx + 360, ly + 52, kWhite);
-  c->Lines({{lx, ly}, {lx + 30, ly}}, 2.5f, {8, 81, 156});
-  c->Text(lx + 38, ly - 5, "mean", kSmallFont, kAxis);
-  c->Rect(lx, ly + 14, lx + 30, ly + 26, {158, 202, 225});
-  c->Text(lx + 38, ly + 15, "95% confidence interval", kSmallFont, kAxis);
-  c->Rect(lx, ly + 34, lx + 30, ly + 46, {230, 236, 245});
-  c->Text(lx + 38, ly + 35, "2.5-97.5 percentiles of runs", kSmallFont, kAxis);
+  c->Lines(mean, 2.5f, kMeanColor);
+  ThresholdLine(*c, ax, threshold);
+  Legend(*c, ax,
+         {{"mean", kMeanColor, false},
+          {"95% confidence interval", kRawColor, true},
+          {"2.5-97.5 percentiles of runs", kBandColor, true},
+          {"threshold", kThresholdColor, false}});
   Save(*c, path);
 }
-
 }  // namespace wallfollow

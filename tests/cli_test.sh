@@ -39,6 +39,11 @@ case $case_name in
     expect_exit 0 "$train" --help; grep -q -- "--max-episodes" "$tmp/out" || fail "train help"
     expect_exit 0 "$eval" --help; grep -q -- "--qtable" "$tmp/out" || fail "eval help"
     expect_exit 0 "$train" --list-keys; grep -q "train.alpha" "$tmp/out" || fail "list keys" ;;
+  map_preview)
+    expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
+    grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"
+    [ "$(head -c 8 "$tmp/m.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || fail "preview is not a PNG"
+    expect_exit 2 "$bin/wallfollow-map"; one_line_error "one map file" ;;
   readme_keys)
     # The README's configuration block is --list-keys' output, defaults and units included.
     expect_exit 0 "$train_default" --list-keys

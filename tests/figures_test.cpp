@@ -20,6 +20,10 @@ tasks:
 )";
 
 bool IsWhite(const std::uint8_t* p) { return p[0] > 245 && p[1] > 245 && p[2] > 245; }
+// White, or the light metre grid drawn under the data.
+bool IsBackground(const std::uint8_t* p) {
+  return IsWhite(p) || (p[0] == 225 && p[1] == 225 && p[2] == 225);
+}
 bool IsDark(const std::uint8_t* p) { return p[0] < 90 && p[1] < 90 && p[2] < 90; }
 
 class Figures : public ::testing::Test {
@@ -59,8 +63,8 @@ TEST_F(Figures, TrajectoryPixelsShowWallsPathAndBackground) {
   // The path changes colour with time (viridis: purple early, yellow late).
   EXPECT_GT(px(2.9, 1.0)[1], px(0.2, 1.0)[1] + 40);
   // Background elsewhere: between the wall and the path, and below the wall.
-  EXPECT_TRUE(IsWhite(px(1.5, 0.5)));
-  EXPECT_TRUE(IsWhite(px(1.5, -0.6)));
+  EXPECT_TRUE(IsBackground(px(1.3, 0.5)));
+  EXPECT_TRUE(IsBackground(px(1.3, -0.6)));
 }
 
 TEST_F(Figures, CollisionIsMarkedInRed) {
@@ -132,7 +136,127 @@ TEST_F(Figures, RewardQTableAndCurveFiguresDecode) {
                 k / 30.0};
   }
   WriteCurveFigure(dir_ / "curve.png", curve, 50000);
-  EXPECT_EQ(ReadPng(dir_ / "curve.png").height, 560);
+  EXPECT_EQ(ReadPng(dir_ / "curve.png").height, kLineFigureHeight);
+}
+
+// The pixel of data value (x, y) in a per-episode figure, with the figure's own layout.
+struct LinePlotPixels {
+  double x1, lo, hi;
+  int X(double x) const {
+    return static_cast<int>(
+        std::lround(kLinePlot.left + x / x1 * (kLinePlot.right - kLinePlot.left)));
+  }
+  int Y(double y) const {
+    return static_cast<int>(
+        std::lround(kLinePlot.bottom - (y - lo) / (hi - lo) * (kLinePlot.bottom - kLinePlot.top)));
+  }
+};
+
+// Whether a pixel within `r` of (x, y) is not white.
+bool InkNear(const RgbImage& img, int x, int y, int r = 2) {
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (!IsWhite(img.at(x + dx, y + dy))) return true;
+    }
+  }
+  return false;
+}
+
+TEST_F(Figures, RewardCurveStaysVisibleEverywhereInThePlot) {
+  // Returns that stay low for 90 episodes, where the old legend sat, then reach the threshold.
+  std::vector<EpisodeRecord> episodes(200);
+  for (int k = 0; k < 200; ++k) {
+    episodes[k].episode = k;
+    episodes[k].episode_return = k < 90 ? -10000.0 + 20.0 * k : 50000.0;
+  }
+  WriteRewardFigure(dir_ / "r.png", episodes, 50000, -1);
+  const RgbImage img = ReadPng(dir_ / "r.png");
+  ASSERT_EQ(img.width, kLineFigureWidth);
+  const double pad = kLinePlotPad * (60000.0 + 1);
+  const LinePlotPixels px{199, -10000 - pad, 50000 + pad};
+  for (int k = 2; k < 88; k += 3) {
+    EXPECT_TRUE(InkNear(img, px.X(k), px.Y(episodes[k].episode_return))) << "episode " << k;
+    // Just above the curve, the plot is empty: nothing is drawn over the data area there.
+    const int above = px.Y(episodes[k].episode_return) - 40;
+    const std::uint8_t* p = img.at(px.X(k), above);
+    EXPECT_TRUE(IsBackground(p)) << "episode " << k;
+  }
+}
+
+TEST_F(Figures, CurveBandsAndThresholdLabelAreDrawn) {
+  std::vector<CurvePoint> curve(100);
+  for (int k = 0; k < 100; ++k) {
+    curve[k].episode = k;
+    curve[k].mean = -8000.0 + 50.0 * k;
+    curve[k].ci95_lo = curve[k].mean - 500;
+    curve[k].ci95_hi = curve[k].mean + 500;
+    curve[k].p2_5 = curve[k].mean - 1500;
+    curve[k].p97_5 = curve[k].mean + 1500;
+  }
+  WriteCurveFigure(dir_ / "c.png", curve, 50000);
+  const RgbImage img = ReadPng(dir_ / "c.png");
+  double lo = -9500, hi = 50000;
+  const double pad = kLinePlotPad * (hi - lo + 1);
+  const LinePlotPixels px{99, lo - pad, hi + pad};
+  for (int k = 3; k < 97; k += 7) {
+    const std::uint8_t* p = img.at(px.X(k), px.Y(curve[k].mean));
+    EXPECT_TRUE(p[2] > 120 && p[0] < 60) << "mean line at episode " << k;
+  }
+  // The threshold is labelled in the right margin, in its red.
+  int red = 0;
+  for (int y = px.Y(50000) - 16; y < px.Y(50000) + 16; ++y) {
+    for (int x = static_cast<int>(kLinePlot.right) + 6; x < kLineFigureWidth; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      red += p[0] > 180 && p[1] < 90 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(red, 30);
+}
+
+TEST_F(Figures, WallsBeyondTheViewNeverCrossTitleOrLegend) {
+  // A wall far longer than the view, running under the title band and the legend column.
+  const Map map = ParseMap(R"(
+walls:
+  - {points: [[-100, 0], [100, 0]]}
+  - {points: [[5, -100], [5, 100]]}
+tasks:
+  - {name: long, start: [0, 0.75, 0], goal: [3, 0.75, 0.3], time_limit: 10}
+)",
+                           "long");
+  TaskResult result;
+  for (int k = 0; k <= 30; ++k) result.trajectory.push_back({0.1 * k, 0.75, 0.0});
+  WriteTrajectoryFigure(dir_ / "t.png", map, map.tasks[0], result);
+  const RgbImage img = ReadPng(dir_ / "t.png");
+  const auto is_wall = [&](int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    return p[0] == 60 && p[1] == 60 && p[2] == 60;
+  };
+  int outside = 0, inside = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const bool in_plot = x > kTrajectoryLeft && x < kTrajectoryLeft + kTrajectoryPlot &&
+                           y > kTrajectoryTop && y < kTrajectoryTop + kTrajectoryPlot;
+      (in_plot ? inside : outside) += is_wall(x, y) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(inside, 1000);
+  EXPECT_EQ(outside, 0);
+}
+
+TEST_F(Figures, MapPreviewShowsStartsAndTasks) {
+  const Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  WriteMapFigure(dir_ / "m.png", map);
+  const RgbImage img = ReadPng(dir_ / "m.png");
+  int green = 0, blue = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      green += p[0] == 44 && p[1] == 160 && p[2] == 44 ? 1 : 0;
+      blue += p[0] == 31 && p[1] == 119 && p[2] == 180 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(green, 8 * 30);  // eight start triangles and the task's start
+  EXPECT_GT(blue, 100);      // the goal circle and its label
 }
 
 TEST_F(Figures, UnwritablePathIsAnError) {

@@ -70,6 +70,17 @@ class FigureRecorder : public TrainHooks {
   std::vector<QSnapshot> snapshots_;
 };
 
+// The layout of the per-episode figures (reward, curve), for tests that look at their pixels: the
+// plot area in pixels, and the share of the value range added above and below.
+struct PlotRect {
+  float left, top, right, bottom;  // pixels
+};
+constexpr int kLineFigureWidth = 1000, kLineFigureHeight = 600;  // pixels
+constexpr PlotRect kLinePlot{110, 60, 860, 470};
+constexpr double kLinePlotPad = 0.05;
+// The trajectory figure's plot area: a square of kTrajectoryPlot pixels at (left, top).
+constexpr int kTrajectoryLeft = 70, kTrajectoryTop = 60, kTrajectoryPlot = 600;
+
 // Each writer renders off-screen (OSMesa) and writes a PNG atomically. They throw
 // std::runtime_error if rendering is impossible (no OSMesa context); callers warn and go on.
 
@@ -87,7 +98,8 @@ struct PixelFrame {
   int width = 0, height = 0;  // pixels
   double scale = 1;           // pixels per meter
   double ox = 0, oy = 0;      // pixels
-  Vec2 lower;                 // meters
+  Vec2 lower;                 // meters, the world point at (ox, oy)
+  Vec2 lower_world, upper_world;  // meters, the world box the plot is fitted to
   double PixelX(double x) const { return ox + (x - lower.x) * scale; }
   double PixelY(double y) const { return oy - (y - lower.y) * scale; }
 };
@@ -97,6 +109,8 @@ PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result);
 // Fig. 7: a course's walls, start pose, goal circle and the trajectory coloured by time.
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
                            const TaskResult& result);
+// A map with metre axes, its start poses and its tasks (start, goal and name), for picking poses.
+void WriteMapFigure(const std::string& path, const Map& map);
 // A sweep's mean return per episode with its 95 % confidence band.
 void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& curve,
                       double threshold);
