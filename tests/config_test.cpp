@@ -42,9 +42,10 @@ TEST(Config, SetParsesEveryKind) {
 
 TEST(Config, RejectsUnknownKeysAndNonsenseValues) {
   Config c;
-  EXPECT_EQ(ErrorOf([&] { ApplySetting(c, "train.alfa=0.3"); }),
-            "--set: unknown key 'train.alfa', did you mean 'train.alpha'? (wallfollow-train --list-keys "
-            "lists them)");
+  EXPECT_EQ(
+      ErrorOf([&] { ApplySetting(c, "train.alfa=0.3"); }),
+      "--set: unknown key 'train.alfa', did you mean 'train.alpha'? (wallfollow-train --list-keys "
+      "lists them)");
   EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.alpha=nan"); }).find("finite number"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.alpha=1.5"); }).find("[0, 1]"), std::string::npos);

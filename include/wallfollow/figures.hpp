@@ -95,10 +95,10 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
 // Where a trajectory figure puts world points: pixel = (ox + (x - lower.x) * scale,
 // oy - (y - lower.y) * scale), in an image of width x height pixels (row 0 at the top).
 struct PixelFrame {
-  int width = 0, height = 0;  // pixels
-  double scale = 1;           // pixels per meter
-  double ox = 0, oy = 0;      // pixels
-  Vec2 lower;                 // meters, the world point at (ox, oy)
+  int width = 0, height = 0;      // pixels
+  double scale = 1;               // pixels per meter
+  double ox = 0, oy = 0;          // pixels
+  Vec2 lower;                     // meters, the world point at (ox, oy)
   Vec2 lower_world, upper_world;  // meters, the world box the plot is fitted to
   double PixelX(double x) const { return ox + (x - lower.x) * scale; }
   double PixelY(double y) const { return oy - (y - lower.y) * scale; }
