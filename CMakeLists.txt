@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(GIF 5 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -102,12 +103,13 @@ target_link_libraries(wallfollow_io PUBLIC wallfollow_learning
 
 wallfollow_library(figures
   src/figures.cpp
+  src/render/gif.cpp
   src/render/osmesa_canvas.cpp
 )
 # OSMesa is loaded with dlopen at run time (src/render/osmesa_canvas.cpp); only its headers are
 # needed here.
 target_include_directories(wallfollow_figures PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
-target_link_libraries(wallfollow_figures PUBLIC wallfollow_learning PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(wallfollow_figures PUBLIC wallfollow_learning PRIVATE GIF::GIF ${CMAKE_DL_LIBS})
 # Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
 set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 

@@ -1,6 +1,7 @@
 // wallfollow-eval: runs a Q-table's greedy policy (or the PD reference) on a map's tasks or a
 // suite.
 #include <filesystem>
+#include <functional>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/env.hpp>
@@ -37,6 +38,8 @@ Options:
   --seed N           seeds the range noise, if enabled [0]
   --json F           write the results as JSON to F
   --out DIR          write eval_<task>.png (walls, start, goal, trajectory) into DIR
+  --animate          with --out, also eval_<task>.gif: the run animated, with the robot, its
+                     LiDAR beams, its state and its command
   --help, --version
 Exit status: 0 when it ran (whatever the outcome), 2 bad input.
 )";
@@ -45,7 +48,7 @@ struct Options {
   std::string qtable_path, map_path, task_name, config_path, json_path, out_dir;
   std::string start_text, goal_text, suite_spec, controller_name;
   double time_limit = 60.0;  // seconds, for --start/--goal
-  bool time_limit_given = false;
+  bool time_limit_given = false, animate = false;
   std::uint64_t seed = 0;
   std::vector<std::string> sets;
 };
@@ -81,6 +84,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
        }},
       {"json", true, [&](V v) { o.json_path = v; }},
       {"out", true, [&](V v) { o.out_dir = v; }},
+      {"animate", false, [&](V) { o.animate = true; }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-eval", kUsage, flags);
   if (!positional) return std::nullopt;
@@ -108,6 +112,7 @@ void CheckOptions(const Options& o) {
   if (!o.start_text.empty() && !o.task_name.empty()) {
     throw wf::InputError("--task", "either --task or --start/--goal, not both");
   }
+  if (o.animate && o.out_dir.empty()) throw wf::InputError("--animate", "goes with --out DIR");
   if (o.time_limit_given && o.start_text.empty()) {
     throw wf::InputError("--time-limit", "goes with --start/--goal");
   }
@@ -255,12 +260,30 @@ int Run(int argc, char** argv) {
   const wf::WallIndex index(map, config.index);
   wf::Env env(index, config.env);
   std::vector<wf::TaskResult> results;
+  std::vector<wf::AnimationRecorder> animations(tasks.size());
   for (size_t k = 0; k < tasks.size(); ++k) {
-    results.push_back(wf::EvaluateTask(env, controller, tasks[k], wf::DeriveSeed(o.seed, k)));
+    const wf::StepObserver observer = std::ref(animations[k]);
+    results.push_back(wf::EvaluateTask(env, controller, tasks[k], wf::DeriveSeed(o.seed, k), true,
+                                       o.animate ? observer : nullptr));
   }
   PrintResults(results);
   if (!o.json_path.empty()) wf::WriteFileAtomic(o.json_path, wf::EvalJson(results));
   if (!o.out_dir.empty()) DrawTrajectories(o.out_dir, map, tasks, results);
+  if (o.animate) {
+    for (size_t k = 0; k < tasks.size(); ++k) {
+      const std::string path =
+          (std::filesystem::path(o.out_dir) / ("eval_" + tasks[k].name + ".gif")).string();
+      try {
+        wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
+                               2 * config.env.world.control_period);
+      } catch (const wf::InputError&) {
+        throw;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),
+                     e.what());
+      }
+    }
+  }
   return 0;
 }
 

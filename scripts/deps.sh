@@ -1,6 +1,6 @@
 # Sourced by scripts/run and scripts/test: installs the Debian 12 packages wallfollow needs.
 WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev libyaml-cpp-dev
-  nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev parallel
+  nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev libgif-dev parallel
   python3)
 # Extra packages for scripts/test: a throw-away Slurm for the cluster test (tests "slurm.array").
 WALLFOLLOW_TEST_PACKAGES=(slurm-wlm munge)

@@ -16,7 +16,7 @@ std::string FamilyOf(const std::string& task_name) {
 }
 
 TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task,
-                        std::uint64_t seed, bool keep_trajectory) {
+                        std::uint64_t seed, bool keep_trajectory, const StepObserver& observer) {
   TaskResult r;
   r.name = task.name;
   r.family = FamilyOf(task.name);
@@ -33,6 +33,7 @@ TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task
   while (r.steps < max_steps) {
     const Command cmd = controller(*obs);
     const StepResult s = env.StepCommand(cmd.v, cmd.w);
+    if (observer) observer(env, cmd);
     obs = s.observation;
     ++r.steps;
     const Pose next = env.pose();

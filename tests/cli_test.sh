@@ -189,6 +189,9 @@ case $case_name in
     [ ! -s "$tmp/err" ] || fail "warnings: $(cat "$tmp/err")"
     expect_exit 0 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/e"
     [ -s "$tmp/e/eval_u_turn.png" ] || fail "eval figure"
+    expect_exit 0 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/a" --animate
+    [ "$(head -c 6 "$tmp/a/eval_u_turn.gif")" = "GIF89a" ] || fail "no animated GIF"
+    expect_exit 2 "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --animate; one_line_error "goes with --out"
     expect_exit 0 "$train" --runs 3 --out "$tmp/s" --quiet
     [ -s "$tmp/s/curve.png" ] && [ ! -e "$tmp/s/run-000/heatmap.png" ] || fail "sweep figures"
     expect_exit 0 "$train" --no-figures --out "$tmp/n" --quiet

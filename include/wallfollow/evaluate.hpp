@@ -36,10 +36,15 @@ using Controller = std::function<Command(const Observation&)>;
 // The greedy policy of a Q-table as a controller.
 Controller GreedyController(const QTable& q, const ActionSet& actions);
 
+// Called after every step of an evaluation with the environment and the command just applied
+// (for animations and logs).
+using StepObserver = std::function<void(const Env&, const Command&)>;
+
 // Runs `controller` on `task` in `env` (whose map the task belongs to). `seed` seeds the sensor
 // and actuation noise, if any. Keeps the trajectory only if `keep_trajectory`.
 TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task,
-                        std::uint64_t seed = 0, bool keep_trajectory = true);
+                        std::uint64_t seed = 0, bool keep_trajectory = true,
+                        const StepObserver& observer = nullptr);
 // The greedy policy of `q` on `task`.
 TaskResult EvaluateTask(Env& env, const QTable& q, const Task& task, std::uint64_t seed = 0);
 

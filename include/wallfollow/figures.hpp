@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include <wallfollow/controller.hpp>
+#include <wallfollow/env.hpp>
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/map.hpp>
 #include <wallfollow/spaces.hpp>
@@ -109,6 +111,36 @@ PixelFrame TrajectoryFrame(const Task& task, const TaskResult& result);
 // Fig. 7: a course's walls, start pose, goal circle and the trajectory coloured by time.
 void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& task,
                            const TaskResult& result);
+// One recorded step of an evaluation run, for animations.
+struct AnimationFrame {
+  Pose pose;
+  std::vector<Vec2> hits;  // meters, world-frame end points of the drawn beams (finite ones)
+  int state = 0;
+  Command command;
+  double time_s = 0;  // simulated seconds
+};
+
+// Records the frames of an evaluation (pass it as EvaluateTask's observer): every
+// `every_steps`-th step, with every `beam_stride`-th LiDAR beam.
+class AnimationRecorder {
+ public:
+  explicit AnimationRecorder(int every_steps = 2, int beam_stride = 6)
+      : every_(every_steps), stride_(beam_stride) {}
+  void operator()(const Env& env, const Command& command);
+  const std::vector<AnimationFrame>& frames() const { return frames_; }
+
+ private:
+  int every_, stride_, steps_ = 0;
+  std::vector<AnimationFrame> frames_;
+};
+
+// An animated GIF of an evaluation run: the walls around the path in metres, the path so far, the
+// robot with its LiDAR beams, and a label with the time, the state and the command. One frame per
+// recorded step, played in real time.
+void WriteEvalAnimation(const std::string& path, const Map& map, const Task& task,
+                        const TaskResult& result, const std::vector<AnimationFrame>& frames,
+                        double seconds_per_frame);
+
 // A map with metre axes, its start poses and its tasks (start, goal and name), for picking poses.
 void WriteMapFigure(const std::string& path, const Map& map);
 // A sweep's mean return per episode with its 95 % confidence band.

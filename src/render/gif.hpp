@@ -1,0 +1,15 @@
+// Animated GIF output for the figures (giflib). Private to src/.
+#pragma once
+
+#include <string>
+#include <vector>
+#include <wallfollow/image.hpp>
+
+namespace wallfollow::render {
+
+// Writes `frames` (all the same size) as a looping GIF, `delay_cs` hundredths of a second each,
+// through a temporary file and a rename. Colours are mapped to a fixed 256-colour palette.
+// Throws InputError if the file cannot be written.
+void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int delay_cs);
+
+}  // namespace wallfollow::render
