@@ -57,6 +57,7 @@ Options:
                         lidar.noise_stddev=0.02 (repeatable; implies --eval)
   --no-figures          skip the PNG figures (reward, Q-table evolution, heatmap; curve for sweeps)
   --quiet               no progress on stderr
+  --progress            the progress line even when stderr is not a terminal
   --list-keys           print every configuration key with its units
   --help, --version
 Exit status: 0 trained (converged or not), 2 bad input, 130 interrupted.
@@ -69,7 +70,8 @@ struct Options {
   wf::ConfigSources config;
   std::vector<std::string> map_paths, grid, positional, eval_noisy;
   std::string out_dir = "results/train", init_path, eval_maps, eval_suite;
-  bool quiet = false, eval = false, merge = false, figures = true, list_keys = false;
+  bool quiet = false, progress = false, eval = false, merge = false, figures = true;
+  bool list_keys = false;
   long long runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
@@ -96,7 +98,7 @@ class Progress : public wf::TrainHooks {
       left = std::min(left, static_cast<double>(rest) / rate);
     }
     std::fprintf(stderr,
-                 "\repisode %d/%d  eps %.4f  return %.0f (best %.0f)  streak %d/%d  %.0f steps/s  "
+                 "\repisodes %d/%d  eps %.4f  return %.0f (best %.0f)  streak %d/%d  %.0f steps/s  "
                  "ETA %.0f s   ",
                  r.episode + 1, c_.max_episodes, r.epsilon, r.episode_return, best_, streak_,
                  c_.convergence_window, rate, std::max(0.0, left));
@@ -195,6 +197,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
        }},
       {"no-figures", false, [&](V) { o.figures = false; }},
       {"quiet", false, [&](V) { o.quiet = true; }},
+      {"progress", false, [&](V) { o.progress = true; }},
       {"list-keys", false, [&](V) { o.list_keys = true; }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-train", kUsage, flags);
@@ -262,7 +265,7 @@ std::string Ending(const wf::TrainResult& r) {
                                                        : "not converged after " + n;
   if (r.kept_check >= 0) {
     const auto& k = r.checks[static_cast<size_t>(r.kept_check)];
-    s += "; kept the table of episode " + std::to_string(k.episode + 1) + " (" +
+    s += "; kept the table of episode " + std::to_string(k.episode) + " (" +
          std::to_string(k.score.passed) + "/" + std::to_string(k.score.total) +
          " validation courses)";
   }
@@ -363,7 +366,7 @@ int Run(int argc, char** argv) {
   wf::CreateFolder(o.out_dir);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));
   const wf::QTable* initial = o.init_path.empty() ? nullptr : &table;
   return o.runs > 0 ? Sweep(o, config, *worlds, eval, initial, show)
                     : TrainSingle(o, config, *worlds, eval, initial, show);

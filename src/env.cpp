@@ -71,7 +71,9 @@ Pose Env::Jitter(const Pose& pose, Rng& rng) const {
 const Observation& Env::Reset(Rng& rng) {
   const Map& m = index_.map();
   Pose pose;
-  if (config_.spawn == SpawnMode::kRandom) {
+  // A map without start poses (a SLAM map, say) spawns at random under kStarts too.
+  if (config_.spawn == SpawnMode::kRandom ||
+      (config_.spawn == SpawnMode::kStarts && m.starts.empty())) {
     pose = RandomFreePose(rng);
   } else {
     if (m.starts.empty()) {

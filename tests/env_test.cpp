@@ -110,16 +110,6 @@ TEST(Env, RandomSpawnsKeepTheirClearance) {
   }
 }
 
-TEST(Env, StartsModeNeedsStartPoses) {
-  const Map map = ParseMap("walls:\n  - points: [[0, 0], [1, 0]]\n", "nostarts.yaml");
-  const WallIndex index(map);
-  EnvConfig cfg;
-  cfg.spawn = SpawnMode::kStarts;
-  Env env(index, cfg);
-  Rng rng(1);
-  EXPECT_THROW(env.Reset(rng), InputError);
-}
-
 TEST(Env, OriginModeUsesTheFirstStart) {
   Fixture f;
   EnvConfig cfg;
@@ -129,6 +119,24 @@ TEST(Env, OriginModeUsesTheFirstStart) {
   env.Reset(rng);
   EXPECT_NEAR(env.pose().x, 0, 1e-6);
   EXPECT_NEAR(env.pose().y, 1.5, 1e-6);
+}
+
+TEST(Env, StartsSpawnOnAMapWithoutStartsIsRandom) {
+  const Map map =
+      ParseMap("walls:\n  - points: [[-3, -3], [3, -3], [3, 3], [-3, 3], [-3, -3]]\n", "room");
+  const WallIndex index(map);
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kStarts;
+  Env env(index, cfg);
+  Rng a(1), b(2);
+  env.Reset(a);
+  const Pose first = env.pose();
+  env.Reset(b);
+  EXPECT_NE(first.x, env.pose().x);
+  EXPECT_GE(ClearanceBruteForce(map, {env.pose().x, env.pose().y}), cfg.spawn_clearance);
+  cfg.spawn = SpawnMode::kOrigin;
+  Env origin(index, cfg);
+  EXPECT_THROW(origin.Reset(a), InputError);
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ namespace wallfollow {
 // Where a training episode starts.
 enum class SpawnMode {
   kOrigin,  // the map's first start pose
-  kStarts,  // uniformly one of the map's start poses
+  kStarts,  // uniformly one of the map's start poses (kRandom on a map without any)
   kRandom,  // a uniform free pose at least spawn_clearance from walls, uniform yaw
 };
 
@@ -56,7 +56,7 @@ class Env {
   Env(const WallIndex& index, const EnvConfig& config);
 
   // Starts an episode at a pose drawn by the spawn mode. Throws InputError if the map has no
-  // start poses for kOrigin/kStarts or no free pose for kRandom.
+  // start poses for kOrigin or no free pose for a random spawn.
   const Observation& Reset(Rng& rng);
   // Starts an episode at `pose`; `noise_seed` seeds the range noise.
   const Observation& ResetTo(const Pose& pose, std::uint64_t noise_seed = 0);
