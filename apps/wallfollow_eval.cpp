@@ -38,6 +38,9 @@ Options:
   --seed N           seeds the range noise, if enabled [0]
   --json F           write the results as JSON to F
   --out DIR          write eval_<task>.png (walls, start, goal, trajectory) into DIR
+  --log F            write every step as CSV to F: task, step, time, pose, sector minima, the
+                     fitted wall angle, state, command, reward and the ranges of every beam (the
+                     reference vectors of the Python encoder)
   --animate          with --out, also eval_<task>.gif: the run animated, with the robot, its
                      LiDAR beams, its state and its command
   --help, --version
@@ -46,7 +49,7 @@ Exit status: 0 when it ran (whatever the outcome), 2 bad input.
 
 struct Options {
   std::string qtable_path, map_path, task_name, config_path, json_path, out_dir;
-  std::string start_text, goal_text, suite_spec, controller_name;
+  std::string start_text, goal_text, suite_spec, controller_name, log_path;
   double time_limit = 60.0;  // seconds, for --start/--goal
   bool time_limit_given = false, animate = false;
   std::uint64_t seed = 0;
@@ -85,6 +88,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"json", true, [&](V v) { o.json_path = v; }},
       {"out", true, [&](V v) { o.out_dir = v; }},
       {"animate", false, [&](V) { o.animate = true; }},
+      {"log", true, [&](V v) { o.log_path = v; }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-eval", kUsage, flags);
   if (!positional) return std::nullopt;
@@ -191,6 +195,30 @@ std::vector<wf::Task> SelectTasks(const Options& o, const wf::Map& map, const wf
   return tasks;
 }
 
+// Every step of the evaluated runs as CSV. A row holds the observation after the step and the
+// command that led to it (the reset's row has step 0 and no command).
+struct StepLog {
+  explicit StepLog(int beams) {
+    text = "task,step,time_s,x,y,yaw,front,front_right,right,phi,fit_points,state,v,w,reward";
+    for (int i = 0; i < beams; ++i) text += ",r" + std::to_string(i);
+    text += "\n";
+  }
+  void Add(const wf::Env& env, const wf::Command& c, const wf::StepResult* step) {
+    const wf::Observation& o = env.observation();
+    const wf::Pose p = env.pose();
+    const auto num = [](double v) { return wf::FormatDouble(v); };
+    text += task + "," + std::to_string(env.steps()) + "," +
+            num(env.steps() * env.config().world.control_period) + "," + num(p.x) + "," +
+            num(p.y) + "," + num(p.yaw) + "," + num(o.front) + "," + num(o.front_right) + "," +
+            num(o.right) + "," + num(o.phi) + "," + std::to_string(o.fit_points) + "," +
+            std::to_string(o.state()) + "," + num(c.v) + "," + num(c.w) + "," +
+            num(step != nullptr ? step->reward : 0.0);
+    for (float r : env.scan()) text += "," + num(r);
+    text += "\n";
+  }
+  std::string task, text;
+};
+
 void PrintResults(const std::vector<wf::TaskResult>& results) {
   std::printf("%-16s %-8s %6s %9s %10s %9s %6s\n", "task", "result", "steps", "sim_s", "dist_m",
               "err_m", "good");
@@ -261,11 +289,18 @@ int Run(int argc, char** argv) {
   wf::Env env(index, config.env);
   std::vector<wf::TaskResult> results;
   std::vector<wf::AnimationRecorder> animations(tasks.size());
+  StepLog log(config.env.lidar.num_beams);
   for (size_t k = 0; k < tasks.size(); ++k) {
-    const wf::StepObserver observer = std::ref(animations[k]);
-    results.push_back(wf::EvaluateTask(env, controller, tasks[k], wf::DeriveSeed(o.seed, k), true,
-                                       o.animate ? observer : nullptr));
+    log.task = tasks[k].name;
+    const wf::StepObserver observer = [&](const wf::Env& e, const wf::Command& c,
+                                          const wf::StepResult* s) {
+      if (o.animate) animations[k](e, c, s);
+      if (!o.log_path.empty()) log.Add(e, c, s);
+    };
+    results.push_back(
+        wf::EvaluateTask(env, controller, tasks[k], wf::DeriveSeed(o.seed, k), true, observer));
   }
+  if (!o.log_path.empty()) wf::WriteFileAtomic(o.log_path, log.text);
   PrintResults(results);
   if (!o.json_path.empty()) wf::WriteFileAtomic(o.json_path, wf::EvalJson(results));
   if (!o.out_dir.empty()) DrawTrajectories(o.out_dir, map, tasks, results);

@@ -21,6 +21,7 @@ TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task
   r.name = task.name;
   r.family = FamilyOf(task.name);
   const Observation* obs = &env.ResetTo(task.start, seed);
+  if (observer) observer(env, Command{}, nullptr);
   Pose pose = env.pose();
   if (keep_trajectory) r.trajectory.push_back(pose);
   const double dt = env.config().world.control_period;
@@ -33,7 +34,7 @@ TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task
   while (r.steps < max_steps) {
     const Command cmd = controller(*obs);
     const StepResult s = env.StepCommand(cmd.v, cmd.w);
-    if (observer) observer(env, cmd);
+    if (observer) observer(env, cmd, &s);
     obs = s.observation;
     ++r.steps;
     const Pose next = env.pose();

@@ -64,3 +64,10 @@ set_tests_properties(install.downstream PROPERTIES PASS_REGULAR_EXPRESSION "PASS
 add_test(NAME slurm.array COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-test ${PROJECT_BINARY_DIR})
 set_tests_properties(slurm.array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 400
                                             RUN_SERIAL TRUE)
+
+# The pure-Python encoder against the C++ perception on reference logs, and the ROS nodes' logic
+# with fake messages (python/tests; skipped without python3-numpy and python3-pytest).
+add_test(NAME python.encoder
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh $<TARGET_FILE_DIR:wallfollow-train>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.encoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

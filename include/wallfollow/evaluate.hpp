@@ -36,9 +36,9 @@ using Controller = std::function<Command(const Observation&)>;
 // The greedy policy of a Q-table as a controller.
 Controller GreedyController(const QTable& q, const ActionSet& actions);
 
-// Called after every step of an evaluation with the environment and the command just applied
-// (for animations and logs).
-using StepObserver = std::function<void(const Env&, const Command&)>;
+// Called once after the reset (with a null step) and after every step of an evaluation, with the
+// environment and the command about to be / just applied (for animations and logs).
+using StepObserver = std::function<void(const Env&, const Command&, const StepResult*)>;
 
 // Runs `controller` on `task` in `env` (whose map the task belongs to). `seed` seeds the sensor
 // and actuation noise, if any. Keeps the trajectory only if `keep_trajectory`.

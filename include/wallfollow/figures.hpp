@@ -126,7 +126,7 @@ class AnimationRecorder {
  public:
   explicit AnimationRecorder(int every_steps = 2, int beam_stride = 6)
       : every_(every_steps), stride_(beam_stride) {}
-  void operator()(const Env& env, const Command& command);
+  void operator()(const Env& env, const Command& command, const StepResult* step);
   const std::vector<AnimationFrame>& frames() const { return frames_; }
 
  private:

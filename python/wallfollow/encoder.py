@@ -1,0 +1,216 @@
+"""The state encoder of wallfollow, bit for bit with the C++ perception (src/perception.cpp).
+
+Every operation that decides a bin is done as the C++ code does it, in IEEE double: beam angles
+wrapped with ``math.remainder`` (C's remainder), the sector minimum over float32 ranges, the
+orientation fit as sequential sums in beam order and the 2x2 normal equations solved as Eigen's
+LDLT with pivoting does. Ranges follow REP 117: below ``range_min``, zero and NaN are invalid (no
+return), +inf is no return.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, List, Sequence, Tuple
+
+import numpy as np
+
+NUM_STATES = 81
+NUM_ACTIONS = 9
+ACTIONS_LINEAR = (0.2, 0.5, 0.8)  # m/s
+ACTIONS_ANGULAR = (-math.pi / 4, 0.0, math.pi / 4)  # rad/s
+_BINS = ("Close", "Good", "Far")
+_ORIENTATIONS = ("left_biased", "aligned", "right_biased")
+_DEG = math.pi / 180.0
+
+
+@dataclass
+class PerceptionConfig:
+    """The ``perception:`` section of a wallfollow config.yaml (degrees and meters)."""
+
+    front_from: float = -15.0
+    front_to: float = 15.0
+    front_right_from: float = -60.0
+    front_right_to: float = -30.0
+    right_from: float = -105.0
+    right_to: float = -75.0
+    close_below: float = 0.5
+    far_above: float = 1.0
+    fit_from: float = -135.0
+    fit_to: float = -45.0
+    fit_max_range: float = 3.0
+    fit_min_points: int = 5
+    aligned_within: float = 22.5
+
+
+@dataclass
+class Observation:
+    """What the robot perceives of one scan, as the C++ Observation."""
+
+    front: float
+    front_right: float
+    right: float
+    phi: float
+    fit_points: int
+    front_bin: int
+    front_right_bin: int
+    right_bin: int
+    orientation: int
+
+    @property
+    def state(self) -> int:
+        return ((self.front_bin * 3 + self.front_right_bin) * 3 + self.right_bin) * 3 + self.orientation
+
+
+def state_name(state: int) -> str:
+    """``front/front_right/right/orientation``, e.g. ``Close/Good/Far/aligned``."""
+    return "/".join(
+        (_BINS[state // 27], _BINS[state // 9 % 3], _BINS[state // 3 % 3], _ORIENTATIONS[state % 3])
+    )
+
+
+def _beams_in(num_beams: int, angle_min: float, angle_increment: float, lo: float, hi: float) -> List[int]:
+    out = []
+    for i in range(num_beams):
+        a = (angle_min + i * angle_increment) / _DEG
+        a = math.remainder(a, 360.0)
+        if a <= -180.0:
+            a += 360.0
+        if lo - 1e-9 <= a <= hi + 1e-9:
+            out.append(i)
+    return out
+
+
+def _solve_ldlt(sxx: float, sx: float, n: float, sxy: float, sy: float) -> float:
+    """The slope m of Eigen's LDLT solve of [[sxx, sx], [sx, n]] [m, c] = [sxy, sy]."""
+    a = [[sxx, sx], [sx, n]]
+    b = [sxy, sy]
+    swap = abs(n) > abs(sxx)  # Eigen pivots on the largest diagonal (first on ties)
+    if swap:
+        a = [[n, sx], [sx, sxx]]
+        b = [sy, sxy]
+    d0 = a[0][0]
+    l10 = a[1][0] / d0 if d0 != 0 else a[1][0]
+    d1 = a[1][1] - l10 * (d0 * l10)
+    y0 = b[0]
+    y1 = b[1] - l10 * y0
+    tiny = np.finfo(np.float64).tiny
+    y0 = y0 / d0 if abs(d0) > tiny else 0.0
+    y1 = y1 / d1 if abs(d1) > tiny else 0.0
+    x1 = y1
+    x0 = y0 - l10 * x1
+    return x1 if swap else x0
+
+
+class StateEncoder:
+    """Scan -> Observation -> state index, for one beam layout.
+
+    The layout is that of a ``sensor_msgs/LaserScan``: beam i points at ``angle_min + i *
+    angle_increment`` in the robot frame (x forward, y left, counter-clockwise positive).
+    """
+
+    def __init__(
+        self,
+        num_beams: int = 360,
+        angle_min: float = 0.0,
+        angle_increment: float = math.pi / 180.0,
+        range_min: float = 0.2,
+        config: PerceptionConfig | None = None,
+    ) -> None:
+        c = config or PerceptionConfig()
+        self.config = c
+        self.num_beams = num_beams
+        self.range_min = float(np.float32(range_min))  # the C++ compares with a float32 copy
+        layout = (num_beams, angle_min, angle_increment)
+        self.front = _beams_in(*layout, c.front_from, c.front_to)
+        self.front_right = _beams_in(*layout, c.front_right_from, c.front_right_to)
+        self.right = _beams_in(*layout, c.right_from, c.right_to)
+        self.fit = _beams_in(*layout, c.fit_from, c.fit_to)
+        self.fit_cos = [math.cos(angle_min + i * angle_increment) for i in self.fit]
+        self.fit_sin = [math.sin(angle_min + i * angle_increment) for i in self.fit]
+        self.aligned = c.aligned_within * _DEG
+
+    @classmethod
+    def for_scan(cls, msg, config: PerceptionConfig | None = None) -> "StateEncoder":
+        """An encoder for the layout of a LaserScan-like message."""
+        return cls(len(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min, config)
+
+    def _bin(self, r: float) -> int:
+        if r < self.config.close_below:
+            return 0
+        if r > self.config.far_above:
+            return 2
+        return 1
+
+    def _min(self, scan: np.ndarray, beams: Sequence[int]) -> float:
+        m = math.inf
+        for i in beams:
+            v = float(scan[i])
+            if v >= self.range_min and v < m:  # NaN compares false: ignored
+                m = v
+        return m
+
+    def perceive(self, ranges: Iterable[float]) -> Observation:
+        """The observation of one scan (ranges in meters, as float32 like a LaserScan)."""
+        scan = np.asarray(ranges, dtype=np.float32)
+        if scan.shape != (self.num_beams,):
+            raise ValueError(f"expected {self.num_beams} ranges, got shape {scan.shape}")
+        front = self._min(scan, self.front)
+        front_right = self._min(scan, self.front_right)
+        right = self._min(scan, self.right)
+        sxx = sx = sxy = sy = 0.0
+        n = 0
+        for k, i in enumerate(self.fit):
+            r = float(scan[i])
+            near = r < self.config.fit_max_range and r >= self.range_min
+            x = r * self.fit_cos[k] if near else 0.0
+            y = r * self.fit_sin[k] if near else 0.0
+            sxx += x * x
+            sx += x
+            sxy += x * y
+            sy += y
+            n += 1 if near else 0
+        bins = (self._bin(front), self._bin(front_right), self._bin(right))
+        if n < self.config.fit_min_points:
+            return Observation(front, front_right, right, 0.0, n, *bins, 1)
+        spread = sxx - sx * sx / n
+        if spread <= 1e-12 * max(1.0, sxx):
+            phi = math.pi / 2
+        else:
+            phi = math.atan(_solve_ldlt(sxx, sx, float(n), sxy, sy))
+        orientation = 0 if phi < -self.aligned else 2 if phi > self.aligned else 1
+        return Observation(front, front_right, right, phi, n, *bins, orientation)
+
+    def state(self, ranges: Iterable[float]) -> int:
+        return self.perceive(ranges).state
+
+
+def action_command(action: int, linear=ACTIONS_LINEAR, angular=ACTIONS_ANGULAR) -> Tuple[float, float]:
+    """(v m/s, w rad/s) of action 0..8 (index 3 * iv + iw)."""
+    return linear[action // 3], angular[action % 3]
+
+
+def greedy_command(q: np.ndarray, state: int, linear=ACTIONS_LINEAR, angular=ACTIONS_ANGULAR) -> Tuple[float, float]:
+    """The greedy action's command; ties go to the first action, as numpy's argmax."""
+    return action_command(int(np.argmax(q[state])), linear, angular)
+
+
+def load_qtable(path: str) -> np.ndarray:
+    """A (81, 9) float64 table from the trainer's qtable.npy or qtable.csv."""
+    if str(path).endswith(".npy"):
+        q = np.load(path).astype(np.float64)
+    else:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+        if not rows or rows[0][0] != "state":
+            raise ValueError(f"{path}: expected a header starting with 'state'")
+        q = np.array([[float(v) for v in row[1:]] for row in rows[1:]], dtype=np.float64)
+    if q.shape != (NUM_STATES, NUM_ACTIONS):
+        raise ValueError(f"{path}: expected shape (81, 9), found {q.shape}")
+    return q
+
+
+def unvisited_states(q: np.ndarray) -> List[int]:
+    """States whose row is all zeros: never updated (unless the trainer filled a fallback)."""
+    return [s for s in range(NUM_STATES) if not np.any(q[s])]

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Writes reference logs with wallfollow-eval --log (several maps; a learned table and the PD
+# controller; clean, with range noise, and with dropout read as +inf and as 0), then runs the
+# Python tests against them. Usage: python_test.sh BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin=$1 src=$2
+python=/usr/bin/python3
+[ -x "$python" ] || python=python3
+"$python" -c "import numpy, pytest" 2>/dev/null || { echo "SKIP: python3-numpy or python3-pytest missing"; exit 77; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
+"$bin/wallfollow-gen" --out "$tmp/courses" --suite gen:18:900000 >/dev/null
+maps=("$src"/maps/*.yaml "$tmp"/courses/*.yaml)
+mkdir -p "$tmp/logs"
+k=0
+for noise in "" "--set lidar.noise_stddev=0.02" \
+             "--set lidar.dropout=0.05" "--set lidar.dropout=0.05 --set lidar.dropout_value=zero"; do
+  for policy in "--qtable $tmp/table/qtable.npy" "--controller pd"; do
+    for map in "${maps[@]}"; do
+      # shellcheck disable=SC2086
+      "$bin/wallfollow-eval" $policy --map "$map" --config "$tmp/table/config.yaml" --seed "$k" \
+        $noise --log "$tmp/logs/$k.csv" >/dev/null
+      k=$((k + 1))
+    done
+  done
+done
+cd "$src/python"
+echo "reference scans: $(cat "$tmp"/logs/*.csv | grep -vc "^task,")"
+WALLFOLLOW_LOGS="$tmp/logs" "$python" -m pytest -q -p no:cacheprovider tests
