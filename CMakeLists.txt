@@ -73,6 +73,7 @@ wallfollow_library(core
   src/scenes.cpp
   src/spaces.cpp
   src/text.cpp
+  src/vec_env.cpp
   src/wall_index.cpp
   src/world.cpp
 )
@@ -152,4 +153,25 @@ install(FILES ${CMAKE_BINARY_DIR}/wallfollowConfig.cmake
 if(WALLFOLLOW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# Python bindings (pybind11): wallfollow._core beside a copy of the pure-Python package in
+# <build>/python, for the system Python that has numpy (Debian's python3-numpy).
+option(WALLFOLLOW_BUILD_PYTHON "Build the Python bindings when pybind11 is found" ON)
+if(WALLFOLLOW_BUILD_PYTHON)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+endif()
+if(WALLFOLLOW_BUILD_PYTHON AND Python_FOUND AND pybind11_FOUND)
+  pybind11_add_module(wallfollow_python python/src/bindings.cpp)
+  target_link_libraries(wallfollow_python PRIVATE wallfollow_io)
+  set_target_properties(wallfollow_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/wallfollow)
+  foreach(file __init__.py encoder.py robot.py gym.py)
+    configure_file(python/wallfollow/${file} ${CMAKE_BINARY_DIR}/python/wallfollow/${file} COPYONLY)
+  endforeach()
+  set(WALLFOLLOW_PYTHON_BUILT ON)
 endif()

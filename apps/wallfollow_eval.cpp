@@ -208,9 +208,9 @@ struct StepLog {
     const wf::Pose p = env.pose();
     const auto num = [](double v) { return wf::FormatDouble(v); };
     text += task + "," + std::to_string(env.steps()) + "," +
-            num(env.steps() * env.config().world.control_period) + "," + num(p.x) + "," +
-            num(p.y) + "," + num(p.yaw) + "," + num(o.front) + "," + num(o.front_right) + "," +
-            num(o.right) + "," + num(o.phi) + "," + std::to_string(o.fit_points) + "," +
+            num(env.steps() * env.config().world.control_period) + "," + num(p.x) + "," + num(p.y) +
+            "," + num(p.yaw) + "," + num(o.front) + "," + num(o.front_right) + "," + num(o.right) +
+            "," + num(o.phi) + "," + std::to_string(o.fit_points) + "," +
             std::to_string(o.state()) + "," + num(c.v) + "," + num(c.w) + "," +
             num(step != nullptr ? step->reward : 0.0);
     for (float r : env.scan()) text += "," + num(r);

@@ -582,8 +582,7 @@ void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& cu
           {"threshold", kThresholdColor, false}});
   Save(*c, path);
 }
-void AnimationRecorder::operator()(const Env& env, const Command& command,
-                                   const StepResult* step) {
+void AnimationRecorder::operator()(const Env& env, const Command& command, const StepResult* step) {
   if (step == nullptr) return;  // the reset; frames start with the first step
   if (steps_++ % every_ != 0) return;
   AnimationFrame f;

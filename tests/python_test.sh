@@ -3,7 +3,7 @@
 # controller; clean, with range noise, and with dropout read as +inf and as 0), then runs the
 # Python tests against them. Usage: python_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
-bin=$1 src=$2
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
 python=/usr/bin/python3
 [ -x "$python" ] || python=python3
 "$python" -c "import numpy, pytest" 2>/dev/null || { echo "SKIP: python3-numpy or python3-pytest missing"; exit 77; }
@@ -25,6 +25,16 @@ for noise in "" "--set lidar.noise_stddev=0.02" \
     done
   done
 done
-cd "$src/python"
 echo "reference scans: $(cat "$tmp"/logs/*.csv | grep -vc "^task,")"
-WALLFOLLOW_LOGS="$tmp/logs" "$python" -m pytest -q -p no:cacheprovider tests
+# The package beside the built bindings when there are any, else the pure-Python sources.
+pkg=$src/python
+compgen -G "$bin/python/wallfollow/_core*.so" >/dev/null && pkg=$bin/python
+# Gymnasium from PyPI in a throw-away virtual environment, for check_env; without it that test
+# is skipped.
+if "$python" -m venv --system-site-packages "$tmp/venv" >/dev/null 2>&1 &&
+   "$tmp/venv/bin/pip" install -q gymnasium >/dev/null 2>&1; then
+  python=$tmp/venv/bin/python
+fi
+cd "$pkg"
+PYTHONPATH=$pkg WALLFOLLOW_LOGS="$tmp/logs" WALLFOLLOW_BIN="$bin" \
+  "$python" -m pytest -q -p no:cacheprovider -rs "$src/python/tests"

@@ -1,8 +1,13 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 namespace wallfollow {
 
@@ -15,5 +20,34 @@ void OnThreads(int threads, const std::function<void(int)>& fn);
 // (dynamic scheduling). Stops handing out indices once *stop is set (stop may be nullptr).
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn,
                  const std::atomic<bool>* stop = nullptr);
+
+// A fixed set of worker threads for many small parallel loops (a vectorised environment's steps):
+// Run() splits [0, n) into one contiguous chunk per thread, the calling thread taking the first,
+// without creating threads each time. Workers spin briefly before sleeping, so back-to-back
+// calls do not pay a wake-up each. Not reentrant; one Run at a time.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  // Runs fn(k) for every k in [0, n) and returns when all are done.
+  void Run(size_t n, const std::function<void(size_t)>& fn);
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+ private:
+  void Work(int index);
+  void Chunk(int index) const;
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  const std::function<void(size_t)>* fn_ = nullptr;
+  size_t n_ = 0;
+  std::atomic<int> busy_{0};
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<bool> quit_{false};
+};
 
 }  // namespace wallfollow

@@ -18,6 +18,11 @@ from .encoder import (
     unvisited_states,
 )
 
+try:  # the C++ simulator, when the bindings are built (they are optional for the encoder)
+    from ._core import Env, InputError, Map, VecEnv, evaluate, load_map, train
+except ImportError:  # pragma: no cover
+    pass
+
 __all__ = [
     "ACTIONS_ANGULAR",
     "ACTIONS_LINEAR",

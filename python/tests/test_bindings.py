@@ -1,0 +1,89 @@
+"""The C++ simulator from Python: Gymnasium-style Env, the vectorised VecEnv, train and evaluate
+returning the CLIs' numbers. Skipped when the bindings are not built."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+wallfollow = pytest.importorskip("wallfollow")
+if not hasattr(wallfollow, "VecEnv"):
+    pytest.skip("wallfollow._core is not built", allow_module_level=True)
+
+SRC = os.path.join(os.path.dirname(__file__), "..", "..")
+MAZE = os.path.join(SRC, "maps", "largemaze.yaml")
+UTURN = os.path.join(SRC, "maps", "u_turn.yaml")
+BIN = os.environ.get("WALLFOLLOW_BIN", "")
+
+
+def test_env_follows_the_gymnasium_api_and_is_deterministic():
+    m = wallfollow.load_map(MAZE)
+    assert m.name == "largemaze" and m.tasks == ["maze_loop"]
+    runs = []
+    for _ in range(2):
+        env = wallfollow.Env(m, seed=3)
+        obs, info = env.reset()
+        assert obs.shape == (360,) and obs.dtype == np.float32 and 0 <= info["state"] < 81
+        seq = [obs]
+        for k in range(50):
+            obs, reward, terminated, truncated, info = env.step(k % 9)
+            seq.append(obs)
+            if terminated or truncated:
+                obs, info = env.reset()
+        runs.append(np.array(seq))
+    assert np.array_equal(runs[0], runs[1])
+    state_env = wallfollow.Env(m, observation="state")
+    s, _ = state_env.reset(seed=1)
+    assert isinstance(s, int)
+    with pytest.raises(ValueError):
+        state_env.step(9)
+
+
+def test_vecenv_is_the_same_for_any_thread_count_and_auto_resets():
+    m = wallfollow.load_map(MAZE)
+    out = []
+    for threads in (1, 2):
+        vec = wallfollow.VecEnv(16, m, seed=7, threads=threads, settings={"train.max_steps": 30})
+        obs, info = vec.reset(seed=7)
+        assert obs.shape == (16, 360) and info["state"].shape == (16,)
+        rng = np.random.default_rng(0)
+        frames, ends = [], 0
+        for _ in range(80):
+            obs, rew, term, trunc, info = vec.step(rng.integers(0, 9, size=16))
+            frames.append(obs.copy())
+            ends += int(term.sum() + trunc.sum())
+        out.append((np.array(frames), ends))
+    assert np.array_equal(out[0][0], out[1][0])
+    assert out[0][1] >= 16  # every env ended at least once (30-step limit): auto-reset works
+    with pytest.raises(ValueError):
+        vec.step(np.zeros(3, dtype=np.int32))
+
+
+@pytest.mark.skipif(not BIN, reason="WALLFOLLOW_BIN not set")
+def test_train_and_evaluate_return_the_clis_numbers(tmp_path):
+    r = wallfollow.train([MAZE], preset="report", seed=5)
+    subprocess.run([os.path.join(BIN, "wallfollow-train"), "--preset", "report", "--seed", "5",
+                    "--map", MAZE, "--out", str(tmp_path), "--no-figures", "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL)
+    assert np.array_equal(r["qtable"], np.load(tmp_path / "qtable.npy"))
+    assert r["episodes"] == len(open(tmp_path / "episodes.csv").readlines()) - 1
+    py = wallfollow.evaluate(r["qtable"], UTURN)
+    subprocess.run([os.path.join(BIN, "wallfollow-eval"), "--qtable", str(tmp_path / "qtable.npy"),
+                    "--map", UTURN, "--config", str(tmp_path / "config.yaml"), "--json",
+                    str(tmp_path / "e.json")], check=True, stdout=subprocess.DEVNULL)
+    cli = json.load(open(tmp_path / "e.json"))["tasks"]
+    assert [t["steps"] for t in py] == [t["steps"] for t in cli]
+    assert [t["success"] for t in py] == [t["success"] for t in cli]
+
+
+def test_gymnasium_check_env():
+    gymnasium = pytest.importorskip("gymnasium")
+    from gymnasium.utils.env_checker import check_env
+
+    import wallfollow.gym
+
+    wallfollow.gym.register()
+    env = gymnasium.make("WallFollow-v0", map_path=MAZE).unwrapped
+    check_env(env, skip_render_check=True)
