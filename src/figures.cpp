@@ -400,14 +400,14 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
 }
 
 void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid) {
-  constexpr int kPlot = 640;
+  constexpr int kPlot = kHeatmapPlot;
   auto c = render::MakeCanvas(kPlot + 280, kPlot + 110);
   c->Clear(kWhite);
   const Vec2 hi{grid.origin().x + grid.cols() * grid.cell(),
                 grid.origin().y + grid.rows() * grid.cell()};
   const double margin = 0.03 * std::max(hi.x - grid.origin().x, hi.y - grid.origin().y);
   const MapPlot plot({grid.origin().x - margin, grid.origin().y - margin},
-                     {hi.x + margin, hi.y + margin}, 70, 60, kPlot, kPlot);
+                     {hi.x + margin, hi.y + margin}, kHeatmapLeft, kHeatmapTop, kPlot, kPlot);
   const WorldView& v = plot.view;
   std::uint32_t most = 1;
   for (int j = 0; j < grid.rows(); ++j)

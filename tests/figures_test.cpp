@@ -259,6 +259,31 @@ TEST_F(Figures, MapPreviewShowsStartsAndTasks) {
   EXPECT_GT(blue, 100);      // the goal circle and its label
 }
 
+TEST_F(Figures, HeatmapVisitsAtTheMapEdgeStayVisibleBesideTheColourBar) {
+  const Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  FigureRecorder rec(map);
+  // Visits along the right wall, next to where the colour bar is drawn.
+  for (int k = 0; k < 4000; ++k) rec.OnStep({3.8, -3.8 + 7.6 * (k % 400) / 400.0, 0.0}, 40);
+  WriteHeatmapFigure(dir_ / "edge.png", map, rec.grid());
+  const RgbImage img = ReadPng(dir_ / "edge.png");
+  int bright_edge = 0, outside = 0;
+  for (int y = kHeatmapTop; y < kHeatmapTop + kHeatmapPlot; ++y) {
+    for (int x = kHeatmapLeft + kHeatmapPlot * 85 / 100; x < kHeatmapLeft + kHeatmapPlot; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      bright_edge += p[0] > 200 && p[1] > 120 ? 1 : 0;
+    }
+  }
+  // Nothing of the plot leaks above the plot (the title band).
+  for (int y = 0; y < kHeatmapTop - 20; ++y) {
+    for (int x = kHeatmapLeft; x < kHeatmapLeft + kHeatmapPlot; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      outside += p[0] > 200 && p[1] > 120 && p[2] < 120 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(bright_edge, 500);
+  EXPECT_EQ(outside, 0);
+}
+
 TEST_F(Figures, UnwritablePathIsAnError) {
   std::vector<EpisodeRecord> episodes(3);
   EXPECT_ANY_THROW(WriteRewardFigure(dir_ / "no/such/dir/r.png", episodes, 50000, -1));

@@ -80,6 +80,8 @@ struct PlotRect {
 constexpr int kLineFigureWidth = 1000, kLineFigureHeight = 600;  // pixels
 constexpr PlotRect kLinePlot{110, 60, 860, 470};
 constexpr double kLinePlotPad = 0.05;
+// The heatmap's plot area: a square of kHeatmapPlot pixels at (left, top).
+constexpr int kHeatmapLeft = 70, kHeatmapTop = 60, kHeatmapPlot = 640;
 // The trajectory figure's plot area: a square of kTrajectoryPlot pixels at (left, top).
 constexpr int kTrajectoryLeft = 70, kTrajectoryTop = 60, kTrajectoryPlot = 600;
 
