@@ -1,4 +1,5 @@
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -53,34 +54,48 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
   SweepResult progress;
   progress.planned = specs.size();
   std::mutex mutex;
+  // An error in a worker (a full disk, say) stops the others and is rethrown here.
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  const auto stopped = [&] {
+    return failed.load() || (setup.stop != nullptr && setup.stop->load());
+  };
   ParallelFor(
       specs.size(), setup.threads,
       [&](size_t slot) {
-        const RunSpec& spec = specs[slot];
-        const auto r0 = Clock::now();
-        TrainOptions options;
-        options.initial = setup.initial;
-        options.stop = setup.stop;
-        const TrainResult result =
-            TrainOn(*setup.worlds, spec.config.env, spec.config.train, setup.batch, 1, options);
-        if (result.interrupted) return;  // unfinished runs leave nothing behind
-        const double wall = SecondsSince(r0);
-        const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
-                                                : std::vector<TaskResult>{};
-        const std::string dir =
-            (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
-        WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
-        // Read back what was written, so a sweep and a --merge of its shards summarise
-        // identical data.
-        slots[slot] = ReadRunRecord(dir);
-        std::lock_guard<std::mutex> lock(mutex);
-        progress.records.push_back(*slots[slot]);
-        progress.converged += result.converged ? 1 : 0;
-        progress.total_steps += result.total_steps;
-        progress.wall_time_s = SecondsSince(t0);
-        if (setup.on_run) setup.on_run(progress);
+        if (stopped()) return;
+        try {
+          const RunSpec& spec = specs[slot];
+          const auto r0 = Clock::now();
+          TrainOptions options;
+          options.initial = setup.initial;
+          options.stop = setup.stop;
+          const TrainResult result =
+              TrainOn(*setup.worlds, spec.config.env, spec.config.train, setup.batch, 1, options);
+          if (result.interrupted) return;  // unfinished runs leave nothing behind
+          const double wall = SecondsSince(r0);
+          const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
+                                                  : std::vector<TaskResult>{};
+          const std::string dir =
+              (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
+          WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
+          // Read back what was written, so a sweep and a --merge of its shards summarise
+          // identical data.
+          slots[slot] = ReadRunRecord(dir);
+          std::lock_guard<std::mutex> lock(mutex);
+          progress.records.push_back(*slots[slot]);
+          progress.converged += result.converged ? 1 : 0;
+          progress.total_steps += result.total_steps;
+          progress.wall_time_s = SecondsSince(t0);
+          if (setup.on_run) setup.on_run(progress);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          failed = true;
+        }
       },
-      setup.stop);
+      &failed);
+  if (error) std::rethrow_exception(error);
   SweepResult out = progress;
   out.records.clear();
   for (auto& s : slots) {

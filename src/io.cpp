@@ -11,6 +11,9 @@
 #include <wallfollow/io.hpp>
 
 namespace wallfollow {
+namespace {
+constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;  // 1 GiB
+}  // namespace
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
@@ -38,6 +41,15 @@ std::string ReadFile(const std::string& path) {
   const auto absolute = std::filesystem::absolute(path, ec).lexically_normal().string();
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, "a file, but " + absolute + " is a folder");
+  }
+  // Devices, pipes and huge files are refused before reading (/dev/zero would never end).
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path, "a regular file, but " + absolute + " is not one");
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxInputBytes) {
+    throw InputError(path, "a file of at most " + std::to_string(kMaxInputBytes >> 20) +
+                               " MiB, but it has " + std::to_string(size >> 20) + " MiB");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

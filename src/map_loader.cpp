@@ -17,6 +17,8 @@ namespace {
 
 constexpr double kDefaultWallThickness = 0.077;     // meters, the course world's walls
 constexpr double kDefaultTimeLimit = 60.0;          // simulated seconds
+constexpr double kMaxCoordinate = 1e4;              // meters
+constexpr double kMaxTimeLimit = 1e6;               // simulated seconds, within the step counter
 constexpr size_t kMaxImageCells = size_t{1} << 28;  // cells; a 16384 x 16384 map
 
 // Reads YAML values, turning every problem into an InputError at the node's line.
@@ -46,13 +48,26 @@ class Reader {
     return v;
   }
 
+  // Coordinates, lengths and radii: within +-kMaxCoordinate meters, where Box2D's float32 still
+  // resolves a millimetre.
   std::vector<double> Tuple(const YAML::Node& node, const std::string& field, size_t n,
                             const std::string& shape) const {
     if (!node.IsSequence() || node.size() != n) Fail(node, field, shape);
     std::vector<double> out;
-    for (size_t i = 0; i < n; ++i)
-      out.push_back(Number(node[i], field + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < n; ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      out.push_back(Number(node[i], f));
+      if (std::abs(out.back()) > kMaxCoordinate) {
+        Fail(node[i], f, "a value within +-" + FormatDouble(kMaxCoordinate) + " (meters, radians)");
+      }
+    }
     return out;
+  }
+
+  double Length(const YAML::Node& node, const std::string& field) const {
+    const double v = Positive(node, field);
+    if (v > kMaxCoordinate) Fail(node, field, "at most " + FormatDouble(kMaxCoordinate) + " m");
+    return v;
   }
 
   Pose PoseOf(const YAML::Node& node, const std::string& field) const {
@@ -152,6 +167,10 @@ void ParsePoses(const YAML::Node& root, const Reader& r, Map& map) {
       task.goal = r.CircleOf(t["goal"], field + ".goal");
       task.time_limit =
           t["time_limit"] ? r.Positive(t["time_limit"], field + ".time_limit") : kDefaultTimeLimit;
+      if (task.time_limit > kMaxTimeLimit) {
+        r.Fail(t["time_limit"], field + ".time_limit",
+               "at most " + FormatDouble(kMaxTimeLimit) + " s (the step counter's range)");
+      }
       map.tasks.push_back(task);
     }
   }
@@ -163,7 +182,7 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
   map.source = r.source();
   map.name = root["name"] ? r.String(root["name"], "name") : default_name;
   const double thickness = root["wall_thickness"]
-                               ? r.Positive(root["wall_thickness"], "wall_thickness")
+                               ? r.Length(root["wall_thickness"], "wall_thickness")
                                : kDefaultWallThickness;
 
   const YAML::Node walls = root["walls"];
@@ -172,7 +191,7 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
     const YAML::Node w = walls[i];
     const std::string field = "walls[" + std::to_string(i) + "]";
     r.CheckKeys(w, field, {"points", "center", "length", "angle", "thickness"});
-    const double t = w["thickness"] ? r.Positive(w["thickness"], field + ".thickness") : thickness;
+    const double t = w["thickness"] ? r.Length(w["thickness"], field + ".thickness") : thickness;
     std::vector<Vec2> pts;
     if (w["points"]) {
       const YAML::Node p = w["points"];
@@ -184,7 +203,7 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
       }
     } else if (w["center"]) {
       const auto c = r.Tuple(w["center"], field + ".center", 2, "[x, y]");
-      const double len = r.Positive(w["length"], field + ".length");
+      const double len = r.Length(w["length"], field + ".length");
       const double ang = w["angle"] ? r.Number(w["angle"], field + ".angle") : 0.0;
       const double hx = 0.5 * len * std::cos(ang), hy = 0.5 * len * std::sin(ang);
       pts = {{c[0] - hx, c[1] - hy}, {c[0] + hx, c[1] + hy}};
@@ -218,6 +237,7 @@ RosMapInfo ParseRosInfo(const YAML::Node& root, const Reader& r) {
   RosMapInfo info;
   info.image = r.String(root["image"], "image");
   info.resolution = r.Positive(root["resolution"], "resolution");
+  if (info.resolution > 100) r.Fail(root["resolution"], "resolution", "at most 100 m per cell");
   info.origin = r.PoseOf(root["origin"], "origin");
   if (root["negate"]) info.negate = r.Bool(root["negate"], "negate");
   if (root["occupied_thresh"])
@@ -447,6 +467,13 @@ namespace {
 
 Map RosMapFromNode(const YAML::Node& root, const Reader& r, const RosMapInfo& info, int width,
                    int height, const std::vector<std::uint8_t>& gray, const std::string& path) {
+  const double extent = std::max(std::abs(info.origin.x), std::abs(info.origin.y)) +
+                        std::max(width, height) * info.resolution;
+  if (extent > kMaxCoordinate) {
+    r.Fail(root["resolution"], "resolution",
+           "a map within +-" + FormatDouble(kMaxCoordinate) + " m of the origin, but it reaches " +
+               FormatDouble(extent) + " m");
+  }
   Map map =
       MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
   map.source = path;

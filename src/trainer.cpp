@@ -116,6 +116,8 @@ const char* OutcomeName(Outcome o) {
       return "max_steps";
     case Outcome::kTruncated:
       return "truncated";
+    case Outcome::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -156,7 +158,8 @@ std::vector<int> ApplyFallback(QTable& q, const std::array<std::int64_t, kNumSta
 }
 
 EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
-                         TrainHooks* hooks, std::vector<Transition>* record) {
+                         TrainHooks* hooks, std::vector<Transition>* record,
+                         const std::atomic<bool>* stop) {
   const LearningRule rule = c.learner.rule;
   const bool sarsa = rule == LearningRule::kSarsa;
   EpisodeRecord rec;
@@ -214,6 +217,11 @@ EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int epi
       rec.outcome = Outcome::kMaxSteps;
       break;
     }
+    // A stop request ends even a very long episode promptly; the caller drops it.
+    if ((rec.steps & 1023) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      rec.outcome = Outcome::kInterrupted;
+      break;
+    }
   }
   return rec;
 }
@@ -229,7 +237,13 @@ TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
       break;
     }
     Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(k)));
-    result.episodes.push_back(RunEpisode(envs, learner, c, k, rng, o.hooks));
+    EpisodeRecord rec = RunEpisode(envs, learner, c, k, rng, o.hooks, nullptr, o.stop);
+    if (rec.outcome == Outcome::kInterrupted) {
+      result.interrupted = true;
+      result.stop_reason = "interrupted";
+      break;
+    }
+    result.episodes.push_back(rec);
     result.total_steps += result.episodes.back().steps;
     if (stopping.AfterEpisode(result, learner)) break;
   }
@@ -269,9 +283,14 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
         logs[j].clear();
         Rng rng(
             DeriveSeed(c.seed, static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(j)));
-        records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j]);
+        records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j], o.stop);
       }
     });
+    if (StopRequested(o)) {  // the batch was cut short: none of it is applied
+      result.interrupted = true;
+      result.stop_reason = "interrupted";
+      break;
+    }
     for (int j = 0; j < count && !done; ++j) {
       if (o.hooks != nullptr) o.hooks->OnEpisodeBegin(first + j, records[j].world);
       for (const Transition& tr : logs[j]) {

@@ -20,8 +20,9 @@ expect_exit() {
 }
 # The error must be exactly one line naming the program.
 one_line_error() {
+  [ -n "$1" ] || fail "one_line_error needs the text the error must contain"
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "expected one error line, got: $(cat "$tmp/err")"
-  grep -q "$1" "$tmp/err" || fail "error does not mention '$1': $(cat "$tmp/err")"
+  grep -q -- "$1" "$tmp/err" || fail "error does not mention '$1': $(cat "$tmp/err")"
 }
 
 # Strips wall-clock fields, which legitimately differ between runs of the same sweep.
@@ -109,8 +110,10 @@ case $case_name in
   start_in_wall)
     printf 'walls:\n  - points: [[0, 0], [4, 0]]\nstarts:\n  - [1, 0, 0]\n' >"$tmp/m.yaml"
     expect_exit 2 "$train" --map "$tmp/m.yaml" --out "$tmp/x"; one_line_error "m.yaml:4: starts\[0\]"
-    expect_exit 2 "$eval" --qtable "$tmp/q.csv" --map "$src/maps/straight.yaml" --start 1,0,0 --goal 5,0,1
-    one_line_error "" ;;
+    # A real table, so that the start is what fails.
+    "$train" --max-episodes 2 --out "$tmp/t" --quiet --no-figures >/dev/null || fail "train"
+    expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$src/maps/straight.yaml" --start 1,0,0 --goal 5,0,1
+    one_line_error "--start: a pose in free space, but it is inside a wall" ;;
   bad_qtable)
     printf 'state,a,b\nx,1,2\n' >"$tmp/q.csv"
     expect_exit 2 "$eval" --qtable "$tmp/q.csv" --map "$src/maps/straight.yaml"; one_line_error "q.csv:1"

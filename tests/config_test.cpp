@@ -90,5 +90,18 @@ TEST(Config, ValidateCatchesInconsistentRanges) {
   EXPECT_THROW(ValidateConfig(c), InputError);
 }
 
+TEST(Config, ValidateRefusesWhatTheSimulatorCannotRepresent) {
+  for (const char* bad :
+       {"world.robot_density=1e300", "actions.angular=1e300,0,-1e300", "env.collision_distance=2",
+        "perception.right_to=-110", "perception.front_to=200", "lidar.range_max=1e9"}) {
+    Config c;
+    ApplySetting(c, bad);
+    EXPECT_THROW(ValidateConfig(c), InputError) << bad;
+  }
+  Config ok;
+  ApplyPreset(ok, "default");
+  EXPECT_NO_THROW(ValidateConfig(ok));
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <wallfollow/error.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/image.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -286,7 +287,14 @@ TEST_F(Figures, HeatmapVisitsAtTheMapEdgeStayVisibleBesideTheColourBar) {
 
 TEST_F(Figures, UnwritablePathIsAnError) {
   std::vector<EpisodeRecord> episodes(3);
-  EXPECT_ANY_THROW(WriteRewardFigure(dir_ / "no/such/dir/r.png", episodes, 50000, -1));
+  // Rendering works here (the other tests draw), so the failure must be the path's.
+  WriteRewardFigure(dir_ / "ok.png", episodes, 50000, -1);
+  try {
+    WriteRewardFigure(dir_ / "no/such/dir/r.png", episodes, 50000, -1);
+    FAIL() << "wrote into a missing folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no/such/dir/r.png"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -242,5 +242,28 @@ TEST(RosMap, RejectsMissingResolution) {
   EXPECT_THROW(LoadMap(dir / "m.yaml"), InputError);
 }
 
+TEST(MapLoader, RefusesWhatTheSimulatorCannotRepresent) {
+  const auto error = [](const std::string& yaml) {
+    try {
+      ParseMap(yaml, "m.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("walls:\n  - points: [[-1e300, 0], [1e300, 0]]\n").find("within +-10000"),
+            std::string::npos);
+  EXPECT_NE(error("walls:\n  - {center: [0, 0], length: 1e9}\n").find("length"), std::string::npos);
+  EXPECT_NE(error("walls:\n  - points: [[0, 0], [4, 0]]\ntasks:\n  - {start: [1, 1, 0], goal: "
+                  "[3, 1, 0.3], time_limit: 1e12}\n")
+                .find("time_limit: expected at most 1e+06 s"),
+            std::string::npos);
+}
+
+TEST(MapLoader, RefusesDevicesAndFolders) {
+  EXPECT_THROW(LoadMap("/dev/zero"), InputError);
+  EXPECT_THROW(LoadMap(testing::SourcePath("maps")), InputError);
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -121,7 +121,12 @@ TEST(Trainer, MaxStepsTruncatesAnEpisode) {
   c.max_episodes = 5;
   c.epsilon0 = 0;  // greedy on a zero table: action 0, a slow right turn
   const TrainResult r = Train(env, c);
-  for (const auto& e : r.episodes) EXPECT_LE(e.steps, 3);
+  ASSERT_EQ(r.episodes.size(), 5u);
+  // The slow turn neither collides nor follows a wall within three steps: the cap ends each one.
+  for (const auto& e : r.episodes) {
+    EXPECT_EQ(e.steps, 3);
+    EXPECT_EQ(e.outcome, Outcome::kMaxSteps);
+  }
 }
 
 TEST(Trainer, StopFlagInterrupts) {

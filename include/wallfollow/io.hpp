@@ -8,7 +8,8 @@ namespace wallfollow {
 // readers never see a partial file. Throws InputError if the directory is not writable.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
-// Reads a whole file. Throws InputError if it cannot be opened.
+// Reads a whole regular file of at most 1 GiB. Throws InputError naming the resolved path and the
+// reason otherwise (missing, a folder, a device or pipe, too large, unreadable).
 std::string ReadFile(const std::string& path);
 
 // Creates `path` and its parents if missing. Throws InputError naming it otherwise.

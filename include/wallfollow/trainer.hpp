@@ -48,7 +48,7 @@ struct TrainConfig {
 };
 
 // How an episode ended.
-enum class Outcome { kCollision, kThreshold, kMaxSteps, kTruncated };
+enum class Outcome { kCollision, kThreshold, kMaxSteps, kTruncated, kInterrupted };
 const char* OutcomeName(Outcome o);
 
 struct EpisodeRecord {
@@ -155,9 +155,11 @@ bool HasConverged(const std::vector<EpisodeRecord>& episodes, int window, double
 
 // Runs one episode: draws its world from `envs` with `rng`, then runs Algorithm 1's inner loop
 // with the configured rule, learning online into `learner`. The episode's randomness comes only
-// from `rng`. If `record` is given, every transition is appended to it.
+// from `rng`. If `record` is given, every transition is appended to it. If *stop becomes true the
+// episode ends within 1024 steps with outcome kInterrupted (the trainers then drop it).
 EpisodeRecord RunEpisode(EnvSet& envs, Learner& learner, const TrainConfig& c, int episode,
-                         Rng& rng, TrainHooks* hooks, std::vector<Transition>* record = nullptr);
+                         Rng& rng, TrainHooks* hooks, std::vector<Transition>* record = nullptr,
+                         const std::atomic<bool>* stop = nullptr);
 
 // Trains until the stopping rule, max_episodes or max_total_steps (or *stop). Episode k draws
 // from Rng(DeriveSeed(seed, k)), so the result depends on the seed alone.
