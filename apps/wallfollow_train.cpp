@@ -45,6 +45,8 @@ Options:
   --out DIR             output folder [results/train]
   --set KEY=VALUE       override one configuration field (repeatable), e.g. --set train.alpha=0.3
   --runs N              a sweep of N independent learners per grid combination
+  --resume DIR          continue the sweep in DIR (as --out DIR): finished runs are kept, the
+                        others trained; its files end up as an uninterrupted sweep's
   --threads T           threads for a sweep's runs or a learner's batch [all cores]
   --batch-episodes K    run K episodes at a time on copies of the table, applied in order [1]
   --grid KEY=V1,V2,...  sweep a field over values (repeatable; combinations x runs)
@@ -71,7 +73,7 @@ struct Options {
   std::vector<std::string> map_paths, grid, positional, eval_noisy;
   std::string out_dir = "results/train", init_path, eval_maps, eval_suite;
   bool quiet = false, progress = false, eval = false, merge = false, figures = true;
-  bool list_keys = false;
+  bool list_keys = false, resume = false;
   long long runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
@@ -179,6 +181,11 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"set", true, [&](V v) { o.config.sets.push_back(v); }},
       {"init-qtable", true, [&](V v) { o.init_path = v; }},
       {"out", true, [&](V v) { o.out_dir = v; }},
+      {"resume", true,
+       [&](V v) {
+         o.out_dir = v;
+         o.resume = true;
+       }},
       {"runs", true, [&](V v) { o.runs = wf::cli::ParseInteger("--runs", v, 1, 1000000); }},
       {"threads", true,
        [&](V v) { o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024)); }},
@@ -212,6 +219,7 @@ int Merge(const Options& o) {
   wf::Config first;
   const auto first_dir = std::filesystem::path(o.positional.front());
   wf::CreateFolder(o.out_dir);
+  const wf::FolderLock lock(o.out_dir);
   wf::WriteSweepSummaries(o.out_dir, records, 0.0, 0);
   if (o.figures) {
     for (const auto& dir : o.positional) {
@@ -290,6 +298,11 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (show) std::fputc('\n', stderr);
   const auto results = o.eval ? eval.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
+  // Files of an earlier run that this one does not write again would mix two runs: remove them.
+  std::vector<const char*> stale;
+  if (!o.eval) stale.push_back("eval.json");
+  if (!o.figures) stale.insert(stale.end(), {"reward.png", "qtable_evolution.png", "heatmap.png"});
+  for (const char* f : stale) std::filesystem::remove(std::filesystem::path(o.out_dir) / f);
   wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr);
   if (o.figures && !result.episodes.empty()) {
     WriteRunFigures(o.out_dir, config, map, result, recorder);
@@ -317,6 +330,7 @@ int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& 
   setup.batch = static_cast<int>(o.batch);
   setup.threads = o.threads;
   setup.out_dir = o.out_dir;
+  setup.resume = o.resume;
   setup.stop = &g_stop;
   if (show) setup.on_run = SweepProgress;
   const wf::SweepResult r = wf::RunSweep(specs, setup);
@@ -348,8 +362,11 @@ int Run(int argc, char** argv) {
   if (!o.positional.empty()) {
     throw wf::InputError(o.positional[0], "unexpected argument (see --help)");
   }
-  if (o.runs == 0 && (!o.grid.empty() || o.shard_count > 1)) {
-    throw wf::InputError(o.grid.empty() ? "--shard" : "--grid", "goes with --runs N");
+  if (o.runs == 0 && (!o.grid.empty() || o.shard_count > 1 || o.resume)) {
+    throw wf::InputError(o.resume         ? "--resume"
+                         : o.grid.empty() ? "--shard"
+                                          : "--grid",
+                         "goes with --runs N");
   }
   const wf::Config config = wf::ResolveConfig(o.config);
   if (o.map_paths.empty()) o.map_paths.emplace_back("maps/largemaze.yaml");
@@ -364,6 +381,7 @@ int Run(int argc, char** argv) {
     probe.Reset(rng);
   }
   wf::CreateFolder(o.out_dir);
+  const wf::FolderLock lock(o.out_dir);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));

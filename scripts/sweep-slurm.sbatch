@@ -37,5 +37,6 @@ out=${WALLFOLLOW_OUT:-results/shards}
 mkdir -p "$out" 2>/dev/null && [ -w "$out" ] || fail "cannot write the output folder $out"
 echo "wallfollow-sweep: shard $index/$shards of $runs runs into $out/$index"
 # shellcheck disable=SC2086
+# --resume: a resubmitted task keeps the runs its killed predecessor finished.
 "$train" --runs "$runs" --shard "$index/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" \
-  --out "$out/$index" --quiet ${WALLFOLLOW_SWEEP_ARGS:-}
+  --resume "$out/$index" --quiet ${WALLFOLLOW_SWEEP_ARGS:-}

@@ -1,8 +1,13 @@
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <exception>
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <wallfollow/error.hpp>
 #include <wallfollow/experiment.hpp>
 #include <wallfollow/parallel.hpp>
 
@@ -48,8 +53,58 @@ std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTa
   return out;
 }
 
+FolderLock::FolderLock(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / ".wallfollow.lock").string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(dir, "a writable output folder (cannot create its lock file)");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(dir,
+                     "an output folder no other program is writing, but another "
+                     "wallfollow-train holds its lock (.wallfollow.lock)");
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+namespace {
+
+// A finished run already in the folder, if it is the run `spec` would train.
+std::optional<RunRecord> FinishedRun(const std::string& dir, const RunSpec& spec) {
+  if (!std::filesystem::exists(std::filesystem::path(dir) / "run.json")) return std::nullopt;
+  RunRecord r = ReadRunRecord(dir);
+  Config expected = spec.config;
+  expected.train.seed = 0;
+  const std::string found = ComparableConfig(dir, r);
+  if (r.run != spec.run || r.seed != spec.config.train.seed || found != ConfigToYaml(expected)) {
+    throw InputError(dir,
+                     "a finished run of this sweep to resume, but it was trained with other "
+                     "settings: " +
+                         FirstDifference(found, ConfigToYaml(expected)));
+  }
+  return r;
+}
+
+void RefuseOldSweep(const std::string& out_dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(out_dir, ec)) {
+    if (e.is_directory() && e.path().filename().string().rfind("run-", 0) == 0) {
+      throw InputError(out_dir, "an empty or new folder for a sweep, but it holds " +
+                                    e.path().filename().string() +
+                                    " of an earlier one; continue it with --resume " + out_dir +
+                                    " or choose another --out");
+    }
+  }
+}
+
+}  // namespace
+
 SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup) {
   const auto t0 = Clock::now();
+  if (!setup.resume) RefuseOldSweep(setup.out_dir);
   std::vector<std::optional<RunRecord>> slots(specs.size());
   SweepResult progress;
   progress.planned = specs.size();
@@ -66,6 +121,18 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
         if (stopped()) return;
         try {
           const RunSpec& spec = specs[slot];
+          const std::string dir =
+              (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
+          if (setup.resume) {
+            if (auto done = FinishedRun(dir, spec)) {
+              std::lock_guard<std::mutex> lock(mutex);
+              slots[slot] = done;
+              progress.records.push_back(*done);
+              progress.converged += done->converged ? 1 : 0;
+              progress.total_steps += done->total_steps;
+              return;
+            }
+          }
           const auto r0 = Clock::now();
           TrainOptions options;
           options.initial = setup.initial;
@@ -76,8 +143,7 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           const double wall = SecondsSince(r0);
           const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
                                                   : std::vector<TaskResult>{};
-          const std::string dir =
-              (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
+
           WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
           // Read back what was written, so a sweep and a --merge of its shards summarise
           // identical data.

@@ -11,6 +11,8 @@
 namespace wallfollow {
 namespace {
 
+constexpr int kMaxRuns = 10000000;
+
 std::string EpisodesCsv(const TrainResult& r) {
   std::string out =
       "episode,epsilon,return,steps,outcome,max_streak,start_x,start_y,start_yaw,world\n";
@@ -125,6 +127,7 @@ std::string RunFolderName(int run) {
 std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("--merge", "at least one shard folder");
   std::vector<RunRecord> records;
+  std::vector<std::string> folders;
   for (const auto& dir : dirs) {
     if (!std::filesystem::is_directory(dir)) throw InputError(dir, "a shard folder");
     std::vector<std::string> runs;
@@ -135,7 +138,21 @@ std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
       }
     }
     std::sort(runs.begin(), runs.end());
-    for (const auto& r : runs) records.push_back(ReadRunRecord(r));
+    for (const auto& r : runs) {
+      records.push_back(ReadRunRecord(r));
+      folders.push_back(r);
+    }
+  }
+  // Every run must come from the same sweep: the same configuration but for its seed and its
+  // grid values.
+  const std::string first = records.empty() ? "" : ComparableConfig(folders[0], records[0]);
+  for (size_t k = 1; k < records.size(); ++k) {
+    const std::string other = ComparableConfig(folders[k], records[0]);
+    if (first != other) {
+      throw InputError(folders[k],
+                       "a run of the same sweep as " + folders[0] +
+                           ", but its config.yaml differs: " + FirstDifference(other, first));
+    }
   }
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
@@ -364,7 +381,45 @@ RunRecord ReadRunRecord(const std::string& dir) {
     throw InputError(episodes,
                      "as many episodes as run.json says (" + std::to_string(r.episodes) + ")");
   }
+  // Indices a sweep can have, and the folder its run index names.
+  if (r.run < 0 || r.run >= kMaxRuns || r.combo < 0 || r.combo >= kMaxRuns || r.episodes < 0 ||
+      r.total_steps < 0) {
+    throw InputError(path, "run and combo in [0, " + std::to_string(kMaxRuns) +
+                               ") and non-negative counts, found run " + std::to_string(r.run) +
+                               ", combo " + std::to_string(r.combo));
+  }
+  if (in.filename() != RunFolderName(r.run)) {
+    throw InputError(path, "the record of " + in.filename().string() + ", but it says run " +
+                               std::to_string(r.run));
+  }
   return r;
+}
+
+std::string ComparableConfig(const std::string& run_dir, const RunRecord& as) {
+  Config c;
+  LoadConfigFile(c, (std::filesystem::path(run_dir) / "config.yaml").string());
+  c.train.seed = 0;
+  for (const auto& [key, value] : as.settings) SetConfigValue(c, key, value, "settings");
+  return ConfigToYaml(c);
+}
+
+std::string FirstDifference(const std::string& a, const std::string& b) {
+  const auto x = Split(a, '\n'), y = Split(b, '\n');
+  std::string section;
+  // Lines of a resolved config.yaml: "section:" and "  key: value  # units".
+  const auto value = [](const std::string& line) {
+    const size_t colon = line.find(':'), hash = line.find("  #");
+    return Trim(
+        line.substr(colon + 1, hash == std::string::npos ? std::string::npos : hash - colon - 1));
+  };
+  for (size_t k = 0; k < std::max(x.size(), y.size()); ++k) {
+    const std::string u = k < x.size() ? x[k] : "", v = k < y.size() ? y[k] : "";
+    if (!u.empty() && u[0] != ' ' && u[0] != '#') section = Trim(u.substr(0, u.find(':')));
+    if (u == v) continue;
+    const std::string key = Trim(u.substr(0, u.find(':')));
+    return section + "." + key + " is " + value(u) + " against " + value(v);
+  }
+  return "";
 }
 
 }  // namespace wallfollow

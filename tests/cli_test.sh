@@ -40,6 +40,38 @@ case $case_name in
     expect_exit 0 "$train" --help; grep -q -- "--max-episodes" "$tmp/out" || fail "train help"
     expect_exit 0 "$eval" --help; grep -q -- "--qtable" "$tmp/out" || fail "eval help"
     expect_exit 0 "$train" --list-keys; grep -q "train.alpha" "$tmp/out" || fail "list keys" ;;
+  resume_after_kill)
+    # A sweep killed (SIGKILL) at several moments, resumed each time, ends as an uninterrupted one.
+    expect_exit 0 "$train" --runs 40 --threads 2 --out "$tmp/whole" --quiet --no-figures
+    for delay in 0.3 0.8 1.3; do
+      "$train" --runs 40 --threads 2 --out "$tmp/k$delay" --quiet --no-figures >/dev/null 2>&1 &
+      pid=$!
+      sleep "$delay"
+      kill -KILL "$pid" 2>/dev/null
+      wait "$pid" 2>/dev/null
+      expect_exit 0 "$train" --runs 40 --threads 2 --resume "$tmp/k$delay" --quiet --no-figures
+      same_sweep "$tmp/whole" "$tmp/k$delay"
+    done
+    # Without --resume a folder holding a sweep is refused; with other settings resuming is refused.
+    expect_exit 2 "$train" --runs 40 --out "$tmp/whole" --quiet; one_line_error "--resume"
+    expect_exit 2 "$train" --runs 40 --set train.alpha=0.3 --resume "$tmp/whole" --quiet
+    one_line_error "train.alpha" ;;
+  output_folders)
+    # Two writers of one folder: the second fails at once.
+    "$train" --runs 2000 --threads 1 --out "$tmp/busy" --quiet --no-figures >/dev/null 2>&1 &
+    pid=$!
+    sleep 0.5
+    expect_exit 2 "$train" --runs 3 --out "$tmp/busy" --quiet; one_line_error "holds its lock"
+    kill -INT "$pid"; wait "$pid"
+    # A run without --eval into an old folder removes the old eval.json.
+    expect_exit 0 "$train" --max-episodes 3 --eval --out "$tmp/old" --quiet --no-figures
+    [ -f "$tmp/old/eval.json" ] || fail "no eval.json"
+    expect_exit 0 "$train" --max-episodes 3 --out "$tmp/old" --quiet --no-figures
+    [ ! -e "$tmp/old/eval.json" ] || fail "stale eval.json kept"
+    # Shards of different sweeps do not merge.
+    expect_exit 0 "$train" --runs 2 --shard 0/2 --out "$tmp/s0" --quiet --no-figures
+    expect_exit 0 "$train" --runs 2 --shard 1/2 --set train.gamma=0.8 --out "$tmp/s1" --quiet --no-figures
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/s0" "$tmp/s1"; one_line_error "gamma" ;;
   map_preview)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"

@@ -50,6 +50,7 @@ struct SweepSetup {
   int batch = 1;                            // episodes per batch of each learner
   int threads = 1;                          // runs in parallel
   std::string out_dir;                      // run folders and summaries go here
+  bool resume = false;                      // keep the finished runs already in out_dir
   const std::atomic<bool>* stop = nullptr;  // abandon unfinished runs once set
   // Called (under a lock) after each finished run with the result so far.
   std::function<void(const SweepResult&)> on_run;
@@ -57,7 +58,23 @@ struct SweepSetup {
 
 // Trains every spec (on setup.threads threads, each run depending only on its spec), writes each
 // run's folder as it finishes and, if any run finished, runs.csv, curve.csv and sweep.json.
-// Interrupted runs leave nothing behind. The files do not depend on the thread count.
+// Interrupted runs leave nothing behind. The files do not depend on the thread count. With
+// `resume`, a run whose folder is finished (run.json) is read back instead of trained, after
+// checking that it was trained with the same configuration; without it, a folder that already
+// holds runs is refused. Throws InputError for either problem.
+// Holds an exclusive lock on a folder's ".wallfollow.lock" for the life of the object, so that two
+// programs never write one output folder at once. Throws InputError if another holds it.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup);
 
 }  // namespace wallfollow

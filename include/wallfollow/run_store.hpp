@@ -49,8 +49,15 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
 // Reads the run.json and episodes.csv of a run folder. Throws InputError.
 RunRecord ReadRunRecord(const std::string& dir);
 
+// The configuration of a run folder as text comparable across the runs of one sweep: its seed set
+// to 0 and the grid values of `as` applied. Throws InputError.
+std::string ComparableConfig(const std::string& run_dir, const RunRecord& as);
+// "'a' against 'b'": the first line in which two texts differ ("" if none).
+std::string FirstDifference(const std::string& a, const std::string& b);
+
 // Reads every finished run (a run-*/ folder with run.json) of the shard folders `dirs`, sorted by
-// run index. Throws InputError for a folder that is not a shard, a run found twice or no run.
+// run index. Throws InputError for a folder that is not a shard, a malformed record, a run found
+// twice, runs of different sweeps (naming the first differing setting) or no run.
 std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs);
 
 }  // namespace wallfollow
