@@ -18,7 +18,8 @@
 
 namespace wallfollow::cli {
 
-constexpr int kExitInputError = 2;
+constexpr int kExitFailure = 1;     // an output that could not be written, or a bug
+constexpr int kExitInputError = 2;  // bad input
 
 inline long long ParseInteger(const char* flag, const std::string& text, long long lo,
                               long long hi) {
@@ -132,6 +133,9 @@ inline int Main(const char* program, int (*run)(int, char**), int argc, char** a
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", program, e.what());
     return kExitInputError;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
     return 1;

@@ -241,7 +241,7 @@ void DrawTrajectories(const std::string& dir, const wf::Map& map,
         (std::filesystem::path(dir) / ("eval_" + tasks[k].name + ".png")).string();
     try {
       wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]);
-    } catch (const wf::InputError&) {
+    } catch (const wf::OutputError&) {
       throw;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),
@@ -311,7 +311,7 @@ int Run(int argc, char** argv) {
       try {
         wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
                                2 * config.env.world.control_period);
-      } catch (const wf::InputError&) {
+      } catch (const wf::OutputError&) {
         throw;
       } catch (const std::exception& e) {
         std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),

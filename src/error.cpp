@@ -8,4 +8,7 @@ InputError::InputError(const std::string& where, const std::string& expectation)
 InputError::InputError(const std::string& file, int line, const std::string& expectation)
     : InputError(line > 0 ? file + ":" + std::to_string(line) : file, expectation) {}
 
+OutputError::OutputError(const std::string& path, const std::string& reason)
+    : std::runtime_error(path + ": cannot write (" + reason + ")") {}
+
 }  // namespace wallfollow

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -56,7 +57,7 @@ std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTa
 FolderLock::FolderLock(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / ".wallfollow.lock").string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(dir, "a writable output folder (cannot create its lock file)");
+  if (fd_ < 0) throw OutputError(path, std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     fd_ = -1;

@@ -19,20 +19,19 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw InputError(path, std::string("a writable location (") + std::strerror(errno) + ")");
+    if (!out) throw OutputError(path, std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
       std::remove(tmp.c_str());
-      throw InputError(path, "room to write the file");
+      throw OutputError(path, "the disk is full or the write failed");
     }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw InputError(path, "a writable location (" + ec.message() + ")");
+    throw OutputError(path, ec.message());
   }
 }
 
@@ -70,7 +69,7 @@ std::string FormatDouble(double v) {
 void CreateFolder(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
-  if (ec) throw InputError(path, "a folder that can be created (" + ec.message() + ")");
+  if (ec) throw OutputError(path, "creating the folder: " + ec.message());
 }
 
 }  // namespace wallfollow

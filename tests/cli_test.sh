@@ -57,6 +57,9 @@ case $case_name in
     expect_exit 2 "$train" --runs 40 --set train.alpha=0.3 --resume "$tmp/whole" --quiet
     one_line_error "train.alpha" ;;
   output_folders)
+    # An output that cannot be written is exit 1 (a failure), not 2 (bad input), in one line.
+    printf 'x' >"$tmp/file"
+    expect_exit 1 "$train" --max-episodes 2 --out "$tmp/file/sub" --quiet; one_line_error "cannot write"
     # Two writers of one folder: the second fails at once.
     "$train" --runs 2000 --threads 1 --out "$tmp/busy" --quiet --no-figures >/dev/null 2>&1 &
     pid=$!

@@ -292,7 +292,7 @@ TEST_F(Figures, UnwritablePathIsAnError) {
   try {
     WriteRewardFigure(dir_ / "no/such/dir/r.png", episodes, 50000, -1);
     FAIL() << "wrote into a missing folder";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/dir/r.png"), std::string::npos) << e.what();
   }
 }

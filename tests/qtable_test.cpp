@@ -122,7 +122,7 @@ TEST(Io, AtomicWriteLeavesNoTemporaryFile) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     files += e.is_regular_file();
   EXPECT_EQ(files, 1);
-  EXPECT_THROW(WriteFileAtomic(dir / "no/such/dir/a.txt", "x"), InputError);
+  EXPECT_THROW(WriteFileAtomic(dir / "no/such/dir/a.txt", "x"), OutputError);
 }
 
 }  // namespace

@@ -19,4 +19,11 @@ class InputError : public std::runtime_error {
   std::string where_;
 };
 
+// A file or folder that could not be written (a full disk, no permission): an environment failure
+// rather than bad input. what() is one line "path: cannot write (reason)". Programs exit 1.
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(const std::string& path, const std::string& reason);
+};
+
 }  // namespace wallfollow

@@ -46,7 +46,7 @@ GifByteType Index(const std::uint8_t* p) {
 void Check(int status, GifFileType* gif, const std::string& path) {
   if (status == GIF_OK) return;
   const char* why = GifErrorString(gif->Error);
-  throw InputError(path, std::string("a writable GIF (") + (why ? why : "giflib error") + ")");
+  throw OutputError(path, why ? why : "giflib error");
 }
 
 }  // namespace
@@ -57,7 +57,7 @@ void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int 
   int error = 0;
   GifFileType* gif = EGifOpenFileName(tmp.c_str(), false, &error);
   if (gif == nullptr) {
-    throw InputError(path, std::string("a writable location (") + GifErrorString(error) + ")");
+    throw OutputError(path, GifErrorString(error));
   }
   ColorMapObject* palette = Palette();
   const int w = frames[0].width, h = frames[0].height;
@@ -91,7 +91,7 @@ void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int 
   GifFreeMapObject(palette);
   if (EGifCloseFile(gif, &error) != GIF_OK) {
     std::remove(tmp.c_str());
-    throw InputError(path, std::string("room to write the GIF (") + GifErrorString(error) + ")");
+    throw OutputError(path, GifErrorString(error));
   }
   // giflib creates the file readable by its owner only; a figure is for everyone.
   std::error_code ec;
@@ -103,7 +103,7 @@ void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int 
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw InputError(path, "a writable location (" + ec.message() + ")");
+    throw OutputError(path, ec.message());
   }
 }
 
