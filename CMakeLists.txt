@@ -3,6 +3,7 @@ project(wallfollow VERSION 0.2.0 LANGUAGES CXX)
 
 option(WALLFOLLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WALLFOLLOW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(WALLFOLLOW_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -31,11 +32,15 @@ add_library(wallfollow_warnings INTERFACE)
 target_compile_options(wallfollow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                      -Wconversion -Wno-sign-conversion
                                                      # GCC 12 false positive on std::string concatenation (PR 105329).
-                                                     -Wno-restrict)
-if(WALLFOLLOW_SANITIZE)
+                                                     $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(WALLFOLLOW_SANITIZE OR WALLFOLLOW_FUZZ)
   target_compile_options(wallfollow_warnings INTERFACE -fsanitize=address,undefined
                                                        -fno-omit-frame-pointer)
   target_link_options(wallfollow_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(WALLFOLLOW_FUZZ)
+  # Coverage for libFuzzer in every library; the targets link the fuzzer itself.
+  target_compile_options(wallfollow_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 # The layers, each a library that links only what it uses (see README "Layout"):

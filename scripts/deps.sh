@@ -5,6 +5,8 @@ WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev
 # Extra packages for scripts/test: a throw-away Slurm for the cluster test (tests "slurm.array").
 WALLFOLLOW_TEST_PACKAGES=(slurm-wlm munge python3-numpy python3-pytest python3-venv python3-dev
   pybind11-dev)
+# Extra packages for scripts/fuzz (libFuzzer comes with clang's runtime).
+WALLFOLLOW_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 # Extra packages for scripts/check (formatting and static analysis).
 WALLFOLLOW_CHECK_PACKAGES=(clang-format clang-tidy)
 

@@ -434,7 +434,18 @@ void ApplySetting(Config& config, const std::string& assignment, const std::stri
   SetConfigValue(config, Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), where);
 }
 
+void ParseConfigYamlNodes(Config& config, const std::string& text, const std::string& source);
+
 void ParseConfigYaml(Config& config, const std::string& text, const std::string& source) {
+  try {
+    ParseConfigYamlNodes(config, text, source);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.is_null() ? 0 : e.mark.line + 1,
+                     "a well-formed configuration (" + e.msg + ")");
+  }
+}
+
+void ParseConfigYamlNodes(Config& config, const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);

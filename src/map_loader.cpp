@@ -52,6 +52,7 @@ class Reader {
   // resolves a millimetre.
   std::vector<double> Tuple(const YAML::Node& node, const std::string& field, size_t n,
                             const std::string& shape) const {
+    if (!node.IsDefined()) Fail(node, field, shape + " (missing)");
     if (!node.IsSequence() || node.size() != n) Fail(node, field, shape);
     std::vector<double> out;
     for (size_t i = 0; i < n; ++i) {
@@ -82,11 +83,13 @@ class Reader {
   }
 
   std::string String(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "a string (missing)");
     if (!node.IsScalar()) Fail(node, field, "a string");
     return node.Scalar();
   }
 
   bool Bool(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "true/false or 0/1 (missing)");
     if (!node.IsScalar()) Fail(node, field, "true/false or 0/1");
     bool b = false;
     if (YAML::convert<bool>::decode(node, b)) return b;
@@ -487,7 +490,26 @@ Map RosMapFromNode(const YAML::Node& root, const Reader& r, const RosMapInfo& in
 
 }  // namespace
 
+Map ParseMapText(const std::string& yaml_text, const std::string& source);
+Map LoadMapFile(const std::string& path);
+
+// Runs a parse step, turning any exception of yaml-cpp that escaped the field checks into the one
+// error type of the loaders.
+template <class Fn>
+auto Guarded(const std::string& source, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.is_null() ? 0 : e.mark.line + 1,
+                     "a well-formed map (" + e.msg + ")");
+  }
+}
+
 Map ParseMap(const std::string& yaml_text, const std::string& source) {
+  return Guarded(source, [&] { return ParseMapText(yaml_text, source); });
+}
+
+Map ParseMapText(const std::string& yaml_text, const std::string& source) {
   const Reader r(source);
   const YAML::Node root = ParseYaml(yaml_text, source);
   if (!root.IsMap())
@@ -496,6 +518,10 @@ Map ParseMap(const std::string& yaml_text, const std::string& source) {
 }
 
 Map LoadMap(const std::string& path) {
+  return Guarded(path, [&] { return LoadMapFile(path); });
+}
+
+Map LoadMapFile(const std::string& path) {
   const std::string text = ReadFile(path);
   // An image given where its map_server YAML belongs.
   const bool pgm = text.size() > 3 && text[0] == 'P' && (text[1] == '2' || text[1] == '5') &&
@@ -523,10 +549,12 @@ Map LoadMap(const std::string& path) {
 
 Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
                 const std::vector<std::uint8_t>& gray) {
-  const Reader r(source);
-  const YAML::Node root = ParseYaml(yaml_text, source);
-  if (!root.IsMap() || !root["image"]) throw InputError(source, 1, "a ROS map YAML with image");
-  return RosMapFromNode(root, r, ParseRosInfo(root, r), width, height, gray, source);
+  return Guarded(source, [&] {
+    const Reader r(source);
+    const YAML::Node root = ParseYaml(yaml_text, source);
+    if (!root.IsMap() || !root["image"]) throw InputError(source, 1, "a ROS map YAML with image");
+    return RosMapFromNode(root, r, ParseRosInfo(root, r), width, height, gray, source);
+  });
 }
 
 }  // namespace wallfollow

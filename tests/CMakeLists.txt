@@ -54,20 +54,26 @@ add_test(NAME bench.smoke
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "lidar_speedup")
 
 # cmake --install, find_package(wallfollow) from a downstream project, installed programs' maps.
-add_test(NAME install.downstream
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
-                 ${PROJECT_SOURCE_DIR})
-set_tests_properties(install.downstream PROPERTIES PASS_REGULAR_EXPRESSION "PASS: install")
+# (Not under the sanitizers: the installed libraries would need them in every downstream link.)
+if(NOT WALLFOLLOW_SANITIZE)
+  add_test(NAME install.downstream
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.downstream PROPERTIES PASS_REGULAR_EXPRESSION "PASS: install")
+endif()
 
 # A throw-away single-node Slurm: the README's array submission, a cancelled and resubmitted task,
 # the merge equal to one sweep (scripts/slurm-test; skipped when Slurm is not installed).
 add_test(NAME slurm.array COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-test ${PROJECT_BINARY_DIR})
 set_tests_properties(slurm.array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 400
-                                            RUN_SERIAL TRUE)
+                                            RUN_SERIAL TRUE ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
 # The pure-Python encoder against the C++ perception on reference logs, and the ROS nodes' logic
 # with fake messages (python/tests; skipped without python3-numpy and python3-pytest).
 add_test(NAME python.encoder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh $<TARGET_FILE_DIR:wallfollow-train>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(python.encoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(python.encoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                                               ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
+
+add_subdirectory(fuzz)
