@@ -274,6 +274,8 @@ int Run(int argc, char** argv) {
   if (!parsed) return 0;
   const Options& o = *parsed;
   CheckOptions(o);
+  // The output folder first: a run that cannot draw must not leave its --json behind.
+  if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
   const wf::Config config = LoadConfig(o);
   const wf::QTable q = o.qtable_path.empty() ? wf::QTable{} : wf::LoadQTable(o.qtable_path);
   const wf::PdConfig pd;

@@ -275,7 +275,7 @@ bool HasSuffix(const std::string& s, const std::string& suffix) {
 void ReadPgm(const std::string& path, const std::string& data, int& width, int& height,
              std::vector<std::uint8_t>& gray) {
   size_t pos = 2;
-  auto next_token = [&]() -> long {
+  auto next_token = [&](const char* what) -> long {
     while (pos < data.size()) {
       if (data[pos] == '#') {
         while (pos < data.size() && data[pos] != '\n') ++pos;
@@ -287,11 +287,16 @@ void ReadPgm(const std::string& path, const std::string& data, int& width, int& 
     }
     size_t start = pos;
     while (pos < data.size() && std::isdigit(static_cast<unsigned char>(data[pos]))) ++pos;
-    if (start == pos) throw InputError(path, "a PGM header of width, height and maxval");
+    if (start == pos) {
+      throw InputError(path, std::string(what) +
+                                 (pos >= data.size() ? " (the file ends early)" : " (a number)"));
+    }
+    if (pos - start > 9) throw InputError(path, std::string(what) + " of at most 9 digits");
     return std::stol(data.substr(start, pos - start));
   };
   const bool binary = data[1] == '5';
-  const long w = next_token(), h = next_token(), maxval = next_token();
+  const char* header = "a PGM header of width, height and maxval";
+  const long w = next_token(header), h = next_token(header), maxval = next_token(header);
   if (w <= 0 || h <= 0 || w > 100000 || h > 100000 || maxval <= 0 || maxval > 65535) {
     throw InputError(path, "a PGM with positive width/height and maxval in 1..65535");
   }
@@ -316,7 +321,9 @@ void ReadPgm(const std::string& path, const std::string& data, int& width, int& 
     }
   } else {
     gray.resize(n);
-    for (size_t i = 0; i < n; ++i) gray[i] = scale(std::min(next_token(), maxval));
+    for (size_t i = 0; i < n; ++i) {
+      gray[i] = scale(std::min(next_token("a P2 raster of width*height samples"), maxval));
+    }
   }
 }
 

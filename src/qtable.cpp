@@ -81,7 +81,9 @@ std::string QTableToNpy(const QTable& q) {
   return out;
 }
 
-QTable ParseQTableCsv(const std::string& text, const std::string& source) {
+QTable ParseQTableCsv(const std::string& raw, const std::string& source) {
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the header.
+  const std::string text = raw.rfind("\xEF\xBB\xBF", 0) == 0 ? raw.substr(3) : raw;
   QTable q;
   std::istringstream in(text);
   std::string line;

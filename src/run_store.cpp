@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +11,11 @@
 #include <wallfollow/text.hpp>
 
 namespace wallfollow {
+
+void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
+                   const TrainResult& result, double wall_time_s,
+                   const std::vector<TaskResult>& eval, const RunSpec* spec);
+
 namespace {
 
 constexpr int kMaxRuns = 10000000;
@@ -250,8 +257,33 @@ void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& r
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
                     const std::vector<TaskResult>& eval, const RunSpec* spec) {
+  // Everything is written into a staging folder first and moved in at the end (run.json last), so
+  // a failure half way (a full disk) leaves neither partial nor mixed files in `dir`.
   const std::filesystem::path out(dir);
   CreateFolder(dir);
+  const std::filesystem::path stage = out / (".staging-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(stage);
+  CreateFolder(stage.string());
+  try {
+    WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec);
+    for (const char* f : {"qtable.csv", "qtable.npy", "episodes.csv", "config.yaml", "eval.json",
+                          "summary.json", "run.json"}) {
+      if (std::filesystem::exists(stage / f)) std::filesystem::rename(stage / f, out / f);
+    }
+    std::filesystem::remove_all(stage);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::filesystem::remove_all(stage);
+    throw OutputError(dir, e.code().message());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(stage, ec);
+    throw;
+  }
+}
+
+void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
+                   const TrainResult& result, double wall_time_s,
+                   const std::vector<TaskResult>& eval, const RunSpec* spec) {
   SaveQTable(result.q, config.env.actions, (out / "qtable.csv").string());
   SaveQTable(result.q, config.env.actions, (out / "qtable.npy").string());
   WriteFileAtomic((out / "episodes.csv").string(), EpisodesCsv(result));
@@ -323,7 +355,7 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
                                 {"wall_time_s", wall_time_s},
                                 {"eval", passes},
                                 {"eval_detail", detail}};
-    // Written last: a folder with run.json is a finished run.
+    // Moved in last: a folder with run.json is a finished run.
     WriteFileAtomic((out / "run.json").string(), run.dump(2) + "\n");
   }
 }

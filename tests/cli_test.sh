@@ -60,6 +60,10 @@ case $case_name in
     # An output that cannot be written is exit 1 (a failure), not 2 (bad input), in one line.
     printf 'x' >"$tmp/file"
     expect_exit 1 "$train" --max-episodes 2 --out "$tmp/file/sub" --quiet; one_line_error "cannot write"
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/q" --quiet --no-figures
+    expect_exit 1 "$eval" --qtable "$tmp/q/qtable.npy" --map "$src/maps/straight.yaml" --json "$tmp/e.json" --out "$tmp/file/x"
+    [ ! -e "$tmp/e.json" ] || fail "--json written although --out failed"
+    [ -z "$(find "$tmp/q" -name '.staging-*')" ] || fail "staging folder left behind"
     # Two writers of one folder: the second fails at once.
     "$train" --runs 2000 --threads 1 --out "$tmp/busy" --quiet --no-figures >/dev/null 2>&1 &
     pid=$!

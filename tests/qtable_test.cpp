@@ -91,6 +91,11 @@ TEST(QTable, NpyErrorsSayWhatWasFoundAndFloat32Loads) {
   EXPECT_EQ(q.values[5], static_cast<double>(static_cast<float>(Sample().values[5])));
 }
 
+TEST(QTable, CsvWithAByteOrderMarkLoads) {
+  const std::string csv = QTableToCsv(Sample(), ActionSet{});
+  EXPECT_EQ(ParseQTableCsv("\xEF\xBB\xBF" + csv, "bom.csv").values, Sample().values);
+}
+
 TEST(QTable, NpyRejectsWrongShapeAndType) {
   std::string npy = QTableToNpy(Sample());
   std::string shape = npy;
