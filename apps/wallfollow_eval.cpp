@@ -138,6 +138,17 @@ wf::Config LoadConfig(const Options& o) {
   return wf::ResolveConfig(sources);
 }
 
+// A start nearer a wall than the collision distance would collide at the first step.
+void CheckClearance(const std::string& where, const std::string& what, double clearance,
+                    const wf::Config& config) {
+  if (clearance < config.env.collision_distance) {
+    throw wf::InputError(where, what + " at least " +
+                                    wf::FormatDouble(config.env.collision_distance) +
+                                    " m (env.collision_distance) from every wall, but it is " +
+                                    wf::FormatDouble(clearance) + " m from one");
+  }
+}
+
 // The task given by --start/--goal, checked against the map.
 wf::Task CustomTask(const Options& o, const wf::Map& map, const wf::Config& config) {
   const auto s = wf::cli::ParseNumbers("--start", o.start_text, 3, "X,Y,YAW");
@@ -153,12 +164,7 @@ wf::Task CustomTask(const Options& o, const wf::Map& map, const wf::Config& conf
     throw wf::InputError("--start",
                          "a pose in free space, but it is inside a wall of " + map.source);
   }
-  if (clearance < config.env.collision_distance) {
-    throw wf::InputError("--start", "a pose at least env.collision_distance (" +
-                                        wf::FormatDouble(config.env.collision_distance) +
-                                        " m) from every wall, but it is " +
-                                        wf::FormatDouble(clearance) + " m from one");
-  }
+  CheckClearance("--start", "a pose", clearance, config);
   const auto outside = [&](double x, double y) {
     return x < map.lower.x || x > map.upper.x || y < map.lower.y || y > map.upper.y;
   };
@@ -183,14 +189,8 @@ std::vector<wf::Task> SelectTasks(const Options& o, const wf::Map& map, const wf
   }
   if (tasks.empty()) throw wf::InputError("--task", "one of the map's tasks: " + names);
   for (const auto& t : tasks) {
-    const double clearance = wf::ClearanceBruteForce(map, {t.start.x, t.start.y});
-    if (clearance < config.env.collision_distance) {
-      throw wf::InputError(map.source, "task " + t.name + ": a start at least " +
-                                           wf::FormatDouble(config.env.collision_distance) +
-                                           " m (env.collision_distance) from every wall, but it "
-                                           "is " +
-                                           wf::FormatDouble(clearance) + " m from one");
-    }
+    CheckClearance(map.source, "task " + t.name + ": a start",
+                   wf::ClearanceBruteForce(map, {t.start.x, t.start.y}), config);
   }
   return tasks;
 }
@@ -232,6 +232,18 @@ void PrintResults(const std::vector<wf::TaskResult>& results) {
   std::printf("passed %d/%zu\n", passed, results.size());
 }
 
+// Draws a figure; a renderer that cannot run is a warning, an output that cannot be written an
+// error.
+void TryFigure(const std::string& path, const std::function<void()>& draw) {
+  try {
+    draw();
+  } catch (const wf::OutputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(), e.what());
+  }
+}
+
 void DrawTrajectories(const std::string& dir, const wf::Map& map,
                       const std::vector<wf::Task>& tasks,
                       const std::vector<wf::TaskResult>& results) {
@@ -239,14 +251,7 @@ void DrawTrajectories(const std::string& dir, const wf::Map& map,
   for (size_t k = 0; k < results.size(); ++k) {
     const std::string path =
         (std::filesystem::path(dir) / ("eval_" + tasks[k].name + ".png")).string();
-    try {
-      wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]);
-    } catch (const wf::OutputError&) {
-      throw;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),
-                   e.what());
-    }
+    TryFigure(path, [&] { wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]); });
   }
 }
 
@@ -278,12 +283,8 @@ int Run(int argc, char** argv) {
   if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
   const wf::Config config = LoadConfig(o);
   const wf::QTable q = o.qtable_path.empty() ? wf::QTable{} : wf::LoadQTable(o.qtable_path);
-  const wf::PdConfig pd;
-  const wf::Controller controller = o.qtable_path.empty()
-                                        ? wf::Controller([&pd](const wf::Observation& obs) {
-                                            return wf::PdWallFollower(pd, obs);
-                                          })
-                                        : wf::GreedyController(q, config.env.actions);
+  const wf::Controller controller =
+      o.qtable_path.empty() ? wf::PdController() : wf::GreedyController(q, config.env.actions);
   if (!o.suite_spec.empty()) return RunSuite(o.suite_spec, config, controller, o.seed, o.json_path);
   const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
   const std::vector<wf::Task> tasks = SelectTasks(o, map, config);
@@ -310,15 +311,10 @@ int Run(int argc, char** argv) {
     for (size_t k = 0; k < tasks.size(); ++k) {
       const std::string path =
           (std::filesystem::path(o.out_dir) / ("eval_" + tasks[k].name + ".gif")).string();
-      try {
+      TryFigure(path, [&] {
         wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
                                2 * config.env.world.control_period);
-      } catch (const wf::OutputError&) {
-        throw;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(),
-                     e.what());
-      }
+      });
     }
   }
   return 0;

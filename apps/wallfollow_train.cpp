@@ -134,15 +134,12 @@ void TryFigure(const char* what, const std::function<void()>& draw) {
 // curve.png for a sweep of one combination; curve-<k>.png per combination of a grid.
 void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>& records,
                        double threshold) {
-  int combos = 0;
-  for (const auto& r : records) combos = std::max(combos, r.combo + 1);
-  for (int k = 0; k < combos; ++k) {
-    std::vector<const wf::RunRecord*> group;
-    for (const auto& r : records) {
-      if (r.combo == k) group.push_back(&r);
-    }
+  const auto groups = wf::GroupByCombo(records);
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const auto& group = groups[k];
     if (group.empty()) continue;
-    const std::string name = combos == 1 ? "curve.png" : "curve-" + std::to_string(k) + ".png";
+    const std::string name =
+        groups.size() == 1 ? "curve.png" : "curve-" + std::to_string(k) + ".png";
     TryFigure(name.c_str(), [&] {
       wf::WriteCurveFigure((std::filesystem::path(dir) / name).string(),
                            wf::LearningCurve(wf::Series(group)), threshold);

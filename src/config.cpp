@@ -12,6 +12,8 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/text.hpp>
 
+#include "yaml_util.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -251,9 +253,6 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// ", did you mean 'train.alpha'?" for a key within a few edits of a known one, else "".
-std::string ClosestKeyHint(const std::string& key);
-
 const Row* FindRow(const std::string& key) {
   for (const Row& r : Rows()) {
     if (key == r.key) return &r;
@@ -261,6 +260,7 @@ const Row* FindRow(const std::string& key) {
   return nullptr;
 }
 
+// ", did you mean 'train.alpha'?" for a key within a few edits of a known one, else "".
 std::string ClosestKeyHint(const std::string& key) {
   const Row* best = nullptr;
   size_t best_d = 4;  // more edits than this is not a typo
@@ -434,24 +434,10 @@ void ApplySetting(Config& config, const std::string& assignment, const std::stri
   SetConfigValue(config, Trim(assignment.substr(0, eq)), assignment.substr(eq + 1), where);
 }
 
-void ParseConfigYamlNodes(Config& config, const std::string& text, const std::string& source);
+namespace {
 
-void ParseConfigYaml(Config& config, const std::string& text, const std::string& source) {
-  try {
-    ParseConfigYamlNodes(config, text, source);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.is_null() ? 0 : e.mark.line + 1,
-                     "a well-formed configuration (" + e.msg + ")");
-  }
-}
-
-void ParseConfigYamlNodes(Config& config, const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");
-  }
+void ParseSections(Config& config, const std::string& text, const std::string& source) {
+  const YAML::Node root = LoadYaml(text, source);
   if (root.IsNull()) return;
   if (!root.IsMap()) throw InputError(source, 1, "a mapping of sections (train, env, lidar, ...)");
   for (const auto& section : root) {
@@ -474,6 +460,12 @@ void ParseConfigYamlNodes(Config& config, const std::string& text, const std::st
       SetConfigValue(config, key, value, where);
     }
   }
+}
+
+}  // namespace
+
+void ParseConfigYaml(Config& config, const std::string& text, const std::string& source) {
+  GuardYaml(source, "a well-formed configuration", [&] { ParseSections(config, text, source); });
 }
 
 void LoadConfigFile(Config& config, const std::string& path) {

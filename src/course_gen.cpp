@@ -303,9 +303,7 @@ bool Solvable(const GeneratedCourse& c) {
   }
   const WallIndex index(map);
   Env env(index, EnvConfig{});
-  const PdConfig pd;
-  const Controller controller = [&pd](const Observation& o) { return PdWallFollower(pd, o); };
-  return EvaluateTask(env, controller, map.tasks.front(), 0, false).success;
+  return EvaluateTask(env, PdController(), map.tasks.front(), 0, false).success;
 }
 
 }  // namespace

@@ -11,6 +11,10 @@ Controller GreedyController(const QTable& q, const ActionSet& actions) {
   };
 }
 
+Controller PdController(const PdConfig& config) {
+  return [config](const Observation& o) { return PdWallFollower(config, o); };
+}
+
 std::string FamilyOf(const std::string& task_name) {
   return task_name.substr(0, task_name.find('-'));
 }

@@ -77,14 +77,15 @@ namespace {
 std::optional<RunRecord> FinishedRun(const std::string& dir, const RunSpec& spec) {
   if (!std::filesystem::exists(std::filesystem::path(dir) / "run.json")) return std::nullopt;
   RunRecord r = ReadRunRecord(dir);
-  Config expected = spec.config;
-  expected.train.seed = 0;
+  Config expected_config = spec.config;
+  expected_config.train.seed = 0;
+  const std::string expected = ConfigToYaml(expected_config);
   const std::string found = ComparableConfig(dir, r);
-  if (r.run != spec.run || r.seed != spec.config.train.seed || found != ConfigToYaml(expected)) {
+  if (r.run != spec.run || r.seed != spec.config.train.seed || found != expected) {
     throw InputError(dir,
                      "a finished run of this sweep to resume, but it was trained with other "
                      "settings: " +
-                         FirstDifference(found, ConfigToYaml(expected)));
+                         FirstDifference(found, expected));
   }
   return r;
 }
@@ -116,6 +117,13 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
   const auto stopped = [&] {
     return failed.load() || (setup.stop != nullptr && setup.stop->load());
   };
+  // A finished run, trained now or kept from before, enters the results (under the mutex).
+  const auto finished = [&](size_t slot, const RunRecord& r) {
+    slots[slot] = r;
+    progress.records.push_back(r);
+    progress.converged += r.converged ? 1 : 0;
+    progress.total_steps += r.total_steps;
+  };
   ParallelFor(
       specs.size(), setup.threads,
       [&](size_t slot) {
@@ -125,12 +133,9 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           const std::string dir =
               (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
           if (setup.resume) {
-            if (auto done = FinishedRun(dir, spec)) {
+            if (const auto done = FinishedRun(dir, spec)) {
               std::lock_guard<std::mutex> lock(mutex);
-              slots[slot] = done;
-              progress.records.push_back(*done);
-              progress.converged += done->converged ? 1 : 0;
-              progress.total_steps += done->total_steps;
+              finished(slot, *done);
               return;
             }
           }
@@ -148,11 +153,9 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
           // Read back what was written, so a sweep and a --merge of its shards summarise
           // identical data.
-          slots[slot] = ReadRunRecord(dir);
+          const RunRecord written = ReadRunRecord(dir);
           std::lock_guard<std::mutex> lock(mutex);
-          progress.records.push_back(*slots[slot]);
-          progress.converged += result.converged ? 1 : 0;
-          progress.total_steps += result.total_steps;
+          finished(slot, written);
           progress.wall_time_s = SecondsSince(t0);
           if (setup.on_run) setup.on_run(progress);
         } catch (...) {

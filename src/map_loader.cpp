@@ -12,6 +12,8 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 
+#include "yaml_util.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -116,14 +118,6 @@ class Reader {
  private:
   std::string source_;
 };
-
-YAML::Node ParseYaml(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");
-  }
-}
 
 Box SegmentBox(Vec2 a, Vec2 b, double thickness) {
   const double dx = b.x - a.x, dy = b.y - a.y;
@@ -497,36 +491,17 @@ Map RosMapFromNode(const YAML::Node& root, const Reader& r, const RosMapInfo& in
 
 }  // namespace
 
-Map ParseMapText(const std::string& yaml_text, const std::string& source);
-Map LoadMapFile(const std::string& path);
-
-// Runs a parse step, turning any exception of yaml-cpp that escaped the field checks into the one
-// error type of the loaders.
-template <class Fn>
-auto Guarded(const std::string& source, Fn&& fn) {
-  try {
-    return fn();
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.is_null() ? 0 : e.mark.line + 1,
-                     "a well-formed map (" + e.msg + ")");
-  }
-}
-
 Map ParseMap(const std::string& yaml_text, const std::string& source) {
-  return Guarded(source, [&] { return ParseMapText(yaml_text, source); });
+  return GuardYaml(source, "a well-formed map", [&] {
+    const Reader r(source);
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    if (!root.IsMap())
+      throw InputError(source, 1, "a YAML mapping with walls (or a ROS map with image)");
+    return ParseMapNode(root, r, std::filesystem::path(source).stem().string());
+  });
 }
 
-Map ParseMapText(const std::string& yaml_text, const std::string& source) {
-  const Reader r(source);
-  const YAML::Node root = ParseYaml(yaml_text, source);
-  if (!root.IsMap())
-    throw InputError(source, 1, "a YAML mapping with walls (or a ROS map with image)");
-  return ParseMapNode(root, r, std::filesystem::path(source).stem().string());
-}
-
-Map LoadMap(const std::string& path) {
-  return Guarded(path, [&] { return LoadMapFile(path); });
-}
+namespace {
 
 Map LoadMapFile(const std::string& path) {
   const std::string text = ReadFile(path);
@@ -540,7 +515,7 @@ Map LoadMapFile(const std::string& path) {
                                "resolution:, origin:)");
   }
   const Reader r(path);
-  const YAML::Node root = ParseYaml(text, path);
+  const YAML::Node root = LoadYaml(text, path);
   if (!root.IsMap())
     throw InputError(path, 1, "a YAML mapping with walls (or a ROS map with image)");
   if (!root["image"]) return ParseMapNode(root, r, std::filesystem::path(path).stem().string());
@@ -554,11 +529,17 @@ Map LoadMapFile(const std::string& path) {
   return RosMapFromNode(root, r, info, width, height, gray, path);
 }
 
+}  // namespace
+
+Map LoadMap(const std::string& path) {
+  return GuardYaml(path, "a well-formed map", [&] { return LoadMapFile(path); });
+}
+
 Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
                 const std::vector<std::uint8_t>& gray) {
-  return Guarded(source, [&] {
+  return GuardYaml(source, "a well-formed map", [&] {
     const Reader r(source);
-    const YAML::Node root = ParseYaml(yaml_text, source);
+    const YAML::Node root = LoadYaml(yaml_text, source);
     if (!root.IsMap() || !root["image"]) throw InputError(source, 1, "a ROS map YAML with image");
     return RosMapFromNode(root, r, ParseRosInfo(root, r), width, height, gray, source);
   });

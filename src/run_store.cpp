@@ -125,6 +125,14 @@ std::vector<const ReturnSeries*> Series(const std::vector<const RunRecord*>& run
   return {runs.begin(), runs.end()};
 }
 
+std::vector<std::vector<const RunRecord*>> GroupByCombo(const std::vector<RunRecord>& records) {
+  int combos = 0;
+  for (const RunRecord& r : records) combos = std::max(combos, r.combo + 1);
+  std::vector<std::vector<const RunRecord*>> groups(static_cast<size_t>(combos));
+  for (const RunRecord& r : records) groups[static_cast<size_t>(r.combo)].push_back(&r);
+  return groups;
+}
+
 std::string RunFolderName(int run) {
   char name[32];
   std::snprintf(name, sizeof name, "run-%03d", run);
@@ -215,15 +223,10 @@ void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& r
   }
   WriteFileAtomic((out / "runs.csv").string(), csv);
 
-  // Group by combination.
-  int combos = 0;
-  for (const RunRecord& r : records) combos = std::max(combos, r.combo + 1);
-  std::vector<std::vector<const RunRecord*>> groups(combos);
+  const std::vector<std::vector<const RunRecord*>> groups = GroupByCombo(records);
+  const auto combos = static_cast<int>(groups.size());
   std::vector<const RunRecord*> all;
-  for (const RunRecord& r : records) {
-    groups[r.combo].push_back(&r);
-    all.push_back(&r);
-  }
+  for (const RunRecord& r : records) all.push_back(&r);
   std::string curve =
       "combo,episode,runs_active,mean,median,p2_5,p97_5,ci95_lo,ci95_hi,converged_fraction\n";
   nlohmann::json summary = GroupSummary(all);

@@ -41,12 +41,6 @@ void Suite::Add(Map map, const WallIndexConfig& index) {
   indices_.push_back(std::make_unique<WallIndex>(*maps_.back(), index));
 }
 
-size_t Suite::num_tasks() const {
-  size_t n = 0;
-  for (const auto& m : maps_) n += m->tasks.size();
-  return n;
-}
-
 Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index) {
   Suite s;
   if (const auto gen = ParseGenSpec(spec, where)) {

@@ -88,6 +88,11 @@ bool StopRequested(const TrainOptions& o) {
   return o.stop != nullptr && o.stop->load(std::memory_order_relaxed);
 }
 
+void MarkInterrupted(TrainResult& result) {
+  result.interrupted = true;
+  result.stop_reason = "interrupted";
+}
+
 int BinDistance(int a, int b) {
   int d = 0;
   for (int k = 0; k < 4; ++k, a /= 3, b /= 3) d += std::abs(a % 3 - b % 3);
@@ -232,15 +237,13 @@ TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
   Stopping stopping(c, o);
   for (int k = 0; k < c.max_episodes; ++k) {
     if (StopRequested(o)) {
-      result.interrupted = true;
-      result.stop_reason = "interrupted";
+      MarkInterrupted(result);
       break;
     }
     Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(k)));
     EpisodeRecord rec = RunEpisode(envs, learner, c, k, rng, o.hooks, nullptr, o.stop);
     if (rec.outcome == Outcome::kInterrupted) {
-      result.interrupted = true;
-      result.stop_reason = "interrupted";
+      MarkInterrupted(result);
       break;
     }
     result.episodes.push_back(rec);
@@ -271,8 +274,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
   bool done = false;
   for (int first = 0; first < c.max_episodes && !done; first += batch) {
     if (StopRequested(o)) {
-      result.interrupted = true;
-      result.stop_reason = "interrupted";
+      MarkInterrupted(result);
       break;
     }
     const int count = std::min(batch, c.max_episodes - first);
@@ -287,8 +289,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
       }
     });
     if (StopRequested(o)) {  // the batch was cut short: none of it is applied
-      result.interrupted = true;
-      result.stop_reason = "interrupted";
+      MarkInterrupted(result);
       break;
     }
     for (int j = 0; j < count && !done; ++j) {

@@ -152,7 +152,13 @@ case $case_name in
     # A real table, so that the start is what fails.
     "$train" --max-episodes 2 --out "$tmp/t" --quiet --no-figures >/dev/null || fail "train"
     expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$src/maps/straight.yaml" --start 1,0,0 --goal 5,0,1
-    one_line_error "--start: a pose in free space, but it is inside a wall" ;;
+    one_line_error "--start: a pose in free space, but it is inside a wall"
+    # Free but nearer a wall than env.collision_distance: it would collide at the first step.
+    expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$src/maps/straight.yaml" --start 1,0.2,0 --goal 5,0.75,1
+    one_line_error "--start: a pose at least 0.3 m (env.collision_distance) from every wall"
+    printf 'walls:\n  - points: [[0, 0], [4, 0]]\ntasks:\n  - {name: near, start: [1, 0.2, 0], goal: [3, 0.75, 0.3]}\n' >"$tmp/near.yaml"
+    expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$tmp/near.yaml"
+    one_line_error "task near: a start at least 0.3 m" ;;
   bad_qtable)
     printf 'state,a,b\nx,1,2\n' >"$tmp/q.csv"
     expect_exit 2 "$eval" --qtable "$tmp/q.csv" --map "$src/maps/straight.yaml"; one_line_error "q.csv:1"

@@ -47,9 +47,7 @@ TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
   m.tasks[0].goal.center = {-2.5, -3.0};
   const WallIndex index(m);
   Env env(index, EnvConfig{});
-  const PdConfig pd;
-  const TaskResult r = EvaluateTask(
-      env, [&](const Observation& o) { return PdWallFollower(pd, o); }, m.tasks[0], 0, false);
+  const TaskResult r = EvaluateTask(env, PdController(), m.tasks[0], 0, false);
   EXPECT_FALSE(r.success);
 }
 

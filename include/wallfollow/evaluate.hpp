@@ -33,8 +33,10 @@ constexpr double kTargetWallDistance = 0.75;
 // What drives the robot in an evaluation: a command for each observation.
 using Controller = std::function<Command(const Observation&)>;
 
-// The greedy policy of a Q-table as a controller.
+// The greedy policy of a Q-table as a controller. `q` must outlive it.
 Controller GreedyController(const QTable& q, const ActionSet& actions);
+// The classical PD wall follower as a controller.
+Controller PdController(const PdConfig& config = {});
 
 // Called once after the reset (with a null step) and after every step of an evaluation, with the
 // environment and the command about to be / just applied (for animations and logs).

@@ -32,6 +32,9 @@ struct RunRecord : ReturnSeries {
 // The return series of `runs`, for LearningCurve.
 std::vector<const ReturnSeries*> Series(const std::vector<const RunRecord*>& runs);
 
+// The records of each grid combination, in combination order (empty where no run finished).
+std::vector<std::vector<const RunRecord*>> GroupByCombo(const std::vector<RunRecord>& records);
+
 // The folder name of run `run` of a sweep: "run-007".
 std::string RunFolderName(int run);
 

@@ -36,7 +36,6 @@ class Suite {
   size_t size() const { return maps_.size(); }
   const Map& map(size_t k) const { return *maps_[k]; }
   const WallIndex& index(size_t k) const { return *indices_[k]; }
-  size_t num_tasks() const;
 
  private:
   std::vector<std::unique_ptr<Map>> maps_;
