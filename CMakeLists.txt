@@ -79,6 +79,7 @@ wallfollow_library(core
   src/spaces.cpp
   src/text.cpp
   src/vec_env.cpp
+  src/visible_sets.cpp
   src/wall_index.cpp
   src/world.cpp
 )

@@ -29,7 +29,7 @@ on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan,
 and (largemaze) the wall time of a training run to convergence. A readable table goes to stderr.
 
 Options:
-  --scene NAME   largemaze, maze1000, scatter1000, rosgrid or all [all]
+  --scene NAME   largemaze, maze1000, scatter1000, rosgrid, slam60 or all [all]
   --repeats N    repeats per measurement; the median is reported [5]
   --threads N    threads for the all-threads measurement [all cores]
   --steps N      training steps per throughput measurement [2000000]
@@ -144,6 +144,15 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
     for (size_t k = 0; k < n; ++k) wf::Box2DScan(world, poses[k], lc, theirs);
     box2d_us.push_back(Seconds(t0) * 1e6 / static_cast<double>(n));
   }
+  // What a scan touches, on average: tree nodes tested and surfaces or circles cast.
+  double nodes = 0, items = 0;
+  for (const auto& p : poses) {
+    lidar.Scan(p, ours);
+    nodes += lidar.last_work().nodes;
+    items += lidar.last_work().items;
+  }
+  out["nodes_per_scan"] = nodes / static_cast<double>(poses.size());
+  out["items_per_scan"] = items / static_cast<double>(poses.size());
   out["lidar_us_per_scan"] = Median(ours_us);
   out["box2d_raycast_us_per_scan"] = Median(box2d_us);
   out["lidar_speedup"] = Median(box2d_us) / Median(ours_us);
@@ -178,14 +187,17 @@ void BenchTraining(const wf::WallIndex& index, const wf::Config& config, const O
 }
 
 nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Options& o) {
+  const auto t0 = Clock::now();
   const wf::WallIndex index(s.map, config.index);
   nlohmann::json out;
+  out["index_build_s"] = Seconds(t0);
+  out["index_mb"] = static_cast<double>(index.MemoryBytes()) / (1024.0 * 1024.0);
   // Surfaces as the map draws them, and as the caster casts them (hidden joints dropped,
   // collinear pieces merged).
   out["map_segments"] = static_cast<int>(s.map.surfaces.size());
   out["segments"] = static_cast<int>(index.edges().size());
   out["circles"] = static_cast<int>(s.map.circles.size());
-  out["grid_cells"] = index.cols() * index.rows();
+  out["tree_nodes"] = static_cast<int>(index.nodes().size());
   BenchLidar(s, index, config, o, out);
   std::vector<double> one, all;
   for (int r = 0; r < o.repeats; ++r) {
@@ -223,8 +235,9 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   }
   const auto names = wf::BenchSceneNames();
   if (o.scene != "all" && std::find(names.begin(), names.end(), o.scene) == names.end()) {
-    throw wf::InputError("--scene",
-                         "largemaze, maze1000, scatter1000, rosgrid or all, got '" + o.scene + "'");
+    throw wf::InputError(
+        "--scene",
+        "largemaze, maze1000, scatter1000, rosgrid, slam60 or all, got '" + o.scene + "'");
   }
   return o;
 }

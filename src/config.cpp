@@ -218,10 +218,16 @@ std::vector<Row> SensorRows() {
        Ref<Triple>{&At<&Config::env, &EnvConfig::actions, &ActionSet::linear>}},
       {"actions.angular", "rad/s, three values",
        Ref<Triple>{&At<&Config::env, &EnvConfig::actions, &ActionSet::angular>}},
-      {"index.cell_size", "m, 0: chosen from the map",
-       Ref<double>{&At<&Config::index, &WallIndexConfig::cell_size>, R::kNonNegative}},
+      {"index.leaf_size", "surfaces per leaf of the LiDAR's tree",
+       Ref<int>{&At<&Config::index, &WallIndexConfig::leaf_size>, R::kPositive}},
       {"index.clearance_margin", "m, exact clearance up to this distance",
        Ref<double>{&At<&Config::index, &WallIndexConfig::clearance_margin>, R::kPositive}},
+      {"index.visible_sets_from", "surfaces; visible sets for maps this big, 0: off",
+       Ref<int>{&At<&Config::index, &WallIndexConfig::visible_sets_from>, R::kNonNegative}},
+      {"index.visible_set_cell", "m, cell side of the visible sets",
+       Ref<double>{&At<&Config::index, &WallIndexConfig::visible_set_cell>, R::kPositive}},
+      {"index.visible_set_range", "m, the longest lidar.range_max the sets serve",
+       Ref<double>{&At<&Config::index, &WallIndexConfig::visible_set_range>, R::kPositive}},
   };
 }
 
@@ -519,7 +525,12 @@ void ValidateRanges(const Config& c) {
   at_most("env.v_noise", e.v_noise, 10, "fraction");
   at_most("env.w_noise", e.w_noise, 100, "rad/s");
   at_most("index.clearance_margin", c.index.clearance_margin, 100, "meters");
-  at_most("index.cell_size", c.index.cell_size, 1e4, "meters");
+  at_most("index.leaf_size", c.index.leaf_size, 1024, "surfaces");
+  at_most("index.visible_set_range", c.index.visible_set_range, 1000, "meters");
+  if (c.index.visible_set_cell < 0.05 || c.index.visible_set_cell > 100) {
+    throw InputError("config", "index.visible_set_cell: expected from 0.05 to 100 meters, got " +
+                                   FormatDouble(c.index.visible_set_cell));
+  }
   at_most("perception.aligned_within", e.perception.aligned_within, 90, "degrees");
   at_most("perception.fit_min_points", e.perception.fit_min_points, e.lidar.num_beams,
           "lidar.num_beams");

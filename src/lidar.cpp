@@ -1,7 +1,9 @@
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <wallfollow/error.hpp>
 #include <wallfollow/lidar.hpp>
@@ -10,12 +12,49 @@ namespace wallfollow {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Angular padding, in beams, around an item's computed interval; covers FastAtan2's error. Beams
+// Angular padding, in beams, around an item's computed interval; covers TableAtan2's error. Beams
 // outside the item are rejected by the exact test.
 constexpr double kBeamPad = 0.05;
 constexpr float kNoReturn = std::numeric_limits<float>::infinity();
+constexpr int kLanes = 8;  // beams per group; Lidar::kGroup
+
+// TableAtan2's table: the angle within a quadrant against the "diamond" coordinate
+// D = |y| / (|x| + |y|) (for the first quadrant), at kAngleBins + 1 knots, with the slope to the
+// next knot.
+constexpr int kAngleBins = 256;
+struct Knot {
+  double angle, slope;
+};
+const std::array<Knot, kAngleBins + 1> kAngleTable = [] {
+  std::array<Knot, kAngleBins + 1> t{};
+  for (int k = 0; k <= kAngleBins; ++k) {
+    const double d = static_cast<double>(k) / kAngleBins;
+    t[k].angle = std::atan2(d, 1.0 - d);
+  }
+  for (int k = 0; k < kAngleBins; ++k) t[k].slope = t[k + 1].angle - t[k].angle;
+  return t;
+}();
 
 }  // namespace
+
+namespace {
+
+inline double TableAngle(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y), sum = ax + ay;
+  if (sum == 0.0) return 0.0;
+  // The quadrant, counter-clockwise from +x, and the coordinate measured within it.
+  const bool upper = y >= 0.0;
+  const bool first = upper ? x > 0.0 : x < 0.0;
+  const double base = (upper ? 0.0 : std::numbers::pi) + (first ? 0.0 : std::numbers::pi / 2);
+  const double f = (first ? ay : ax) / sum * kAngleBins;
+  const int k = std::min(static_cast<int>(f), kAngleBins - 1);
+  const Knot& knot = kAngleTable[k];
+  return base + knot.angle + (f - k) * knot.slope;
+}
+
+}  // namespace
+
+double TableAtan2(double y, double x) { return TableAngle(y, x); }
 
 Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index), config_(config) {
   assert(config.num_beams > 0 && config.angle_increment > 0);
@@ -26,8 +65,15 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
     cos_.push_back(static_cast<float>(std::cos(a)));
     sin_.push_back(static_cast<float>(std::sin(a)));
   }
-  stamp_.assign(index.edges().size() + index.map().circles.size(), 0);
-  open_.assign((config.num_beams + 63) / 64, 0);
+  // Whole groups: the padding beams have no direction (they never hit) and read 0, so that they
+  // never raise a group's largest range.
+  static_assert(kLanes == kGroup);
+  const int groups = (config.num_beams + kGroup - 1) / kGroup;
+  cos_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
+  sin_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
+  buffer_.assign(static_cast<size_t>(groups) * kGroup, 0.0f);
+  group_max_.assign(groups, kNoReturn);
+  stack_.resize(static_cast<size_t>(index.depth()) + 2);
 }
 
 namespace {
@@ -69,41 +115,80 @@ void Lidar::ForBeamRanges(double lo, double hi, Fn&& fn) const {
 
 namespace {
 
-// Beams [b, e) against one edge, in the robot frame: the edge starts at (ax, ay) and runs along
-// (ex, ey); cross = ax * ey - ay * ex > 0. Branch-free so that the compiler vectorises it; the
-// AVX2 clone is picked at load time where the CPU has it (same IEEE operations, same results).
-[[gnu::target_clones("avx2", "default")]] void EdgeKernel(const float* __restrict cs,
-                                                          const float* __restrict sn,
-                                                          float* __restrict out, int b, int e,
-                                                          float ax, float ay, float ex, float ey,
-                                                          float cross, float rmin, float rmax) {
-  for (int i = b; i < e; ++i) {
-    const float denom = cs[i] * ey - sn[i] * ex;
-    const float u = ax * sn[i] - ay * cs[i];  // the hit's edge parameter times denom
-    const float t = cross / denom;
-    const bool hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
-    out[i] = std::min(out[i], hit ? t : kNoReturn);
+// Eight beams at a time, with GCC/Clang vector extensions (two SSE registers or one AVX one).
+using Float8 = float __attribute__((vector_size(32)));
+
+// Vectors go by reference: passing them by value would depend on the target's vector ABI.
+inline void Load8(const float* p, Float8& v) { std::memcpy(&v, p, sizeof v); }
+
+inline void Store8(float* p, const Float8& v) { std::memcpy(p, &v, sizeof v); }
+
+inline float Max8(const Float8& in) {
+  Float8 v = in;
+  // A tree of maxima: halves, quarters, pairs.
+  v = v > __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3)
+          ? v
+          : __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+  v = v > __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5)
+          ? v
+          : __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+  return std::max(v[0], v[1]);
+}
+
+// Groups [g0, g1) of kLanes beams against one edge, in the robot frame: the edge starts at
+// (ax, ay) and runs along (ex, ey); cross = ax * ey - ay * ex > 0. Also refreshes each group's
+// largest range. Branch-free; the AVX2 clone is picked at load time where the CPU has it (same
+// IEEE operations, same results). The test is exact on any beam, so a group's beams outside the
+// edge's window just miss.
+[[gnu::target_clones("avx2", "default")]] void EdgeKernel(
+    const float* __restrict cs, const float* __restrict sn, float* __restrict out,
+    float* __restrict group_max, int g0, int g1, float ax, float ay, float ex, float ey,
+    float cross, float rmin, float rmax) {
+  const Float8 none = Float8{} + kNoReturn;
+  for (int g = g0; g < g1; ++g) {
+    Float8 c, s, o;
+    Load8(cs + g * kLanes, c);
+    Load8(sn + g * kLanes, s);
+    Load8(out + g * kLanes, o);
+    const Float8 denom = c * ey - s * ex;
+    const Float8 u = ax * s - ay * c;  // the hit's edge parameter times denom
+    const Float8 t = cross / denom;
+    const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
+    const Float8 candidate = hit ? t : none;
+    o = candidate < o ? candidate : o;
+    Store8(out + g * kLanes, o);
+    group_max[g] = Max8(o);
   }
 }
 
-// Beams [b, e) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
-[[gnu::target_clones("avx2", "default")]] void CircleKernel(const float* __restrict cs,
-                                                            const float* __restrict sn,
-                                                            float* __restrict out, int b, int e,
-                                                            float cx, float cy, float d2_minus_r2,
-                                                            float rmin, float rmax) {
-  for (int i = b; i < e; ++i) {
-    const float proj = cs[i] * cx + sn[i] * cy;
-    const float disc = proj * proj - d2_minus_r2;
-    const float t = proj - std::sqrt(std::max(disc, 0.0f));
-    const bool hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
-    out[i] = std::min(out[i], hit ? t : kNoReturn);
+// Groups [g0, g1) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
+[[gnu::target_clones("avx2", "default")]] void CircleKernel(
+    const float* __restrict cs, const float* __restrict sn, float* __restrict out,
+    float* __restrict group_max, int g0, int g1, float cx, float cy, float d2_minus_r2, float rmin,
+    float rmax) {
+  const Float8 none = Float8{} + kNoReturn;
+  for (int g = g0; g < g1; ++g) {
+    Float8 c, s, o;
+    Load8(cs + g * kLanes, c);
+    Load8(sn + g * kLanes, s);
+    Load8(out + g * kLanes, o);
+    const Float8 proj = c * cx + s * cy;
+    const Float8 disc = proj * proj - d2_minus_r2;
+    Float8 root = disc > 0.0f ? disc : Float8{};
+    for (int j = 0; j < kLanes; ++j) root[j] = std::sqrt(root[j]);
+    const Float8 t = proj - root;
+    const auto hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
+    const Float8 candidate = hit ? t : none;
+    o = candidate < o ? candidate : o;
+    Store8(out + g * kLanes, o);
+    group_max[g] = Max8(o);
   }
 }
 
 }  // namespace
 
-void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, float* out) const {
+void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, const Window* window,
+                     float* out) {
   const WallIndex::Edge& g = index_.edges()[id];
   const double rx = g.a.x - p.x, ry = g.a.y - p.y;
   // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
@@ -112,19 +197,28 @@ void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, float* out) co
   // The start point and the edge in the robot frame.
   const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
   const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
-  const double lo = FastAtan2(ay, ax);
-  double hi = FastAtan2(ay + ey, ax + ex);
-  if (hi < lo) hi += kTwoPi;
+  // The beams to test: the leaf's window when it has one (it holds the edge's, and the kernel's
+  // test is exact on any beam), else the edge's own.
+  double lo, hi;
+  if (window != nullptr) {
+    lo = window->lo, hi = window->hi;
+  } else {
+    lo = TableAngle(ay, ax);
+    hi = TableAngle(ay + ey, ax + ex);
+    if (hi < lo) hi += kTwoPi;
+  }
   const auto rmin = static_cast<float>(config_.range_min);
   const auto rmax = static_cast<float>(config_.range_max);
   ForBeamRanges(lo, hi, [&](int b, int e) {
-    EdgeKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(ax), static_cast<float>(ay),
+    work_.groups += (e + kGroup - 1) / kGroup - b / kGroup;
+    EdgeKernel(cos_.data(), sin_.data(), out, group_max_.data(), b / kGroup,
+               (e + kGroup - 1) / kGroup, static_cast<float>(ax), static_cast<float>(ay),
                static_cast<float>(ex), static_cast<float>(ey), static_cast<float>(cross), rmin,
                rmax);
   });
 }
 
-void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) const {
+void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) {
   const Circle& k = index_.map().circles[id];
   const double rx = k.center.x - p.x, ry = k.center.y - p.y;
   const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
@@ -132,97 +226,96 @@ void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) 
   const double d = std::sqrt(d2);
   if (d - k.radius > config_.range_max) return;
   const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
-  const double mid = FastAtan2(cy, cx);
+  const double mid = TableAngle(cy, cx);
   const double half = std::asin(k.radius / d);
   const auto rmin = static_cast<float>(config_.range_min);
   const auto rmax = static_cast<float>(config_.range_max);
   ForBeamRanges(mid - half, mid + half, [&](int b, int e) {
-    CircleKernel(cos_.data(), sin_.data(), out, b, e, static_cast<float>(cx),
-                 static_cast<float>(cy), static_cast<float>(d2 - r2), rmin, rmax);
+    CircleKernel(cos_.data(), sin_.data(), out, group_max_.data(), b / kGroup,
+                 (e + kGroup - 1) / kGroup, static_cast<float>(cx), static_cast<float>(cy),
+                 static_cast<float>(d2 - r2), rmin, rmax);
   });
 }
 
-bool Lidar::AnyOpen(int b, int e) const {
-  // Bits [b, e) of open_, a word at a time.
-  for (int w = b >> 6; w <= (e - 1) >> 6; ++w) {
-    std::uint64_t bits = open_[w];
-    if (w == b >> 6) bits &= ~std::uint64_t{0} << (b & 63);
-    if (w == (e - 1) >> 6 && (e & 63) != 0) bits &= (std::uint64_t{1} << (e & 63)) - 1;
-    if (bits != 0) return true;
-  }
-  return false;
+bool Lidar::WindowOpen(double lo, double hi, float distance) const {
+  bool open = false;
+  ForBeamRanges(lo, hi, [&](int b, int e) {
+    // Whole groups by their maximum, the partial groups at the ends beam by beam.
+    const int g0 = (b + kGroup - 1) / kGroup, g1 = e / kGroup;
+    if (g0 >= g1) {
+      for (int i = b; i < e && !open; ++i) open = ranges_[i] > distance;
+      return;
+    }
+    for (int i = b; i < g0 * kGroup && !open; ++i) open = ranges_[i] > distance;
+    for (int g = g0; g < g1 && !open; ++g) open = group_max_[g] > distance;
+    for (int i = g1 * kGroup; i < e && !open; ++i) open = ranges_[i] > distance;
+  });
+  return open;
 }
 
-void Lidar::CastCell(int cx, int cy, Vec2 p, double c, double s, float* r) {
-  const auto num_edges = static_cast<std::int32_t>(index_.edges().size());
-  for (const std::int32_t* it = index_.CellBegin(cx, cy); it != index_.CellEnd(cx, cy); ++it) {
-    const std::int32_t id = *it;
-    const std::int32_t slot = id >= 0 ? id : num_edges + ~id;
-    if (stamp_[slot] == scan_id_) continue;
-    stamp_[slot] = scan_id_;
-    if (id >= 0) {
-      CastEdge(id, p, c, s, r);
+bool Lidar::NodeOpen(const WallIndex::Node& n, Vec2 p, double c, double s, float distance,
+                     Window& window) const {
+  // The two corners that bound the box's silhouette, clockwise end first, by where the sensor
+  // lies around the box (column: left, over, right; row: below, beside, above).
+  const int col = p.x < n.lo_x ? 0 : p.x > n.hi_x ? 2 : 1;
+  const int row = p.y < n.lo_y ? 0 : p.y > n.hi_y ? 2 : 1;
+  // Corners as (x is hi, y is hi) bits: 0 = (lo, lo), 1 = (hi, lo), 2 = (lo, hi), 3 = (hi, hi).
+  static constexpr int kCorners[3][3][2] = {
+      {{1, 2}, {1, 0}, {3, 0}}, {{0, 2}, {0, 0}, {3, 1}}, {{0, 3}, {2, 3}, {2, 1}}};
+  const int k0 = kCorners[row][col][0], k1 = kCorners[row][col][1];
+  const double x0 = (k0 & 1) ? n.hi_x : n.lo_x, y0 = (k0 & 2) ? n.hi_y : n.lo_y;
+  const double x1 = (k1 & 1) ? n.hi_x : n.lo_x, y1 = (k1 & 2) ? n.hi_y : n.lo_y;
+  const double rx0 = x0 - p.x, ry0 = y0 - p.y, rx1 = x1 - p.x, ry1 = y1 - p.y;
+  window.lo = TableAngle(-s * rx0 + c * ry0, c * rx0 + s * ry0);
+  window.hi = TableAngle(-s * rx1 + c * ry1, c * rx1 + s * ry1);
+  if (window.hi < window.lo) window.hi += kTwoPi;
+  return WindowOpen(window.lo, window.hi, distance);
+}
+
+void Lidar::CastTree(Vec2 p, double c, double s, float* r) {
+  const std::vector<WallIndex::Node>& nodes = index_.nodes();
+  const std::int32_t* items = index_.items().data();
+  const auto range_max = static_cast<float>(config_.range_max);
+  // Distance from the sensor to a node's box, shortened by a margin that covers the rounding
+  // of the ranges the kernels compute, so that a skipped node can never hold a nearer return.
+  const auto box_distance = [&](const WallIndex::Node& n) {
+    const double dx = std::max({n.lo_x - p.x, p.x - n.hi_x, 0.0});
+    const double dy = std::max({n.lo_y - p.y, p.y - n.hi_y, 0.0});
+    const double d = std::sqrt(dx * dx + dy * dy);
+    return static_cast<float>(d * (1.0 - 1e-5) - 1e-5);
+  };
+  int top = 0;
+  stack_[top++] = {0, box_distance(nodes[0])};
+  while (top > 0) {
+    const Pending at = stack_[--top];
+    const WallIndex::Node& n = nodes[at.node];
+    if (at.distance > range_max) continue;
+    Window window;
+    const bool outside = at.distance > 0.0f;
+    if (outside) {
+      ++work_.nodes;
+      if (!NodeOpen(n, p, c, s, at.distance, window)) continue;
+    }
+    if (n.count > 0) {
+      for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+        ++work_.items;
+        if (items[k] >= 0) {
+          CastEdge(items[k], p, c, s, outside ? &window : nullptr, r);
+        } else {
+          CastCircle(~items[k], p, c, s, r);
+        }
+      }
+      continue;
+    }
+    // Nearer child on top, so that it is cast first.
+    const float da = box_distance(nodes[n.first]), db = box_distance(nodes[n.first + 1]);
+    if (da <= db) {
+      stack_[top++] = {n.first + 1, db};
+      stack_[top++] = {n.first, da};
     } else {
-      CastCircle(~id, p, c, s, r);
+      stack_[top++] = {n.first, da};
+      stack_[top++] = {n.first + 1, db};
     }
-  }
-}
-
-void Lidar::CastRings(const Pose& pose, double c, double s, float* r) {
-  const int n = config_.num_beams;
-  const Vec2 p{pose.x, pose.y};
-  const int cols = index_.cols(), rows = index_.rows();
-  // Rings of cells around the sensor's cell, nearest first. Every point of a cell in ring k is
-  // at least (k - 1) cells away, so once every beam has a hit nearer than that, the scan is
-  // complete; and from ring 2 on, a cell is skipped when every beam in its angular window
-  // already has a hit nearer than that (it is occluded).
-  const int cx = index_.CellX(pose.x), cy = index_.CellY(pose.y);
-  const int max_ring = std::max({cx, cols - 1 - cx, cy, rows - 1 - cy});
-  const double size = index_.cell_size();
-  const Vec2 origin = index_.origin();
-  const double half_diagonal = size * std::numbers::sqrt2 / 2;
-  // open_ has a bit per beam whose current range exceeds the nearest distance of the ring
-  // being cast. Ranges only shrink and that distance only grows, so bits only clear, and each
-  // ring's update touches only the beams still open.
-  const size_t words = open_.size();
-  std::fill(open_.begin(), open_.end(), ~std::uint64_t{0});
-  if (n % 64 != 0) open_[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
-  for (int k = 0; k <= max_ring; ++k) {
-    const auto visit = [&](int x, int y) {
-      if (k >= 2) {
-        const double dx = origin.x + (x + 0.5) * size - p.x;
-        const double dy = origin.y + (y + 0.5) * size - p.y;
-        const double ratio = half_diagonal / std::sqrt(dx * dx + dy * dy);  // <= 0.48
-        const double half_width = ratio * (1.0 + 0.2 * ratio * ratio);      // >= asin(ratio)
-        const double mid = FastAtan2(-s * dx + c * dy, c * dx + s * dy);
-        bool open = false;
-        ForBeamRanges(mid - half_width, mid + half_width,
-                      [&](int b, int e) { open = open || AnyOpen(b, e); });
-        if (!open) return;
-      }
-      CastCell(x, y, p, c, s, r);
-    };
-    const int x0 = cx - k, x1 = cx + k, y0 = cy - k, y1 = cy + k;
-    for (int x = std::max(x0, 0); x <= std::min(x1, cols - 1); ++x) {
-      if (y0 >= 0) visit(x, y0);
-      if (y1 < rows && k > 0) visit(x, y1);
-    }
-    for (int y = std::max(y0 + 1, 0); y <= std::min(y1 - 1, rows - 1); ++y) {
-      if (x0 >= 0) visit(x0, y);
-      if (x1 < cols && k > 0) visit(x1, y);
-    }
-    const double reach = k * size;
-    if (reach >= config_.range_max) break;
-    const auto reach_f = static_cast<float>(reach);
-    std::uint64_t any = 0;
-    for (size_t w = 0; w < words; ++w) {
-      for (std::uint64_t bits = open_[w]; bits != 0; bits &= bits - 1) {
-        const int i = static_cast<int>(w * 64) + std::countr_zero(bits);
-        if (r[i] <= reach_f) open_[w] &= ~(std::uint64_t{1} << (i & 63));
-      }
-      any |= open_[w];
-    }
-    if (any == 0) break;
   }
 }
 
@@ -245,23 +338,30 @@ void Lidar::AddNoise(float* r, Rng& noise) const {
 
 void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   assert(static_cast<int>(out.size()) >= config_.num_beams);
-  float* r = out.data();
-  std::fill(r, r + config_.num_beams, kNoReturn);
-  if (++scan_id_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    scan_id_ = 1;
-  }
+  const int n = config_.num_beams;
+  float* r = buffer_.data();
+  std::fill(r, r + n, kNoReturn);
+  std::fill(group_max_.begin(), group_max_.end(), kNoReturn);
+  work_ = {};
+  ranges_ = r;
+  const Vec2 p{pose.x, pose.y};
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  if (index_.cols() * index_.rows() == 1) {
-    // One cell holds every item exactly once: no ring search, no stamps.
-    const Vec2 p{pose.x, pose.y};
-    const auto num_edges = static_cast<std::int32_t>(index_.edges().size());
-    for (std::int32_t e = 0; e < num_edges; ++e) CastEdge(e, p, c, s, r);
-    const auto num_circles = static_cast<std::int32_t>(index_.map().circles.size());
-    for (std::int32_t k = 0; k < num_circles; ++k) CastCircle(k, p, c, s, r);
-  } else {
-    CastRings(pose, c, s, r);
+  const std::int32_t *first = nullptr, *last = nullptr;
+  if (config_.range_max <= index_.visible_set_range() &&
+      index_.VisibleFrom(p, config_.range_min, first, last)) {
+    // The cell's potentially visible set: every possible first return, nothing to cull.
+    for (; first != last; ++first) {
+      ++work_.items;
+      if (*first >= 0) {
+        CastEdge(*first, p, c, s, nullptr, r);
+      } else {
+        CastCircle(~*first, p, c, s, r);
+      }
+    }
+  } else if (!index_.items().empty()) {
+    CastTree(p, c, s, r);
   }
+  r = std::copy(r, r + n, out.data()) - n;
   if (noise != nullptr && (config_.noise_stddev > 0.0 || config_.dropout > 0.0)) {
     AddNoise(r, *noise);
   }

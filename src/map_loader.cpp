@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -230,7 +231,7 @@ Map ParseMapNode(const YAML::Node& root, const Reader& r, const std::string& def
 RosMapInfo ParseRosInfo(const YAML::Node& root, const Reader& r) {
   r.CheckKeys(root, "",
               {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
-               "unknown", "starts", "tasks", "name"});
+               "unknown", "despeckle", "simplify", "starts", "tasks", "name"});
   RosMapInfo info;
   info.image = r.String(root["image"], "image");
   info.resolution = r.Positive(root["resolution"], "resolution");
@@ -256,6 +257,20 @@ RosMapInfo ParseRosInfo(const YAML::Node& root, const Reader& r) {
     const std::string u = r.String(root["unknown"], "unknown");
     if (u != "wall" && u != "free") r.Fail(root["unknown"], "unknown", "wall or free");
     info.unknown_is_wall = u == "wall";
+  }
+  if (root["despeckle"]) {
+    const double d = r.Number(root["despeckle"], "despeckle");
+    if (d < 0 || d > 1e6 || d != std::floor(d)) {
+      r.Fail(root["despeckle"], "despeckle", "a whole number of cells from 0 (off) to 1000000");
+    }
+    info.despeckle = static_cast<int>(d);
+  }
+  if (root["simplify"]) {
+    info.simplify = r.Number(root["simplify"], "simplify");
+    if (info.simplify < 0 || info.simplify > 0.5 * info.resolution) {
+      r.Fail(root["simplify"], "simplify",
+             "a tolerance from 0 to half a cell (" + FormatDouble(0.5 * info.resolution) + " m)");
+    }
   }
   return info;
 }
@@ -388,22 +403,27 @@ class Cells {
 };
 
 // Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
+// Runs of a row and the open rectangles are both sorted by their first cell, so one merge walk
+// per row pairs them.
 void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose& origin, Map& map) {
   const Cells cells(grid);
   const int w = grid.width, h = grid.height;
-  std::map<std::pair<int, int>, int> open;  // run [i0, i1) -> first row
-  auto emit = [&](int i0, int i1, int j0, int j1) {
-    const Vec2 a = CellCorner(origin, resolution, i0, j0);
-    const Vec2 b = CellCorner(origin, resolution, i1, j1);
+  struct Run {
+    int i0, i1, j0;  // cells [i0, i1), first row j0
+  };
+  std::vector<Run> open, next, row;
+  auto emit = [&](const Run& r, int j1) {
+    const Vec2 a = CellCorner(origin, resolution, r.i0, r.j0);
+    const Vec2 b = CellCorner(origin, resolution, r.i1, j1);
     Box box;
     box.center = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
-    box.half_length = 0.5 * (i1 - i0) * resolution;
-    box.half_width = 0.5 * (j1 - j0) * resolution;
+    box.half_length = 0.5 * (r.i1 - r.i0) * resolution;
+    box.half_width = 0.5 * (j1 - r.j0) * resolution;
     box.angle = origin.yaw;
     map.boxes.push_back(box);
   };
   for (int j = 0; j <= h; ++j) {
-    std::map<std::pair<int, int>, int> next;
+    row.clear();
     for (int i = 0; i < w && j < h;) {
       if (!cells.solid(i, j)) {
         ++i;
@@ -411,17 +431,21 @@ void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose&
       }
       int k = i;
       while (k < w && cells.solid(k, j)) ++k;
-      auto it = open.find({i, k});
-      if (it != open.end()) {
-        next[{i, k}] = it->second;
-        open.erase(it);
-      } else {
-        next[{i, k}] = j;
-      }
+      row.push_back({i, k, j});
       i = k;
     }
-    for (const auto& [run, j0] : open) emit(run.first, run.second, j0, j);
-    open = std::move(next);
+    next.clear();
+    size_t o = 0;
+    for (const Run& r : row) {
+      while (o < open.size() && open[o].i0 < r.i0) emit(open[o++], j);
+      if (o < open.size() && open[o].i0 == r.i0 && open[o].i1 == r.i1) {
+        next.push_back(open[o++]);
+      } else {
+        next.push_back(r);
+      }
+    }
+    while (o < open.size()) emit(open[o++], j);
+    open.swap(next);
   }
 }
 
@@ -459,12 +483,166 @@ void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& orig
   }
 }
 
-Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& origin) {
+void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hole_cells) {
+  const int w = grid.width, h = grid.height;
+  if (min_cells <= 1 || w == 0 || h == 0) return;
+  std::vector<std::uint8_t> seen(grid.cells.size(), 0);
+  std::vector<std::int64_t> stack, blob;
+  // Flood fills each component of `value` cells; removes it when small (and, for holes, when it
+  // does not touch the border: free space that reaches the border is outside, not a hole).
+  const auto sweep = [&](std::uint8_t value, bool diagonal, int* changed) {
+    for (std::int64_t start = 0; start < static_cast<std::int64_t>(grid.cells.size()); ++start) {
+      if (seen[start] || grid.cells[start] != value) continue;
+      stack.assign(1, start);
+      seen[start] = 1;
+      blob.clear();
+      std::int64_t size = 0;
+      bool border = false;
+      while (!stack.empty()) {
+        const std::int64_t c = stack.back();
+        stack.pop_back();
+        if (++size < min_cells) blob.push_back(c);
+        const int x = static_cast<int>(c % w), y = static_cast<int>(c / w);
+        border = border || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || (!diagonal && dx != 0 && dy != 0)) continue;
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+            const std::int64_t n = static_cast<std::int64_t>(ny) * w + nx;
+            if (!seen[n] && grid.cells[n] == value) {
+              seen[n] = 1;
+              stack.push_back(n);
+            }
+          }
+        }
+      }
+      if (size < min_cells && (value == 1 || !border)) {
+        for (const std::int64_t c : blob) grid.cells[c] = value == 1 ? 0 : 1;
+        *changed += static_cast<int>(size);
+      }
+    }
+  };
+  sweep(1, true, speckle_cells);
+  // Cells just freed are not holes to fill again.
+  std::fill(seen.begin(), seen.end(), 0);
+  sweep(0, false, hole_cells);
+}
+
+namespace {
+
+// Joins boundary surfaces end to start into polylines and simplifies each with Douglas-Peucker
+// at `tolerance` meters: a staircase of grid edges becomes the few segments it approximates.
+std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tolerance) {
+  const auto key = [](Vec2 p) {
+    return std::make_pair(std::llround(p.x * 1e6), std::llround(p.y * 1e6));
+  };
+  std::map<std::pair<long long, long long>, std::vector<int>> starts;
+  for (size_t n = 0; n < in.size(); ++n) starts[key(in[n].a)].push_back(static_cast<int>(n));
+  std::vector<std::uint8_t> used(in.size(), 0);
+  std::vector<Surface> out;
+  std::vector<Vec2> line;
+  std::vector<std::pair<size_t, size_t>> todo;
+  std::vector<std::uint8_t> keep;
+  const auto simplify = [&]() {
+    // Keeps the ends and, recursively, the point farthest from the chord while it is farther
+    // than the tolerance.
+    keep.assign(line.size(), 0);
+    keep.front() = keep.back() = 1;
+    todo.assign(1, {0, line.size() - 1});
+    while (!todo.empty()) {
+      const auto [i, j] = todo.back();
+      todo.pop_back();
+      const Vec2 a = line[i], b = line[j];
+      const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+      double far = -1;
+      size_t at = i;
+      for (size_t k = i + 1; k < j; ++k) {
+        const double d = len > 0 ? std::abs((line[k].x - a.x) * dy - (line[k].y - a.y) * dx) / len
+                                 : std::hypot(line[k].x - a.x, line[k].y - a.y);
+        if (d > far) far = d, at = k;
+      }
+      if (far > tolerance) {
+        keep[at] = 1;
+        todo.push_back({i, at});
+        todo.push_back({at, j});
+      }
+    }
+    size_t last = 0;
+    for (size_t k = 1; k < line.size(); ++k) {
+      if (keep[k]) {
+        out.push_back({line[last], line[k]});
+        last = k;
+      }
+    }
+  };
+  for (size_t n = 0; n < in.size(); ++n) {
+    if (used[n]) continue;
+    line.assign(1, in[n].a);
+    for (int e = static_cast<int>(n); e >= 0;) {
+      used[e] = 1;
+      line.push_back(in[e].b);
+      int next = -1;
+      const auto it = starts.find(key(in[e].b));
+      if (it != starts.end()) {
+        for (int c : it->second) {
+          if (!used[c]) {
+            next = c;
+            break;
+          }
+        }
+      }
+      e = next;
+    }
+    // A closed loop is simplified as two halves, so that its far side survives.
+    if (line.size() > 3 && key(line.front()) == key(line.back())) {
+      const std::vector<Vec2> loop = line;
+      const size_t half = loop.size() / 2;
+      line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
+      simplify();
+      line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());
+      simplify();
+    } else {
+      simplify();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
+                     const ImportOptions& options) {
   Map map;
+  map.import.width = grid.width;
+  map.import.height = grid.height;
+  map.import.resolution = resolution;
+  map.import.despeckle = options.despeckle;
+  map.import.simplify = options.simplify;
+  Despeckle(grid, options.despeckle, &map.import.speckle_cells, &map.import.hole_cells);
   AddOccupiedBoxes(grid, resolution, origin, map);
   AddBoundary(grid, resolution, origin, false, map);
   AddBoundary(grid, resolution, origin, true, map);
+  map.import.traced_surfaces = static_cast<int>(map.surfaces.size());
+  if (options.simplify > 0.0) map.surfaces = SimplifyBoundary(map.surfaces, options.simplify);
   return map;
+}
+
+std::string ImportLine(const Map& map) {
+  const ImportInfo& i = map.import;
+  if (i.width == 0) return "";
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "imported %s: %d x %d cells at %g m; despeckle %d removed %d speckle and filled "
+                "%d hole cells; %zu boxes, %zu surfaces%s; %.3f s",
+                map.source.c_str(), i.width, i.height, i.resolution, i.despeckle, i.speckle_cells,
+                i.hole_cells, map.boxes.size(), map.surfaces.size(),
+                i.simplify > 0 ? (" (" + std::to_string(i.traced_surfaces) + " before simplify " +
+                                  FormatDouble(i.simplify) + " m)")
+                                     .c_str()
+                               : "",
+                i.seconds);
+  return line;
 }
 
 namespace {
@@ -478,8 +656,10 @@ Map RosMapFromNode(const YAML::Node& root, const Reader& r, const RosMapInfo& in
            "a map within +-" + FormatDouble(kMaxCoordinate) + " m of the origin, but it reaches " +
                FormatDouble(extent) + " m");
   }
-  Map map =
-      MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution, info.origin);
+  const auto t0 = std::chrono::steady_clock::now();
+  Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution,
+                             info.origin, {info.despeckle, info.simplify});
+  map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.source = path;
   map.name =
       root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();

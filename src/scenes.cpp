@@ -112,17 +112,169 @@ Map RosGrid() {
       "rosgrid.yaml", kSize, kSize, gray);
 }
 
+// A y-up gray canvas in map_server values, drawn in meters.
+class Canvas {
+ public:
+  Canvas(int w, int h, double res, std::uint8_t fill) : w_(w), h_(h), res_(res), px_(w * h, fill) {}
+  int width() const { return w_; }
+  int height() const { return h_; }
+  std::uint8_t& at(int x, int y) { return px_[static_cast<size_t>(y) * w_ + x]; }
+  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < w_ && y < h_; }
+  // Fills the rectangle [x0, x1) x [y0, y1), meters, rotated by `angle` about its centre.
+  void Rect(double x0, double y0, double x1, double y1, std::uint8_t v, double angle = 0.0) {
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    const double hx = 0.5 * (x1 - x0), hy = 0.5 * (y1 - y0), r = std::hypot(hx, hy);
+    const double c = std::cos(angle), s = std::sin(angle);
+    for (int y = Cell(cy - r); y <= Cell(cy + r); ++y) {
+      for (int x = Cell(cx - r); x <= Cell(cx + r); ++x) {
+        if (!inside(x, y)) continue;
+        const double dx = (x + 0.5) * res_ - cx, dy = (y + 0.5) * res_ - cy;
+        if (std::abs(c * dx + s * dy) < hx && std::abs(-s * dx + c * dy) < hy) at(x, y) = v;
+      }
+    }
+  }
+  void Disc(double cx, double cy, double radius, std::uint8_t v) {
+    for (int y = Cell(cy - radius); y <= Cell(cy + radius); ++y) {
+      for (int x = Cell(cx - radius); x <= Cell(cx + radius); ++x) {
+        if (inside(x, y) && std::hypot((x + 0.5) * res_ - cx, (y + 0.5) * res_ - cy) < radius) {
+          at(x, y) = v;
+        }
+      }
+    }
+  }
+  // Rows top first, as map_server images are stored.
+  std::vector<std::uint8_t> TopDown() const {
+    std::vector<std::uint8_t> out;
+    out.reserve(px_.size());
+    for (int y = h_ - 1; y >= 0; --y) {
+      out.insert(out.end(), px_.begin() + static_cast<std::ptrdiff_t>(y) * w_,
+                 px_.begin() + static_cast<std::ptrdiff_t>(y + 1) * w_);
+    }
+    return out;
+  }
+
+ private:
+  int Cell(double m) const { return static_cast<int>(std::floor(m / res_)); }
+  int w_, h_;
+  double res_;
+  std::vector<std::uint8_t> px_;
+};
+
+constexpr std::uint8_t kFree = 254, kWall = 0, kUnknown = 205;
+constexpr std::uint32_t kSpeckleEvery = 2000;  // cells per speckle
+constexpr std::uint32_t kBumpEvery = 60;       // wall-face cells per bump
+
+// One block of rooms between y0 and y1 (meters), doors on the side facing `door_y`.
+void DrawRooms(Canvas& img, Rng& rng, double x0, double x1, double y0, double y1, double door_y) {
+  constexpr double kWallThick = 0.15, kDoor = 0.9;
+  double x = x0;
+  while (x < x1 - 3.0) {
+    const double w = std::min(rng.Uniform(3.5, 8.0), x1 - x);
+    const double right = x1 - (x + w) < 3.0 ? x1 : x + w;
+    img.Rect(right - kWallThick / 2, y0, right + kWallThick / 2, y1, kWall);
+    // The door, in the wall on the corridor side.
+    const double d = rng.Uniform(x + 0.5, right - kDoor - 0.5);
+    img.Rect(d, door_y - 0.2, d + kDoor, door_y + 0.2, kFree);
+    // Furniture: desks and shelves, some turned; a round table.
+    const int pieces = 1 + static_cast<int>(rng.Below(4));
+    for (int k = 0; k < pieces; ++k) {
+      const double fw = rng.Uniform(0.4, 1.6), fh = rng.Uniform(0.3, 0.8);
+      const double fx = rng.Uniform(x + 0.6, right - 0.6 - fw);
+      const double fy = rng.Uniform(std::min(y0, y1) + 0.8, std::max(y0, y1) - 0.8 - fh);
+      const double angle = rng.Below(3) == 0 ? rng.Uniform(-0.6, 0.6) : 0.0;
+      img.Rect(fx, fy, fx + fw, fy + fh, kWall, angle);
+    }
+    if (rng.Below(3) == 0) {
+      img.Disc(rng.Uniform(x + 1.2, right - 1.2),
+               rng.Uniform(std::min(y0, y1) + 1.2, std::max(y0, y1) - 1.2), 0.35, kWall);
+    }
+    // An unknown patch: a corner the mapping run never saw.
+    if (rng.Below(4) == 0) {
+      const double ux = rng.Uniform(x + 0.3, right - 1.0),
+                   uy = rng.Uniform(std::min(y0, y1) + 0.3, std::max(y0, y1) - 1.0);
+      img.Rect(ux, uy, ux + rng.Uniform(0.3, 0.8), uy + rng.Uniform(0.3, 0.8), kUnknown);
+    }
+    x = right;
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
+                                            std::uint64_t seed) {
+  Rng rng(seed);
+  Canvas img(width, height, resolution, kUnknown);
+  const double W = width * resolution, H = height * resolution;
+  constexpr double kMargin = 1.5, kOuter = 0.25, kCorridor = 2.4, kBlock = 13.0;
+  // The building: free inside, an outer wall, unexplored (unknown) outside.
+  img.Rect(kMargin, kMargin, W - kMargin, H - kMargin, kWall);
+  img.Rect(kMargin + kOuter, kMargin + kOuter, W - kMargin - kOuter, H - kMargin - kOuter, kFree);
+  const double x0 = kMargin + kOuter, x1 = W - kMargin - kOuter;
+  const double y0 = kMargin + kOuter, y1 = H - kMargin - kOuter;
+  // Horizontal corridors every kBlock meters with a row of rooms on each side, pillars in them.
+  for (double cy = y0 + kBlock / 2; cy + kCorridor / 2 < y1; cy += kBlock) {
+    const double lo = cy - kCorridor / 2, hi = cy + kCorridor / 2;
+    img.Rect(x0, lo - 0.075, x1, lo + 0.075, kWall);
+    img.Rect(x0, hi - 0.075, x1, hi + 0.075, kWall);
+    DrawRooms(img, rng, x0, x1, std::max(y0, lo - kBlock / 2), lo, lo);
+    DrawRooms(img, rng, x0, x1, hi, std::min(y1, hi + kBlock / 2), hi);
+    for (double px = x0 + 4.0; px < x1 - 2.0; px += rng.Uniform(6.0, 12.0)) {
+      img.Rect(px, cy - 0.15, px + 0.3, cy + 0.15, kWall);
+    }
+  }
+  // A vertical corridor through every block, and a lobby with a wall at 30 degrees.
+  img.Rect(W / 2 - kCorridor / 2, y0, W / 2 + kCorridor / 2, y1, kFree);
+  img.Rect(W / 2 - 4.0, H / 2 - 4.0, W / 2 + 4.0, H / 2 + 4.0, kFree);
+  img.Rect(W / 2 - 2.5, H / 2 - 0.1, W / 2 + 2.5, H / 2 + 0.1, kWall, kPi / 6);
+  // Sensor noise: speckle (mostly single cells, some pairs and triples) and rough wall faces.
+  const auto cells = static_cast<std::uint32_t>(width * height);
+  for (std::uint32_t k = 0; k < cells / kSpeckleEvery; ++k) {
+    const int x = static_cast<int>(rng.Below(static_cast<std::uint32_t>(width)));
+    const int y = static_cast<int>(rng.Below(static_cast<std::uint32_t>(height)));
+    if (img.at(x, y) != kFree) continue;
+    const int n = 1 + static_cast<int>(rng.Below(3));
+    for (int j = 0; j < n; ++j) {
+      const int xx = x + (j == 1), yy = y + (j == 2);
+      if (img.inside(xx, yy) && img.at(xx, yy) == kFree) img.at(xx, yy) = kWall;
+    }
+  }
+  for (int y = 1; y + 1 < height; ++y) {
+    for (int x = 1; x + 1 < width; ++x) {
+      const bool edge =
+          img.at(x, y) == kFree && (img.at(x - 1, y) == kWall || img.at(x + 1, y) == kWall ||
+                                    img.at(x, y - 1) == kWall || img.at(x, y + 1) == kWall);
+      if (edge && rng.Below(kBumpEvery) == 0) img.at(x, y) = 1;  // a bump, marked, made solid below
+    }
+  }
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (img.at(x, y) == 1) img.at(x, y) = kWall;
+  return img.TopDown();
+}
+
+namespace {
+
+// The 60 m x 60 m SLAM-like building at 5 cm, through the ROS importer.
+Map SlamGrid() {
+  constexpr int kSize = 1200;
+  return ParseRosMap(
+      "name: slam60\nimage: slam60.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
+      "slam60.yaml", kSize, kSize, GenerateSlamImage(kSize, kSize, 0.05, 60));
+}
+
 }  // namespace
 
 std::vector<std::string> BenchSceneNames() {
-  return {"largemaze", "maze1000", "scatter1000", "rosgrid"};
+  return {"largemaze", "maze1000", "scatter1000", "rosgrid", "slam60"};
 }
 
 Map GenerateBenchScene(const std::string& name) {
   if (name == "maze1000") return ParseMap(MazeYaml(), "maze1000");
   if (name == "scatter1000") return ParseMap(ScatterYaml(), "scatter1000");
   if (name == "rosgrid") return RosGrid();
-  throw InputError("--scene", "maze1000, scatter1000 or rosgrid, got '" + name + "'");
+  if (name == "slam60") return SlamGrid();
+  throw InputError("--scene", "maze1000, scatter1000, rosgrid or slam60, got '" + name + "'");
 }
 
 }  // namespace wallfollow

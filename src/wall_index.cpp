@@ -44,6 +44,74 @@ void BuildCsr(const std::vector<Aabb>& boxes, const std::vector<std::int32_t>& i
   }
 }
 
+// A top-down bounding-volume tree over item boxes: median split of the centres along the longer
+// axis, leaves of at most `leaf_size` items, children of a node side by side.
+class TreeBuilder {
+ public:
+  TreeBuilder(const std::vector<Aabb>& boxes, const std::vector<std::int32_t>& ids, int leaf_size,
+              std::vector<WallIndex::Node>& nodes, std::vector<std::int32_t>& items)
+      : boxes_(boxes), ids_(ids), leaf_(leaf_size), nodes_(nodes), items_(items) {
+    order_.resize(boxes.size());
+    for (size_t k = 0; k < order_.size(); ++k) order_[k] = static_cast<std::int32_t>(k);
+  }
+
+  // Builds the whole tree; returns its depth.
+  int Run() {
+    nodes_.assign(1, WallIndex::Node{});
+    return Build(0, 0, static_cast<std::int32_t>(order_.size()));
+  }
+
+ private:
+  int Build(std::int32_t node, std::int32_t first, std::int32_t last) {
+    Aabb b{kBig, kBig, -kBig, -kBig}, centres{kBig, kBig, -kBig, -kBig};
+    for (std::int32_t k = first; k < last; ++k) {
+      const Aabb& a = boxes_[order_[k]];
+      b = {std::min(b.x0, a.x0), std::min(b.y0, a.y0), std::max(b.x1, a.x1), std::max(b.y1, a.y1)};
+      const double cx = 0.5 * (a.x0 + a.x1), cy = 0.5 * (a.y0 + a.y1);
+      centres = {std::min(centres.x0, cx), std::min(centres.y0, cy), std::max(centres.x1, cx),
+                 std::max(centres.y1, cy)};
+    }
+    WallIndex::Node& n = nodes_[node];
+    if (first == last) b = {0, 0, 0, 0};
+    // Rounded outwards so that the float box contains the double one.
+    n.lo_x = std::nextafter(static_cast<float>(b.x0), -kBigF);
+    n.lo_y = std::nextafter(static_cast<float>(b.y0), -kBigF);
+    n.hi_x = std::nextafter(static_cast<float>(b.x1), kBigF);
+    n.hi_y = std::nextafter(static_cast<float>(b.y1), kBigF);
+    // An empty map's root is an empty leaf; the caster checks items() before walking.
+    if (last - first <= leaf_) {
+      n.first = static_cast<std::int32_t>(items_.size());
+      n.count = last - first;
+      for (std::int32_t k = first; k < last; ++k) items_.push_back(ids_[order_[k]]);
+      return 1;
+    }
+    const bool along_x = centres.x1 - centres.x0 >= centres.y1 - centres.y0;
+    const std::int32_t mid = first + (last - first) / 2;
+    std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + last,
+                     [&](std::int32_t p, std::int32_t q) {
+                       const Aabb &a = boxes_[p], &c = boxes_[q];
+                       return along_x ? a.x0 + a.x1 < c.x0 + c.x1 : a.y0 + a.y1 < c.y0 + c.y1;
+                     });
+    const auto children = static_cast<std::int32_t>(nodes_.size());
+    nodes_[node].first = children;
+    nodes_[node].count = 0;
+    nodes_.resize(nodes_.size() + 2);
+    const int left = Build(children, first, mid);
+    const int right = Build(children + 1, mid, last);
+    return 1 + std::max(left, right);
+  }
+
+  static constexpr double kBig = 1e300;
+  static constexpr float kBigF = 3e38f;
+
+  const std::vector<Aabb>& boxes_;
+  const std::vector<std::int32_t>& ids_;
+  int leaf_;
+  std::vector<WallIndex::Node>& nodes_;
+  std::vector<std::int32_t>& items_;
+  std::vector<std::int32_t> order_;
+};
+
 }  // namespace
 
 std::vector<Surface> VisibleSurfaces(const Map& map) {
@@ -127,21 +195,11 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
     if (len > 0.0) edges_.push_back({s.a, e, 1.0 / len});
   }
   const double pad = 1e-6;
-  origin_ = {map.lower.x - pad, map.lower.y - pad};
+  const Vec2 origin{map.lower.x - pad, map.lower.y - pad};
   const double width = map.upper.x - map.lower.x + 2 * pad;
   const double height = map.upper.y - map.lower.y + 2 * pad;
-  const double items = static_cast<double>(edges_.size() + map.circles.size());
-  cell_ = config.cell_size;
-  if (cell_ <= 0.0) {
-    const double cells = std::max(1.0, items / kSurfacesPerCell);
-    cell_ = std::max(std::sqrt(width * height / cells), 1e-3);
-    // Small maps are cast fastest by one cell holding everything.
-    if (items <= 64) cell_ = std::max(width, height);
-  }
-  cell_ = std::max({cell_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
-  cols_ = std::max(1, static_cast<int>(std::ceil(width / cell_)));
-  rows_ = std::max(1, static_cast<int>(std::ceil(height / cell_)));
 
+  // The tree: each item's box, then a top-down build.
   std::vector<Aabb> boxes;
   std::vector<std::int32_t> ids;
   for (size_t n = 0; n < edges_.size(); ++n) {
@@ -156,8 +214,7 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
                      c.center.y + c.radius});
     ids.push_back(~static_cast<std::int32_t>(n));
   }
-  BuildCsr(boxes, ids, origin_, cell_, cols_, rows_, cell_start_, items_);
-
+  depth_ = TreeBuilder(boxes, ids, std::max(1, config.leaf_size), nodes_, items_).Run();
   for (const Box& b : map.boxes) {
     box_frames_.push_back({b.center.x, b.center.y, std::cos(b.angle), std::sin(b.angle),
                            b.half_length, b.half_width});
@@ -165,7 +222,7 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   // Clearance grid: each solid is listed in every cell within `margin` of it.
   margin_ = config.clearance_margin;
   solid_cell_ = std::max({2.0 * margin_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
-  solid_origin_ = origin_;
+  solid_origin_ = origin;
   solid_cols_ = std::max(1, static_cast<int>(std::ceil(width / solid_cell_)));
   solid_rows_ = std::max(1, static_cast<int>(std::ceil(height / solid_cell_)));
   boxes.clear();
@@ -184,14 +241,15 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   }
   BuildCsr(boxes, ids, solid_origin_, solid_cell_, solid_cols_, solid_rows_, solid_start_,
            solid_items_);
+  BuildVisibleSets(config);
 }
 
-int WallIndex::CellX(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - origin_.x) / cell_)), 0, cols_ - 1);
-}
-
-int WallIndex::CellY(double y) const {
-  return std::clamp(static_cast<int>(std::floor((y - origin_.y) / cell_)), 0, rows_ - 1);
+std::size_t WallIndex::MemoryBytes() const {
+  return edges_.size() * sizeof(Edge) + nodes_.size() * sizeof(Node) +
+         (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size() +
+          set_items_.size()) *
+             sizeof(std::int32_t) +
+         set_clearance_.size() * sizeof(float) + box_frames_.size() * sizeof(BoxFrame);
 }
 
 double WallIndex::Clearance(Vec2 p) const {

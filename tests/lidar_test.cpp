@@ -160,7 +160,7 @@ TEST(Lidar, AgreesWithBox2DRayCastOnLargeMaze) {
 }
 
 TEST(Lidar, AgreesWithBox2DRayCastOnAGriddedMap) {
-  // Enough walls that the index uses many cells and the ring search terminates early.
+  // Enough walls that the tree has many levels and culls.
   std::string yaml = "walls:\n  - points: [[0, 0], [20, 0], [20, 20], [0, 20], [0, 0]]\n";
   Rng rng(3);
   for (int k = 0; k < 150; ++k) {
@@ -171,7 +171,7 @@ TEST(Lidar, AgreesWithBox2DRayCastOnAGriddedMap) {
   yaml += "obstacles:\n  - [5, 5, 0.4]\n  - [15, 12, 0.3]\n";
   const Map m = ParseMap(yaml, "inline");
   const WallIndex index(m);
-  EXPECT_GT(index.cols() * index.rows(), 1);
+  EXPECT_GT(index.nodes().size(), 1u);
   CompareWithBox2D(m, 100, 10.0);
 }
 

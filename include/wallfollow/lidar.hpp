@@ -31,6 +31,11 @@ struct LidarConfig {
 
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
 // little scratch state); the WallIndex is shared read-only.
+//
+// A scan walks the index's tree front to back (nearer child first) and casts the surfaces and
+// circles of each leaf against the beams of its angular window with a vectorised kernel. A node
+// is skipped when every beam of its window already has a return nearer than the node's box, or
+// the box is beyond range_max, so the work follows what the sensor can see, not the map's size.
 class Lidar {
  public:
   // `index` must outlive the Lidar.
@@ -42,32 +47,60 @@ class Lidar {
   // `noise` is used only when noise_stddev > 0 or dropout > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
 
+  // Work counters of the last Scan, for benchmarks.
+  struct Work {
+    int nodes = 0;   // tree nodes whose window was tested
+    int items = 0;   // surfaces and circles cast
+    int groups = 0;  // groups of 8 beams the kernels tested
+  };
+  const Work& last_work() const { return work_; }
+
  private:
-  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, float* out) const;
-  // The items of one grid cell not yet cast this scan.
-  void CastCell(int cx, int cy, Vec2 p, double c, double s, float* out);
-  // Grid cells in rings around the sensor, with occlusion culling and early exit.
-  void CastRings(const Pose& pose, double c, double s, float* out);
+  // Beam angles [lo, hi], radians in the robot frame, hi - lo < pi.
+  struct Window {
+    double lo = 0, hi = 0;
+  };
+  // Casts one edge against the beams of `window` (or of its own window when null).
+  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, const Window* window, float* out);
+  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out);
+  // The tree walk.
+  void CastTree(Vec2 p, double c, double s, float* out);
+  // Whether some beam of the window [lo, hi] (radians, robot frame) may still meet something at
+  // `distance` meters, judged from the per-group maxima.
+  bool WindowOpen(double lo, double hi, float distance) const;
+  // Whether the node's box, `distance` meters away, may hold a nearer return for some beam;
+  // sets `window` to the box's beam window.
+  bool NodeOpen(const WallIndex::Node& node, Vec2 p, double c, double s, float distance,
+                Window& window) const;
   // Range noise, then dropout, from `noise`.
   void AddNoise(float* out, Rng& noise) const;
-  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out) const;
   // Calls fn(b, e) for each contiguous run [b, e) of beams whose angle lies in [lo, hi] (radians,
   // robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.
   template <typename Fn>
   void ForBeamRanges(double lo, double hi, Fn&& fn) const;
 
+  static constexpr int kGroup = 8;  // beams per group of group_max_
+  static constexpr int kMaxDepth = 64;
+
   const WallIndex& index_;
   LidarConfig config_;
   double inv_increment_ = 0;
   double period_ = 0;             // beams per full turn (2 pi / angle_increment)
-  std::vector<float> cos_, sin_;  // beam directions, robot frame
-  // Whether any beam in [b, e) is still open (see Scan).
-  bool AnyOpen(int b, int e) const;
-
-  std::vector<std::uint32_t> stamp_;  // per edge and circle: last scan that cast it
-  std::vector<std::uint64_t> open_;   // per beam: not yet known to be hit nearer than the ring
-  std::uint32_t scan_id_ = 0;
+  std::vector<float> cos_, sin_;  // beam directions, robot frame, padded to whole groups
+  std::vector<float> buffer_;     // the scan being cast, padded to whole groups
+  std::vector<float> group_max_;  // per group of kGroup beams: the largest current range
+  struct Pending {
+    std::int32_t node;
+    float distance;  // meters from the sensor to the node's box
+  };
+  std::vector<Pending> stack_;     // the walk's stack, sized once from the tree's depth
+  const float* ranges_ = nullptr;  // the scan being written
+  Work work_;
 };
+
+// atan2 in [0, 2 pi) from a 257-knot table over the quadrant (max error about 1e-5 rad): one
+// division and one interpolation. atan2(0, 0) = 0. What the caster uses for beam windows.
+double TableAtan2(double y, double x);
 
 // Fast branch-free atan2 (max error about 1e-5 rad); atan2(0, 0) = 0.
 inline double FastAtan2(double y, double x) {

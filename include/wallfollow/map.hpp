@@ -47,6 +47,19 @@ struct Task {
   double time_limit = 60.0;  // simulated seconds
 };
 
+// How a map was imported from an occupancy grid; all zero for a wallfollow YAML map.
+struct ImportInfo {
+  int width = 0;            // cells
+  int height = 0;           // cells
+  double resolution = 0;    // meters per cell
+  int despeckle = 0;        // cells: the blob size below which blobs and holes were removed
+  int speckle_cells = 0;    // solid cells removed as speckle (small solid blobs)
+  int hole_cells = 0;       // free cells filled (small enclosed holes)
+  double simplify = 0;      // meters, boundary simplification tolerance (0: exact)
+  int traced_surfaces = 0;  // boundary surfaces before simplification
+  double seconds = 0;       // wall time of decoding and importing
+};
+
 // The immutable model of a world, whatever file format it came from. Built once by a loader and
 // passed by const reference to everything downstream.
 struct Map {
@@ -59,6 +72,7 @@ struct Map {
   std::vector<Task> tasks;        // evaluation courses
   Vec2 lower;                     // meters, bounding box of everything above
   Vec2 upper;                     // meters
+  ImportInfo import;              // set by the occupancy-grid importer
 };
 
 // The corners of `box`, counter-clockwise, starting at (-length, -width) in its own frame.

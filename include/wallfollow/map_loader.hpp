@@ -22,16 +22,28 @@ struct OccupancyImage {
   std::vector<std::uint8_t> cells;  // row-major, 1 = solid, 0 = free
 };
 
+// Solid blobs and free holes smaller than this many cells are removed on import by default:
+// SLAM speckle is 1 to 3 cells; furniture and pillars are far bigger (README "Map format").
+constexpr int kDefaultDespeckle = 5;
+
 // The parameters of a ROS map_server YAML file.
 struct RosMapInfo {
-  std::string image;              // path of the image, relative to the YAML file
-  double resolution = 0.05;       // meters per cell
-  Pose origin;                    // pose of the lower-left cell's corner
-  bool negate = false;            // map_server `negate`
-  double occupied_thresh = 0.65;  // probability above which a cell is occupied
-  double free_thresh = 0.196;     // probability below which a cell is free
-  std::string mode = "trinary";   // trinary, scale or raw
-  bool unknown_is_wall = true;    // wallfollow extension `unknown: wall|free`
+  std::string image;                  // path of the image, relative to the YAML file
+  double resolution = 0.05;           // meters per cell
+  Pose origin;                        // pose of the lower-left cell's corner
+  bool negate = false;                // map_server `negate`
+  double occupied_thresh = 0.65;      // probability above which a cell is occupied
+  double free_thresh = 0.196;         // probability below which a cell is free
+  std::string mode = "trinary";       // trinary, scale or raw
+  bool unknown_is_wall = true;        // wallfollow extension `unknown: wall|free`
+  int despeckle = kDefaultDespeckle;  // cells; wallfollow extension `despeckle: N` (0: off)
+  double simplify = 0.0;  // meters, at most resolution / 2; wallfollow extension `simplify: T`
+};
+
+// How an occupancy grid becomes geometry.
+struct ImportOptions {
+  int despeckle = kDefaultDespeckle;  // cells: smaller solid blobs and enclosed free holes go
+  double simplify = 0.0;  // meters: boundary simplification tolerance (0: exact grid edges)
 };
 
 // Builds a ROS map_server map from its YAML text and its already decoded gray image (row 0 at
@@ -48,7 +60,17 @@ void ReadGrayImage(const std::string& path, int& width, int& height,
 OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
                                  const std::vector<std::uint8_t>& gray);
 
-// Turns an occupancy grid into merged solid boxes and traced boundary surfaces.
-Map MapFromOccupancy(const OccupancyImage& grid, double resolution, const Pose& origin);
+// Removes solid blobs (8-connected) of fewer than `min_cells` cells and fills free holes
+// (4-connected, not touching the border) of fewer than `min_cells` cells. Counts what it changed.
+void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hole_cells);
+
+// Turns an occupancy grid into merged solid boxes and traced boundary surfaces (collinear runs
+// merged; with options.simplify > 0, staircases within that tolerance become single surfaces).
+Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
+                     const ImportOptions& options = {});
+
+// One line saying how `map` was imported (size, what despeckling removed, surfaces, time), or
+// "" for a map that did not come from an occupancy grid.
+std::string ImportLine(const Map& map);
 
 }  // namespace wallfollow

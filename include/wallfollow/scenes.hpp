@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 #include <wallfollow/map.hpp>
@@ -10,10 +11,19 @@ namespace wallfollow {
 //   maze1000     a 20 m x 20 m perfect maze drawn in 0.5 m pieces (1,936 surfaces as drawn)
 //   scatter1000  a 20 m x 20 m room with 260 free-standing 0.8 m walls (1,048 surfaces)
 //   rosgrid      a 400 x 400 map_server floor plan at 5 cm, through the ROS importer
+//   slam60       a 1200 x 1200 SLAM-like building at 5 cm (60 m x 60 m): corridors, rooms,
+//                doorways, furniture, pixel noise and unknown patches, through the ROS importer
 // "largemaze" is the shipped map, loaded by the caller.
 std::vector<std::string> BenchSceneNames();
 
 // Generates a scene by name, deterministically. Throws InputError for an unknown name.
 Map GenerateBenchScene(const std::string& name);
+
+// A SLAM-like occupancy image of a building, `width` x `height` cells of `resolution` meters, in
+// map_server gray values (254 free, 0 occupied, 205 unknown), row 0 at the top. Rows of rooms
+// with doorways along corridors, furniture (some turned), pillars, a slanted wall, unknown
+// patches, speckle of one to three cells and rough wall faces. Deterministic in `seed`.
+std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
+                                            std::uint64_t seed);
 
 }  // namespace wallfollow

@@ -8,17 +8,24 @@ namespace wallfollow {
 
 // Tuning of the spatial index built once per map.
 struct WallIndexConfig {
-  double cell_size = 0.0;         // meters; 0 picks one from the map (about 4 surfaces per cell)
+  int leaf_size = 4;              // surfaces and circles per leaf of the LiDAR's tree, at most
   double clearance_margin = 1.0;  // meters, distance up to which Clearance() is exact
+  // Potentially visible sets (see WallIndex::VisibleFrom), built for maps of at least
+  // `visible_sets_from` surfaces and circles; 0 turns them off.
+  int visible_sets_from = 200;      // surfaces and circles
+  double visible_set_cell = 0.5;    // meters, side of a cell of the visible-set grid
+  double visible_set_range = 10.0;  // meters, the longest LiDAR range the sets serve
+  int build_threads = 0;            // threads for building the sets; 0: all cores
 };
 
 // The surfaces a ray from free space can meet: the map's surfaces without those inside another
 // box, with collinear touching pieces merged (a wall drawn in many pieces casts as one).
 std::vector<Surface> VisibleSurfaces(const Map& map);
 
-// A uniform grid over a Map's static geometry, built once and shared read-only by every
-// environment on that map. It answers two questions fast: which surfaces and circles lie in a grid
-// cell (for the LiDAR caster) and how far a point is from the nearest solid (for collisions).
+// The static geometry of a Map arranged for fast queries, built once and shared read-only by every
+// environment on that map. It answers two questions fast: which surfaces and circles a ray can
+// meet (a bounding-volume tree the LiDAR walks front to back) and how far a point is from the
+// nearest solid (a uniform grid, for collisions).
 class WallIndex {
  public:
   // One surface, with the derived quantities the caster needs. Free space is on the left of a -> b.
@@ -31,24 +38,40 @@ class WallIndex {
   // `map` must outlive the index.
   explicit WallIndex(const Map& map, WallIndexConfig config = {});
 
+  // One node of the tree: an axis-aligned box (rounded outwards to float) around its items. A
+  // leaf (count > 0) holds items()[first, first + count); an inner node (count == 0) has its two
+  // children at nodes()[first] and nodes()[first + 1]. Node 0 is the root.
+  struct Node {
+    float lo_x, lo_y, hi_x, hi_y;  // meters
+    std::int32_t first;
+    std::int32_t count;
+  };
+
   const Map& map() const { return map_; }
   const std::vector<Edge>& edges() const { return edges_; }
-  int cols() const { return cols_; }
-  int rows() const { return rows_; }
-  double cell_size() const { return cell_; }
-  Vec2 origin() const { return origin_; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  // Leaf items: surfaces are indices >= 0 into edges(), circles are ~index (< 0) into
+  // map().circles.
+  const std::vector<std::int32_t>& items() const { return items_; }
+  int depth() const { return depth_; }  // levels of the tree, the root alone being 1
 
-  // Cell coordinates of `p`, clamped to the grid.
-  int CellX(double x) const;
-  int CellY(double y) const;
+  // Bytes held by the index's own tables (not counting the Map).
+  std::size_t MemoryBytes() const;
 
-  // Items in cell (cx, cy): surfaces are indices >= 0 into edges(), circles are ~index (< 0).
-  const std::int32_t* CellBegin(int cx, int cy) const {
-    return &items_[cell_start_[cy * cols_ + cx]];
-  }
-  const std::int32_t* CellEnd(int cx, int cy) const {
-    return &items_[cell_start_[cy * cols_ + cx + 1]];
-  }
+  // The potentially visible set of the grid cell holding `p`: every surface or circle (items()
+  // encoding) that can be the first return of a beam of at most visible_set_range() meters from
+  // any point of the cell whose clearance is at least `range_min`. Conservative by construction
+  // (see README "Performance"), so a scan cast against it equals the full tree walk bit for bit.
+  // Returns false when there is none for `p` (sets off, `p` off the grid, or `p` nearer than
+  // `range_min` to a solid); then `first` and `last` are left alone.
+  bool VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
+                   const std::int32_t*& last) const;
+  bool has_visible_sets() const { return !set_start_.empty(); }
+  double visible_set_range() const { return set_range_; }  // meters
+  int visible_set_cells() const { return set_cols_ * set_rows_; }
+  double visible_set_build_s() const { return set_build_s_; }  // seconds it took to build them
+  // Mean set size over the cells that have one.
+  double MeanVisibleSetSize() const;
 
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
   // below `clearance_margin`; otherwise some value >= the margin.
@@ -56,12 +79,14 @@ class WallIndex {
   double clearance_margin() const { return margin_; }  // meters
 
  private:
+  // Builds the visible sets (src/visible_sets.cpp).
+  void BuildVisibleSets(const WallIndexConfig& config);
+
   const Map& map_;
   std::vector<Edge> edges_;
-  double cell_ = 1.0;
-  Vec2 origin_;
-  int cols_ = 1, rows_ = 1;
-  std::vector<std::int32_t> cell_start_, items_;
+  std::vector<Node> nodes_;
+  std::vector<std::int32_t> items_;
+  int depth_ = 1;
   // A box with its rotation precomputed, for Clearance().
   struct BoxFrame {
     double cx, cy, cos, sin, half_length, half_width;
@@ -73,6 +98,13 @@ class WallIndex {
   Vec2 solid_origin_;
   int solid_cols_ = 1, solid_rows_ = 1;
   std::vector<std::int32_t> solid_start_, solid_items_;
+  // The visible sets: a grid of cells, each with a CSR list of items and a lower bound on the
+  // clearance of its points (meters; -infinity where the cell lies inside a solid).
+  double set_cell_ = 0.5, set_range_ = 0.0, set_build_s_ = 0.0;
+  Vec2 set_origin_;
+  int set_cols_ = 0, set_rows_ = 0;
+  std::vector<std::int32_t> set_start_, set_items_;
+  std::vector<float> set_clearance_;
 };
 
 }  // namespace wallfollow

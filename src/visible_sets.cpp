@@ -1,0 +1,486 @@
+// Potentially visible sets for WallIndex: per grid cell, the surfaces and circles that a LiDAR
+// beam from some point of the cell can return first. Conservative by construction:
+//
+// For a cell with centre o and radius rho (half its diagonal), a point q of the cell sees a point
+// X in a direction within asin(rho / |X - o|) of the direction o sees it, and at least
+// |X - o| - rho away. A connected polyline P of wall surfaces, none of it within rho of o, is
+// crossed by every ray from q whose direction lies between the smallest and the largest angle of
+// P's vertices seen from q (the angle along P is continuous). So every ray from every q with a
+// direction in [min_v(a_v + d_v), max_v(a_v - d_v)] (a_v: angle of vertex v from o, unwrapped
+// along P; d_v = asin(rho / |v - o|)) meets a solid at most max_v |v - o| + rho away. A beam
+// from a point with clearance >= range_min leaves free space through a surface it returns, no
+// later than that. These blocked depths, per angular bin, make a conservative depth buffer of the
+// whole cell; an item whose widened window lies behind it in every bin is never a first return.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+#include <wallfollow/lidar.hpp>
+#include <wallfollow/parallel.hpp>
+#include <wallfollow/wall_index.hpp>
+
+namespace wallfollow {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr int kBins = 1024;  // angular bins of a cell's depth buffer
+constexpr double kBinWidth = kTwoPi / kBins;
+constexpr int kBlock = 32;            // bins per block of the range-maximum table
+constexpr int kDepthBuckets = 512;    // depths are rounded up to these steps for painting
+constexpr double kAngleSlack = 3e-5;  // radians, covers TableAtan2 (1e-5) and rounding
+constexpr double kDepthSlack = 1e-3;  // meters, covers the kernels' float rounding
+constexpr double kNear = 1e-6;        // meters
+// Occluder vertices along a surface: spacing per meter of distance from the cell, and bounds.
+constexpr double kStepPerMeter = 0.2;
+constexpr double kMinStep = 0.1;                            // meters
+constexpr double kMaxStep = 2.0;                            // meters
+constexpr std::size_t kMaxEntries = std::size_t{12} << 20;  // 48 MB of set entries at most
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Links each surface to one surface that starts where it ends, and back.
+struct Links {
+  std::vector<std::int32_t> next, prev;
+};
+
+// An upper bound of asin(x) for x in [0, 1], cheaper than asin below 0.5.
+double AsinBound(double x) {
+  return x < 0.5 ? x * (1.0 + 0.2 * x * x) : std::asin(std::min(1.0, x));
+}
+
+// x wrapped into [-pi, pi].
+double Wrap(double x) { return x - kTwoPi * std::nearbyint(x / kTwoPi); }
+
+double Angle(double y, double x) { return TableAtan2(y, x); }
+
+Links LinkEdges(const std::vector<WallIndex::Edge>& edges) {
+  const auto key = [](double x, double y) {
+    return (static_cast<std::uint64_t>(std::llround(x * 1e6)) << 32) ^
+           static_cast<std::uint64_t>(std::llround(y * 1e6) & 0xffffffff);
+  };
+  std::unordered_map<std::uint64_t, std::int32_t> starts;
+  starts.reserve(edges.size() * 2);
+  for (size_t n = 0; n < edges.size(); ++n) {
+    starts.emplace(key(edges[n].a.x, edges[n].a.y), static_cast<std::int32_t>(n));
+  }
+  Links links{std::vector<std::int32_t>(edges.size(), -1),
+              std::vector<std::int32_t>(edges.size(), -1)};
+  for (size_t n = 0; n < edges.size(); ++n) {
+    const WallIndex::Edge& g = edges[n];
+    const auto it = starts.find(key(g.a.x + g.e.x, g.a.y + g.e.y));
+    if (it == starts.end() || it->second == static_cast<std::int32_t>(n)) continue;
+    // Keys are rounded; the link must join the same point to within rounding.
+    const WallIndex::Edge& h = edges[it->second];
+    if (std::abs(h.a.x - (g.a.x + g.e.x)) > 1e-9 || std::abs(h.a.y - (g.a.y + g.e.y)) > 1e-9) {
+      continue;
+    }
+    links.next[n] = it->second;
+    if (links.prev[it->second] < 0) links.prev[it->second] = static_cast<std::int32_t>(n);
+  }
+  return links;
+}
+
+double SegmentDistance(Vec2 a, Vec2 e, Vec2 p) {
+  const double rx = p.x - a.x, ry = p.y - a.y;
+  const double ee = e.x * e.x + e.y * e.y;
+  const double t = ee > 0 ? std::clamp((rx * e.x + ry * e.y) / ee, 0.0, 1.0) : 0.0;
+  const double dx = rx - t * e.x, dy = ry - t * e.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+// One occluding piece of a polyline: its guaranteed angular span and blocked depth.
+struct Piece {
+  double lo, hi;  // radians, unwrapped
+  double depth;   // meters, from o
+};
+
+Piece Merge(const Piece& a, const Piece& b) {
+  return {std::min(a.lo, b.lo), std::max(a.hi, b.hi), std::max(a.depth, b.depth)};
+}
+
+// The work of one cell, with scratch reused across the cells of one thread.
+class CellBuilder {
+ public:
+  CellBuilder(const WallIndex& index, const Links& links, double rho, double range)
+      : index_(index), links_(links), rho_(rho), range_(range) {
+    const size_t n = index.edges().size();
+    in_range_.assign(n, 0);
+    visited_.assign(n, 0);
+  }
+
+  // The set of the cell centred at `o`, appended to `out`.
+  void Build(Vec2 o, std::vector<std::int32_t>& out) {
+    o_ = o;
+    ++stamp_;
+    Gather();
+    pieces_.clear();
+    Runs();
+    Paint();
+    Cull(out);
+  }
+
+ private:
+  // Items within range of the cell, by a walk of the tree.
+  void Gather() {
+    candidates_.clear();
+    const auto& nodes = index_.nodes();
+    const auto& items = index_.items();
+    if (items.empty()) return;
+    stack_.assign(1, 0);
+    while (!stack_.empty()) {
+      const WallIndex::Node& n = nodes[stack_.back()];
+      stack_.pop_back();
+      if (BoxDistance(n) - rho_ > range_) continue;
+      if (n.count == 0) {
+        stack_.push_back(n.first);
+        stack_.push_back(n.first + 1);
+        continue;
+      }
+      for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+        candidates_.push_back(items[k]);
+        if (items[k] >= 0) in_range_[items[k]] = stamp_;
+      }
+    }
+  }
+
+  double BoxDistance(const WallIndex::Node& n) const {
+    const double dx = std::max({n.lo_x - o_.x, o_.x - n.hi_x, 0.0});
+    const double dy = std::max({n.lo_y - o_.y, o_.y - n.hi_y, 0.0});
+    return std::sqrt(dx * dx + dy * dy);
+  }
+
+  bool InRange(std::int32_t e) const { return e >= 0 && in_range_[e] == stamp_; }
+
+  // Chains of linked in-range surfaces, each cut into pieces. Chains start where no in-range
+  // surface leads in; what is left after that are closed loops.
+  void Runs() {
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const std::int32_t id : candidates_) {
+        if (id < 0 || visited_[id] == stamp_) continue;
+        const std::int32_t p = links_.prev[id];
+        if (pass == 0 && InRange(p) && links_.next[p] == id) continue;
+        std::int32_t e = id;
+        chain_.clear();
+        while (InRange(e) && visited_[e] != stamp_) {
+          visited_[e] = stamp_;
+          chain_.push_back(e);
+          e = links_.next[e];
+        }
+        Chain();
+      }
+    }
+  }
+
+  // Vertices of chain_, split where a surface passes within rho of o.
+  void Chain() {
+    const auto& edges = index_.edges();
+    verts_.clear();
+    const auto vertex = [&](Vec2 v) {
+      const double dx = v.x - o_.x, dy = v.y - o_.y;
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const double raw = Angle(dy, dx);
+      const double angle = verts_.empty() ? raw : verts_.back().angle + Wrap(raw - last_raw_);
+      last_raw_ = raw;
+      const double spread = AsinBound(rho_ / dist) + kAngleSlack;
+      verts_.push_back({angle, spread, dist});
+    };
+    for (const std::int32_t e : chain_) {
+      const WallIndex::Edge& g = edges[e];
+      if (SegmentDistance(g.a, g.e, o_) <= rho_ + kNear) {
+        Pieces();
+        verts_.clear();
+        continue;
+      }
+      if (verts_.empty()) vertex(g.a);
+      // Points along the surface, closer together the nearer it is, so that pieces can be
+      // short where depth changes fast: a long wall seen from nearby blocks at its near part's
+      // depth, not at its far end's.
+      const double near = SegmentDistance(g.a, g.e, o_);
+      const double step = std::clamp(kStepPerMeter * near, kMinStep, kMaxStep);
+      const int parts = static_cast<int>(std::ceil(std::hypot(g.e.x, g.e.y) / step));
+      for (int k = 1; k < parts; ++k) {
+        const double t = static_cast<double>(k) / parts;
+        vertex({g.a.x + t * g.e.x, g.a.y + t * g.e.y});
+      }
+      vertex({g.a.x + g.e.x, g.a.y + g.e.y});
+    }
+    Pieces();
+  }
+
+  struct Vertex {
+    double angle, spread, dist;
+  };
+
+  // Pieces of the current vertex run at every scale: single surfaces, then runs of 2, 4, 8, ...
+  // surfaces starting every half of their length, so that neighbours overlap.
+  void Pieces() {
+    const int m = static_cast<int>(verts_.size()) - 1;  // surfaces
+    if (m < 1) return;
+    level_.clear();
+    for (int j = 0; j < m; ++j) {
+      const Vertex &a = verts_[j], &b = verts_[j + 1];
+      level_.push_back({std::min(a.angle + a.spread, b.angle + b.spread),
+                        std::max(a.angle - a.spread, b.angle - b.spread),
+                        std::max(a.dist, b.dist)});
+    }
+    for (const Piece& p : level_) Emit(p);
+    // Runs of two at every start; then each level doubles the run and halves the starts: the
+    // piece starting at 2k of the next level joins pieces 2k and 2k + 2 of this one.
+    next_level_.clear();
+    for (int j = 0; j + 1 < m; ++j) next_level_.push_back(Merge(level_[j], level_[j + 1]));
+    while (!next_level_.empty()) {
+      for (const Piece& p : next_level_) Emit(p);
+      level_.swap(next_level_);
+      next_level_.clear();
+      for (size_t k = 0; 2 * k + 2 < level_.size(); ++k) {
+        next_level_.push_back(Merge(level_[2 * k], level_[2 * k + 2]));
+      }
+    }
+  }
+
+  void Emit(const Piece& p) {
+    if (p.hi <= p.lo) return;
+    const double depth = p.depth + rho_ + kDepthSlack;
+    if (depth >= range_ + rho_) return;
+    pieces_.push_back({p.lo, p.hi, depth});
+  }
+
+  int Find(int k) {
+    while (parent_[k] != k) {
+      parent_[k] = parent_[parent_[k]];
+      k = parent_[k];
+    }
+    return k;
+  }
+
+  // The depth buffer: each bin takes the smallest depth of a piece covering it whole.
+  void Paint() {
+    const double step = (range_ + rho_) / kDepthBuckets;
+    bucket_count_.assign(kDepthBuckets + 1, 0);
+    for (const Piece& p : pieces_) {
+      ++bucket_count_[std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(p.depth / step))) + 1];
+    }
+    for (int b = 0; b < kDepthBuckets; ++b) bucket_count_[b + 1] += bucket_count_[b];
+    order_.resize(pieces_.size());
+    for (size_t n = 0; n < pieces_.size(); ++n) {
+      const int b =
+          std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(pieces_[n].depth / step)));
+      order_[bucket_count_[b]++] = static_cast<std::int32_t>(n);
+    }
+    depth_.assign(kBins, kInf);
+    parent_.resize(kBins + 1);
+    for (int k = 0; k <= kBins; ++k) parent_[k] = k;
+    int painted = 0;
+    for (const std::int32_t n : order_) {
+      if (painted == kBins) break;
+      const Piece& p = pieces_[n];
+      const double depth =
+          std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(p.depth / step))) * step;
+      long long k0 = static_cast<long long>(std::ceil(p.lo / kBinWidth));
+      long long k1 = static_cast<long long>(std::floor(p.hi / kBinWidth)) - 1;
+      if (p.hi - p.lo >= kTwoPi) k0 = 0, k1 = kBins - 1;
+      if (k1 < k0) continue;
+      const long long count = std::min<long long>(k1 - k0 + 1, kBins);
+      const int b0 = static_cast<int>(((k0 % kBins) + kBins) % kBins);
+      const auto paint = [&](int from, int to) {  // bins [from, to)
+        for (int k = Find(from); k < to; k = Find(k + 1)) {
+          depth_[k] = depth;
+          parent_[k] = k + 1;
+          ++painted;
+        }
+      };
+      if (b0 + count <= kBins) {
+        paint(b0, static_cast<int>(b0 + count));
+      } else {
+        paint(b0, kBins);
+        paint(0, static_cast<int>(b0 + count - kBins));
+      }
+    }
+    for (int b = 0; b < kBins / kBlock; ++b) {
+      block_[b] = *std::max_element(depth_.begin() + b * kBlock, depth_.begin() + (b + 1) * kBlock);
+    }
+  }
+
+  // The largest blocked depth over the bins an unwrapped window [lo, hi] touches.
+  double MaxDepth(double lo, double hi) const {
+    long long k0 = static_cast<long long>(std::floor(lo / kBinWidth));
+    const long long k1 = static_cast<long long>(std::floor(hi / kBinWidth));
+    if (k1 - k0 + 1 >= kBins) return *std::max_element(block_, block_ + kBins / kBlock);
+    int k = static_cast<int>(((k0 % kBins) + kBins) % kBins);
+    double most = 0;
+    for (long long left = k1 - k0 + 1; left > 0;) {
+      if (k % kBlock == 0 && left >= kBlock) {
+        most = std::max(most, block_[k / kBlock]);
+        left -= kBlock;
+        k = (k + kBlock) % kBins;
+      } else {
+        most = std::max(most, depth_[k]);
+        --left;
+        k = (k + 1) % kBins;
+      }
+      if (most == kInf) return kInf;
+    }
+    return most;
+  }
+
+  // Whether something at `dist` meters from o, seen from o within [lo, hi], may be a first
+  // return from some point of the cell.
+  bool Open(double lo, double hi, double dist) const {
+    if (dist <= rho_ + kNear) return true;
+    const double spread = AsinBound(rho_ / dist) + kAngleSlack;
+    return MaxDepth(lo - spread, hi + spread) + kDepthSlack >= dist - rho_;
+  }
+
+  // The angular window of a box seen from o (o outside it).
+  void BoxWindow(const WallIndex::Node& n, double& lo, double& hi) const {
+    const double xs[2] = {n.lo_x, n.hi_x}, ys[2] = {n.lo_y, n.hi_y};
+    const double mid = Angle(0.5 * (ys[0] + ys[1]) - o_.y, 0.5 * (xs[0] + xs[1]) - o_.x);
+    lo = kInf, hi = -kInf;
+    for (int k = 0; k < 4; ++k) {
+      const double a = mid + Wrap(Angle(ys[k >> 1] - o_.y, xs[k & 1] - o_.x) - mid);
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+  }
+
+  // Whether the surface faces away from every point of the cell.
+  bool BackFacing(const WallIndex::Edge& g) const {
+    const double h = rho_ / std::numbers::sqrt2;
+    for (int k = 0; k < 4; ++k) {
+      const double qx = o_.x + ((k & 1) ? h : -h), qy = o_.y + ((k & 2) ? h : -h);
+      if ((g.a.x - qx) * g.e.y - (g.a.y - qy) * g.e.x >= -1e-9) return false;
+    }
+    return true;
+  }
+
+  bool ItemOpen(std::int32_t id) const {
+    if (id < 0) {
+      const Circle& c = index_.map().circles[~id];
+      const double d = std::sqrt((c.center.x - o_.x) * (c.center.x - o_.x) +
+                                 (c.center.y - o_.y) * (c.center.y - o_.y));
+      if (d - c.radius - rho_ > range_) return false;
+      if (d <= c.radius + rho_ + kNear) return true;
+      const double mid = Angle(c.center.y - o_.y, c.center.x - o_.x);
+      const double half = AsinBound(c.radius / d) + kAngleSlack;
+      return Open(mid - half, mid + half, d - c.radius);
+    }
+    const WallIndex::Edge& g = index_.edges()[id];
+    if (BackFacing(g)) return false;
+    const double dist = SegmentDistance(g.a, g.e, o_);
+    if (dist - rho_ > range_) return false;
+    if (dist <= rho_ + kNear) return true;
+    const double a = Angle(g.a.y - o_.y, g.a.x - o_.x);
+    const double b = a + Wrap(Angle(g.a.y + g.e.y - o_.y, g.a.x + g.e.x - o_.x) - a);
+    return Open(std::min(a, b), std::max(a, b), dist);
+  }
+
+  // Walks the tree again, skipping what lies behind the depth buffer, and lists what is left.
+  void Cull(std::vector<std::int32_t>& out) {
+    const auto& nodes = index_.nodes();
+    const auto& items = index_.items();
+    const size_t first = out.size();
+    if (items.empty()) return;
+    stack_.assign(1, 0);
+    while (!stack_.empty()) {
+      const WallIndex::Node& n = nodes[stack_.back()];
+      stack_.pop_back();
+      const double d = BoxDistance(n);
+      if (d - rho_ > range_) continue;
+      if (d > rho_ + kNear) {
+        double lo, hi;
+        BoxWindow(n, lo, hi);
+        if (!Open(lo, hi, d)) continue;
+      }
+      if (n.count == 0) {
+        stack_.push_back(n.first);
+        stack_.push_back(n.first + 1);
+        continue;
+      }
+      for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+        if (ItemOpen(items[k])) out.push_back(items[k]);
+      }
+    }
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  }
+
+  const WallIndex& index_;
+  const Links& links_;
+  const double rho_, range_;
+  Vec2 o_;
+  std::uint32_t stamp_ = 0;
+  std::vector<std::uint32_t> in_range_, visited_;
+  std::vector<std::int32_t> candidates_, chain_, stack_, order_, bucket_count_, parent_;
+  std::vector<Vertex> verts_;
+  double last_raw_ = 0;
+  std::vector<Piece> level_, next_level_, pieces_;
+  std::vector<double> depth_;
+  double block_[kBins / kBlock] = {};
+};
+
+}  // namespace
+
+void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double items = static_cast<double>(edges_.size() + map_.circles.size());
+  if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
+  set_cell_ = config.visible_set_cell;
+  set_range_ = config.visible_set_range;
+  set_origin_ = map_.lower;
+  set_cols_ = std::max(1, static_cast<int>(std::ceil((map_.upper.x - map_.lower.x) / set_cell_)));
+  set_rows_ = std::max(1, static_cast<int>(std::ceil((map_.upper.y - map_.lower.y) / set_cell_)));
+  const int cells = set_cols_ * set_rows_;
+  const double rho = set_cell_ * std::numbers::sqrt2 / 2 + kNear;
+  const Links links = LinkEdges(edges_);
+  std::vector<std::vector<std::int32_t>> sets(cells);
+  set_clearance_.assign(cells, -std::numeric_limits<float>::infinity());
+  std::atomic<int> next{0};
+  std::atomic<std::size_t> entries{0};
+  const int threads = config.build_threads > 0
+                          ? config.build_threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  OnThreads(std::min(threads, cells), [&](int) {
+    CellBuilder builder(*this, links, rho, set_range_);
+    for (int k = next++; k < cells && entries < kMaxEntries; k = next++) {
+      const Vec2 o{set_origin_.x + (k % set_cols_ + 0.5) * set_cell_,
+                   set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
+      const double clearance = Clearance(o);
+      if (clearance < -rho) continue;  // inside a solid: no point of the cell is free
+      set_clearance_[k] = static_cast<float>(clearance - rho);
+      builder.Build(o, sets[k]);
+      entries += sets[k].size();
+    }
+  });
+  if (entries >= kMaxEntries) {
+    // Too big to be worth it: the tree walk serves every scan.
+    set_clearance_.clear();
+    return;
+  }
+  set_start_.assign(1, 0);
+  for (const auto& s : sets) {
+    set_items_.insert(set_items_.end(), s.begin(), s.end());
+    set_start_.push_back(static_cast<std::int32_t>(set_items_.size()));
+  }
+  set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool WallIndex::VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
+                            const std::int32_t*& last) const {
+  if (set_start_.empty()) return false;
+  const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
+  if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;
+  const int k = static_cast<int>(fy) * set_cols_ + static_cast<int>(fx);
+  if (set_clearance_[k] < range_min && Clearance(p) < range_min) return false;
+  first = set_items_.data() + set_start_[k];
+  last = set_items_.data() + set_start_[k + 1];
+  return true;
+}
+
+double WallIndex::MeanVisibleSetSize() const {
+  int cells = 0;
+  for (float c : set_clearance_) cells += c > -std::numeric_limits<float>::infinity() ? 1 : 0;
+  return cells > 0 ? static_cast<double>(set_items_.size()) / cells : 0.0;
+}
+
+}  // namespace wallfollow
