@@ -301,7 +301,10 @@ bool Solvable(const GeneratedCourse& c) {
   } catch (const InputError&) {
     return false;  // a start inside a wall
   }
-  const WallIndex index(map);
+  // One drive: visible sets would cost more to build than they save.
+  WallIndexConfig config;
+  config.visible_sets_from = 0;
+  const WallIndex index(map, config);
   Env env(index, EnvConfig{});
   return EvaluateTask(env, PdController(), map.tasks.front(), 0, false).success;
 }

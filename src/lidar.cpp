@@ -17,6 +17,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kBeamPad = 0.05;
 constexpr float kNoReturn = std::numeric_limits<float>::infinity();
 constexpr int kLanes = 8;  // beams per group; Lidar::kGroup
+// Maps of at most this many surfaces and circles are cast whole, without the tree.
+constexpr std::int32_t kCastWhole = 64;
 
 // TableAtan2's table: the angle within a quadrant against the "diamond" coordinate
 // D = |y| / (|x| + |y|) (for the first quadrant), at kAngleBins + 1 knots, with the slope to the
@@ -74,6 +76,13 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   buffer_.assign(static_cast<size_t>(groups) * kGroup, 0.0f);
   group_max_.assign(groups, kNoReturn);
   stack_.resize(static_cast<size_t>(index.depth()) + 2);
+  // A small map is cast whole, without the tree: circles first, then every edge.
+  const auto circles = static_cast<std::int32_t>(index.map().circles.size());
+  const auto edges = static_cast<std::int32_t>(index.edges().size());
+  if (circles + edges <= kCastWhole) {
+    for (std::int32_t k = circles; k > 0; --k) whole_.push_back(-k);
+    for (std::int32_t e = 0; e < edges; ++e) whole_.push_back(e);
+  }
 }
 
 namespace {
@@ -88,33 +97,6 @@ inline int CeilInt(double x) {
   return i + (x > i ? 1 : 0);
 }
 
-}  // namespace
-
-template <typename Fn>
-void Lidar::ForBeamRanges(double lo, double hi, Fn&& fn) const {
-  const int n = config_.num_beams;
-  // Beam coordinates of the interval, with lo shifted into [0, period).
-  double f = (lo - config_.angle_min) * inv_increment_;
-  while (f < 0.0) f += period_;
-  while (f >= period_) f -= period_;
-  const double g = f + (hi - lo) * inv_increment_;
-  int i0 = CeilInt(f - kBeamPad), i1 = std::min(FloorInt(g + kBeamPad), n - 1);
-  if (i0 < 0) {
-    // The padding reaches below beam 0: those beams sit one period up.
-    const int w0 = CeilInt(f - kBeamPad + period_);
-    if (w0 < n) fn(w0, n);
-    i0 = 0;
-  }
-  if (i0 <= i1) fn(i0, i1 + 1);
-  if (g + kBeamPad >= period_) {
-    // Past angle_min + 2 pi the interval continues at beam 0.
-    const int w1 = std::min(FloorInt(g + kBeamPad - period_), n - 1);
-    if (w1 >= 0) fn(0, w1 + 1);
-  }
-}
-
-namespace {
-
 // Eight beams at a time, with GCC/Clang vector extensions (two SSE registers or one AVX one).
 using Float8 = float __attribute__((vector_size(32)));
 
@@ -124,200 +106,388 @@ inline void Load8(const float* p, Float8& v) { std::memcpy(&v, p, sizeof v); }
 inline void Store8(float* p, const Float8& v) { std::memcpy(p, &v, sizeof v); }
 
 inline float Max8(const Float8& in) {
-  Float8 v = in;
   // A tree of maxima: halves, quarters, pairs.
-  v = v > __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3)
-          ? v
-          : __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
-  v = v > __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5)
-          ? v
-          : __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+  Float8 v = in;
+  const Float8 h = __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+  v = v > h ? v : h;
+  const Float8 q = __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+  v = v > q ? v : q;
   return std::max(v[0], v[1]);
-}
-
-// Groups [g0, g1) of kLanes beams against one edge, in the robot frame: the edge starts at
-// (ax, ay) and runs along (ex, ey); cross = ax * ey - ay * ex > 0. Also refreshes each group's
-// largest range. Branch-free; the AVX2 clone is picked at load time where the CPU has it (same
-// IEEE operations, same results). The test is exact on any beam, so a group's beams outside the
-// edge's window just miss.
-[[gnu::target_clones("avx2", "default")]] void EdgeKernel(
-    const float* __restrict cs, const float* __restrict sn, float* __restrict out,
-    float* __restrict group_max, int g0, int g1, float ax, float ay, float ex, float ey,
-    float cross, float rmin, float rmax) {
-  const Float8 none = Float8{} + kNoReturn;
-  for (int g = g0; g < g1; ++g) {
-    Float8 c, s, o;
-    Load8(cs + g * kLanes, c);
-    Load8(sn + g * kLanes, s);
-    Load8(out + g * kLanes, o);
-    const Float8 denom = c * ey - s * ex;
-    const Float8 u = ax * s - ay * c;  // the hit's edge parameter times denom
-    const Float8 t = cross / denom;
-    const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
-    const Float8 candidate = hit ? t : none;
-    o = candidate < o ? candidate : o;
-    Store8(out + g * kLanes, o);
-    group_max[g] = Max8(o);
-  }
-}
-
-// Groups [g0, g1) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
-[[gnu::target_clones("avx2", "default")]] void CircleKernel(
-    const float* __restrict cs, const float* __restrict sn, float* __restrict out,
-    float* __restrict group_max, int g0, int g1, float cx, float cy, float d2_minus_r2, float rmin,
-    float rmax) {
-  const Float8 none = Float8{} + kNoReturn;
-  for (int g = g0; g < g1; ++g) {
-    Float8 c, s, o;
-    Load8(cs + g * kLanes, c);
-    Load8(sn + g * kLanes, s);
-    Load8(out + g * kLanes, o);
-    const Float8 proj = c * cx + s * cy;
-    const Float8 disc = proj * proj - d2_minus_r2;
-    Float8 root = disc > 0.0f ? disc : Float8{};
-    for (int j = 0; j < kLanes; ++j) root[j] = std::sqrt(root[j]);
-    const Float8 t = proj - root;
-    const auto hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
-    const Float8 candidate = hit ? t : none;
-    o = candidate < o ? candidate : o;
-    Store8(out + g * kLanes, o);
-    group_max[g] = Max8(o);
-  }
 }
 
 }  // namespace
 
-void Lidar::CastEdge(std::int32_t id, Vec2 p, double c, double s, const Window* window,
-                     float* out) {
-  const WallIndex::Edge& g = index_.edges()[id];
-  const double rx = g.a.x - p.x, ry = g.a.y - p.y;
-  // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
-  const double cross = rx * g.e.y - ry * g.e.x;
-  if (cross <= 0.0 || cross * g.inv_length > config_.range_max) return;
-  // The start point and the edge in the robot frame.
-  const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
-  const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
-  // The beams to test: the leaf's window when it has one (it holds the edge's, and the kernel's
-  // test is exact on any beam), else the edge's own.
-  double lo, hi;
-  if (window != nullptr) {
-    lo = window->lo, hi = window->hi;
-  } else {
-    lo = TableAngle(ay, ax);
-    hi = TableAngle(ay + ey, ax + ex);
-    if (hi < lo) hi += kTwoPi;
-  }
-  const auto rmin = static_cast<float>(config_.range_min);
-  const auto rmax = static_cast<float>(config_.range_max);
-  ForBeamRanges(lo, hi, [&](int b, int e) {
-    work_.groups += (e + kGroup - 1) / kGroup - b / kGroup;
-    EdgeKernel(cos_.data(), sin_.data(), out, group_max_.data(), b / kGroup,
-               (e + kGroup - 1) / kGroup, static_cast<float>(ax), static_cast<float>(ay),
-               static_cast<float>(ex), static_cast<float>(ey), static_cast<float>(cross), rmin,
-               rmax);
-  });
-}
+// One scan's view of a Lidar's tables and the pose, with every step of the cast inlined into
+// the two entry points below, which are compiled twice (AVX2 and baseline) and picked at load time.
+struct LidarCaster {
+  const float* cs;  // beam directions, robot frame, whole groups
+  const float* sn;
+  float* out;        // ranges, whole groups
+  float* group_max;  // per group: its largest range
+  int n;             // beams
+  double angle_min, inv_increment, period;
+  double range_max;  // meters
+  float rmin, rmax;  // meters
+  const WallIndex::Edge* edges;
+  const Circle* circles;
+  const WallIndex::Node* nodes;
+  const std::int32_t* items;
+  Lidar::Pending* stack;
+  Lidar::Work* work;
+  Vec2 p;
+  double yaw;   // radians
+  double c, s;  // cos and sin of the yaw
 
-void Lidar::CastCircle(std::int32_t id, Vec2 p, double c, double s, float* out) {
-  const Circle& k = index_.map().circles[id];
-  const double rx = k.center.x - p.x, ry = k.center.y - p.y;
-  const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
-  if (d2 <= r2) return;
-  const double d = std::sqrt(d2);
-  if (d - k.radius > config_.range_max) return;
-  const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
-  const double mid = TableAngle(cy, cx);
-  const double half = std::asin(k.radius / d);
-  const auto rmin = static_cast<float>(config_.range_min);
-  const auto rmax = static_cast<float>(config_.range_max);
-  ForBeamRanges(mid - half, mid + half, [&](int b, int e) {
-    CircleKernel(cos_.data(), sin_.data(), out, group_max_.data(), b / kGroup,
-                 (e + kGroup - 1) / kGroup, static_cast<float>(cx), static_cast<float>(cy),
-                 static_cast<float>(d2 - r2), rmin, rmax);
-  });
-}
-
-bool Lidar::WindowOpen(double lo, double hi, float distance) const {
-  bool open = false;
-  ForBeamRanges(lo, hi, [&](int b, int e) {
-    // Whole groups by their maximum, the partial groups at the ends beam by beam.
-    const int g0 = (b + kGroup - 1) / kGroup, g1 = e / kGroup;
-    if (g0 >= g1) {
-      for (int i = b; i < e && !open; ++i) open = ranges_[i] > distance;
-      return;
+  // Calls fn(g0, g1) for the groups [g0, g1) holding the beams whose angle lies in [lo, hi]
+  // (radians, robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.
+  template <typename Fn>
+  [[gnu::always_inline]] void ForGroups(double lo, double hi, Fn&& fn) const {
+    // Beam coordinates of the interval, with lo shifted into [0, period).
+    double f = (lo - angle_min) * inv_increment;
+    while (f < 0.0) f += period;
+    while (f >= period) f -= period;
+    const double g = f + (hi - lo) * inv_increment;
+    int i0 = CeilInt(f - kBeamPad);
+    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
+    if (i0 < 0) {
+      // The padding reaches below beam 0: those beams sit one period up.
+      const int w0 = CeilInt(f - kBeamPad + period);
+      if (w0 < n) fn(w0 / kLanes, (n + kLanes - 1) / kLanes);
+      i0 = 0;
     }
-    for (int i = b; i < g0 * kGroup && !open; ++i) open = ranges_[i] > distance;
-    for (int g = g0; g < g1 && !open; ++g) open = group_max_[g] > distance;
-    for (int i = g1 * kGroup; i < e && !open; ++i) open = ranges_[i] > distance;
-  });
-  return open;
-}
+    if (i0 <= i1) fn(i0 / kLanes, i1 / kLanes + 1);
+    if (g + kBeamPad >= period) {
+      // Past angle_min + 2 pi the interval continues at beam 0.
+      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
+      if (w1 >= 0) fn(0, w1 / kLanes + 1);
+    }
+  }
 
-bool Lidar::NodeOpen(const WallIndex::Node& n, Vec2 p, double c, double s, float distance,
-                     Window& window) const {
-  // The two corners that bound the box's silhouette, clockwise end first, by where the sensor
-  // lies around the box (column: left, over, right; row: below, beside, above).
-  const int col = p.x < n.lo_x ? 0 : p.x > n.hi_x ? 2 : 1;
-  const int row = p.y < n.lo_y ? 0 : p.y > n.hi_y ? 2 : 1;
-  // Corners as (x is hi, y is hi) bits: 0 = (lo, lo), 1 = (hi, lo), 2 = (lo, hi), 3 = (hi, hi).
-  static constexpr int kCorners[3][3][2] = {
-      {{1, 2}, {1, 0}, {3, 0}}, {{0, 2}, {0, 0}, {3, 1}}, {{0, 3}, {2, 3}, {2, 1}}};
-  const int k0 = kCorners[row][col][0], k1 = kCorners[row][col][1];
-  const double x0 = (k0 & 1) ? n.hi_x : n.lo_x, y0 = (k0 & 2) ? n.hi_y : n.lo_y;
-  const double x1 = (k1 & 1) ? n.hi_x : n.lo_x, y1 = (k1 & 2) ? n.hi_y : n.lo_y;
-  const double rx0 = x0 - p.x, ry0 = y0 - p.y, rx1 = x1 - p.x, ry1 = y1 - p.y;
-  window.lo = TableAngle(-s * rx0 + c * ry0, c * rx0 + s * ry0);
-  window.hi = TableAngle(-s * rx1 + c * ry1, c * rx1 + s * ry1);
-  if (window.hi < window.lo) window.hi += kTwoPi;
-  return WindowOpen(window.lo, window.hi, distance);
-}
+  // Groups [g0, g1) against one edge in the robot frame: it starts at (ax, ay) and runs along
+  // (ex, ey); cross = ax * ey - ay * ex > 0. The test is exact on any beam, so a group's beams
+  // outside the edge's window just miss. Branch-free over the eight beams of a group.
+  [[gnu::always_inline]] void EdgeGroups(int g0, int g1, float ax, float ay, float ex, float ey,
+                                         float cross) const {
+    const Float8 none = Float8{} + kNoReturn;
+    for (int g = g0; g < g1; ++g) {
+      Float8 cv, sv, o;
+      Load8(cs + g * kLanes, cv);
+      Load8(sn + g * kLanes, sv);
+      Load8(out + g * kLanes, o);
+      const Float8 denom = cv * ey - sv * ex;
+      const Float8 u = ax * sv - ay * cv;  // the hit's edge parameter times denom
+      const Float8 t = cross / denom;
+      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
+      const Float8 candidate = hit ? t : none;
+      o = candidate < o ? candidate : o;
+      Store8(out + g * kLanes, o);
+      group_max[g] = Max8(o);
+    }
+    work->groups += g1 - g0;
+  }
 
-void Lidar::CastTree(Vec2 p, double c, double s, float* r) {
-  const std::vector<WallIndex::Node>& nodes = index_.nodes();
-  const std::int32_t* items = index_.items().data();
-  const auto range_max = static_cast<float>(config_.range_max);
-  // Distance from the sensor to a node's box, shortened by a margin that covers the rounding
-  // of the ranges the kernels compute, so that a skipped node can never hold a nearer return.
-  const auto box_distance = [&](const WallIndex::Node& n) {
-    const double dx = std::max({n.lo_x - p.x, p.x - n.hi_x, 0.0});
-    const double dy = std::max({n.lo_y - p.y, p.y - n.hi_y, 0.0});
+  // Groups [g0, g1) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
+  [[gnu::always_inline]] void CircleGroups(int g0, int g1, float cx, float cy,
+                                           float d2_minus_r2) const {
+    const Float8 none = Float8{} + kNoReturn;
+    for (int g = g0; g < g1; ++g) {
+      Float8 cv, sv, o;
+      Load8(cs + g * kLanes, cv);
+      Load8(sn + g * kLanes, sv);
+      Load8(out + g * kLanes, o);
+      const Float8 proj = cv * cx + sv * cy;
+      const Float8 disc = proj * proj - d2_minus_r2;
+      Float8 root = disc > 0.0f ? disc : Float8{};
+      for (int j = 0; j < kLanes; ++j) root[j] = std::sqrt(root[j]);
+      const Float8 t = proj - root;
+      const auto hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
+      const Float8 candidate = hit ? t : none;
+      o = candidate < o ? candidate : o;
+      Store8(out + g * kLanes, o);
+      group_max[g] = Max8(o);
+    }
+  }
+
+  // One edge against the beams of `window` (radians, robot frame) when given (it holds the
+  // edge's own), else of the edge's own window.
+  [[gnu::always_inline]] void Edge(std::int32_t id, const double* window) const {
+    const WallIndex::Edge& g = edges[id];
+    const double rx = g.a.x - p.x, ry = g.a.y - p.y;
+    // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
+    const double cross = rx * g.e.y - ry * g.e.x;
+    if (cross <= 0.0 || cross * g.inv_length > range_max) return;
+    // The start point and the edge in the robot frame.
+    const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
+    const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
+    double lo, hi;
+    if (window != nullptr) {
+      lo = window[0], hi = window[1];
+    } else {
+      lo = TableAngle(ay, ax);
+      hi = TableAngle(ay + ey, ax + ex);
+      if (hi < lo) hi += kTwoPi;
+    }
+    ForGroups(lo, hi, [&](int g0, int g1) {
+      EdgeGroups(g0, g1, static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(ex),
+                 static_cast<float>(ey), static_cast<float>(cross));
+    });
+  }
+
+  [[gnu::always_inline]] void Round(std::int32_t id) const {
+    const Circle& k = circles[id];
+    const double rx = k.center.x - p.x, ry = k.center.y - p.y;
+    const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
+    if (d2 <= r2) return;
+    const double d = std::sqrt(d2);
+    if (d - k.radius > range_max) return;
+    const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
+    const double mid = TableAngle(cy, cx);
+    const double half = std::asin(k.radius / d);
+    ForGroups(mid - half, mid + half, [&](int g0, int g1) {
+      CircleGroups(g0, g1, static_cast<float>(cx), static_cast<float>(cy),
+                   static_cast<float>(d2 - r2));
+    });
+  }
+
+  [[gnu::always_inline]] void Item(std::int32_t id, const double* window) const {
+    ++work->items;
+    if (id >= 0) {
+      Edge(id, window);
+    } else {
+      Round(~id);
+    }
+  }
+
+  // Whether some beam of the window [lo, hi] may still meet something at `distance` meters:
+  // whole groups by their largest range, the partial groups at the ends beam by beam.
+  [[gnu::always_inline]] bool WindowOpen(double lo, double hi, float distance) const {
+    bool open = false;
+    ForGroups(lo, hi, [&](int g0, int g1) {
+      for (int g = g0; g < g1 && !open; ++g) open = group_max[g] > distance;
+    });
+    return open;
+  }
+
+  // Whether the node's box, `distance` meters away, may hold a nearer return for some beam;
+  // sets `window` to the box's beam window.
+  [[gnu::always_inline]] bool NodeOpen(const WallIndex::Node& nd, float distance,
+                                       double* window) const {
+    // The two corners that bound the box's silhouette, clockwise end first, by where the
+    // sensor lies around the box (column: left, over, right; row: below, beside, above).
+    const int col = p.x < nd.lo_x ? 0 : p.x > nd.hi_x ? 2 : 1;
+    const int row = p.y < nd.lo_y ? 0 : p.y > nd.hi_y ? 2 : 1;
+    // Corners as (x is hi, y is hi) bits: 0 = (lo, lo), 1 = (hi, lo), 2 = (lo, hi), 3 = (hi, hi).
+    static constexpr int kCorners[3][3][2] = {
+        {{1, 2}, {1, 0}, {3, 0}}, {{0, 2}, {0, 0}, {3, 1}}, {{0, 3}, {2, 3}, {2, 1}}};
+    const int k0 = kCorners[row][col][0], k1 = kCorners[row][col][1];
+    const double x0 = (k0 & 1) ? nd.hi_x : nd.lo_x, y0 = (k0 & 2) ? nd.hi_y : nd.lo_y;
+    const double x1 = (k1 & 1) ? nd.hi_x : nd.lo_x, y1 = (k1 & 2) ? nd.hi_y : nd.lo_y;
+    const double rx0 = x0 - p.x, ry0 = y0 - p.y, rx1 = x1 - p.x, ry1 = y1 - p.y;
+    window[0] = TableAngle(-s * rx0 + c * ry0, c * rx0 + s * ry0);
+    window[1] = TableAngle(-s * rx1 + c * ry1, c * rx1 + s * ry1);
+    if (window[1] < window[0]) window[1] += kTwoPi;
+    return WindowOpen(window[0], window[1], distance);
+  }
+
+  // Distance from the sensor to a node's box, shortened by a margin that covers the rounding of
+  // the ranges the kernels compute, so that a skipped node can never hold a nearer return.
+  [[gnu::always_inline]] float BoxDistance(const WallIndex::Node& nd) const {
+    const double dx = std::max({nd.lo_x - p.x, p.x - nd.hi_x, 0.0});
+    const double dy = std::max({nd.lo_y - p.y, p.y - nd.hi_y, 0.0});
     const double d = std::sqrt(dx * dx + dy * dy);
     return static_cast<float>(d * (1.0 - 1e-5) - 1e-5);
-  };
-  int top = 0;
-  stack_[top++] = {0, box_distance(nodes[0])};
-  while (top > 0) {
-    const Pending at = stack_[--top];
-    const WallIndex::Node& n = nodes[at.node];
-    if (at.distance > range_max) continue;
-    Window window;
-    const bool outside = at.distance > 0.0f;
-    if (outside) {
-      ++work_.nodes;
-      if (!NodeOpen(n, p, c, s, at.distance, window)) continue;
-    }
-    if (n.count > 0) {
-      for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
-        ++work_.items;
-        if (items[k] >= 0) {
-          CastEdge(items[k], p, c, s, outside ? &window : nullptr, r);
-        } else {
-          CastCircle(~items[k], p, c, s, r);
-        }
+  }
+
+  // The tree, nearer child first; a node is skipped when its box is out of range or every beam
+  // of its window already has a nearer return. A leaf's items reuse its window.
+  [[gnu::always_inline]] void Tree() const {
+    const auto range = static_cast<float>(range_max);
+    int top = 0;
+    stack[top++] = {0, BoxDistance(nodes[0])};
+    while (top > 0) {
+      const Lidar::Pending at = stack[--top];
+      const WallIndex::Node& nd = nodes[at.node];
+      if (at.distance > range) continue;
+      double window[2];
+      const bool outside = at.distance > 0.0f;
+      if (outside) {
+        ++work->nodes;
+        if (!NodeOpen(nd, at.distance, window)) continue;
       }
-      continue;
-    }
-    // Nearer child on top, so that it is cast first.
-    const float da = box_distance(nodes[n.first]), db = box_distance(nodes[n.first + 1]);
-    if (da <= db) {
-      stack_[top++] = {n.first + 1, db};
-      stack_[top++] = {n.first, da};
-    } else {
-      stack_[top++] = {n.first, da};
-      stack_[top++] = {n.first + 1, db};
+      if (nd.count > 0) {
+        for (std::int32_t k = nd.first; k < nd.first + nd.count; ++k) {
+          Item(items[k], outside ? window : nullptr);
+        }
+        continue;
+      }
+      const float da = BoxDistance(nodes[nd.first]), db = BoxDistance(nodes[nd.first + 1]);
+      if (da <= db) {
+        stack[top++] = {nd.first + 1, db};
+        stack[top++] = {nd.first, da};
+      } else {
+        stack[top++] = {nd.first, da};
+        stack[top++] = {nd.first + 1, db};
+      }
     }
   }
+
+  // The groups of the beams in [f, g] (beam coordinates, f in [0, period)), padded.
+  template <typename Fn>
+  [[gnu::always_inline]] void ForGroupsAt(double f, double g, Fn&& fn) const {
+    int i0 = CeilInt(f - kBeamPad);
+    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
+    if (i0 < 0) {
+      const int w0 = CeilInt(f - kBeamPad + period);
+      if (w0 < n) fn(w0 / kLanes, (n + kLanes - 1) / kLanes);
+      i0 = 0;
+    }
+    if (i0 <= i1) fn(i0 / kLanes, i1 / kLanes + 1);
+    if (g + kBeamPad >= period) {
+      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
+      if (w1 >= 0) fn(0, w1 / kLanes + 1);
+    }
+  }
+
+  // A visible set: circles (negative ids, sorted first) one by one, then edges four at a time,
+  // their set-up (back-face and range tests, rotation, beam windows) in vector registers. Each
+  // edge's kernel inputs are computed exactly as Edge() computes them.
+  [[gnu::always_inline]] void List(const std::int32_t* first, const std::int32_t* last) const {
+    for (; first != last && *first < 0; ++first) Item(*first, nullptr);
+    work->items += static_cast<int>(last - first);
+    using Double4 = double __attribute__((vector_size(32)));
+    for (; first < last; first += 4) {
+      const int lanes = static_cast<int>(std::min<std::ptrdiff_t>(4, last - first));
+      Double4 gax{}, gay{}, gex{}, gey{}, inv{};
+      for (int j = 0; j < lanes; ++j) {
+        const WallIndex::Edge& g = edges[first[j]];
+        gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y, inv[j] = g.inv_length;
+      }
+      const Double4 rx = gax - p.x, ry = gay - p.y;
+      const Double4 cross = rx * gey - ry * gex;
+      const auto live = (cross > 0.0) & (cross * inv <= range_max);
+      const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
+      const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
+      Double4 lo, hi;
+      Atan2x4(ay, ax, lo);
+      Atan2x4(Double4(ay + ey), Double4(ax + ex), hi);
+      hi = hi < lo ? hi + kTwoPi : hi;
+      // Beam coordinates, the start folded into [0, period).
+      Double4 f = (lo - angle_min) * inv_increment;
+      for (int k = 0; k < 2; ++k) f = f < 0.0 ? f + period : f;
+      for (int k = 0; k < 2; ++k) f = f >= period ? f - period : f;
+      const Double4 g = f + (hi - lo) * inv_increment;
+      for (int j = 0; j < lanes; ++j) {
+        if (!live[j]) continue;
+        ForGroupsAt(f[j], g[j], [&](int g0, int g1) {
+          EdgeGroups(g0, g1, static_cast<float>(ax[j]), static_cast<float>(ay[j]),
+                     static_cast<float>(ex[j]), static_cast<float>(ey[j]),
+                     static_cast<float>(cross[j]));
+        });
+      }
+    }
+  }
+
+  // A visible set, front to back. Each entry carries the directions in which the whole cell can
+  // see it, so its beam window needs no trigonometry, and the nearest it can be, so that it is
+  // skipped when every beam of that window already has a nearer return.
+  [[gnu::always_inline]] void Set(const WallIndex::VisibleItem* first,
+                                  const WallIndex::VisibleItem* last) const {
+    constexpr double kUnit = kTwoPi / 65536;
+    const double to_beams = kUnit * inv_increment;
+    const double start = (-yaw - angle_min) * inv_increment;
+    const int groups = (n + kLanes - 1) / kLanes;
+    const double inv_period = 1.0 / period;
+    for (; first != last; ++first) {
+      const WallIndex::VisibleItem& v = *first;
+      const float near = v.distance * (1.0f - 1e-5f) - 1e-5f;
+      double f = 0, g = 0;
+      bool open = false;
+      const bool all = v.span == WallIndex::kAllDirections;
+      if (all) {
+        for (int k = 0; k < groups && !open; ++k) open = group_max[k] > near;
+      } else {
+        f = start + v.lo * to_beams;
+        f -= period * FloorInt(f * inv_period);
+        if (f >= period) f -= period;
+        g = f + v.span * to_beams;
+        ForGroupsAt(f, g, [&](int g0, int g1) {
+          for (int k = g0; k < g1 && !open; ++k) open = group_max[k] > near;
+        });
+      }
+      if (!open) continue;
+      ++work->items;
+      if (all) {
+        // Items that reach into the cell: their own window, cheaper than every beam.
+        --work->items;
+        Item(v.id, nullptr);
+        continue;
+      }
+      if (v.id >= 0) {
+        const WallIndex::Edge& e = edges[v.id];
+        const double rx = e.a.x - p.x, ry = e.a.y - p.y;
+        const double cross = rx * e.e.y - ry * e.e.x;
+        if (cross <= 0.0 || cross * e.inv_length > range_max) continue;
+        const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
+        const double ex = c * e.e.x + s * e.e.y, ey = -s * e.e.x + c * e.e.y;
+        ForGroupsAt(f, g, [&](int g0, int g1) {
+          EdgeGroups(g0, g1, static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(ex),
+                     static_cast<float>(ey), static_cast<float>(cross));
+        });
+      } else {
+        const Circle& k = circles[~v.id];
+        const double rx = k.center.x - p.x, ry = k.center.y - p.y;
+        const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
+        if (d2 <= r2 || std::sqrt(d2) - k.radius > range_max) continue;
+        const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
+        ForGroupsAt(f, g, [&](int g0, int g1) {
+          CircleGroups(g0, g1, static_cast<float>(cx), static_cast<float>(cy),
+                       static_cast<float>(d2 - r2));
+        });
+      }
+    }
+  }
+
+  // FastAtan2 on four lanes: the same polynomial, branch-free; results in (-pi, pi]. The result
+  // goes out by reference (returning a vector would depend on the target's vector ABI).
+  template <typename V>
+  [[gnu::always_inline]] static void Atan2x4(const V& y, const V& x, V& out) {
+    const V ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
+    const V mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+    const V a = mn / (mx > 0.0 ? mx : V{} + 1.0);
+    const V q = a * a;
+    V r = ((((((-0.0040540580 * q + 0.0218612288) * q - 0.0559098861) * q + 0.0964200441) * q -
+             0.1390853351) *
+                q +
+            0.1994653599) *
+               q -
+           0.3332985605) *
+              q * a +
+          a;
+    r = ay > ax ? std::numbers::pi / 2 - r : r;
+    r = x < 0.0 ? std::numbers::pi - r : r;
+    out = y < 0.0 ? -r : r;
+  }
+};
+
+namespace {
+
+[[gnu::target_clones("avx2", "default")]] void CastTree(const LidarCaster& caster) {
+  caster.Tree();
 }
+
+[[gnu::target_clones("avx2", "default")]] void CastSet(const LidarCaster& caster,
+                                                       const WallIndex::VisibleItem* first,
+                                                       const WallIndex::VisibleItem* last) {
+  caster.Set(first, last);
+}
+
+[[gnu::target_clones("avx2", "default")]] void CastList(const LidarCaster& caster,
+                                                        const std::int32_t* first,
+                                                        const std::int32_t* last) {
+  caster.List(first, last);
+}
+
+}  // namespace
 
 void Lidar::AddNoise(float* r, Rng& noise) const {
   const int n = config_.num_beams;
@@ -343,23 +513,36 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   std::fill(r, r + n, kNoReturn);
   std::fill(group_max_.begin(), group_max_.end(), kNoReturn);
   work_ = {};
-  ranges_ = r;
-  const Vec2 p{pose.x, pose.y};
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const std::int32_t *first = nullptr, *last = nullptr;
-  if (config_.range_max <= index_.visible_set_range() &&
-      index_.VisibleFrom(p, config_.range_min, first, last)) {
-    // The cell's potentially visible set: every possible first return, nothing to cull.
-    for (; first != last; ++first) {
-      ++work_.items;
-      if (*first >= 0) {
-        CastEdge(*first, p, c, s, nullptr, r);
-      } else {
-        CastCircle(~*first, p, c, s, r);
-      }
-    }
+  const LidarCaster caster{cos_.data(),
+                           sin_.data(),
+                           r,
+                           group_max_.data(),
+                           n,
+                           config_.angle_min,
+                           inv_increment_,
+                           period_,
+                           config_.range_max,
+                           static_cast<float>(config_.range_min),
+                           static_cast<float>(config_.range_max),
+                           index_.edges().data(),
+                           index_.map().circles.data(),
+                           index_.nodes().data(),
+                           index_.items().data(),
+                           stack_.data(),
+                           &work_,
+                           {pose.x, pose.y},
+                           pose.yaw,
+                           std::cos(pose.yaw),
+                           std::sin(pose.yaw)};
+  const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
+  if (!whole_.empty()) {
+    CastList(caster, whole_.data(), whole_.data() + whole_.size());
+  } else if (config_.range_max <= index_.visible_set_range() &&
+             index_.VisibleFrom(caster.p, config_.range_min, first, last)) {
+    // The cell's potentially visible set: every possible first return.
+    CastSet(caster, first, last);
   } else if (!index_.items().empty()) {
-    CastTree(p, c, s, r);
+    CastTree(caster);
   }
   r = std::copy(r, r + n, out.data()) - n;
   if (noise != nullptr && (config_.noise_stddev > 0.0 || config_.dropout > 0.0)) {

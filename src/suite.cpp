@@ -44,10 +44,14 @@ void Suite::Add(Map map, const WallIndexConfig& index) {
 Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index) {
   Suite s;
   if (const auto gen = ParseGenSpec(spec, where)) {
+    // Generated courses are small and each is driven briefly: building their visible sets costs
+    // more than the sets save (the scans are the same either way).
+    WallIndexConfig courses = index;
+    courses.visible_sets_from = 0;
     for (int k = 0; k < gen->count; ++k) {
       const GeneratedCourse c =
           GenerateCourse(k % kNumCourseFamilies, gen->first_seed + static_cast<std::uint64_t>(k));
-      s.Add(CourseMap(c), index);
+      s.Add(CourseMap(c), courses);
     }
     return s;
   }

@@ -35,9 +35,9 @@ constexpr double kDepthSlack = 1e-3;  // meters, covers the kernels' float round
 constexpr double kNear = 1e-6;        // meters
 // Occluder vertices along a surface: spacing per meter of distance from the cell, and bounds.
 constexpr double kStepPerMeter = 0.2;
-constexpr double kMinStep = 0.1;                            // meters
-constexpr double kMaxStep = 2.0;                            // meters
-constexpr std::size_t kMaxEntries = std::size_t{12} << 20;  // 48 MB of set entries at most
+constexpr double kMinStep = 0.1;                           // meters
+constexpr double kMaxStep = 2.0;                           // meters
+constexpr std::size_t kMaxEntries = std::size_t{4} << 20;  // 48 MB of set entries at most
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Links each surface to one surface that starts where it ends, and back.
@@ -111,7 +111,7 @@ class CellBuilder {
   }
 
   // The set of the cell centred at `o`, appended to `out`.
-  void Build(Vec2 o, std::vector<std::int32_t>& out) {
+  void Build(Vec2 o, std::vector<WallIndex::VisibleItem>& out) {
     o_ = o;
     ++stamp_;
     Gather();
@@ -326,11 +326,27 @@ class CellBuilder {
   }
 
   // Whether something at `dist` meters from o, seen from o within [lo, hi], may be a first
-  // return from some point of the cell.
-  bool Open(double lo, double hi, double dist) const {
-    if (dist <= rho_ + kNear) return true;
+  // return from some point of the cell; if so and `entry` is given, fills its distance and
+  // directions as seen from the whole cell.
+  bool Open(double lo, double hi, double dist, WallIndex::VisibleItem* entry = nullptr) const {
+    if (dist <= rho_ + kNear) {
+      if (entry != nullptr) entry->distance = 0, entry->lo = 0;
+      if (entry != nullptr) entry->span = WallIndex::kAllDirections;
+      return true;
+    }
     const double spread = AsinBound(rho_ / dist) + kAngleSlack;
-    return MaxDepth(lo - spread, hi + spread) + kDepthSlack >= dist - rho_;
+    lo -= spread, hi += spread;
+    if (MaxDepth(lo, hi) + kDepthSlack < dist - rho_) return false;
+    if (entry != nullptr) {
+      constexpr double kUnit = kTwoPi / 65536;
+      const double from = lo - kTwoPi * std::floor(lo / kTwoPi);
+      const int q = std::min(65535, static_cast<int>(std::floor(from / kUnit)));
+      const double span = std::ceil((hi - lo + (from - q * kUnit)) / kUnit) + 1;
+      entry->lo = static_cast<std::uint16_t>(q);
+      entry->span = static_cast<std::uint16_t>(std::min<double>(span, WallIndex::kAllDirections));
+      entry->distance = static_cast<float>(dist - rho_);
+    }
+    return true;
   }
 
   // The angular window of a box seen from o (o outside it).
@@ -355,29 +371,28 @@ class CellBuilder {
     return true;
   }
 
-  bool ItemOpen(std::int32_t id) const {
+  bool ItemOpen(std::int32_t id, WallIndex::VisibleItem& entry) const {
+    entry.id = id;
     if (id < 0) {
       const Circle& c = index_.map().circles[~id];
       const double d = std::sqrt((c.center.x - o_.x) * (c.center.x - o_.x) +
                                  (c.center.y - o_.y) * (c.center.y - o_.y));
       if (d - c.radius - rho_ > range_) return false;
-      if (d <= c.radius + rho_ + kNear) return true;
       const double mid = Angle(c.center.y - o_.y, c.center.x - o_.x);
-      const double half = AsinBound(c.radius / d) + kAngleSlack;
-      return Open(mid - half, mid + half, d - c.radius);
+      const double half = d > c.radius ? AsinBound(c.radius / d) + kAngleSlack : kTwoPi;
+      return Open(mid - half, mid + half, d - c.radius, &entry);
     }
     const WallIndex::Edge& g = index_.edges()[id];
     if (BackFacing(g)) return false;
     const double dist = SegmentDistance(g.a, g.e, o_);
     if (dist - rho_ > range_) return false;
-    if (dist <= rho_ + kNear) return true;
     const double a = Angle(g.a.y - o_.y, g.a.x - o_.x);
     const double b = a + Wrap(Angle(g.a.y + g.e.y - o_.y, g.a.x + g.e.x - o_.x) - a);
-    return Open(std::min(a, b), std::max(a, b), dist);
+    return Open(std::min(a, b), std::max(a, b), dist, &entry);
   }
 
   // Walks the tree again, skipping what lies behind the depth buffer, and lists what is left.
-  void Cull(std::vector<std::int32_t>& out) {
+  void Cull(std::vector<WallIndex::VisibleItem>& out) {
     const auto& nodes = index_.nodes();
     const auto& items = index_.items();
     const size_t first = out.size();
@@ -399,10 +414,15 @@ class CellBuilder {
         continue;
       }
       for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
-        if (ItemOpen(items[k])) out.push_back(items[k]);
+        WallIndex::VisibleItem entry{};
+        if (ItemOpen(items[k], entry)) out.push_back(entry);
       }
     }
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    // Front to back, so that the cast can skip what its nearer items already hide.
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+              [](const WallIndex::VisibleItem& a, const WallIndex::VisibleItem& b) {
+                return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
+              });
   }
 
   const WallIndex& index_;
@@ -433,7 +453,7 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const int cells = set_cols_ * set_rows_;
   const double rho = set_cell_ * std::numbers::sqrt2 / 2 + kNear;
   const Links links = LinkEdges(edges_);
-  std::vector<std::vector<std::int32_t>> sets(cells);
+  std::vector<std::vector<VisibleItem>> sets(cells);
   set_clearance_.assign(cells, -std::numeric_limits<float>::infinity());
   std::atomic<int> next{0};
   std::atomic<std::size_t> entries{0};
@@ -465,8 +485,8 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool WallIndex::VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
-                            const std::int32_t*& last) const {
+bool WallIndex::VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
+                            const VisibleItem*& last) const {
   if (set_start_.empty()) return false;
   const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;

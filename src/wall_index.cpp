@@ -246,10 +246,10 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
 
 std::size_t WallIndex::MemoryBytes() const {
   return edges_.size() * sizeof(Edge) + nodes_.size() * sizeof(Node) +
-         (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size() +
-          set_items_.size()) *
+         (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
              sizeof(std::int32_t) +
-         set_clearance_.size() * sizeof(float) + box_frames_.size() * sizeof(BoxFrame);
+         set_items_.size() * sizeof(VisibleItem) + set_clearance_.size() * sizeof(float) +
+         box_frames_.size() * sizeof(BoxFrame);
 }
 
 double WallIndex::Clearance(Vec2 p) const {

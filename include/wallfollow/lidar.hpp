@@ -56,31 +56,11 @@ class Lidar {
   const Work& last_work() const { return work_; }
 
  private:
-  // Beam angles [lo, hi], radians in the robot frame, hi - lo < pi.
-  struct Window {
-    double lo = 0, hi = 0;
-  };
-  // Casts one edge against the beams of `window` (or of its own window when null).
-  void CastEdge(std::int32_t edge, Vec2 p, double c, double s, const Window* window, float* out);
-  void CastCircle(std::int32_t circle, Vec2 p, double c, double s, float* out);
-  // The tree walk.
-  void CastTree(Vec2 p, double c, double s, float* out);
-  // Whether some beam of the window [lo, hi] (radians, robot frame) may still meet something at
-  // `distance` meters, judged from the per-group maxima.
-  bool WindowOpen(double lo, double hi, float distance) const;
-  // Whether the node's box, `distance` meters away, may hold a nearer return for some beam;
-  // sets `window` to the box's beam window.
-  bool NodeOpen(const WallIndex::Node& node, Vec2 p, double c, double s, float distance,
-                Window& window) const;
+  friend struct LidarCaster;  // the cast itself (src/lidar.cpp)
   // Range noise, then dropout, from `noise`.
   void AddNoise(float* out, Rng& noise) const;
-  // Calls fn(b, e) for each contiguous run [b, e) of beams whose angle lies in [lo, hi] (radians,
-  // robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.
-  template <typename Fn>
-  void ForBeamRanges(double lo, double hi, Fn&& fn) const;
 
   static constexpr int kGroup = 8;  // beams per group of group_max_
-  static constexpr int kMaxDepth = 64;
 
   const WallIndex& index_;
   LidarConfig config_;
@@ -93,8 +73,8 @@ class Lidar {
     std::int32_t node;
     float distance;  // meters from the sensor to the node's box
   };
-  std::vector<Pending> stack_;     // the walk's stack, sized once from the tree's depth
-  const float* ranges_ = nullptr;  // the scan being written
+  std::vector<Pending> stack_;       // the walk's stack, sized once from the tree's depth
+  std::vector<std::int32_t> whole_;  // a small map's items, cast without the tree
   Work work_;
 };
 

@@ -55,6 +55,16 @@ class WallIndex {
   const std::vector<std::int32_t>& items() const { return items_; }
   int depth() const { return depth_; }  // levels of the tree, the root alone being 1
 
+  // One entry of a visible set: an item, how near it can come to the cell, and the directions
+  // in which it can be seen from the cell.
+  struct VisibleItem {
+    std::int32_t id;     // items() encoding: surface >= 0, circle ~index
+    float distance;      // meters; no point of the item is nearer to any point of the cell
+    std::uint16_t lo;    // world-frame directions [lo, lo + span] in units of 2 pi / 65536,
+    std::uint16_t span;  // rounded outwards; span kAllDirections: every direction
+  };
+  static constexpr std::uint16_t kAllDirections = 65535;
+
   // Bytes held by the index's own tables (not counting the Map).
   std::size_t MemoryBytes() const;
 
@@ -62,10 +72,10 @@ class WallIndex {
   // encoding) that can be the first return of a beam of at most visible_set_range() meters from
   // any point of the cell whose clearance is at least `range_min`. Conservative by construction
   // (see README "Performance"), so a scan cast against it equals the full tree walk bit for bit.
-  // Returns false when there is none for `p` (sets off, `p` off the grid, or `p` nearer than
-  // `range_min` to a solid); then `first` and `last` are left alone.
-  bool VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
-                   const std::int32_t*& last) const;
+  // Entries are sorted by distance. Returns false when there is none for `p` (sets off, `p` off
+  // the grid, or `p` nearer than `range_min` to a solid); then `first` and `last` are left alone.
+  bool VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
+                   const VisibleItem*& last) const;
   bool has_visible_sets() const { return !set_start_.empty(); }
   double visible_set_range() const { return set_range_; }  // meters
   int visible_set_cells() const { return set_cols_ * set_rows_; }
@@ -103,7 +113,8 @@ class WallIndex {
   double set_cell_ = 0.5, set_range_ = 0.0, set_build_s_ = 0.0;
   Vec2 set_origin_;
   int set_cols_ = 0, set_rows_ = 0;
-  std::vector<std::int32_t> set_start_, set_items_;
+  std::vector<std::int32_t> set_start_;
+  std::vector<VisibleItem> set_items_;
   std::vector<float> set_clearance_;
 };
 
