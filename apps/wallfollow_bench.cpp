@@ -1,8 +1,10 @@
 // wallfollow-bench: measures the step loop, the LiDAR caster against Box2D, and training time.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -26,14 +28,19 @@ namespace {
 constexpr const char* kUsage = R"(Usage: wallfollow-bench [options]
 Prints one JSON object with, per scene, the median of --repeats runs of: training steps per second
 on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan, their agreement,
-and (largemaze) the wall time of a training run to convergence. A readable table goes to stderr.
+the index's build time and memory, each scene's scan time and steps per second as ratios to
+largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
+generated 4000 x 4000 SLAM-like map. A readable table goes to stderr.
 
 Options:
   --scene NAME   largemaze, maze1000, scatter1000, rosgrid, slam60 or all [all]
-  --repeats N    repeats per measurement; the median is reported [5]
+  --map F        also bench this map (wallfollow or ROS map_server YAML); repeatable
+  --quick        fewer repeats, steps and poses: the whole bench in about a minute
+  --repeats N    repeats per measurement; the median is reported [5; --quick 1]
   --threads N    threads for the all-threads measurement [all cores]
-  --steps N      training steps per throughput measurement [2000000]
-  --poses N      random poses for the LiDAR measurements [2000]
+  --steps N      training steps per throughput measurement [2000000; --quick 200000]
+  --poses N      random poses for the LiDAR measurements [2000; --quick 300]
+  --no-import    skip the 4000 x 4000 import measurement
   --json F       also write the JSON to F
   --help, --version
 )";
@@ -57,9 +64,12 @@ struct Scene {
 
 struct Options {
   std::string scene = "all", json_path;
+  std::vector<std::string> maps;
   int repeats = 5, threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::int64_t steps = 2000000;
   int poses = 2000;
+  bool quick = false, import = true;
+  bool repeats_set = false, steps_set = false, poses_set = false;
 };
 
 // Stops a training run once its episodes have used up a step budget.
@@ -198,6 +208,9 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
   out["segments"] = static_cast<int>(index.edges().size());
   out["circles"] = static_cast<int>(s.map.circles.size());
   out["tree_nodes"] = static_cast<int>(index.nodes().size());
+  out["visible_set_cells"] = index.has_visible_sets() ? index.visible_set_cells() : 0;
+  out["visible_set_mean_items"] = index.MeanVisibleSetSize();
+  out["visible_set_build_s"] = index.visible_set_build_s();
   BenchLidar(s, index, config, o, out);
   std::vector<double> one, all;
   for (int r = 0; r < o.repeats; ++r) {
@@ -218,14 +231,26 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   using V = const std::string&;
   const std::vector<wf::cli::Flag> flags = {
       {"scene", true, [&](V v) { o.scene = v; }},
+      {"map", true, [&](V v) { o.maps.push_back(v); }},
+      {"quick", false, [&](V) { o.quick = true; }},
+      {"no-import", false, [&](V) { o.import = false; }},
       {"repeats", true,
-       [&](V v) { o.repeats = static_cast<int>(wf::cli::ParseInteger("--repeats", v, 1, 1000)); }},
+       [&](V v) {
+         o.repeats = static_cast<int>(wf::cli::ParseInteger("--repeats", v, 1, 1000));
+         o.repeats_set = true;
+       }},
       {"threads", true,
        [&](V v) { o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024)); }},
       {"steps", true,
-       [&](V v) { o.steps = wf::cli::ParseInteger("--steps", v, 1, INT64_MAX / 2); }},
+       [&](V v) {
+         o.steps = wf::cli::ParseInteger("--steps", v, 1, INT64_MAX / 2);
+         o.steps_set = true;
+       }},
       {"poses", true,
-       [&](V v) { o.poses = static_cast<int>(wf::cli::ParseInteger("--poses", v, 1, 1000000)); }},
+       [&](V v) {
+         o.poses = static_cast<int>(wf::cli::ParseInteger("--poses", v, 1, 1000000));
+         o.poses_set = true;
+       }},
       {"json", true, [&](V v) { o.json_path = v; }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-bench", kUsage, flags);
@@ -233,18 +258,71 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   if (!positional->empty()) {
     throw wf::InputError(positional->front(), "unexpected argument (see --help)");
   }
+  if (o.quick) {
+    if (!o.repeats_set) o.repeats = 1;
+    if (!o.steps_set) o.steps = 200000;
+    if (!o.poses_set) o.poses = 300;
+  }
   const auto names = wf::BenchSceneNames();
-  if (o.scene != "all" && std::find(names.begin(), names.end(), o.scene) == names.end()) {
+  if (o.scene != "all" && o.scene != "none" &&
+      std::find(names.begin(), names.end(), o.scene) == names.end()) {
     throw wf::InputError(
         "--scene",
-        "largemaze, maze1000, scatter1000, rosgrid, slam60 or all, got '" + o.scene + "'");
+        "largemaze, maze1000, scatter1000, rosgrid, slam60, all or none, got '" + o.scene + "'");
   }
   return o;
 }
 
+// Each scene's scan time and steps per second against largemaze's, from this one run.
+void AddRatios(nlohmann::json& result) {
+  if (!result.contains("scenes") || !result["scenes"].contains("largemaze")) return;
+  const nlohmann::json base = result["scenes"]["largemaze"];
+  std::fprintf(stderr, "\n%-24s %12s %12s %9s %9s %7s\n", "vs largemaze", "scan ratio",
+               "steps ratio", "build_s", "index_mb", "items");
+  for (auto& [name, r] : result["scenes"].items()) {
+    r["scan_ratio_to_largemaze"] =
+        r["lidar_us_per_scan"].get<double>() / base["lidar_us_per_scan"].get<double>();
+    r["steps_ratio_to_largemaze"] =
+        r["env_steps_per_s_1thread"].get<double>() / base["env_steps_per_s_1thread"].get<double>();
+    std::fprintf(stderr, "%-24s %12.2f %12.2f %9.3f %9.1f %7.1f\n", name.c_str(),
+                 r["scan_ratio_to_largemaze"].get<double>(),
+                 r["steps_ratio_to_largemaze"].get<double>(), r["index_build_s"].get<double>(),
+                 r["index_mb"].get<double>(), r["items_per_scan"].get<double>());
+  }
+}
+
+// Writes a generated 4000 x 4000 SLAM-like map (200 m x 200 m at 5 cm) as map_server files and
+// times LoadMap on it: decoding, classification, despeckling, boxes and boundary tracing.
+void BenchImport(nlohmann::json& result) {
+  constexpr int kSize = 4000;
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("wallfollow-bench-import-" + std::to_string(getpid())))
+                              .string();
+  wf::CreateFolder(dir);
+  const std::vector<std::uint8_t> gray = wf::GenerateSlamImage(kSize, kSize, 0.05, 4000);
+  std::string pgm = "P5\n" + std::to_string(kSize) + " " + std::to_string(kSize) + "\n255\n";
+  pgm.append(gray.begin(), gray.end());
+  wf::WriteFileAtomic(dir + "/big.pgm", pgm);
+  wf::WriteFileAtomic(dir + "/big.yaml",
+                      "image: big.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const auto t0 = Clock::now();
+  const wf::Map map = wf::LoadMap(dir + "/big.yaml");
+  const double seconds = Seconds(t0);
+  std::filesystem::remove_all(dir);
+  nlohmann::json& r = result["import_4000x4000"];
+  r["seconds"] = seconds;
+  r["boxes"] = static_cast<int>(map.boxes.size());
+  r["surfaces"] = static_cast<int>(map.surfaces.size());
+  r["speckle_cells"] = map.import.speckle_cells;
+  r["hole_cells"] = map.import.hole_cells;
+  std::fprintf(stderr, "\nimport of a 4000 x 4000 map: %.3f s (%s)\n", seconds,
+               wf::ImportLine(map).c_str());
+}
+
 void PrintRow(const std::string& name, const nlohmann::json& r) {
   std::fprintf(
-      stderr, "%-10s %8d %12.0f %12.0f %9.3f %9.1f %8.1f %10.2e %9s\n", name.c_str(),
+      stderr, "%-24s %8d %12.0f %12.0f %9.3f %9.1f %8.1f %10.2e %9s\n", name.c_str(),
       r["segments"].get<int>(), r["env_steps_per_s_1thread"].get<double>(),
       r["env_steps_per_s_all_threads"].get<double>(), r["lidar_us_per_scan"].get<double>(),
       r["box2d_raycast_us_per_scan"].get<double>(), r["lidar_speedup"].get<double>(),
@@ -263,19 +341,26 @@ int Run(int argc, char** argv) {
                                 ? wf::LoadMap(wf::cli::ResolveMapPath("maps/largemaze.yaml"))
                                 : wf::GenerateBenchScene(name)});
   }
+  for (const std::string& path : o.maps) {
+    scenes.push_back({path, wf::LoadMap(path)});
+    const std::string line = wf::ImportLine(scenes.back().map);
+    if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
+  }
   const wf::Config config;  // the report's recipe: the step loop as the report runs it
   nlohmann::json result;
   result["version"] = WALLFOLLOW_VERSION;
   result["repeats"] = o.repeats;
   result["steps"] = o.steps;
   result["hardware_threads"] = std::thread::hardware_concurrency();
-  std::fprintf(stderr, "%-10s %8s %12s %12s %9s %9s %8s %10s %9s\n", "scene", "segments",
+  std::fprintf(stderr, "%-24s %8s %12s %12s %9s %9s %8s %10s %9s\n", "scene", "segments",
                "steps/s 1T", "steps/s allT", "lidar_us", "box2d_us", "speedup", "max_diff",
                "train_s");
   for (const Scene& s : scenes) {
     result["scenes"][s.name] = BenchScene(s, config, o);
     PrintRow(s.name, result["scenes"][s.name]);
   }
+  AddRatios(result);
+  if (o.import) BenchImport(result);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB to MiB

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 #include <wallfollow/reference_caster.hpp>
 
 namespace wallfollow {
@@ -58,6 +59,47 @@ double IncidenceSine(const Map& map, Vec2 hit, double beam_angle) {
   return best;
 }
 
+double IncidenceSine(const WallIndex& index, Vec2 hit, double beam_angle) {
+  // The tree's nodes within kOnSurface of the hit, then the same test as above on their items.
+  double best = 0.0, nearest = kOnSurface;
+  const auto& nodes = index.nodes();
+  const auto& items = index.items();
+  if (items.empty()) return 0.0;
+  std::vector<std::int32_t> stack = {0};
+  while (!stack.empty()) {
+    const WallIndex::Node& n = nodes[stack.back()];
+    stack.pop_back();
+    if (hit.x < n.lo_x - kOnSurface || hit.x > n.hi_x + kOnSurface || hit.y < n.lo_y - kOnSurface ||
+        hit.y > n.hi_y + kOnSurface) {
+      continue;
+    }
+    if (n.count == 0) {
+      stack.push_back(n.first);
+      stack.push_back(n.first + 1);
+      continue;
+    }
+    for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+      if (items[k] < 0) {
+        const Circle& c = index.map().circles[~items[k]];
+        const double dx = hit.x - c.center.x, dy = hit.y - c.center.y, d = std::hypot(dx, dy);
+        if (std::abs(d - c.radius) > nearest) continue;
+        nearest = std::abs(d - c.radius);
+        best = std::abs(std::cos(beam_angle) * dx + std::sin(beam_angle) * dy) / d;
+        continue;
+      }
+      const WallIndex::Edge& g = index.edges()[items[k]];
+      const double ex = g.e.x, ey = g.e.y, len = 1.0 / g.inv_length;
+      const double u = ((hit.x - g.a.x) * ex + (hit.y - g.a.y) * ey) / (len * len);
+      const double dist = std::abs((hit.x - g.a.x) * ey - (hit.y - g.a.y) * ex) / len;
+      if (dist > nearest || u * len < -kOnSurface || (1 - u) * len < -kOnSurface) continue;
+      if (u * len < kOnSurface || (1 - u) * len < kOnSurface) return 0.0;  // a corner
+      nearest = dist;
+      best = std::abs(std::cos(beam_angle) * ey - std::sin(beam_angle) * ex) / len;
+    }
+  }
+  return best;
+}
+
 Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarConfig& config,
                            const std::vector<Pose>& poses) {
   Lidar lidar(index, config);
@@ -75,7 +117,7 @@ Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarCo
       const double a = p.yaw + config.angle_min + i * config.angle_increment;
       const Vec2 q{p.x + theirs[i] * std::cos(a), p.y + theirs[i] * std::sin(a)};
       const Vec2 o{p.x + ours[i] * std::cos(a), p.y + ours[i] * std::sin(a)};
-      if (std::min(IncidenceSine(map, q, a), IncidenceSine(map, o, a)) <
+      if (std::min(IncidenceSine(index, q, a), IncidenceSine(index, o, a)) <
           std::sin(std::numbers::pi / 180)) {
         continue;
       }

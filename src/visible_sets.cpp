@@ -349,16 +349,19 @@ class CellBuilder {
     return true;
   }
 
-  // The angular window of a box seen from o (o outside it).
+  // The angular window of a box seen from o (o outside it): the two corners that bound its
+  // silhouette, by where o lies around the box (column: left, over, right; row: below, beside,
+  // above); corners as (x is hi, y is hi) bits.
   void BoxWindow(const WallIndex::Node& n, double& lo, double& hi) const {
-    const double xs[2] = {n.lo_x, n.hi_x}, ys[2] = {n.lo_y, n.hi_y};
-    const double mid = Angle(0.5 * (ys[0] + ys[1]) - o_.y, 0.5 * (xs[0] + xs[1]) - o_.x);
-    lo = kInf, hi = -kInf;
-    for (int k = 0; k < 4; ++k) {
-      const double a = mid + Wrap(Angle(ys[k >> 1] - o_.y, xs[k & 1] - o_.x) - mid);
-      lo = std::min(lo, a);
-      hi = std::max(hi, a);
-    }
+    static constexpr int kCorners[3][3][2] = {
+        {{1, 2}, {1, 0}, {3, 0}}, {{0, 2}, {0, 0}, {3, 1}}, {{0, 3}, {2, 3}, {2, 1}}};
+    const int col = o_.x < n.lo_x ? 0 : o_.x > n.hi_x ? 2 : 1;
+    const int row = o_.y < n.lo_y ? 0 : o_.y > n.hi_y ? 2 : 1;
+    const int k0 = kCorners[row][col][0], k1 = kCorners[row][col][1];
+    lo = Angle(((k0 & 2) ? n.hi_y : n.lo_y) - o_.y, ((k0 & 1) ? n.hi_x : n.lo_x) - o_.x);
+    hi = lo +
+         Wrap(Angle(((k1 & 2) ? n.hi_y : n.lo_y) - o_.y, ((k1 & 1) ? n.hi_x : n.lo_x) - o_.x) - lo);
+    if (hi < lo) hi += kTwoPi;
   }
 
   // Whether the surface faces away from every point of the cell.

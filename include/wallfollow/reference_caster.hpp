@@ -20,6 +20,10 @@ void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
 // no surface. Used to leave grazing beams out of comparisons.
 double IncidenceSine(const Map& map, Vec2 hit, double beam_angle);
 
+// The same over the surfaces the index casts (merged, hidden ones dropped), found by its tree:
+// fast on big maps.
+double IncidenceSine(const WallIndex& index, Vec2 hit, double beam_angle);
+
 // How our LiDAR and Box2D's ray cast agree over `poses`: the largest |difference| over beams
 // whose hit points, ours and Box2D's, are more than 1 degree from grazing and not at a corner.
 struct Agreement {
