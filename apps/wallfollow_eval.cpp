@@ -287,6 +287,7 @@ int Run(int argc, char** argv) {
       o.qtable_path.empty() ? wf::PdController() : wf::GreedyController(q, config.env.actions);
   if (!o.suite_spec.empty()) return RunSuite(o.suite_spec, config, controller, o.seed, o.json_path);
   const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
+  if (!wf::ImportLine(map).empty()) std::fprintf(stderr, "%s\n", wf::ImportLine(map).c_str());
   const std::vector<wf::Task> tasks = SelectTasks(o, map, config);
   const wf::WallIndex index(map, config.index);
   wf::Env env(index, config.env);

@@ -3,6 +3,7 @@
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/scenes.hpp>
 #include <wallfollow/suite.hpp>
 
 #include "cli.hpp"
@@ -22,6 +23,8 @@ Options:
   --suite gen:N[:SEED] N courses with seeds SEED, SEED+1, ... and families in turn [gen:9:900000]
   --family NAME        only this family (inside_corner, outside_corner, wall_end, dead_end, pillar,
                        zigzag, curve, doorway, slam_grid), N courses of it
+  --building M         instead, one SLAM-like building of M x M meters (10 to 500) at 5 cm (the bench's
+                       slam60 scene is --building 60): building.yaml and building.pgm, no task
   --help, --version
 The same spec given to wallfollow-eval --suite or train.suite generates the same courses.
 )";
@@ -36,13 +39,34 @@ int FamilyIndex(const std::string& name) {
                            name + "'");
 }
 
+// A SLAM-like building as a map_server map (the seed of the bench's slam60 scene).
+int WriteBuilding(const std::string& dir, double meters) {
+  constexpr double kResolution = 0.05;
+  const int cells = static_cast<int>(std::lround(meters / kResolution));
+  const std::vector<std::uint8_t> gray = wf::GenerateSlamImage(cells, cells, kResolution, 60);
+  wf::CreateFolder(dir);
+  std::string pgm = "P5\n" + std::to_string(cells) + " " + std::to_string(cells) + "\n255\n";
+  pgm.append(gray.begin(), gray.end());
+  wf::WriteFileAtomic(dir + "/building.pgm", pgm);
+  wf::WriteFileAtomic(dir + "/building.yaml",
+                      "image: building.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
+                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  std::printf("wrote %s/building.yaml and building.pgm (%d x %d cells, %g m x %g m)\n", dir.c_str(),
+              cells, cells, cells * kResolution, cells * kResolution);
+  return 0;
+}
+
 int Run(int argc, char** argv) {
   std::string out_dir, spec = "gen:9:900000";
   int family = -1;
-  const option options[] = {
-      {"out", required_argument, nullptr, 'o'},    {"suite", required_argument, nullptr, 's'},
-      {"family", required_argument, nullptr, 'f'}, {"help", no_argument, nullptr, 'h'},
-      {"version", no_argument, nullptr, 'V'},      {nullptr, 0, nullptr, 0}};
+  double building = 0;
+  const option options[] = {{"out", required_argument, nullptr, 'o'},
+                            {"suite", required_argument, nullptr, 's'},
+                            {"family", required_argument, nullptr, 'f'},
+                            {"building", required_argument, nullptr, 'b'},
+                            {"help", no_argument, nullptr, 'h'},
+                            {"version", no_argument, nullptr, 'V'},
+                            {nullptr, 0, nullptr, 0}};
   opterr = 0;
   int opt;
   while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
@@ -56,6 +80,9 @@ int Run(int argc, char** argv) {
       case 'f':
         family = FamilyIndex(optarg);
         break;
+      case 'b':
+        building = static_cast<double>(wf::cli::ParseInteger("--building", optarg, 10, 500));
+        break;
       default:
         wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv);
         return 0;
@@ -63,6 +90,7 @@ int Run(int argc, char** argv) {
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
+  if (building > 0) return WriteBuilding(out_dir, building);
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
   wf::CreateFolder(out_dir);

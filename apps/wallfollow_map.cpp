@@ -67,6 +67,7 @@ int Run(int argc, char** argv) {
   const std::string path = wf::cli::ResolveMapPath(positional->front());
   const auto t0 = Clock::now();
   const wf::Map map = wf::LoadMap(path);
+  const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const wf::WallIndex index(map);
   const double import_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("map %s (%s)\n", map.name.c_str(), map.source.c_str());
@@ -77,7 +78,14 @@ int Run(int argc, char** argv) {
   std::printf("surfaces  %zu as drawn, %zu cast by the LiDAR\n", map.surfaces.size(),
               index.edges().size());
   std::printf("free area %.1f m^2\n", FreeArea(map, index));
-  std::printf("import    %.3f s (load and index)\n", import_s);
+  std::printf("import    %.3f s (load %.3f s, index %.3f s)\n", import_s, load_s,
+              import_s - load_s);
+  if (!wf::ImportLine(map).empty()) std::printf("          %s\n", wf::ImportLine(map).c_str());
+  if (index.has_visible_sets()) {
+    std::printf("visible   %d cells of %g m, %.1f items per set on average, built in %.3f s\n",
+                index.visible_set_cells(), wf::WallIndexConfig{}.visible_set_cell,
+                index.MeanVisibleSetSize(), index.visible_set_build_s());
+  }
   PrintPoses(map);
   if (!out.empty()) {
     wf::WriteMapFigure(out, map);

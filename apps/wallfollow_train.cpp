@@ -9,6 +9,7 @@
 #include <wallfollow/experiment.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/map_loader.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/suite.hpp>
@@ -369,6 +370,10 @@ int Run(int argc, char** argv) {
   if (o.map_paths.empty()) o.map_paths.emplace_back("maps/largemaze.yaml");
   for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
   const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
+  for (size_t k = 0; k < worlds->maps.size() && !o.quiet; ++k) {
+    const std::string line = wf::ImportLine(worlds->maps.map(k));
+    if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
+  }
   const wf::QTable table = o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path);
   const wf::EvaluationSets eval = LoadEvaluation(o, config);
   // Fail on a map that cannot spawn before any output exists.

@@ -531,9 +531,15 @@ void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hol
 
 namespace {
 
-// Joins boundary surfaces end to start into polylines and simplifies each with Douglas-Peucker
-// at `tolerance` meters: a staircase of grid edges becomes the few segments it approximates.
-std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tolerance) {
+// Joins boundary surfaces end to start into closed loops and simplifies each: the loop's vertices
+// become the midpoints of its cell-sized edges (a polyline within sqrt(2)/4 of a cell of the cell
+// edges, on which a staircase at 45 degrees is straight), then Douglas-Peucker keeps the ends
+// and, recursively, the point farthest from the chord while it is farther than what is left of
+// the tolerance. The result lies within `tolerance` meters of the cell edges.
+std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
+                                      double tolerance) {
+  const double dp = tolerance - std::sqrt(2.0) / 4 * resolution;
+  if (dp < 0) return in;
   const auto key = [](Vec2 p) {
     return std::make_pair(std::llround(p.x * 1e6), std::llround(p.y * 1e6));
   };
@@ -545,8 +551,6 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tol
   std::vector<std::pair<size_t, size_t>> todo;
   std::vector<std::uint8_t> keep;
   const auto simplify = [&]() {
-    // Keeps the ends and, recursively, the point farthest from the chord while it is farther
-    // than the tolerance.
     keep.assign(line.size(), 0);
     keep.front() = keep.back() = 1;
     todo.assign(1, {0, line.size() - 1});
@@ -562,7 +566,7 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tol
                                  : std::hypot(line[k].x - a.x, line[k].y - a.y);
         if (d > far) far = d, at = k;
       }
-      if (far > tolerance) {
+      if (far > dp) {
         keep[at] = 1;
         todo.push_back({i, at});
         todo.push_back({at, j});
@@ -578,12 +582,19 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tol
   };
   for (size_t n = 0; n < in.size(); ++n) {
     if (used[n]) continue;
-    line.assign(1, in[n].a);
+    // The loop through n, as the midpoints of its cell-sized pieces.
+    line.clear();
     for (int e = static_cast<int>(n); e >= 0;) {
       used[e] = 1;
-      line.push_back(in[e].b);
+      const Surface& s = in[e];
+      const int pieces = std::max(
+          1, static_cast<int>(std::lround(std::hypot(s.b.x - s.a.x, s.b.y - s.a.y) / resolution)));
+      for (int k = 0; k < pieces; ++k) {
+        const double t = (k + 0.5) / pieces;
+        line.push_back({s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
+      }
       int next = -1;
-      const auto it = starts.find(key(in[e].b));
+      const auto it = starts.find(key(s.b));
       if (it != starts.end()) {
         for (int c : it->second) {
           if (!used[c]) {
@@ -594,17 +605,18 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double tol
       }
       e = next;
     }
-    // A closed loop is simplified as two halves, so that its far side survives.
-    if (line.size() > 3 && key(line.front()) == key(line.back())) {
-      const std::vector<Vec2> loop = line;
-      const size_t half = loop.size() / 2;
-      line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
-      simplify();
-      line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());
-      simplify();
-    } else {
-      simplify();
+    // Closed: simplified as two halves, so that the far side survives.
+    line.push_back(line.front());
+    if (line.size() < 4) {
+      for (size_t k = 0; k + 1 < line.size(); ++k) out.push_back({line[k], line[k + 1]});
+      continue;
     }
+    const std::vector<Vec2> loop = line;
+    const size_t half = loop.size() / 2;
+    line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
+    simplify();
+    line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());
+    simplify();
   }
   return out;
 }
@@ -624,7 +636,9 @@ Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
   AddBoundary(grid, resolution, origin, false, map);
   AddBoundary(grid, resolution, origin, true, map);
   map.import.traced_surfaces = static_cast<int>(map.surfaces.size());
-  if (options.simplify > 0.0) map.surfaces = SimplifyBoundary(map.surfaces, options.simplify);
+  if (options.simplify > 0.0) {
+    map.surfaces = SimplifyBoundary(map.surfaces, resolution, options.simplify);
+  }
   return map;
 }
 

@@ -470,7 +470,8 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
                    set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
       const double clearance = Clearance(o);
       if (clearance < -rho) continue;  // inside a solid: no point of the cell is free
-      set_clearance_[k] = static_cast<float>(clearance - rho);
+      // A simplified boundary strays up to `simplify` from the solids: less clearance to it.
+      set_clearance_[k] = static_cast<float>(clearance - rho - map_.import.simplify);
       builder.Build(o, sets[k]);
       entries += sets[k].size();
     }
@@ -494,7 +495,9 @@ bool WallIndex::VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
   const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;
   const int k = static_cast<int>(fy) * set_cols_ + static_cast<int>(fx);
-  if (set_clearance_[k] < range_min && Clearance(p) < range_min) return false;
+  if (set_clearance_[k] < range_min && Clearance(p) - map_.import.simplify < range_min) {
+    return false;
+  }
   first = set_items_.data() + set_start_[k];
   last = set_items_.data() + set_start_[k + 1];
   return true;

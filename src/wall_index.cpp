@@ -143,11 +143,14 @@ std::vector<Surface> VisibleSurfaces(const Map& map) {
     const int j = std::clamp(static_cast<int>(std::floor((mid.y - origin.y) / cell)), 0, rows - 1);
     const std::int32_t* first = &items[start[j * cols + i]];
     const std::int32_t* last = &items[start[j * cols + i + 1]];
-    const bool covered = std::any_of(first, last, [&](std::int32_t id) {
-      const Box& b = map.boxes[id];
-      return DistanceToBox(b, mid) < -kOnSurface && DistanceToBox(b, s.a) <= kOnSurface &&
-             DistanceToBox(b, s.b) <= kOnSurface;
-    });
+    // Traced occupancy boundaries are never hidden (and simplified ones cut through the
+    // corners of their boxes on purpose).
+    const bool covered = map.import.width == 0 && std::any_of(first, last, [&](std::int32_t id) {
+                           const Box& b = map.boxes[id];
+                           return DistanceToBox(b, mid) < -kOnSurface &&
+                                  DistanceToBox(b, s.a) <= kOnSurface &&
+                                  DistanceToBox(b, s.b) <= kOnSurface;
+                         });
     if (!covered) kept.push_back(s);
   }
   // Merge surfaces that lie on one line, face the same way and touch or overlap.

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/scenes.hpp>
 #include <wallfollow/trainer.hpp>
 
 #include "test_util.hpp"
@@ -46,9 +47,17 @@ TEST(Alloc, CounterSeesAllocations) {
 }
 
 TEST(Alloc, StepLoopDoesNotAllocate) {
-  for (const char* name : {"maps/largemaze.yaml", "maps/u_turn.yaml"}) {
-    const Map map = LoadMap(testing::SourcePath(name));
-    const WallIndex index(map);
+  // Cast whole, by the tree, and through visible sets (a SLAM-like building).
+  for (const char* name : {"maps/largemaze.yaml", "maps/u_turn.yaml", "slam", "slam-tree"}) {
+    const std::string what = name;
+    const Map map = what.rfind("slam", 0) == 0
+                        ? ParseRosMap("image: b.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n",
+                                      "b.yaml", 300, 300, GenerateSlamImage(300, 300, 0.05, 2))
+                        : LoadMap(testing::SourcePath(name));
+    WallIndexConfig index_config;
+    if (what == "slam-tree") index_config.visible_sets_from = 0;
+    const WallIndex index(map, index_config);
+    if (what == "slam") EXPECT_TRUE(index.has_visible_sets());
     EnvConfig env_config;
     // The noise, dropout, actuation noise and jitter paths too, with every learning rule.
     env_config.lidar.noise_stddev = 0.01;

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/reference_caster.hpp>
 #include <wallfollow/rng.hpp>
+#include <wallfollow/scenes.hpp>
 #include <wallfollow/world.hpp>
 
 #include "test_util.hpp"
@@ -174,6 +176,115 @@ TEST(Lidar, AgreesWithBox2DRayCastOnAGriddedMap) {
   EXPECT_GT(index.nodes().size(), 1u);
   CompareWithBox2D(m, 100, 10.0);
 }
+
+TEST(Lidar, TableAtan2IsAccurate) {
+  double worst = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double a = -kPi + 2 * kPi * k / 100000.0, r = 0.1 + (k % 7);
+    double d = TableAtan2(r * std::sin(a), r * std::cos(a)) - a;
+    d -= 2 * kPi * std::round(d / (2 * kPi));
+    worst = std::max(worst, std::abs(d));
+  }
+  EXPECT_LT(worst, 2e-5);
+  EXPECT_EQ(TableAtan2(0, 0), 0.0);
+}
+
+// A 20 m x 20 m SLAM-like building (the bench's slam60 generator at a third of the size).
+Map SlamLikeMap(const std::string& extra = "") {
+  constexpr int kSize = 400;
+  return ParseRosMap("image: b.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n" + extra, "b.yaml",
+                     kSize, kSize, GenerateSlamImage(kSize, kSize, 0.05, 11));
+}
+
+// Random poses at least `clearance` from every solid.
+std::vector<Pose> FreePoses(const Map& map, const WallIndex& index, int n, double clearance,
+                            std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Pose> at;
+  while (static_cast<int>(at.size()) < n) {
+    const Pose p{rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
+                 rng.Uniform(-kPi, kPi)};
+    if (index.Clearance({p.x, p.y}) >= clearance) at.push_back(p);
+  }
+  return at;
+}
+
+// Scans through the visible sets equal the full tree walk bit for bit, and cast fewer items.
+void ExpectSetsEqualTreeWalk(const Map& map, double cell, double clearance) {
+  WallIndexConfig off, on;
+  off.visible_sets_from = 0;
+  on.visible_sets_from = 1;
+  on.visible_set_cell = cell;
+  const WallIndex tree(map, off), sets(map, on);
+  ASSERT_FALSE(tree.has_visible_sets());
+  ASSERT_TRUE(sets.has_visible_sets());
+  Lidar a(tree, LidarConfig{}), b(sets, LidarConfig{});
+  std::vector<float> sa(360), sb(360);
+  long long differing = 0, tree_items = 0, set_items = 0;
+  for (const Pose& p : FreePoses(map, tree, 1500, clearance, 5)) {
+    a.Scan(p, sa);
+    b.Scan(p, sb);
+    tree_items += a.last_work().items;
+    set_items += b.last_work().items;
+    for (int i = 0; i < 360; ++i) differing += std::memcmp(&sa[i], &sb[i], sizeof(float)) != 0;
+  }
+  EXPECT_EQ(differing, 0) << "beams that differ, cell " << cell;
+  EXPECT_LT(set_items, tree_items);
+}
+
+TEST(VisibleSets, ScansEqualTheTreeWalkOnASlamLikeMap) {
+  const Map m = SlamLikeMap();
+  // Poses down to range_min from a wall, and cells of several sizes.
+  for (double cell : {0.5, 0.3, 1.1}) ExpectSetsEqualTreeWalk(m, cell, 0.2);
+  // A simplified boundary strays from the solids; the sets allow for it.
+  ExpectSetsEqualTreeWalk(SlamLikeMap("simplify: 0.025\n"), 0.5, 0.2);
+}
+
+TEST(VisibleSets, ScansEqualTheTreeWalkAmongFreeStandingWallsAndPosts) {
+  std::string yaml = "walls:\n  - points: [[0, 0], [15, 0], [15, 15], [0, 15], [0, 0]]\n";
+  Rng rng(8);
+  for (int k = 0; k < 120; ++k) {
+    yaml += "  - {center: [" + std::to_string(rng.Uniform(1, 14)) + ", " +
+            std::to_string(rng.Uniform(1, 14)) +
+            "], length: 0.9, angle: " + std::to_string(rng.Uniform(0, kPi)) + "}\n";
+  }
+  yaml += "obstacles:\n";
+  for (int k = 0; k < 20; ++k) {
+    yaml += "  - [" + std::to_string(rng.Uniform(1, 14)) + ", " +
+            std::to_string(rng.Uniform(1, 14)) + ", 0.25]\n";
+  }
+  const Map m = ParseMap(yaml, "inline");
+  ExpectSetsEqualTreeWalk(m, 0.5, 0.2);
+}
+
+TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
+  const Map m = SlamLikeMap();
+  WallIndexConfig off, on;
+  off.visible_sets_from = 0;
+  on.visible_sets_from = 1;
+  const WallIndex tree(m, off), sets(m, on);
+  const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
+  // Off the grid, and nearer to a wall than range_min: no set.
+  EXPECT_FALSE(sets.VisibleFrom({m.lower.x - 1, m.lower.y - 1}, 0.2, first, last));
+  const Pose near = FreePoses(m, tree, 1, 0.05, 3).front();
+  const double clearance = tree.Clearance({near.x, near.y});
+  EXPECT_EQ(sets.VisibleFrom({near.x, near.y}, clearance + 0.01, first, last), false);
+  // A LiDAR reaching further than the sets serve, or with range_min 0, scans the same either way.
+  for (const double range_max : {10.0, 25.0}) {
+    LidarConfig config;
+    config.range_max = range_max;
+    config.range_min = range_max > 20 ? 0.2 : 0.0;
+    Lidar a(tree, config), b(sets, config);
+    std::vector<float> sa(360), sb(360);
+    for (const Pose& p : FreePoses(m, tree, 300, 0.02, 4)) {
+      a.Scan(p, sa);
+      b.Scan(p, sb);
+      ASSERT_EQ(std::memcmp(sa.data(), sb.data(), sizeof(float) * 360), 0) << range_max;
+    }
+  }
+}
+
+TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) { CompareWithBox2D(SlamLikeMap(), 60, 10.0); }
 
 }  // namespace
 }  // namespace wallfollow

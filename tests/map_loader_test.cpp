@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <wallfollow/error.hpp>
@@ -263,6 +264,119 @@ TEST(MapLoader, RefusesWhatTheSimulatorCannotRepresent) {
 TEST(MapLoader, RefusesDevicesAndFolders) {
   EXPECT_THROW(LoadMap("/dev/zero"), InputError);
   EXPECT_THROW(LoadMap(testing::SourcePath("maps")), InputError);
+}
+
+// An occupancy grid drawn from rows of '#' (solid) and '.' (free), top row first.
+OccupancyImage Grid(const std::vector<std::string>& rows) {
+  OccupancyImage g;
+  g.height = static_cast<int>(rows.size());
+  g.width = static_cast<int>(rows.front().size());
+  for (const std::string& r : rows) {
+    for (char c : r) g.cells.push_back(c == '#' ? 1 : 0);
+  }
+  return g;
+}
+
+std::vector<std::string> Rows(const OccupancyImage& g) {
+  std::vector<std::string> rows(g.height, std::string(g.width, '.'));
+  for (int j = 0; j < g.height; ++j) {
+    for (int i = 0; i < g.width; ++i) rows[j][i] = g.cells[j * g.width + i] ? '#' : '.';
+  }
+  return rows;
+}
+
+TEST(RosMap, DespeckleRemovesSpeckleAndHolesButKeepsObjects) {
+  // A single cell; a pair touching a triple diagonally (one 5-cell blob); a 4-cell square
+  // (speckle at despeckle 5); a wall with a 2-cell hole inside.
+  OccupancyImage g = Grid({"............", ".#......##..", "........###.", "..##........",
+                           "..##...#####", ".......#..##", ".......#####"});
+  int speckle = 0, holes = 0;
+  Despeckle(g, 5, &speckle, &holes);
+  const std::vector<std::string> want = {"............", "........##..", "........###.",
+                                         "............", ".......#####", ".......#####",
+                                         ".......#####"};
+  EXPECT_EQ(Rows(g), want);
+  EXPECT_EQ(speckle, 5);  // the single cell and the square
+  EXPECT_EQ(holes, 2);
+  // Free space reaching the border is never a hole, however small.
+  OccupancyImage edge = Grid({"#.#", "###", "###"});
+  Despeckle(edge, 5, &speckle, &holes);
+  EXPECT_EQ(Rows(edge), (std::vector<std::string>{"#.#", "###", "###"}));
+  // Off (0 or 1) changes nothing.
+  OccupancyImage off = Grid({"...", ".#.", "..."});
+  Despeckle(off, 0, &speckle, &holes);
+  EXPECT_EQ(Rows(off)[1], ".#.");
+}
+
+// A ROS map of the grid drawn by `rows` (see Grid), with extra YAML lines.
+Map RosMapOf(const std::vector<std::string>& rows, const std::string& extra) {
+  std::vector<std::uint8_t> gray;
+  for (const std::string& r : rows) {
+    for (char c : r) gray.push_back(c == '#' ? 0 : 254);
+  }
+  return ParseRosMap("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n" + extra, "m.yaml",
+                     static_cast<int>(rows.front().size()), static_cast<int>(rows.size()), gray);
+}
+
+TEST(RosMap, DespeckleAndSimplifyAreMapKeys) {
+  const std::vector<std::string> rows = {"##########", "#........#", "#...#....#", "#........#",
+                                         "##########"};
+  // By default the stray cell goes; `despeckle: 0` keeps it.
+  EXPECT_EQ(RosMapOf(rows, "").import.speckle_cells, 1);
+  EXPECT_EQ(RosMapOf(rows, "").import.despeckle, kDefaultDespeckle);
+  EXPECT_EQ(RosMapOf(rows, "despeckle: 0\n").import.speckle_cells, 0);
+  EXPECT_GT(RosMapOf(rows, "despeckle: 0\n").surfaces.size(), RosMapOf(rows, "").surfaces.size());
+  const auto fails = [&](const std::string& extra, const std::string& says) {
+    try {
+      RosMapOf(rows, extra);
+      ADD_FAILURE() << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("m.yaml:4"), std::string::npos) << e.what();
+    }
+  };
+  fails("despeckle: -1\n", "despeckle");
+  fails("despeckle: 2.5\n", "whole number");
+  fails("simplify: 0.03\n", "half a cell");
+  fails("simplify: nope\n", "simplify");
+  EXPECT_EQ(RosMapOf(rows, "simplify: 0.025\n").import.simplify, 0.025);
+}
+
+TEST(RosMap, SimplifyTurnsAStaircaseIntoFewSurfaces) {
+  // A wall slanted one cell per row: a staircase of 2 surfaces per row on each side.
+  std::vector<std::string> rows;
+  for (int j = 0; j < 40; ++j) {
+    std::string r(60, '.');
+    for (int i = j; i < j + 6; ++i) r[i] = '#';
+    rows.push_back(r);
+  }
+  const Map exact = RosMapOf(rows, "");
+  const Map simple = RosMapOf(rows, "simplify: 0.025\n");
+  EXPECT_GT(exact.surfaces.size(), 150u);
+  EXPECT_LT(simple.surfaces.size(), 20u);
+  EXPECT_EQ(simple.import.traced_surfaces, static_cast<int>(exact.surfaces.size()));
+  // The simplified boundary keeps the solids' geometry within the tolerance: every traced corner
+  // lies within 0.025 m of some simplified surface, and the solids are the same boxes.
+  for (const Surface& t : exact.surfaces) {
+    double nearest = 1e9;
+    for (const Surface& s : simple.surfaces) {
+      const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len2 = ex * ex + ey * ey;
+      const double u = std::clamp(((t.a.x - s.a.x) * ex + (t.a.y - s.a.y) * ey) / len2, 0.0, 1.0);
+      nearest = std::min(nearest, std::hypot(t.a.x - s.a.x - u * ex, t.a.y - s.a.y - u * ey));
+    }
+    EXPECT_LE(nearest, 0.025 + 1e-9);
+  }
+  EXPECT_EQ(simple.boxes.size(), exact.boxes.size());
+}
+
+TEST(RosMap, ImportLineSaysWhatHappened) {
+  const Map m = RosMapOf({"#####", "#...#", "#.#.#", "#...#", "#####"}, "despeckle: 2\n");
+  const std::string line = ImportLine(m);
+  EXPECT_NE(line.find("m.yaml"), std::string::npos) << line;
+  EXPECT_NE(line.find("5 x 5 cells"), std::string::npos) << line;
+  EXPECT_NE(line.find("removed 1 speckle"), std::string::npos) << line;
+  EXPECT_NE(line.find(std::to_string(m.surfaces.size()) + " surfaces"), std::string::npos) << line;
+  EXPECT_EQ(ImportLine(ParseMap("walls:\n  - points: [[0, 0], [1, 0]]\n", "w")), "");
 }
 
 }  // namespace
