@@ -74,7 +74,6 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   cos_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
   sin_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
   buffer_.assign(static_cast<size_t>(groups) * kGroup, 0.0f);
-  group_max_.assign(groups, kNoReturn);
   stack_.resize(static_cast<size_t>(index.depth()) + 2);
   // A small map is cast whole, without the tree: circles first, then every edge.
   const auto circles = static_cast<std::int32_t>(index.map().circles.size());
@@ -122,9 +121,8 @@ inline float Max8(const Float8& in) {
 struct LidarCaster {
   const float* cs;  // beam directions, robot frame, whole groups
   const float* sn;
-  float* out;        // ranges, whole groups
-  float* group_max;  // per group: its largest range
-  int n;             // beams
+  float* out;  // ranges, whole groups
+  int n;       // beams
   double angle_min, inv_increment, period;
   double range_max;  // meters
   float rmin, rmax;  // meters
@@ -181,7 +179,6 @@ struct LidarCaster {
       const Float8 candidate = hit ? t : none;
       o = candidate < o ? candidate : o;
       Store8(out + g * kLanes, o);
-      group_max[g] = Max8(o);
     }
     work->groups += g1 - g0;
   }
@@ -204,8 +201,19 @@ struct LidarCaster {
       const Float8 candidate = hit ? t : none;
       o = candidate < o ? candidate : o;
       Store8(out + g * kLanes, o);
-      group_max[g] = Max8(o);
     }
+  }
+
+  // Whether some beam of groups [g0, g1) has a range beyond `distance`.
+  [[gnu::always_inline]] bool AnyBeyond(int g0, int g1, float distance) const {
+    Float8 most;
+    Load8(out + g0 * kLanes, most);
+    for (int g = g0 + 1; g < g1; ++g) {
+      Float8 o;
+      Load8(out + g * kLanes, o);
+      most = most > o ? most : o;
+    }
+    return Max8(most) > distance;
   }
 
   // One edge against the beams of `window` (radians, robot frame) when given (it holds the
@@ -262,9 +270,7 @@ struct LidarCaster {
   // whole groups by their largest range, the partial groups at the ends beam by beam.
   [[gnu::always_inline]] bool WindowOpen(double lo, double hi, float distance) const {
     bool open = false;
-    ForGroups(lo, hi, [&](int g0, int g1) {
-      for (int g = g0; g < g1 && !open; ++g) open = group_max[g] > distance;
-    });
+    ForGroups(lo, hi, [&](int g0, int g1) { open = open || AnyBeyond(g0, g1, distance); });
     return open;
   }
 
@@ -404,15 +410,13 @@ struct LidarCaster {
       bool open = false;
       const bool all = v.span == WallIndex::kAllDirections;
       if (all) {
-        for (int k = 0; k < groups && !open; ++k) open = group_max[k] > near;
+        open = AnyBeyond(0, groups, near);
       } else {
         f = start + v.lo * to_beams;
         f -= period * FloorInt(f * inv_period);
         if (f >= period) f -= period;
         g = f + v.span * to_beams;
-        ForGroupsAt(f, g, [&](int g0, int g1) {
-          for (int k = g0; k < g1 && !open; ++k) open = group_max[k] > near;
-        });
+        ForGroupsAt(f, g, [&](int g0, int g1) { open = open || AnyBeyond(g0, g1, near); });
       }
       if (!open) continue;
       ++work->items;
@@ -511,12 +515,10 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   const int n = config_.num_beams;
   float* r = buffer_.data();
   std::fill(r, r + n, kNoReturn);
-  std::fill(group_max_.begin(), group_max_.end(), kNoReturn);
   work_ = {};
   const LidarCaster caster{cos_.data(),
                            sin_.data(),
                            r,
-                           group_max_.data(),
                            n,
                            config_.angle_min,
                            inv_increment_,

@@ -60,7 +60,7 @@ class Lidar {
   // Range noise, then dropout, from `noise`.
   void AddNoise(float* out, Rng& noise) const;
 
-  static constexpr int kGroup = 8;  // beams per group of group_max_
+  static constexpr int kGroup = 8;  // beams per vector group
 
   const WallIndex& index_;
   LidarConfig config_;
@@ -68,7 +68,6 @@ class Lidar {
   double period_ = 0;             // beams per full turn (2 pi / angle_increment)
   std::vector<float> cos_, sin_;  // beam directions, robot frame, padded to whole groups
   std::vector<float> buffer_;     // the scan being cast, padded to whole groups
-  std::vector<float> group_max_;  // per group of kGroup beams: the largest current range
   struct Pending {
     std::int32_t node;
     float distance;  // meters from the sensor to the node's box

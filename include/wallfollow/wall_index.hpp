@@ -12,7 +12,7 @@ struct WallIndexConfig {
   double clearance_margin = 1.0;  // meters, distance up to which Clearance() is exact
   // Potentially visible sets (see WallIndex::VisibleFrom), built for maps of at least
   // `visible_sets_from` surfaces and circles; 0 turns them off.
-  int visible_sets_from = 200;      // surfaces and circles
+  int visible_sets_from = 65;       // surfaces and circles
   double visible_set_cell = 0.5;    // meters, side of a cell of the visible-set grid
   double visible_set_range = 10.0;  // meters, the longest LiDAR range the sets serve
   int build_threads = 0;            // threads for building the sets; 0: all cores
