@@ -354,101 +354,77 @@ struct LidarCaster {
     }
   }
 
-  // A visible set: circles (negative ids, sorted first) one by one, then edges four at a time,
-  // their set-up (back-face and range tests, rotation, beam windows) in vector registers. Each
-  // edge's kernel inputs are computed exactly as Edge() computes them.
-  [[gnu::always_inline]] void List(const std::int32_t* first, const std::int32_t* last) const {
-    for (; first != last && *first < 0; ++first) Item(*first, nullptr);
-    work->items += static_cast<int>(last - first);
+  // Up to four edges at once: back-face and range tests, rotation and beam windows in vector
+  // registers (each edge's kernel inputs computed exactly as Edge() computes them), then each
+  // live edge's groups, skipped when `near` says every beam of its window has a nearer return.
+  [[gnu::always_inline]] void Edges4(const std::int32_t* ids, const float* near, int lanes) const {
     using Double4 = double __attribute__((vector_size(32)));
-    for (; first < last; first += 4) {
-      const int lanes = static_cast<int>(std::min<std::ptrdiff_t>(4, last - first));
-      Double4 gax{}, gay{}, gex{}, gey{}, inv{};
-      for (int j = 0; j < lanes; ++j) {
-        const WallIndex::Edge& g = edges[first[j]];
-        gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y, inv[j] = g.inv_length;
+    Double4 gax{}, gay{}, gex{}, gey{}, inv{};
+    for (int j = 0; j < lanes; ++j) {
+      const WallIndex::Edge& g = edges[ids[j]];
+      gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y, inv[j] = g.inv_length;
+    }
+    const Double4 rx = gax - p.x, ry = gay - p.y;
+    const Double4 cross = rx * gey - ry * gex;
+    const auto live = (cross > 0.0) & (cross * inv <= range_max);
+    const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
+    const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
+    Double4 lo, hi;
+    Atan2x4(ay, ax, lo);
+    Atan2x4(Double4(ay + ey), Double4(ax + ex), hi);
+    hi = hi < lo ? hi + kTwoPi : hi;
+    // Beam coordinates, the start folded into [0, period).
+    Double4 f = (lo - angle_min) * inv_increment;
+    for (int k = 0; k < 2; ++k) f = f < 0.0 ? f + period : f;
+    for (int k = 0; k < 2; ++k) f = f >= period ? f - period : f;
+    const Double4 g = f + (hi - lo) * inv_increment;
+    for (int j = 0; j < lanes; ++j) {
+      if (!live[j]) continue;
+      if (near != nullptr) {
+        bool open = false;
+        ForGroupsAt(f[j], g[j], [&](int g0, int g1) { open = open || AnyBeyond(g0, g1, near[j]); });
+        if (!open) continue;
       }
-      const Double4 rx = gax - p.x, ry = gay - p.y;
-      const Double4 cross = rx * gey - ry * gex;
-      const auto live = (cross > 0.0) & (cross * inv <= range_max);
-      const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
-      const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
-      Double4 lo, hi;
-      Atan2x4(ay, ax, lo);
-      Atan2x4(Double4(ay + ey), Double4(ax + ex), hi);
-      hi = hi < lo ? hi + kTwoPi : hi;
-      // Beam coordinates, the start folded into [0, period).
-      Double4 f = (lo - angle_min) * inv_increment;
-      for (int k = 0; k < 2; ++k) f = f < 0.0 ? f + period : f;
-      for (int k = 0; k < 2; ++k) f = f >= period ? f - period : f;
-      const Double4 g = f + (hi - lo) * inv_increment;
-      for (int j = 0; j < lanes; ++j) {
-        if (!live[j]) continue;
-        ForGroupsAt(f[j], g[j], [&](int g0, int g1) {
-          EdgeGroups(g0, g1, static_cast<float>(ax[j]), static_cast<float>(ay[j]),
-                     static_cast<float>(ex[j]), static_cast<float>(ey[j]),
-                     static_cast<float>(cross[j]));
-        });
-      }
+      ++work->items;
+      ForGroupsAt(f[j], g[j], [&](int g0, int g1) {
+        EdgeGroups(g0, g1, static_cast<float>(ax[j]), static_cast<float>(ay[j]),
+                   static_cast<float>(ex[j]), static_cast<float>(ey[j]),
+                   static_cast<float>(cross[j]));
+      });
     }
   }
 
-  // A visible set, front to back. Each entry carries the directions in which the whole cell can
-  // see it, so its beam window needs no trigonometry, and the nearest it can be, so that it is
-  // skipped when every beam of that window already has a nearer return.
+  // Every item of a list: circles (negative ids, sorted first) one by one, then the edges.
+  [[gnu::always_inline]] void List(const std::int32_t* first, const std::int32_t* last) const {
+    for (; first != last && *first < 0; ++first) Item(*first, nullptr);
+    for (; first < last; first += 4) {
+      Edges4(first, nullptr, static_cast<int>(std::min<std::ptrdiff_t>(4, last - first)));
+    }
+  }
+
+  // A visible set, front to back, four edges at a time; an edge is skipped when every beam of
+  // its window already has a return nearer than it can be (its distance from the cell's centre
+  // less the sensor's offset from that centre).
   [[gnu::always_inline]] void Set(const WallIndex::VisibleItem* first,
-                                  const WallIndex::VisibleItem* last) const {
-    constexpr double kUnit = kTwoPi / 65536;
-    const double to_beams = kUnit * inv_increment;
-    const double start = (-yaw - angle_min) * inv_increment;
-    const int groups = (n + kLanes - 1) / kLanes;
-    const double inv_period = 1.0 / period;
+                                  const WallIndex::VisibleItem* last, Vec2 centre) const {
+    const double w =
+        std::sqrt((p.x - centre.x) * (p.x - centre.x) + (p.y - centre.y) * (p.y - centre.y));
+    std::int32_t ids[4];
+    float near[4];
+    int lanes = 0;
     for (; first != last; ++first) {
-      const WallIndex::VisibleItem& v = *first;
-      const float near = v.distance * (1.0f - 1e-5f) - 1e-5f;
-      double f = 0, g = 0;
-      bool open = false;
-      const bool all = v.span == WallIndex::kAllDirections;
-      if (all) {
-        open = AnyBeyond(0, groups, near);
-      } else {
-        f = start + v.lo * to_beams;
-        f -= period * FloorInt(f * inv_period);
-        if (f >= period) f -= period;
-        g = f + v.span * to_beams;
-        ForGroupsAt(f, g, [&](int g0, int g1) { open = open || AnyBeyond(g0, g1, near); });
-      }
-      if (!open) continue;
-      ++work->items;
-      if (all) {
-        // Items that reach into the cell: their own window, cheaper than every beam.
-        --work->items;
-        Item(v.id, nullptr);
+      if (first->id < 0) {
+        Item(first->id, nullptr);
         continue;
       }
-      if (v.id >= 0) {
-        const WallIndex::Edge& e = edges[v.id];
-        const double rx = e.a.x - p.x, ry = e.a.y - p.y;
-        const double cross = rx * e.e.y - ry * e.e.x;
-        if (cross <= 0.0 || cross * e.inv_length > range_max) continue;
-        const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
-        const double ex = c * e.e.x + s * e.e.y, ey = -s * e.e.x + c * e.e.y;
-        ForGroupsAt(f, g, [&](int g0, int g1) {
-          EdgeGroups(g0, g1, static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(ex),
-                     static_cast<float>(ey), static_cast<float>(cross));
-        });
-      } else {
-        const Circle& k = circles[~v.id];
-        const double rx = k.center.x - p.x, ry = k.center.y - p.y;
-        const double d2 = rx * rx + ry * ry, r2 = k.radius * k.radius;
-        if (d2 <= r2 || std::sqrt(d2) - k.radius > range_max) continue;
-        const double cx = c * rx + s * ry, cy = -s * rx + c * ry;
-        ForGroupsAt(f, g, [&](int g0, int g1) {
-          CircleGroups(g0, g1, static_cast<float>(cx), static_cast<float>(cy),
-                       static_cast<float>(d2 - r2));
-        });
+      ids[lanes] = first->id;
+      near[lanes] = static_cast<float>((first->distance - w) * (1.0 - 1e-5) - 1e-5);
+      if (++lanes == 4) {
+        Edges4(ids, near, 4);
+        lanes = 0;
       }
     }
+    if (lanes > 0) Edges4(ids, near, lanes);
   }
 
   // FastAtan2 on four lanes: the same polynomial, branch-free; results in (-pi, pi]. The result
@@ -481,8 +457,9 @@ namespace {
 
 [[gnu::target_clones("avx2", "default")]] void CastSet(const LidarCaster& caster,
                                                        const WallIndex::VisibleItem* first,
-                                                       const WallIndex::VisibleItem* last) {
-  caster.Set(first, last);
+                                                       const WallIndex::VisibleItem* last,
+                                                       Vec2 centre) {
+  caster.Set(first, last, centre);
 }
 
 [[gnu::target_clones("avx2", "default")]] void CastList(const LidarCaster& caster,
@@ -537,12 +514,13 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
                            std::cos(pose.yaw),
                            std::sin(pose.yaw)};
   const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
+  Vec2 centre;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());
   } else if (config_.range_max <= index_.visible_set_range() &&
-             index_.VisibleFrom(caster.p, config_.range_min, first, last)) {
+             index_.VisibleFrom(caster.p, config_.range_min, first, last, &centre)) {
     // The cell's potentially visible set: every possible first return.
-    CastSet(caster, first, last);
+    CastSet(caster, first, last, centre);
   } else if (!index_.items().empty()) {
     CastTree(caster);
   }

@@ -335,8 +335,9 @@ class CellBuilder {
       return true;
     }
     const double spread = AsinBound(rho_ / dist) + kAngleSlack;
-    lo -= spread, hi += spread;
-    if (MaxDepth(lo, hi) + kDepthSlack < dist - rho_) return false;
+    if (MaxDepth(lo - spread, hi + spread) + kDepthSlack < dist - rho_) return false;
+    // The entry keeps the centre's view; the cast widens it for where the sensor is.
+    lo -= kAngleSlack, hi += kAngleSlack;
     if (entry != nullptr) {
       constexpr double kUnit = kTwoPi / 65536;
       const double from = lo - kTwoPi * std::floor(lo / kTwoPi);
@@ -344,7 +345,8 @@ class CellBuilder {
       const double span = std::ceil((hi - lo + (from - q * kUnit)) / kUnit) + 1;
       entry->lo = static_cast<std::uint16_t>(q);
       entry->span = static_cast<std::uint16_t>(std::min<double>(span, WallIndex::kAllDirections));
-      entry->distance = static_cast<float>(dist - rho_);
+      // Rounded down, so that the cast never thinks the item farther than it is.
+      entry->distance = std::nextafter(static_cast<float>(dist), 0.0f);
     }
     return true;
   }
@@ -490,13 +492,17 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
 }
 
 bool WallIndex::VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
-                            const VisibleItem*& last) const {
+                            const VisibleItem*& last, Vec2* centre) const {
   if (set_start_.empty()) return false;
   const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;
   const int k = static_cast<int>(fy) * set_cols_ + static_cast<int>(fx);
   if (set_clearance_[k] < range_min && Clearance(p) - map_.import.simplify < range_min) {
     return false;
+  }
+  if (centre != nullptr) {
+    *centre = {set_origin_.x + (k % set_cols_ + 0.5) * set_cell_,
+               set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
   }
   first = set_items_.data() + set_start_[k];
   last = set_items_.data() + set_start_[k + 1];

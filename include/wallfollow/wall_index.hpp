@@ -57,11 +57,13 @@ class WallIndex {
 
   // One entry of a visible set: an item, how near it can come to the cell, and the directions
   // in which it can be seen from the cell.
+  // A point q of the cell, w meters from its centre, sees the item no nearer than
+  // distance - w and within asin(w / distance) of the directions the centre sees it in.
   struct VisibleItem {
     std::int32_t id;     // items() encoding: surface >= 0, circle ~index
-    float distance;      // meters; no point of the item is nearer to any point of the cell
-    std::uint16_t lo;    // world-frame directions [lo, lo + span] in units of 2 pi / 65536,
-    std::uint16_t span;  // rounded outwards; span kAllDirections: every direction
+    float distance;      // meters from the cell's centre to the item's nearest point
+    std::uint16_t lo;    // world-frame directions [lo, lo + span] from the centre, in units of
+    std::uint16_t span;  // 2 pi / 65536, rounded outwards; kAllDirections: every direction
   };
   static constexpr std::uint16_t kAllDirections = 65535;
 
@@ -74,8 +76,9 @@ class WallIndex {
   // (see README "Performance"), so a scan cast against it equals the full tree walk bit for bit.
   // Entries are sorted by distance. Returns false when there is none for `p` (sets off, `p` off
   // the grid, or `p` nearer than `range_min` to a solid); then `first` and `last` are left alone.
-  bool VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
-                   const VisibleItem*& last) const;
+  // `centre` is set to the centre of the cell.
+  bool VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first, const VisibleItem*& last,
+                   Vec2* centre = nullptr) const;
   bool has_visible_sets() const { return !set_start_.empty(); }
   double visible_set_range() const { return set_range_; }  // meters
   int visible_set_cells() const { return set_cols_ * set_rows_; }
