@@ -50,8 +50,12 @@ double AsinBound(double x) {
   return x < 0.5 ? x * (1.0 + 0.2 * x * x) : std::asin(std::min(1.0, x));
 }
 
-// x wrapped into [-pi, pi].
-double Wrap(double x) { return x - kTwoPi * std::nearbyint(x / kTwoPi); }
+// x wrapped into [-pi, pi], for x in (-3 pi, 3 pi) (a difference of two TableAtan2 values).
+double Wrap(double x) {
+  if (x > std::numbers::pi) x -= kTwoPi;
+  if (x < -std::numbers::pi) x += kTwoPi;
+  return x;
+}
 
 double Angle(double y, double x) { return TableAtan2(y, x); }
 
@@ -199,7 +203,7 @@ class CellBuilder {
       // depth, not at its far end's.
       const double near = SegmentDistance(g.a, g.e, o_);
       const double step = std::clamp(kStepPerMeter * near, kMinStep, kMaxStep);
-      const int parts = static_cast<int>(std::ceil(std::hypot(g.e.x, g.e.y) / step));
+      const int parts = static_cast<int>(std::ceil(1.0 / (g.inv_length * step)));
       for (int k = 1; k < parts; ++k) {
         const double t = static_cast<double>(k) / parts;
         vertex({g.a.x + t * g.e.x, g.a.y + t * g.e.y});
@@ -257,17 +261,18 @@ class CellBuilder {
 
   // The depth buffer: each bin takes the smallest depth of a piece covering it whole.
   void Paint() {
-    const double step = (range_ + rho_) / kDepthBuckets;
-    bucket_count_.assign(kDepthBuckets + 1, 0);
-    for (const Piece& p : pieces_) {
-      ++bucket_count_[std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(p.depth / step))) + 1];
-    }
-    for (int b = 0; b < kDepthBuckets; ++b) bucket_count_[b + 1] += bucket_count_[b];
+    const double step = (range_ + rho_) / kDepthBuckets, per_step = 1.0 / step;
+    // Depths round up to whole steps (Emit keeps depths below range + rho: at most
+    // kDepthBuckets steps).
+    const auto bucket = [&](double depth) {
+      return std::min(kDepthBuckets, static_cast<int>(std::ceil(depth * per_step)) + 1);
+    };
+    bucket_count_.assign(kDepthBuckets + 2, 0);
+    for (const Piece& p : pieces_) ++bucket_count_[bucket(p.depth) + 1];
+    for (int b = 0; b <= kDepthBuckets; ++b) bucket_count_[b + 1] += bucket_count_[b];
     order_.resize(pieces_.size());
     for (size_t n = 0; n < pieces_.size(); ++n) {
-      const int b =
-          std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(pieces_[n].depth / step)));
-      order_[bucket_count_[b]++] = static_cast<std::int32_t>(n);
+      order_[bucket_count_[bucket(pieces_[n].depth)]++] = static_cast<std::int32_t>(n);
     }
     depth_.assign(kBins, kInf);
     parent_.resize(kBins + 1);
@@ -276,8 +281,7 @@ class CellBuilder {
     for (const std::int32_t n : order_) {
       if (painted == kBins) break;
       const Piece& p = pieces_[n];
-      const double depth =
-          std::min(kDepthBuckets - 1, static_cast<int>(std::ceil(p.depth / step))) * step;
+      const double depth = bucket(p.depth) * step;
       long long k0 = static_cast<long long>(std::ceil(p.lo / kBinWidth));
       long long k1 = static_cast<long long>(std::floor(p.hi / kBinWidth)) - 1;
       if (p.hi - p.lo >= kTwoPi) k0 = 0, k1 = kBins - 1;
