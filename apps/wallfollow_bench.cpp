@@ -134,7 +134,10 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
                 const Options& o, nlohmann::json& out) {
   const auto poses = RandomPoses(s.map, o.poses);
   const wf::LidarConfig& lc = config.env.lidar;
-  out["lidar_max_abs_diff_m"] = wf::CompareWithBox2D(s.map, index, lc, poses).max_abs_diff;
+  const wf::Agreement agreement = wf::CompareWithBox2D(s.map, index, lc, poses);
+  out["lidar_max_abs_diff_m"] = agreement.max_abs_diff;
+  out["lidar_max_abs_diff_beyond_5deg_m"] = agreement.max_abs_diff_steep;
+  out["lidar_max_abs_diff_to_exact_m"] = agreement.max_abs_diff_exact;
   wf::Lidar lidar(index, lc);
   const wf::World world(s.map, config.env.world);
   std::vector<float> ours(lc.num_beams), theirs(lc.num_beams);
@@ -322,11 +325,11 @@ void BenchImport(nlohmann::json& result) {
 
 void PrintRow(const std::string& name, const nlohmann::json& r) {
   std::fprintf(
-      stderr, "%-24s %8d %12.0f %12.0f %9.3f %9.1f %8.1f %10.2e %9s\n", name.c_str(),
+      stderr, "%-24s %8d %12.0f %12.0f %9.3f %9.1f %8.1f %10.2e %10.2e %9s\n", name.c_str(),
       r["segments"].get<int>(), r["env_steps_per_s_1thread"].get<double>(),
       r["env_steps_per_s_all_threads"].get<double>(), r["lidar_us_per_scan"].get<double>(),
       r["box2d_raycast_us_per_scan"].get<double>(), r["lidar_speedup"].get<double>(),
-      r["lidar_max_abs_diff_m"].get<double>(),
+      r["lidar_max_abs_diff_m"].get<double>(), r["lidar_max_abs_diff_to_exact_m"].get<double>(),
       r.contains("train_wall_s") ? std::to_string(r["train_wall_s"].get<double>()).c_str() : "-");
 }
 
@@ -352,9 +355,9 @@ int Run(int argc, char** argv) {
   result["repeats"] = o.repeats;
   result["steps"] = o.steps;
   result["hardware_threads"] = std::thread::hardware_concurrency();
-  std::fprintf(stderr, "%-24s %8s %12s %12s %9s %9s %8s %10s %9s\n", "scene", "segments",
-               "steps/s 1T", "steps/s allT", "lidar_us", "box2d_us", "speedup", "max_diff",
-               "train_s");
+  std::fprintf(stderr, "%-24s %8s %12s %12s %9s %9s %8s %10s %10s %9s\n", "scene", "segments",
+               "steps/s 1T", "steps/s allT", "lidar_us", "box2d_us", "speedup", "diff_box2d",
+               "diff_exact", "train_s");
   for (const Scene& s : scenes) {
     result["scenes"][s.name] = BenchScene(s, config, o);
     PrintRow(s.name, result["scenes"][s.name]);

@@ -11,6 +11,9 @@ namespace wallfollow {
 namespace {
 
 constexpr double kOnSurface = 1e-3;  // meters
+// Beyond this incidence (radians) Box2D's float32 world coordinates stay within 1e-4 m on maps of
+// tens of meters.
+constexpr double kWellAway = 5.0 * std::numbers::pi / 180;
 
 class ClosestStaticHit : public b2RayCastCallback {
  public:
@@ -59,6 +62,65 @@ double IncidenceSine(const Map& map, Vec2 hit, double beam_angle) {
   return best;
 }
 
+void ExactScan(const WallIndex& index, const Pose& pose, const LidarConfig& config,
+               std::span<float> out) {
+  const auto& nodes = index.nodes();
+  const auto& items = index.items();
+  std::vector<std::int32_t> stack;
+  for (int i = 0; i < config.num_beams; ++i) {
+    const double a = pose.yaw + config.angle_min + i * config.angle_increment;
+    const double dx = std::cos(a), dy = std::sin(a);
+    double best = config.range_max;
+    bool hit = false;
+    stack.assign(items.empty() ? 0 : 1, 0);
+    while (!stack.empty()) {
+      const WallIndex::Node& n = nodes[stack.back()];
+      stack.pop_back();
+      // Slab test of the ray [0, best] against the node's box.
+      double t0 = 0, t1 = best;
+      const double lo[2] = {n.lo_x - pose.x, n.lo_y - pose.y};
+      const double hi[2] = {n.hi_x - pose.x, n.hi_y - pose.y};
+      const double d[2] = {dx, dy};
+      for (int k = 0; k < 2 && t0 <= t1; ++k) {
+        if (d[k] == 0) {
+          if (lo[k] > 0 || hi[k] < 0) t0 = t1 + 1;
+          continue;
+        }
+        double u = lo[k] / d[k], v = hi[k] / d[k];
+        if (u > v) std::swap(u, v);
+        t0 = std::max(t0, u), t1 = std::min(t1, v);
+      }
+      if (t0 > t1) continue;
+      if (n.count == 0) {
+        stack.push_back(n.first);
+        stack.push_back(n.first + 1);
+        continue;
+      }
+      for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+        double t = -1;
+        if (items[k] >= 0) {
+          const WallIndex::Edge& g = index.edges()[items[k]];
+          const double rx = g.a.x - pose.x, ry = g.a.y - pose.y;
+          const double den = dx * g.e.y - dy * g.e.x;
+          if (den <= 0) continue;
+          const double u = (rx * dy - ry * dx) / den;
+          if (u < 0 || u > 1) continue;
+          t = (rx * g.e.y - ry * g.e.x) / den;
+        } else {
+          const Circle& c = index.map().circles[~items[k]];
+          const double rx = c.center.x - pose.x, ry = c.center.y - pose.y;
+          const double proj = rx * dx + ry * dy;
+          const double disc = proj * proj - (rx * rx + ry * ry - c.radius * c.radius);
+          if (disc < 0 || proj <= 0) continue;
+          t = proj - std::sqrt(disc);
+        }
+        if (t >= config.range_min && t <= best) best = t, hit = true;
+      }
+    }
+    out[i] = hit ? static_cast<float>(best) : std::numeric_limits<float>::infinity();
+  }
+}
+
 double IncidenceSine(const WallIndex& index, Vec2 hit, double beam_angle) {
   // The tree's nodes within kOnSurface of the hit, then the same test as above on their items.
   double best = 0.0, nearest = kOnSurface;
@@ -104,11 +166,12 @@ Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarCo
                            const std::vector<Pose>& poses) {
   Lidar lidar(index, config);
   const World world(map, WorldConfig{});
-  std::vector<float> ours(config.num_beams), theirs(config.num_beams);
+  std::vector<float> ours(config.num_beams), theirs(config.num_beams), exact(config.num_beams);
   Agreement out;
   for (const Pose& p : poses) {
     lidar.Scan(p, ours);
     Box2DScan(world, p, config, theirs);
+    ExactScan(index, p, config, exact);
     for (int i = 0; i < config.num_beams; ++i) {
       if (std::isinf(ours[i]) || std::isinf(theirs[i])) {
         out.return_mismatches += std::isinf(ours[i]) != std::isinf(theirs[i]) ? 1 : 0;
@@ -124,6 +187,15 @@ Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarCo
       ++out.compared;
       out.max_abs_diff =
           std::max(out.max_abs_diff, static_cast<double>(std::abs(ours[i] - theirs[i])));
+      if (!std::isinf(exact[i])) {
+        out.max_abs_diff_exact =
+            std::max(out.max_abs_diff_exact, static_cast<double>(std::abs(ours[i] - exact[i])));
+      }
+      if (IncidenceSine(index, o, a) >= std::sin(kWellAway) &&
+          IncidenceSine(index, q, a) >= std::sin(kWellAway)) {
+        out.max_abs_diff_steep =
+            std::max(out.max_abs_diff_steep, static_cast<double>(std::abs(ours[i] - theirs[i])));
+      }
     }
   }
   return out;

@@ -114,6 +114,9 @@ void CompareWithBox2D(const Map& map, int poses, double range_max) {
   const Agreement a = wallfollow::CompareWithBox2D(map, index, cfg, at);
   EXPECT_EQ(a.return_mismatches, 0);
   EXPECT_LE(a.max_abs_diff, 1e-4);
+  EXPECT_LE(a.max_abs_diff_steep, 1e-4);
+  // Against a double-precision cast: the float rounding of the ranges, grown near grazing.
+  EXPECT_LE(a.max_abs_diff_exact, 5e-5);
   EXPECT_GT(a.compared, poses * 300);
 }
 
@@ -285,6 +288,19 @@ TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
 }
 
 TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) { CompareWithBox2D(SlamLikeMap(), 60, 10.0); }
+
+TEST(Lidar, AgreesWithADoublePrecisionCastOnA60mBuilding) {
+  // Box2D keeps world coordinates in float32: 60 m from the origin its own error near grazing
+  // exceeds 1e-4 m, so away from grazing (5 degrees) and against an exact cast instead.
+  const Map m = GenerateBenchScene("slam60");
+  const WallIndex index(m);
+  const Agreement a =
+      wallfollow::CompareWithBox2D(m, index, LidarConfig{}, FreePoses(m, index, 40, 0.3, 9));
+  EXPECT_EQ(a.return_mismatches, 0);
+  EXPECT_LE(a.max_abs_diff_steep, 1e-4);
+  EXPECT_LE(a.max_abs_diff_exact, 5e-5);
+  EXPECT_GT(a.compared, 40 * 300);
+}
 
 }  // namespace
 }  // namespace wallfollow
