@@ -38,6 +38,10 @@ constexpr double kStepPerMeter = 0.2;
 constexpr double kMinStep = 0.1;                           // meters
 constexpr double kMaxStep = 2.0;                           // meters
 constexpr std::size_t kMaxEntries = std::size_t{4} << 20;  // 48 MB of set entries at most
+constexpr long long kMaxCells = 1 << 20;                   // a 500 m x 500 m map at 0.5 m
+// Candidate items looked at over all cells (a 60 m building: about 15 million); past this the
+// build gives up and the tree serves every scan, so that no map can make it run for long.
+constexpr std::size_t kMaxWork = std::size_t{300} << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Links each surface to one surface that starts where it ends, and back.
@@ -114,8 +118,8 @@ class CellBuilder {
     visited_.assign(n, 0);
   }
 
-  // The set of the cell centred at `o`, appended to `out`.
-  void Build(Vec2 o, std::vector<WallIndex::VisibleItem>& out) {
+  // The set of the cell centred at `o`, appended to `out`; returns the candidates looked at.
+  std::size_t Build(Vec2 o, std::vector<WallIndex::VisibleItem>& out) {
     o_ = o;
     ++stamp_;
     Gather();
@@ -123,6 +127,7 @@ class CellBuilder {
     Runs();
     Paint();
     Cull(out);
+    return candidates_.size() + pieces_.size();
   }
 
  private:
@@ -454,37 +459,42 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
+  const double cols = std::ceil((map_.upper.x - map_.lower.x) / config.visible_set_cell);
+  const double rows = std::ceil((map_.upper.y - map_.lower.y) / config.visible_set_cell);
+  if (!(cols * rows <= kMaxCells)) return;  // too big a grid: the tree serves every scan
   set_cell_ = config.visible_set_cell;
   set_range_ = config.visible_set_range;
   set_origin_ = map_.lower;
-  set_cols_ = std::max(1, static_cast<int>(std::ceil((map_.upper.x - map_.lower.x) / set_cell_)));
-  set_rows_ = std::max(1, static_cast<int>(std::ceil((map_.upper.y - map_.lower.y) / set_cell_)));
+  set_cols_ = std::max(1, static_cast<int>(cols));
+  set_rows_ = std::max(1, static_cast<int>(rows));
   const int cells = set_cols_ * set_rows_;
   const double rho = set_cell_ * std::numbers::sqrt2 / 2 + kNear;
   const Links links = LinkEdges(edges_);
   std::vector<std::vector<VisibleItem>> sets(cells);
   set_clearance_.assign(cells, -std::numeric_limits<float>::infinity());
   std::atomic<int> next{0};
-  std::atomic<std::size_t> entries{0};
+  std::atomic<std::size_t> entries{0}, work{0};
   const int threads = config.build_threads > 0
                           ? config.build_threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   OnThreads(std::min(threads, cells), [&](int) {
     CellBuilder builder(*this, links, rho, set_range_);
-    for (int k = next++; k < cells && entries < kMaxEntries; k = next++) {
+    for (int k = next++; k < cells && entries < kMaxEntries && work < kMaxWork; k = next++) {
       const Vec2 o{set_origin_.x + (k % set_cols_ + 0.5) * set_cell_,
                    set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
       const double clearance = Clearance(o);
       if (clearance < -rho) continue;  // inside a solid: no point of the cell is free
       // A simplified boundary strays up to `simplify` from the solids: less clearance to it.
       set_clearance_[k] = static_cast<float>(clearance - rho - map_.import.simplify);
-      builder.Build(o, sets[k]);
+      work += builder.Build(o, sets[k]);
       entries += sets[k].size();
     }
   });
-  if (entries >= kMaxEntries) {
+  if (entries >= kMaxEntries || work >= kMaxWork) {
     // Too big to be worth it: the tree walk serves every scan.
     set_clearance_.clear();
+    set_range_ = 0;
+    set_cols_ = set_rows_ = 0;
     return;
   }
   set_start_.assign(1, 0);

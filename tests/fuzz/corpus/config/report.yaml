@@ -68,5 +68,8 @@ actions:
   linear: [0.2, 0.5, 0.8]  # m/s, three values
   angular: [-0.7853981633974483, 0, 0.7853981633974483]  # rad/s, three values
 index:
-  cell_size: 0  # m, 0: chosen from the map
+  leaf_size: 4  # surfaces per leaf of the LiDAR's tree
   clearance_margin: 1  # m, exact clearance up to this distance
+  visible_sets_from: 65  # surfaces; visible sets for maps this big, 0: off
+  visible_set_cell: 0.5  # m, cell side of the visible sets
+  visible_set_range: 10  # m, the longest lidar.range_max the sets serve
