@@ -531,6 +531,40 @@ void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hol
 
 namespace {
 
+using StartIndex = std::map<std::pair<long long, long long>, std::vector<int>>;
+
+std::pair<long long, long long> PointKey(Vec2 p) {
+  return {std::llround(p.x * 1e6), std::llround(p.y * 1e6)};
+}
+
+// The closed loop of surfaces through `first` (following unused surfaces that start where the
+// last one ends), as the midpoints of its cell-sized pieces.
+void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int first,
+               double resolution, std::vector<std::uint8_t>& used, std::vector<Vec2>& line) {
+  line.clear();
+  for (int e = first; e >= 0;) {
+    used[e] = 1;
+    const Surface& s = in[e];
+    const int pieces = std::max(
+        1, static_cast<int>(std::lround(std::hypot(s.b.x - s.a.x, s.b.y - s.a.y) / resolution)));
+    for (int k = 0; k < pieces; ++k) {
+      const double t = (k + 0.5) / pieces;
+      line.push_back({s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
+    }
+    int next = -1;
+    const auto it = starts.find(PointKey(s.b));
+    if (it != starts.end()) {
+      for (int c : it->second) {
+        if (!used[c]) {
+          next = c;
+          break;
+        }
+      }
+    }
+    e = next;
+  }
+}
+
 // Joins boundary surfaces end to start into closed loops and simplifies each: the loop's vertices
 // become the midpoints of its cell-sized edges (a polyline within sqrt(2)/4 of a cell of the cell
 // edges, on which a staircase at 45 degrees is straight), then Douglas-Peucker keeps the ends
@@ -540,11 +574,8 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
                                       double tolerance) {
   const double dp = tolerance - std::sqrt(2.0) / 4 * resolution;
   if (dp < 0) return in;
-  const auto key = [](Vec2 p) {
-    return std::make_pair(std::llround(p.x * 1e6), std::llround(p.y * 1e6));
-  };
-  std::map<std::pair<long long, long long>, std::vector<int>> starts;
-  for (size_t n = 0; n < in.size(); ++n) starts[key(in[n].a)].push_back(static_cast<int>(n));
+  StartIndex starts;
+  for (size_t n = 0; n < in.size(); ++n) starts[PointKey(in[n].a)].push_back(static_cast<int>(n));
   std::vector<std::uint8_t> used(in.size(), 0);
   std::vector<Surface> out;
   std::vector<Vec2> line;
@@ -582,29 +613,7 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
   };
   for (size_t n = 0; n < in.size(); ++n) {
     if (used[n]) continue;
-    // The loop through n, as the midpoints of its cell-sized pieces.
-    line.clear();
-    for (int e = static_cast<int>(n); e >= 0;) {
-      used[e] = 1;
-      const Surface& s = in[e];
-      const int pieces = std::max(
-          1, static_cast<int>(std::lround(std::hypot(s.b.x - s.a.x, s.b.y - s.a.y) / resolution)));
-      for (int k = 0; k < pieces; ++k) {
-        const double t = (k + 0.5) / pieces;
-        line.push_back({s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
-      }
-      int next = -1;
-      const auto it = starts.find(key(s.b));
-      if (it != starts.end()) {
-        for (int c : it->second) {
-          if (!used[c]) {
-            next = c;
-            break;
-          }
-        }
-      }
-      e = next;
-    }
+    TraceLoop(in, starts, static_cast<int>(n), resolution, used, line);
     // Closed: simplified as two halves, so that the far side survives.
     line.push_back(line.front());
     if (line.size() < 4) {

@@ -480,8 +480,9 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   OnThreads(std::min(threads, cells), [&](int) {
     CellBuilder builder(*this, links, rho, set_range_);
     for (int k = next++; k < cells && entries < kMaxEntries && work < kMaxWork; k = next++) {
-      const Vec2 o{set_origin_.x + (k % set_cols_ + 0.5) * set_cell_,
-                   set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
+      const int col = k % set_cols_, row = k / set_cols_;
+      const Vec2 o{set_origin_.x + (col + 0.5) * set_cell_,
+                   set_origin_.y + (row + 0.5) * set_cell_};
       const double clearance = Clearance(o);
       if (clearance < -rho) continue;  // inside a solid: no point of the cell is free
       // A simplified boundary strays up to `simplify` from the solids: less clearance to it.
@@ -515,8 +516,8 @@ bool WallIndex::VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
     return false;
   }
   if (centre != nullptr) {
-    *centre = {set_origin_.x + (k % set_cols_ + 0.5) * set_cell_,
-               set_origin_.y + (k / set_cols_ + 0.5) * set_cell_};
+    const int col = k % set_cols_, row = k / set_cols_;
+    *centre = {set_origin_.x + (col + 0.5) * set_cell_, set_origin_.y + (row + 0.5) * set_cell_};
   }
   first = set_items_.data() + set_start_[k];
   last = set_items_.data() + set_start_[k + 1];
