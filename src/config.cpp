@@ -218,6 +218,12 @@ std::vector<Row> SensorRows() {
        Ref<Triple>{&At<&Config::env, &EnvConfig::actions, &ActionSet::linear>}},
       {"actions.angular", "rad/s, three values",
        Ref<Triple>{&At<&Config::env, &EnvConfig::actions, &ActionSet::angular>}},
+  };
+}
+
+std::vector<Row> IndexRows() {
+  using R = Range;
+  return {
       {"index.leaf_size", "surfaces per leaf of the LiDAR's tree",
        Ref<int>{&At<&Config::index, &WallIndexConfig::leaf_size>, R::kPositive}},
       {"index.clearance_margin", "m, exact clearance up to this distance",
@@ -235,7 +241,7 @@ std::vector<Row> SensorRows() {
 const std::vector<Row>& Rows() {
   static const std::vector<Row> rows = [] {
     std::vector<Row> all;
-    for (const auto& part : {TrainRows(), EnvRows(), SensorRows()}) {
+    for (const auto& part : {TrainRows(), EnvRows(), SensorRows(), IndexRows()}) {
       all.insert(all.end(), part.begin(), part.end());
     }
     return all;
