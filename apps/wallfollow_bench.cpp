@@ -302,15 +302,9 @@ void BenchImport(nlohmann::json& result) {
                            ("wallfollow-bench-import-" + std::to_string(getpid())))
                               .string();
   wf::CreateFolder(dir);
-  const std::vector<std::uint8_t> gray = wf::GenerateSlamImage(kSize, kSize, 0.05, 4000);
-  std::string pgm = "P5\n" + std::to_string(kSize) + " " + std::to_string(kSize) + "\n255\n";
-  pgm.append(gray.begin(), gray.end());
-  wf::WriteFileAtomic(dir + "/big.pgm", pgm);
-  wf::WriteFileAtomic(dir + "/big.yaml",
-                      "image: big.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const std::string yaml = wf::WriteSlamBuilding(dir, "big", kSize, 4000);
   const auto t0 = Clock::now();
-  const wf::Map map = wf::LoadMap(dir + "/big.yaml");
+  const wf::Map map = wf::LoadMap(yaml);
   const double seconds = Seconds(t0);
   std::filesystem::remove_all(dir);
   nlohmann::json& r = result["import_4000x4000"];

@@ -43,14 +43,8 @@ int FamilyIndex(const std::string& name) {
 int WriteBuilding(const std::string& dir, double meters) {
   constexpr double kResolution = 0.05;
   const int cells = static_cast<int>(std::lround(meters / kResolution));
-  const std::vector<std::uint8_t> gray = wf::GenerateSlamImage(cells, cells, kResolution, 60);
   wf::CreateFolder(dir);
-  std::string pgm = "P5\n" + std::to_string(cells) + " " + std::to_string(cells) + "\n255\n";
-  pgm.append(gray.begin(), gray.end());
-  wf::WriteFileAtomic(dir + "/building.pgm", pgm);
-  wf::WriteFileAtomic(dir + "/building.yaml",
-                      "image: building.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
-                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  wf::WriteSlamBuilding(dir, "building", cells, 60);
   std::printf("wrote %s/building.yaml and building.pgm (%d x %d cells, %g m x %g m)\n", dir.c_str(),
               cells, cells, cells * kResolution, cells * kResolution);
   return 0;

@@ -144,7 +144,12 @@ struct LidarCaster {
     double f = (lo - angle_min) * inv_increment;
     while (f < 0.0) f += period;
     while (f >= period) f -= period;
-    const double g = f + (hi - lo) * inv_increment;
+    ForGroupsAt(f, f + (hi - lo) * inv_increment, fn);
+  }
+
+  // The groups of the beams in [f, g] (beam coordinates, f in [0, period)), padded.
+  template <typename Fn>
+  [[gnu::always_inline]] void ForGroupsAt(double f, double g, Fn&& fn) const {
     int i0 = CeilInt(f - kBeamPad);
     const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
     if (i0 < 0) {
@@ -161,25 +166,34 @@ struct LidarCaster {
     }
   }
 
+  // Groups [g0, g1): each beam's range becomes the smaller of it and what candidate(cos, sin,
+  // result) returns for the group's directions (+infinity for no hit).
+  template <typename Candidate>
+  [[gnu::always_inline]] void Groups(int g0, int g1, Candidate&& candidate) const {
+    for (int g = g0; g < g1; ++g) {
+      Float8 cv, sv, o, t;
+      Load8(cs + g * kLanes, cv);
+      Load8(sn + g * kLanes, sv);
+      Load8(out + g * kLanes, o);
+      candidate(cv, sv, t);
+      o = t < o ? t : o;
+      Store8(out + g * kLanes, o);
+    }
+  }
+
   // Groups [g0, g1) against one edge in the robot frame: it starts at (ax, ay) and runs along
   // (ex, ey); cross = ax * ey - ay * ex > 0. The test is exact on any beam, so a group's beams
   // outside the edge's window just miss. Branch-free over the eight beams of a group.
   [[gnu::always_inline]] void EdgeGroups(int g0, int g1, float ax, float ay, float ex, float ey,
                                          float cross) const {
     const Float8 none = Float8{} + kNoReturn;
-    for (int g = g0; g < g1; ++g) {
-      Float8 cv, sv, o;
-      Load8(cs + g * kLanes, cv);
-      Load8(sn + g * kLanes, sv);
-      Load8(out + g * kLanes, o);
+    Groups(g0, g1, [&](const Float8& cv, const Float8& sv, Float8& result) {
       const Float8 denom = cv * ey - sv * ex;
       const Float8 u = ax * sv - ay * cv;  // the hit's edge parameter times denom
       const Float8 t = cross / denom;
       const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
-      const Float8 candidate = hit ? t : none;
-      o = candidate < o ? candidate : o;
-      Store8(out + g * kLanes, o);
-    }
+      result = hit ? t : none;
+    });
     work->groups += g1 - g0;
   }
 
@@ -187,21 +201,15 @@ struct LidarCaster {
   [[gnu::always_inline]] void CircleGroups(int g0, int g1, float cx, float cy,
                                            float d2_minus_r2) const {
     const Float8 none = Float8{} + kNoReturn;
-    for (int g = g0; g < g1; ++g) {
-      Float8 cv, sv, o;
-      Load8(cs + g * kLanes, cv);
-      Load8(sn + g * kLanes, sv);
-      Load8(out + g * kLanes, o);
+    Groups(g0, g1, [&](const Float8& cv, const Float8& sv, Float8& result) {
       const Float8 proj = cv * cx + sv * cy;
       const Float8 disc = proj * proj - d2_minus_r2;
       Float8 root = disc > 0.0f ? disc : Float8{};
       for (int j = 0; j < kLanes; ++j) root[j] = std::sqrt(root[j]);
       const Float8 t = proj - root;
       const auto hit = (disc >= 0.0f) & (proj > 0.0f) & (t >= rmin) & (t <= rmax);
-      const Float8 candidate = hit ? t : none;
-      o = candidate < o ? candidate : o;
-      Store8(out + g * kLanes, o);
-    }
+      result = hit ? t : none;
+    });
   }
 
   // Whether some beam of groups [g0, g1) has a range beyond `distance`.
@@ -337,23 +345,6 @@ struct LidarCaster {
     }
   }
 
-  // The groups of the beams in [f, g] (beam coordinates, f in [0, period)), padded.
-  template <typename Fn>
-  [[gnu::always_inline]] void ForGroupsAt(double f, double g, Fn&& fn) const {
-    int i0 = CeilInt(f - kBeamPad);
-    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
-    if (i0 < 0) {
-      const int w0 = CeilInt(f - kBeamPad + period);
-      if (w0 < n) fn(w0 / kLanes, (n + kLanes - 1) / kLanes);
-      i0 = 0;
-    }
-    if (i0 <= i1) fn(i0 / kLanes, i1 / kLanes + 1);
-    if (g + kBeamPad >= period) {
-      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
-      if (w1 >= 0) fn(0, w1 / kLanes + 1);
-    }
-  }
-
   // Up to four edges at once: back-face and range tests, rotation and beam windows in vector
   // registers (each edge's kernel inputs computed exactly as Edge() computes them), then each
   // live edge's groups, skipped when `near` says every beam of its window has a nearer return.
@@ -370,8 +361,8 @@ struct LidarCaster {
     const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
     const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
     Double4 lo, hi;
-    Atan2x4(ay, ax, lo);
-    Atan2x4(Double4(ay + ey), Double4(ax + ex), hi);
+    FastAtan2Into(ay, ax, lo);
+    FastAtan2Into(Double4(ay + ey), Double4(ax + ex), hi);
     hi = hi < lo ? hi + kTwoPi : hi;
     // Beam coordinates, the start folded into [0, period).
     Double4 f = (lo - angle_min) * inv_increment;
@@ -425,27 +416,6 @@ struct LidarCaster {
       }
     }
     if (lanes > 0) Edges4(ids, near, lanes);
-  }
-
-  // FastAtan2 on four lanes: the same polynomial, branch-free; results in (-pi, pi]. The result
-  // goes out by reference (returning a vector would depend on the target's vector ABI).
-  template <typename V>
-  [[gnu::always_inline]] static void Atan2x4(const V& y, const V& x, V& out) {
-    const V ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
-    const V mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-    const V a = mn / (mx > 0.0 ? mx : V{} + 1.0);
-    const V q = a * a;
-    V r = ((((((-0.0040540580 * q + 0.0218612288) * q - 0.0559098861) * q + 0.0964200441) * q -
-             0.1390853351) *
-                q +
-            0.1994653599) *
-               q -
-           0.3332985605) *
-              q * a +
-          a;
-    r = ay > ax ? std::numbers::pi / 2 - r : r;
-    r = x < 0.0 ? std::numbers::pi - r : r;
-    out = y < 0.0 ? -r : r;
   }
 };
 

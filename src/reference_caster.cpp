@@ -41,27 +41,6 @@ void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
   }
 }
 
-double IncidenceSine(const Map& map, Vec2 hit, double beam_angle) {
-  double best = 0.0, nearest = kOnSurface;
-  for (const Surface& s : map.surfaces) {
-    const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len = std::hypot(ex, ey);
-    const double u = ((hit.x - s.a.x) * ex + (hit.y - s.a.y) * ey) / (len * len);
-    const double dist = std::abs((hit.x - s.a.x) * ey - (hit.y - s.a.y) * ex) / len;
-    if (dist > nearest || u * len < -kOnSurface || (1 - u) * len < -kOnSurface) continue;
-    if (u * len < kOnSurface || (1 - u) * len < kOnSurface) return 0.0;  // a corner
-    nearest = dist;
-    best = std::abs(std::cos(beam_angle) * ey - std::sin(beam_angle) * ex) / len;
-  }
-  for (const Circle& c : map.circles) {
-    const double dx = hit.x - c.center.x, dy = hit.y - c.center.y, d = std::hypot(dx, dy);
-    if (std::abs(d - c.radius) > nearest) continue;
-    nearest = std::abs(d - c.radius);
-    // The tangent is perpendicular to the radius.
-    best = std::abs(std::cos(beam_angle) * dx + std::sin(beam_angle) * dy) / d;
-  }
-  return best;
-}
-
 void ExactScan(const WallIndex& index, const Pose& pose, const LidarConfig& config,
                std::span<float> out) {
   const auto& nodes = index.nodes();

@@ -265,6 +265,19 @@ Map SlamGrid() {
 
 }  // namespace
 
+std::string WriteSlamBuilding(const std::string& dir, const std::string& name, int cells,
+                              std::uint64_t seed) {
+  const std::vector<std::uint8_t> gray = GenerateSlamImage(cells, cells, 0.05, seed);
+  std::string pgm = "P5\n" + std::to_string(cells) + " " + std::to_string(cells) + "\n255\n";
+  pgm.append(gray.begin(), gray.end());
+  WriteFileAtomic(dir + "/" + name + ".pgm", pgm);
+  const std::string yaml = dir + "/" + name + ".yaml";
+  WriteFileAtomic(yaml, "image: " + name +
+                            ".pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  return yaml;
+}
+
 std::vector<std::string> BenchSceneNames() {
   return {"largemaze", "maze1000", "scatter1000", "rosgrid", "slam60"};
 }

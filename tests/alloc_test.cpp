@@ -57,7 +57,9 @@ TEST(Alloc, StepLoopDoesNotAllocate) {
     WallIndexConfig index_config;
     if (what == "slam-tree") index_config.visible_sets_from = 0;
     const WallIndex index(map, index_config);
-    if (what == "slam") EXPECT_TRUE(index.has_visible_sets());
+    if (what == "slam") {
+      EXPECT_TRUE(index.has_visible_sets());
+    }
     EnvConfig env_config;
     // The noise, dropout, actuation noise and jitter paths too, with every learning rule.
     env_config.lidar.noise_stddev = 0.01;

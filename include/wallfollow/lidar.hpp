@@ -81,24 +81,33 @@ class Lidar {
 // division and one interpolation. atan2(0, 0) = 0. What the caster uses for beam windows.
 double TableAtan2(double y, double x);
 
-// Fast branch-free atan2 (max error about 1e-5 rad); atan2(0, 0) = 0.
-inline double FastAtan2(double y, double x) {
-  const double ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
-  const double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-  const double a = mn / (mx > 0 ? mx : 1.0);
-  const double s = a * a;
+// Fast branch-free atan2 (max error about 1e-5 rad); atan2(0, 0) = 0. A template so that the
+// caster runs the same polynomial on vectors of four (GCC/Clang vector extensions); the result
+// goes out by reference, as returning a vector would depend on the target's vector ABI.
+template <typename V>
+inline void FastAtan2Into(const V& y, const V& x, V& out) {
+  const V ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
+  const V mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+  const V a = mn / (mx > 0.0 ? mx : V{} + 1.0);
+  const V s = a * a;
   // Minimax polynomial for atan on [0, 1].
-  double r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
-                0.1390853351) *
-                   s +
-               0.1994653599) *
-                  s -
-              0.3332985605) *
-                 s * a +
-             a;
+  V r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
+           0.1390853351) *
+              s +
+          0.1994653599) *
+             s -
+         0.3332985605) *
+            s * a +
+        a;
   r = ay > ax ? std::numbers::pi / 2 - r : r;
-  r = x < 0 ? std::numbers::pi - r : r;
-  return y < 0 ? -r : r;
+  r = x < 0.0 ? std::numbers::pi - r : r;
+  out = y < 0.0 ? -r : r;
+}
+
+inline double FastAtan2(double y, double x) {
+  double r;
+  FastAtan2Into(y, x, r);
+  return r;
 }
 
 }  // namespace wallfollow

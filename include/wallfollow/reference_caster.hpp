@@ -21,13 +21,10 @@ void Box2DScan(const World& world, const Pose& pose, const LidarConfig& config,
 void ExactScan(const WallIndex& index, const Pose& pose, const LidarConfig& config,
                std::span<float> out);
 
-// The sine of the angle between a beam of world angle `beam_angle` (radians) and the surface of
-// `map` that contains `hit`, or 0 when the hit is within 1 mm of a surface's end (a corner) or on
-// no surface. Used to leave grazing beams out of comparisons.
-double IncidenceSine(const Map& map, Vec2 hit, double beam_angle);
-
-// The same over the surfaces the index casts (merged, hidden ones dropped), found by its tree:
-// fast on big maps.
+// The sine of the angle between a beam of world angle `beam_angle` (radians) and the surface or
+// circle of `index` (the surfaces it casts: merged, hidden ones dropped) that contains `hit`, or
+// 0 when the hit is within 1 mm of a surface's end (a corner) or on nothing. Found through the
+// index's tree. Used to leave grazing beams out of comparisons.
 double IncidenceSine(const WallIndex& index, Vec2 hit, double beam_angle);
 
 // How our LiDAR and Box2D's ray cast agree over `poses`: the largest |difference| over beams

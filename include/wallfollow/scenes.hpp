@@ -26,4 +26,9 @@ Map GenerateBenchScene(const std::string& name);
 std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
                                             std::uint64_t seed);
 
+// Writes GenerateSlamImage(cells, cells, 0.05, seed) as map_server files DIR/NAME.pgm and
+// DIR/NAME.yaml (created or replaced atomically); returns the YAML's path.
+std::string WriteSlamBuilding(const std::string& dir, const std::string& name, int cells,
+                              std::uint64_t seed);
+
 }  // namespace wallfollow
