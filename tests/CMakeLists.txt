@@ -18,15 +18,20 @@ set(WALLFOLLOW_UNIT_TESTS
   sweep
   trainer
 )
-# Mesa keeps a few one-time allocations of libOSMesa (never unloaded) alive at exit.
-set(WALLFOLLOW_TEST_ENV
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# Mesa keeps a few one-time allocations of libOSMesa (never unloaded) alive at exit: lsan.supp.
 # The allocation test replaces malloc, which the sanitizers also do. Under the sanitizers, llvmpipe
-# renders on the calling thread: LeakSanitizer's tracer can crash stopping its worker threads.
+# renders on the calling thread: LeakSanitizer's tracer can crash stopping its worker threads. The
+# tracer (GCC 12) can also crash, signal 11 near address 0, reading the thread-local storage of a
+# process that has dlopen'ed OSMesa, depending on the memory layout (seen on cli.ros_map);
+# use_tls=0 leaves thread-local storage out of the scan (use_ld_allocations=0 did not help).
 if(NOT WALLFOLLOW_SANITIZE)
   list(APPEND WALLFOLLOW_UNIT_TESTS alloc)
+  set(WALLFOLLOW_TEST_ENV
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 else()
-  list(APPEND WALLFOLLOW_TEST_ENV "LP_NUM_THREADS=0")
+  set(WALLFOLLOW_TEST_ENV
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:use_tls=0"
+      "LP_NUM_THREADS=0")
 endif()
 foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
   add_executable(${name}_test ${name}_test.cpp)
