@@ -39,8 +39,13 @@ constexpr double kMinStep = 0.1;                           // meters
 constexpr double kMaxStep = 2.0;                           // meters
 constexpr std::size_t kMaxEntries = std::size_t{4} << 20;  // 48 MB of set entries at most
 constexpr long long kMaxCells = 1 << 20;                   // a 500 m x 500 m map at 0.5 m
-// Candidate items looked at over all cells (a 60 m building: about 15 million); past this the
-// build gives up and the tree serves every scan, so that no map can make it run for long.
+// Sets pay where items are dense: at most this many cells per item (a 60 m SLAM building has 2,
+// a 20 m maze of 107 walls 15), or kMinCellCap cells.
+constexpr double kCellsPerItem = 64;
+constexpr double kMinCellCap = 4096;
+// Work over all cells, in candidate items, pieces and depth-buffer bins (a 60 m building: about
+// 70 million); past this the build gives up and the tree serves every scan, so that no map can
+// make it run for long.
 constexpr std::size_t kMaxWork = std::size_t{300} << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -123,11 +128,13 @@ class CellBuilder {
     o_ = o;
     ++stamp_;
     Gather();
+    // Nothing within range: an empty set, without the fixed cost of a depth buffer.
+    if (candidates_.empty()) return 1;
     pieces_.clear();
     Runs();
     Paint();
     Cull(out);
-    return candidates_.size() + pieces_.size();
+    return candidates_.size() + pieces_.size() + kBins;
   }
 
  private:
@@ -461,7 +468,10 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
   const double cols = std::ceil((map_.upper.x - map_.lower.x) / config.visible_set_cell);
   const double rows = std::ceil((map_.upper.y - map_.lower.y) / config.visible_set_cell);
-  if (!(cols * rows <= kMaxCells)) return;  // too big a grid: the tree serves every scan
+  // Too big a grid, or too sparse a map for sets to pay: the tree serves every scan.
+  if (!(cols * rows <= kMaxCells) || cols * rows > std::max(kMinCellCap, kCellsPerItem * items)) {
+    return;
+  }
   set_cell_ = config.visible_set_cell;
   set_range_ = config.visible_set_range;
   set_origin_ = map_.lower;

@@ -287,6 +287,22 @@ TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
   }
 }
 
+TEST(VisibleSets, AreSkippedWhereTheyCannotPay) {
+  // 80 short walls spread over 400 m x 400 m: a grid of 640,000 cells for almost nothing in each
+  // (a fuzz finding, as a ROS map rotated into a huge bounding box). The tree serves it.
+  std::string yaml = "walls:\n";
+  Rng rng(4);
+  for (int k = 0; k < 80; ++k) {
+    yaml += "  - {center: [" + std::to_string(rng.Uniform(0, 400)) + ", " +
+            std::to_string(rng.Uniform(0, 400)) + "], length: 1.0, angle: 0.3}\n";
+  }
+  const Map m = ParseMap(yaml, "sparse");
+  const WallIndex index(m);
+  EXPECT_GE(index.edges().size() + m.circles.size(), 65u);
+  EXPECT_FALSE(index.has_visible_sets());
+  EXPECT_EQ(index.visible_set_build_s(), 0.0);
+}
+
 TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) { CompareWithBox2D(SlamLikeMap(), 60, 10.0); }
 
 TEST(Lidar, AgreesWithADoublePrecisionCastOnA60mBuilding) {
