@@ -133,7 +133,6 @@ struct LidarCaster {
   Lidar::Pending* stack;
   Lidar::Work* work;
   Vec2 p;
-  double yaw;   // radians
   double c, s;  // cos and sin of the yaw
 
   // Calls fn(g0, g1) for the groups [g0, g1) holding the beams whose angle lies in [lo, hi]
@@ -480,7 +479,6 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
                            stack_.data(),
                            &work_,
                            {pose.x, pose.y},
-                           pose.yaw,
                            std::cos(pose.yaw),
                            std::sin(pose.yaw)};
   const WallIndex::VisibleItem *first = nullptr, *last = nullptr;

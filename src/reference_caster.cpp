@@ -159,10 +159,8 @@ Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarCo
       const double a = p.yaw + config.angle_min + i * config.angle_increment;
       const Vec2 q{p.x + theirs[i] * std::cos(a), p.y + theirs[i] * std::sin(a)};
       const Vec2 o{p.x + ours[i] * std::cos(a), p.y + ours[i] * std::sin(a)};
-      if (std::min(IncidenceSine(index, q, a), IncidenceSine(index, o, a)) <
-          std::sin(std::numbers::pi / 180)) {
-        continue;
-      }
+      const double incidence = std::min(IncidenceSine(index, q, a), IncidenceSine(index, o, a));
+      if (incidence < std::sin(std::numbers::pi / 180)) continue;
       ++out.compared;
       out.max_abs_diff =
           std::max(out.max_abs_diff, static_cast<double>(std::abs(ours[i] - theirs[i])));
@@ -170,8 +168,7 @@ Agreement CompareWithBox2D(const Map& map, const WallIndex& index, const LidarCo
         out.max_abs_diff_exact =
             std::max(out.max_abs_diff_exact, static_cast<double>(std::abs(ours[i] - exact[i])));
       }
-      if (IncidenceSine(index, o, a) >= std::sin(kWellAway) &&
-          IncidenceSine(index, q, a) >= std::sin(kWellAway)) {
+      if (incidence >= std::sin(kWellAway)) {
         out.max_abs_diff_steep =
             std::max(out.max_abs_diff_steep, static_cast<double>(std::abs(ours[i] - theirs[i])));
       }

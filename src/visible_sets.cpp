@@ -204,7 +204,8 @@ class CellBuilder {
     };
     for (const std::int32_t e : chain_) {
       const WallIndex::Edge& g = edges[e];
-      if (SegmentDistance(g.a, g.e, o_) <= rho_ + kNear) {
+      const double near = SegmentDistance(g.a, g.e, o_);
+      if (near <= rho_ + kNear) {
         Pieces();
         verts_.clear();
         continue;
@@ -213,7 +214,6 @@ class CellBuilder {
       // Points along the surface, closer together the nearer it is, so that pieces can be
       // short where depth changes fast: a long wall seen from nearby blocks at its near part's
       // depth, not at its far end's.
-      const double near = SegmentDistance(g.a, g.e, o_);
       const double step = std::clamp(kStepPerMeter * near, kMinStep, kMaxStep);
       const int parts = static_cast<int>(std::ceil(1.0 / (g.inv_length * step)));
       for (int k = 1; k < parts; ++k) {
@@ -342,27 +342,15 @@ class CellBuilder {
   }
 
   // Whether something at `dist` meters from o, seen from o within [lo, hi], may be a first
-  // return from some point of the cell; if so and `entry` is given, fills its distance and
-  // directions as seen from the whole cell.
+  // return from some point of the cell; if so and `entry` is given, fills its distance.
   bool Open(double lo, double hi, double dist, WallIndex::VisibleItem* entry = nullptr) const {
-    if (dist <= rho_ + kNear) {
-      if (entry != nullptr) entry->distance = 0, entry->lo = 0;
-      if (entry != nullptr) entry->span = WallIndex::kAllDirections;
-      return true;
+    if (dist > rho_ + kNear) {
+      const double spread = AsinBound(rho_ / dist) + kAngleSlack;
+      if (MaxDepth(lo - spread, hi + spread) + kDepthSlack < dist - rho_) return false;
     }
-    const double spread = AsinBound(rho_ / dist) + kAngleSlack;
-    if (MaxDepth(lo - spread, hi + spread) + kDepthSlack < dist - rho_) return false;
-    // The entry keeps the centre's view; the cast widens it for where the sensor is.
-    lo -= kAngleSlack, hi += kAngleSlack;
+    // Rounded down, so that the cast never thinks the item farther than it is.
     if (entry != nullptr) {
-      constexpr double kUnit = kTwoPi / 65536;
-      const double from = lo - kTwoPi * std::floor(lo / kTwoPi);
-      const int q = std::min(65535, static_cast<int>(std::floor(from / kUnit)));
-      const double span = std::ceil((hi - lo + (from - q * kUnit)) / kUnit) + 1;
-      entry->lo = static_cast<std::uint16_t>(q);
-      entry->span = static_cast<std::uint16_t>(std::min<double>(span, WallIndex::kAllDirections));
-      // Rounded down, so that the cast never thinks the item farther than it is.
-      entry->distance = std::nextafter(static_cast<float>(dist), 0.0f);
+      entry->distance = dist > rho_ + kNear ? std::nextafter(static_cast<float>(dist), 0.0f) : 0.0f;
     }
     return true;
   }

@@ -55,17 +55,12 @@ class WallIndex {
   const std::vector<std::int32_t>& items() const { return items_; }
   int depth() const { return depth_; }  // levels of the tree, the root alone being 1
 
-  // One entry of a visible set: an item, how near it can come to the cell, and the directions
-  // in which it can be seen from the cell.
-  // A point q of the cell, w meters from its centre, sees the item no nearer than
-  // distance - w and within asin(w / distance) of the directions the centre sees it in.
+  // One entry of a visible set: an item and how near it can come to the cell. A point q of the
+  // cell, w meters from its centre, sees the item no nearer than distance - w.
   struct VisibleItem {
-    std::int32_t id;     // items() encoding: surface >= 0, circle ~index
-    float distance;      // meters from the cell's centre to the item's nearest point
-    std::uint16_t lo;    // world-frame directions [lo, lo + span] from the centre, in units of
-    std::uint16_t span;  // 2 pi / 65536, rounded outwards; kAllDirections: every direction
+    std::int32_t id;  // items() encoding: surface >= 0, circle ~index
+    float distance;   // meters from the cell's centre to the item's nearest point
   };
-  static constexpr std::uint16_t kAllDirections = 65535;
 
   // Bytes held by the index's own tables (not counting the Map).
   std::size_t MemoryBytes() const;
