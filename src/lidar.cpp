@@ -71,9 +71,10 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   // never raise a group's largest range.
   static_assert(kLanes == kGroup);
   const int groups = (config.num_beams + kGroup - 1) / kGroup;
-  cos_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
-  sin_.resize(static_cast<size_t>(groups) * kGroup, 0.0f);
-  buffer_.assign(static_cast<size_t>(groups) * kGroup, 0.0f);
+  // One more group of such beams at the end, for runs of eight beams that start near the end.
+  cos_.resize(static_cast<size_t>(groups + 1) * kGroup, 0.0f);
+  sin_.resize(static_cast<size_t>(groups + 1) * kGroup, 0.0f);
+  buffer_.assign(static_cast<size_t>(groups + 1) * kGroup, 0.0f);
   stack_.resize(static_cast<size_t>(index.depth()) + 2);
   // A small map is cast whole, without the tree: circles first, then every edge.
   const auto circles = static_cast<std::int32_t>(index.map().circles.size());
@@ -82,6 +83,11 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
     for (std::int32_t k = circles; k > 0; --k) whole_.push_back(-k);
     for (std::int32_t e = 0; e < edges; ++e) whole_.push_back(e);
   }
+  // The scratch table: a row per edge of the longest list cast, plus a row of four's slack.
+  rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 4;
+  rows_f_.assign(static_cast<size_t>(rows_cap_) * 5, 0.0f);
+  rows_i_.assign(static_cast<size_t>(rows_cap_) * 2, 0);
+  rows_d_.assign(static_cast<size_t>(rows_cap_) * 2, 0.0);
 }
 
 namespace {
@@ -132,6 +138,12 @@ struct LidarCaster {
   const std::int32_t* items;
   Lidar::Pending* stack;
   Lidar::Work* work;
+  // The scratch table of the two-pass casts, one row per edge.
+  struct Rows {
+    float *ax, *ay, *ex, *ey, *cross;  // kernel inputs, robot frame
+    std::int32_t *first, *last;        // the padded window's beams; first -1: use f and g
+    double *f, *g;                     // the window in beam coordinates
+  } rows;
   Vec2 p;
   double c, s;  // cos and sin of the yaw
 
@@ -163,6 +175,49 @@ struct LidarCaster {
       const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
       if (w1 >= 0) fn(0, w1 / kLanes + 1);
     }
+  }
+
+  // Calls fn(i0, i1) for the runs of beams [i0, i1] whose coordinates lie in [f, g] (f in
+  // [0, period)), padded as ForGroupsAt pads them.
+  template <typename Fn>
+  [[gnu::always_inline]] void ForBeams(double f, double g, Fn&& fn) const {
+    int i0 = CeilInt(f - kBeamPad);
+    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
+    if (i0 < 0) {
+      const int w0 = CeilInt(f - kBeamPad + period);
+      if (w0 < n) fn(w0, n - 1);
+      i0 = 0;
+    }
+    if (i0 <= i1) fn(i0, i1);
+    if (g + kBeamPad >= period) {
+      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
+      if (w1 >= 0) fn(0, w1);
+    }
+  }
+
+  // Beams [i0, i1] against one edge, as EdgeGroups, eight beams at a time from i0 (beams past i1
+  // are tested too, which the exact test allows; the arrays hold a spare group of beams that
+  // never hit).
+  [[gnu::always_inline]] int EdgeBeams(int i0, int i1, float ax, float ay, float ex, float ey,
+                                       float cross) const {
+    const Float8 none = Float8{} + kNoReturn;
+    int i = i0, runs = 0;
+    do {
+      Float8 cv, sv, o;
+      Load8(cs + i, cv);
+      Load8(sn + i, sv);
+      Load8(out + i, o);
+      const Float8 denom = cv * ey - sv * ex;
+      const Float8 u = ax * sv - ay * cv;
+      const Float8 t = cross / denom;
+      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
+      const Float8 r = hit ? t : none;
+      o = r < o ? r : o;
+      Store8(out + i, o);
+      ++runs;
+      i += kLanes;
+    } while (i <= i1);
+    return runs;
   }
 
   // Groups [g0, g1): each beam's range becomes the smaller of it and what candidate(cos, sin,
@@ -344,14 +399,18 @@ struct LidarCaster {
     }
   }
 
-  // Up to four edges at once: back-face and range tests, rotation and beam windows in vector
-  // registers (each edge's kernel inputs computed exactly as Edge() computes them), then each
-  // live edge's groups, skipped when `near` says every beam of its window has a nearer return.
-  [[gnu::always_inline]] void Edges4(const std::int32_t* ids, const float* near, int lanes) const {
+  // Four edges at once (lanes past `lanes` repeat the first edge and are not kept): back-face
+  // and range tests, rotation, beam windows and the kernel inputs in vector registers (each
+  // computed exactly as Edge() computes it), written to the scratch table at row `at`. An edge
+  // that cannot hit gets an empty window and a cross that never hits, so that the second pass
+  // runs every row the same way: cheaper than a branch that cannot be predicted.
+  [[gnu::always_inline]] void Prepare4(const std::int32_t* ids, int lanes, int at) const {
     using Double4 = double __attribute__((vector_size(32)));
-    Double4 gax{}, gay{}, gex{}, gey{}, inv{};
-    for (int j = 0; j < lanes; ++j) {
-      const WallIndex::Edge& g = edges[ids[j]];
+    using Float4 = float __attribute__((vector_size(16)));
+    using Int4 = std::int32_t __attribute__((vector_size(16)));
+    Double4 gax, gay, gex, gey, inv;
+    for (int j = 0; j < 4; ++j) {
+      const WallIndex::Edge& g = edges[ids[j < lanes ? j : 0]];
       gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y, inv[j] = g.inv_length;
     }
     const Double4 rx = gax - p.x, ry = gay - p.y;
@@ -367,54 +426,81 @@ struct LidarCaster {
     Double4 f = (lo - angle_min) * inv_increment;
     for (int k = 0; k < 2; ++k) f = f < 0.0 ? f + period : f;
     for (int k = 0; k < 2; ++k) f = f >= period ? f - period : f;
-    const Double4 g = f + (hi - lo) * inv_increment;
-    for (int j = 0; j < lanes; ++j) {
-      if (!live[j]) continue;
-      if (near != nullptr) {
-        bool open = false;
-        ForGroupsAt(f[j], g[j], [&](int g0, int g1) { open = open || AnyBeyond(g0, g1, near[j]); });
-        if (!open) continue;
+    const Double4 g = live ? f + (hi - lo) * inv_increment : f;
+    const Double4 kcross = live ? cross : Double4{} - 1.0;
+    // The padded window's first and last beams (CeilInt and FloorInt, four at a time); a window
+    // that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
+    const Double4 a = f - kBeamPad, b = g + kBeamPad;
+    const Int4 ta = __builtin_convertvector(a, Int4), tb = __builtin_convertvector(b, Int4);
+    const Int4 i0 =
+        ta + (__builtin_convertvector(a > __builtin_convertvector(ta, Double4), Int4) & 1);
+    const Int4 i1 =
+        tb - (__builtin_convertvector(b < __builtin_convertvector(tb, Double4), Int4) & 1);
+    const Int4 wraps = __builtin_convertvector(b >= period, Int4) | (i0 < 0);
+    const Int4 first = wraps ? Int4{} - 1 : (i0 < n ? i0 : Int4{} + n);
+    const Int4 last = i1 < n - 1 ? i1 : Int4{} + (n - 1);
+    const Rows& t = rows;
+    const Float4 vax = __builtin_convertvector(ax, Float4),
+                 vay = __builtin_convertvector(ay, Float4);
+    const Float4 vex = __builtin_convertvector(ex, Float4),
+                 vey = __builtin_convertvector(ey, Float4);
+    const Float4 vc = __builtin_convertvector(kcross, Float4);
+    std::memcpy(t.ax + at, &vax, sizeof vax);
+    std::memcpy(t.ay + at, &vay, sizeof vay);
+    std::memcpy(t.ex + at, &vex, sizeof vex);
+    std::memcpy(t.ey + at, &vey, sizeof vey);
+    std::memcpy(t.cross + at, &vc, sizeof vc);
+    std::memcpy(t.first + at, &first, sizeof first);
+    std::memcpy(t.last + at, &last, sizeof last);
+    std::memcpy(t.f + at, &f, sizeof f);
+    std::memcpy(t.g + at, &g, sizeof g);
+  }
+
+  // The second pass: rows [0, count) of the scratch table, eight beams at a time from each
+  // window's first beam.
+  [[gnu::always_inline]] void CastPrepared(int count) const {
+    const Rows& t = rows;
+    int runs = 0;
+    for (int k = 0; k < count; ++k) {
+      const float ax = t.ax[k], ay = t.ay[k], ex = t.ex[k], ey = t.ey[k], cross = t.cross[k];
+      if (t.first[k] >= 0) [[likely]] {
+        runs += EdgeBeams(t.first[k], t.last[k], ax, ay, ex, ey, cross);
+      } else {
+        ForBeams(t.f[k], t.g[k],
+                 [&](int b0, int b1) { runs += EdgeBeams(b0, b1, ax, ay, ex, ey, cross); });
       }
-      ++work->items;
-      ForGroupsAt(f[j], g[j], [&](int g0, int g1) {
-        EdgeGroups(g0, g1, static_cast<float>(ax[j]), static_cast<float>(ay[j]),
-                   static_cast<float>(ex[j]), static_cast<float>(ey[j]),
-                   static_cast<float>(cross[j]));
-      });
     }
+    work->items += count;
+    work->groups += runs;
   }
 
   // Every item of a list: circles (negative ids, sorted first) one by one, then the edges.
   [[gnu::always_inline]] void List(const std::int32_t* first, const std::int32_t* last) const {
     for (; first != last && *first < 0; ++first) Item(*first, nullptr);
-    for (; first < last; first += 4) {
-      Edges4(first, nullptr, static_cast<int>(std::min<std::ptrdiff_t>(4, last - first)));
-    }
+    const auto count = static_cast<int>(last - first);
+    for (int k = 0; k < count; k += 4) Prepare4(first + k, std::min(4, count - k), k);
+    CastPrepared(count);
   }
 
-  // A visible set, front to back, four edges at a time; an edge is skipped when every beam of
-  // its window already has a return nearer than it can be (its distance from the cell's centre
-  // less the sensor's offset from that centre).
+  // A visible set: circles one by one, edges prepared four at a time, then cast.
   [[gnu::always_inline]] void Set(const WallIndex::VisibleItem* first,
-                                  const WallIndex::VisibleItem* last, Vec2 centre) const {
-    const double w =
-        std::sqrt((p.x - centre.x) * (p.x - centre.x) + (p.y - centre.y) * (p.y - centre.y));
+                                  const WallIndex::VisibleItem* last) const {
     std::int32_t ids[4];
-    float near[4];
-    int lanes = 0;
+    int lanes = 0, row = 0;
     for (; first != last; ++first) {
       if (first->id < 0) {
         Item(first->id, nullptr);
         continue;
       }
       ids[lanes] = first->id;
-      near[lanes] = static_cast<float>((first->distance - w) * (1.0 - 1e-5) - 1e-5);
       if (++lanes == 4) {
-        Edges4(ids, near, 4);
+        Prepare4(ids, 4, row);
+        row += 4;
         lanes = 0;
       }
     }
-    if (lanes > 0) Edges4(ids, near, lanes);
+    if (lanes > 0) Prepare4(ids, lanes, row);
+    CastPrepared(row + lanes);
   }
 };
 
@@ -426,9 +512,8 @@ namespace {
 
 [[gnu::target_clones("avx2", "default")]] void CastSet(const LidarCaster& caster,
                                                        const WallIndex::VisibleItem* first,
-                                                       const WallIndex::VisibleItem* last,
-                                                       Vec2 centre) {
-  caster.Set(first, last, centre);
+                                                       const WallIndex::VisibleItem* last) {
+  caster.Set(first, last);
 }
 
 [[gnu::target_clones("avx2", "default")]] void CastList(const LidarCaster& caster,
@@ -462,33 +547,42 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   float* r = buffer_.data();
   std::fill(r, r + n, kNoReturn);
   work_ = {};
-  const LidarCaster caster{cos_.data(),
-                           sin_.data(),
-                           r,
-                           n,
-                           config_.angle_min,
-                           inv_increment_,
-                           period_,
-                           config_.range_max,
-                           static_cast<float>(config_.range_min),
-                           static_cast<float>(config_.range_max),
-                           index_.edges().data(),
-                           index_.map().circles.data(),
-                           index_.nodes().data(),
-                           index_.items().data(),
-                           stack_.data(),
-                           &work_,
-                           {pose.x, pose.y},
-                           std::cos(pose.yaw),
-                           std::sin(pose.yaw)};
+  const LidarCaster caster{
+      cos_.data(),
+      sin_.data(),
+      r,
+      n,
+      config_.angle_min,
+      inv_increment_,
+      period_,
+      config_.range_max,
+      static_cast<float>(config_.range_min),
+      static_cast<float>(config_.range_max),
+      index_.edges().data(),
+      index_.map().circles.data(),
+      index_.nodes().data(),
+      index_.items().data(),
+      stack_.data(),
+      &work_,
+      {rows_f_.data(), rows_f_.data() + rows_cap_, rows_f_.data() + 2 * rows_cap_,
+       rows_f_.data() + 3 * rows_cap_, rows_f_.data() + 4 * rows_cap_, rows_i_.data(),
+       rows_i_.data() + rows_cap_, rows_d_.data(), rows_d_.data() + rows_cap_},
+      {pose.x, pose.y},
+      std::cos(pose.yaw),
+      std::sin(pose.yaw)};
   const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
   Vec2 centre;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());
   } else if (config_.range_max <= index_.visible_set_range() &&
              index_.VisibleFrom(caster.p, config_.range_min, first, last, &centre)) {
-    // The cell's potentially visible set: every possible first return.
-    CastSet(caster, first, last, centre);
+    // The cell's potentially visible set: every possible first return. Its lines are fetched
+    // at once, not one miss after another.
+    for (const char* line = reinterpret_cast<const char*>(first);
+         line < reinterpret_cast<const char*>(last); line += 64) {
+      __builtin_prefetch(line);
+    }
+    CastSet(caster, first, last);
   } else if (!index_.items().empty()) {
     CastTree(caster);
   }

@@ -499,6 +499,7 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   set_start_.assign(1, 0);
   for (const auto& s : sets) {
     set_items_.insert(set_items_.end(), s.begin(), s.end());
+    max_set_size_ = std::max(max_set_size_, static_cast<int>(s.size()));
     set_start_.push_back(static_cast<std::int32_t>(set_items_.size()));
   }
   set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

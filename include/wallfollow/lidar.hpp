@@ -74,6 +74,11 @@ class Lidar {
   };
   std::vector<Pending> stack_;       // the walk's stack, sized once from the tree's depth
   std::vector<std::int32_t> whole_;  // a small map's items, cast without the tree
+  // The scratch table of the list and visible-set casts (src/lidar.cpp), rows_cap_ rows.
+  int rows_cap_ = 0;
+  std::vector<float> rows_f_;
+  std::vector<std::int32_t> rows_i_;
+  std::vector<double> rows_d_;
   Work work_;
 };
 

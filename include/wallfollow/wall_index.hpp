@@ -80,6 +80,7 @@ class WallIndex {
   double visible_set_build_s() const { return set_build_s_; }  // seconds it took to build them
   // Mean set size over the cells that have one.
   double MeanVisibleSetSize() const;
+  int max_visible_set_size() const { return max_set_size_; }  // entries of the largest set
 
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
   // below `clearance_margin`; otherwise some value >= the margin.
@@ -109,6 +110,7 @@ class WallIndex {
   // The visible sets: a grid of cells, each with a CSR list of items and a lower bound on the
   // clearance of its points (meters; -infinity where the cell lies inside a solid).
   double set_cell_ = 0.5, set_range_ = 0.0, set_build_s_ = 0.0;
+  int max_set_size_ = 0;
   Vec2 set_origin_;
   int set_cols_ = 0, set_rows_ = 0;
   std::vector<std::int32_t> set_start_;
