@@ -85,9 +85,8 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   }
   // The scratch table: a row per edge of the longest list cast, plus a row of four's slack.
   rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 4;
-  rows_f_.assign(static_cast<size_t>(rows_cap_) * 5, 0.0f);
+  rows_f_.assign(static_cast<size_t>(rows_cap_) * 7, 0.0f);
   rows_i_.assign(static_cast<size_t>(rows_cap_) * 2, 0);
-  rows_d_.assign(static_cast<size_t>(rows_cap_) * 2, 0.0);
 }
 
 namespace {
@@ -105,10 +104,15 @@ inline int CeilInt(double x) {
 // Eight beams at a time, with GCC/Clang vector extensions (two SSE registers or one AVX one).
 using Float8 = float __attribute__((vector_size(32)));
 
-// Vectors go by reference: passing them by value would depend on the target's vector ABI.
-inline void Load8(const float* p, Float8& v) { std::memcpy(&v, p, sizeof v); }
+// The same, at any float's alignment. Loads and stores through it are float accesses, which the
+// compiler knows cannot change the caster's pointers (a memcpy could change anything, so every
+// field would be loaded again after each store).
+using Float8Unaligned = float __attribute__((vector_size(32), aligned(4)));
 
-inline void Store8(float* p, const Float8& v) { std::memcpy(p, &v, sizeof v); }
+// Vectors go by reference: passing them by value would depend on the target's vector ABI.
+inline void Load8(const float* p, Float8& v) { v = *reinterpret_cast<const Float8Unaligned*>(p); }
+
+inline void Store8(float* p, const Float8& v) { *reinterpret_cast<Float8Unaligned*>(p) = v; }
 
 inline float Max8(const Float8& in) {
   // A tree of maxima: halves, quarters, pairs.
@@ -118,6 +122,27 @@ inline float Max8(const Float8& in) {
   const Float8 q = __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
   v = v > q ? v : q;
   return std::max(v[0], v[1]);
+}
+
+// FastAtan2Into on eight floats, with the same polynomial in float.
+inline void FastAtan2Float8(const Float8& y, const Float8& x, Float8& out) {
+  const Float8 ax = x < 0.0f ? -x : x, ay = y < 0.0f ? -y : y;
+  const Float8 mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+  const Float8 a = mn / (mx > 0.0f ? mx : Float8{} + 1.0f);
+  const Float8 s = a * a;
+  Float8 r =
+      ((((((-0.0040540580f * s + 0.0218612288f) * s - 0.0559098861f) * s + 0.0964200441f) * s -
+         0.1390853351f) *
+            s +
+        0.1994653599f) *
+           s -
+       0.3332985605f) *
+          s * a +
+      a;
+  constexpr auto kPi = static_cast<float>(std::numbers::pi);
+  r = ay > ax ? kPi / 2 - r : r;
+  r = x < 0.0f ? kPi - r : r;
+  out = y < 0.0f ? -r : r;
 }
 
 }  // namespace
@@ -142,7 +167,7 @@ struct LidarCaster {
   struct Rows {
     float *ax, *ay, *ex, *ey, *cross;  // kernel inputs, robot frame
     std::int32_t *first, *last;        // the padded window's beams; first -1: use f and g
-    double *f, *g;                     // the window in beam coordinates
+    float *f, *g;                      // the window in beam coordinates
   } rows;
   Vec2 p;
   double c, s;  // cos and sin of the yaw
@@ -198,22 +223,26 @@ struct LidarCaster {
   // Beams [i0, i1] against one edge, as EdgeGroups, eight beams at a time from i0 (beams past i1
   // are tested too, which the exact test allows; the arrays hold a spare group of beams that
   // never hit).
+  // `near` and `far` hold rmin and rmax in every lane.
   [[gnu::always_inline]] int EdgeBeams(int i0, int i1, float ax, float ay, float ex, float ey,
-                                       float cross) const {
+                                       float cross, const Float8& near, const Float8& far) const {
     const Float8 none = Float8{} + kNoReturn;
+    const float* const bc = cs;
+    const float* const bs = sn;
+    float* const bo = out;
     int i = i0, runs = 0;
     do {
       Float8 cv, sv, o;
-      Load8(cs + i, cv);
-      Load8(sn + i, sv);
-      Load8(out + i, o);
+      Load8(bc + i, cv);
+      Load8(bs + i, sv);
+      Load8(bo + i, o);
       const Float8 denom = cv * ey - sv * ex;
       const Float8 u = ax * sv - ay * cv;
       const Float8 t = cross / denom;
-      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
+      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= near) & (t <= far);
       const Float8 r = hit ? t : none;
       o = r < o ? r : o;
-      Store8(out + i, o);
+      Store8(bo + i, o);
       ++runs;
       i += kLanes;
     } while (i <= i1);
@@ -408,43 +437,49 @@ struct LidarCaster {
     using Double4 = double __attribute__((vector_size(32)));
     using Float4 = float __attribute__((vector_size(16)));
     using Int4 = std::int32_t __attribute__((vector_size(16)));
-    Double4 gax, gay, gex, gey, inv;
+    Double4 gax, gay, gex, gey;
     for (int j = 0; j < 4; ++j) {
       const WallIndex::Edge& g = edges[ids[j < lanes ? j : 0]];
-      gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y, inv[j] = g.inv_length;
+      gax[j] = g.a.x, gay[j] = g.a.y, gex[j] = g.e.x, gey[j] = g.e.y;
     }
     const Double4 rx = gax - p.x, ry = gay - p.y;
     const Double4 cross = rx * gey - ry * gex;
-    const auto live = (cross > 0.0) & (cross * inv <= range_max);
+    const Double4 ee = gex * gex + gey * gey;
+    const auto live = (cross > 0.0) & (cross * cross <= range_max * range_max * ee);
     const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
     const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
-    Double4 lo, hi;
-    FastAtan2Into(ay, ax, lo);
-    FastAtan2Into(Double4(ay + ey), Double4(ax + ex), hi);
-    hi = hi < lo ? hi + kTwoPi : hi;
-    // Beam coordinates, the start folded into [0, period).
-    Double4 f = (lo - angle_min) * inv_increment;
-    for (int k = 0; k < 2; ++k) f = f < 0.0 ? f + period : f;
-    for (int k = 0; k < 2; ++k) f = f >= period ? f - period : f;
-    const Double4 g = live ? f + (hi - lo) * inv_increment : f;
-    const Double4 kcross = live ? cross : Double4{} - 1.0;
-    // The padded window's first and last beams (CeilInt and FloorInt, four at a time); a window
-    // that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
-    const Double4 a = f - kBeamPad, b = g + kBeamPad;
-    const Int4 ta = __builtin_convertvector(a, Int4), tb = __builtin_convertvector(b, Int4);
-    const Int4 i0 =
-        ta + (__builtin_convertvector(a > __builtin_convertvector(ta, Double4), Int4) & 1);
-    const Int4 i1 =
-        tb - (__builtin_convertvector(b < __builtin_convertvector(tb, Double4), Int4) & 1);
-    const Int4 wraps = __builtin_convertvector(b >= period, Int4) | (i0 < 0);
-    const Int4 first = wraps ? Int4{} - 1 : (i0 < n ? i0 : Int4{} + n);
-    const Int4 last = i1 < n - 1 ? i1 : Int4{} + (n - 1);
-    const Rows& t = rows;
     const Float4 vax = __builtin_convertvector(ax, Float4),
                  vay = __builtin_convertvector(ay, Float4);
     const Float4 vex = __builtin_convertvector(ex, Float4),
                  vey = __builtin_convertvector(ey, Float4);
-    const Float4 vc = __builtin_convertvector(kcross, Float4);
+    const Float4 vc = __builtin_convertvector(live ? cross : Double4{} - 1.0, Float4);
+    // Both ends' directions in one eight-lane arctangent (float: the window only picks beams, and
+    // its padding dwarfs the rounding).
+    const Float4 bx = __builtin_convertvector(ax + ex, Float4);
+    const Float4 by = __builtin_convertvector(ay + ey, Float4);
+    Float8 angle;
+    FastAtan2Float8(Float8(__builtin_shufflevector(vay, by, 0, 1, 2, 3, 4, 5, 6, 7)),
+                    Float8(__builtin_shufflevector(vax, bx, 0, 1, 2, 3, 4, 5, 6, 7)), angle);
+    const Float4 lo = __builtin_shufflevector(angle, angle, 0, 1, 2, 3);
+    Float4 hi = __builtin_shufflevector(angle, angle, 4, 5, 6, 7);
+    const auto flive = __builtin_convertvector(live, Int4) != 0;
+    const auto fperiod = static_cast<float>(period);
+    hi = hi < lo ? hi + static_cast<float>(kTwoPi) : hi;
+    // Beam coordinates, the start folded into [0, period).
+    Float4 f = (lo - static_cast<float>(angle_min)) * static_cast<float>(inv_increment);
+    for (int k = 0; k < 2; ++k) f = f < 0.0f ? f + fperiod : f;
+    for (int k = 0; k < 2; ++k) f = f >= fperiod ? f - fperiod : f;
+    const Float4 g = flive ? f + (hi - lo) * static_cast<float>(inv_increment) : f;
+    // The padded window's first and last beams (CeilInt and FloorInt, four at a time); a window
+    // that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
+    const Float4 a = f - static_cast<float>(kBeamPad), b = g + static_cast<float>(kBeamPad);
+    const Int4 ta = __builtin_convertvector(a, Int4), tb = __builtin_convertvector(b, Int4);
+    const Int4 i0 = ta + ((a > __builtin_convertvector(ta, Float4)) & 1);
+    const Int4 i1 = tb - ((b < __builtin_convertvector(tb, Float4)) & 1);
+    const Int4 wraps = (b >= fperiod) | (i0 < 0);
+    const Int4 first = wraps ? Int4{} - 1 : (i0 < n ? i0 : Int4{} + n);
+    const Int4 last = i1 < n - 1 ? i1 : Int4{} + (n - 1);
+    const Rows& t = rows;
     std::memcpy(t.ax + at, &vax, sizeof vax);
     std::memcpy(t.ay + at, &vay, sizeof vay);
     std::memcpy(t.ex + at, &vex, sizeof vex);
@@ -459,15 +494,17 @@ struct LidarCaster {
   // The second pass: rows [0, count) of the scratch table, eight beams at a time from each
   // window's first beam.
   [[gnu::always_inline]] void CastPrepared(int count) const {
-    const Rows& t = rows;
+    const Rows t = rows;
+    const Float8 near = Float8{} + rmin, far = Float8{} + rmax;
     int runs = 0;
     for (int k = 0; k < count; ++k) {
       const float ax = t.ax[k], ay = t.ay[k], ex = t.ex[k], ey = t.ey[k], cross = t.cross[k];
       if (t.first[k] >= 0) [[likely]] {
-        runs += EdgeBeams(t.first[k], t.last[k], ax, ay, ex, ey, cross);
+        runs += EdgeBeams(t.first[k], t.last[k], ax, ay, ex, ey, cross, near, far);
       } else {
-        ForBeams(t.f[k], t.g[k],
-                 [&](int b0, int b1) { runs += EdgeBeams(b0, b1, ax, ay, ex, ey, cross); });
+        ForBeams(t.f[k], t.g[k], [&](int b0, int b1) {
+          runs += EdgeBeams(b0, b1, ax, ay, ex, ey, cross, near, far);
+        });
       }
     }
     work->items += count;
@@ -566,7 +603,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       &work_,
       {rows_f_.data(), rows_f_.data() + rows_cap_, rows_f_.data() + 2 * rows_cap_,
        rows_f_.data() + 3 * rows_cap_, rows_f_.data() + 4 * rows_cap_, rows_i_.data(),
-       rows_i_.data() + rows_cap_, rows_d_.data(), rows_d_.data() + rows_cap_},
+       rows_i_.data() + rows_cap_, rows_f_.data() + 5 * rows_cap_, rows_f_.data() + 6 * rows_cap_},
       {pose.x, pose.y},
       std::cos(pose.yaw),
       std::sin(pose.yaw)};

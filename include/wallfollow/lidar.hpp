@@ -78,7 +78,6 @@ class Lidar {
   int rows_cap_ = 0;
   std::vector<float> rows_f_;
   std::vector<std::int32_t> rows_i_;
-  std::vector<double> rows_d_;
   Work work_;
 };
 
