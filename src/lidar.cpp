@@ -518,39 +518,12 @@ struct LidarCaster {
     for (int k = 0; k < count; k += 4) Prepare4(first + k, std::min(4, count - k), k);
     CastPrepared(count);
   }
-
-  // A visible set: circles one by one, edges prepared four at a time, then cast.
-  [[gnu::always_inline]] void Set(const WallIndex::VisibleItem* first,
-                                  const WallIndex::VisibleItem* last) const {
-    std::int32_t ids[4];
-    int lanes = 0, row = 0;
-    for (; first != last; ++first) {
-      if (first->id < 0) {
-        Item(first->id, nullptr);
-        continue;
-      }
-      ids[lanes] = first->id;
-      if (++lanes == 4) {
-        Prepare4(ids, 4, row);
-        row += 4;
-        lanes = 0;
-      }
-    }
-    if (lanes > 0) Prepare4(ids, lanes, row);
-    CastPrepared(row + lanes);
-  }
 };
 
 namespace {
 
 [[gnu::target_clones("avx2", "default")]] void CastTree(const LidarCaster& caster) {
   caster.Tree();
-}
-
-[[gnu::target_clones("avx2", "default")]] void CastSet(const LidarCaster& caster,
-                                                       const WallIndex::VisibleItem* first,
-                                                       const WallIndex::VisibleItem* last) {
-  caster.Set(first, last);
 }
 
 [[gnu::target_clones("avx2", "default")]] void CastList(const LidarCaster& caster,
@@ -607,19 +580,18 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       {pose.x, pose.y},
       std::cos(pose.yaw),
       std::sin(pose.yaw)};
-  const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
-  Vec2 centre;
+  const std::int32_t *first = nullptr, *last = nullptr;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());
   } else if (config_.range_max <= index_.visible_set_range() &&
-             index_.VisibleFrom(caster.p, config_.range_min, first, last, &centre)) {
+             index_.VisibleFrom(caster.p, config_.range_min, first, last)) {
     // The cell's potentially visible set: every possible first return. Its lines are fetched
     // at once, not one miss after another.
     for (const char* line = reinterpret_cast<const char*>(first);
          line < reinterpret_cast<const char*>(last); line += 64) {
       __builtin_prefetch(line);
     }
-    CastSet(caster, first, last);
+    CastList(caster, first, last);
   } else if (!index_.items().empty()) {
     CastTree(caster);
   }

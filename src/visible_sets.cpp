@@ -124,7 +124,7 @@ class CellBuilder {
   }
 
   // The set of the cell centred at `o`, appended to `out`; returns the candidates looked at.
-  std::size_t Build(Vec2 o, std::vector<WallIndex::VisibleItem>& out) {
+  std::size_t Build(Vec2 o, std::vector<std::int32_t>& out) {
     o_ = o;
     ++stamp_;
     Gather();
@@ -342,15 +342,11 @@ class CellBuilder {
   }
 
   // Whether something at `dist` meters from o, seen from o within [lo, hi], may be a first
-  // return from some point of the cell; if so and `entry` is given, fills its distance.
-  bool Open(double lo, double hi, double dist, WallIndex::VisibleItem* entry = nullptr) const {
+  // return from some point of the cell.
+  bool Open(double lo, double hi, double dist) const {
     if (dist > rho_ + kNear) {
       const double spread = AsinBound(rho_ / dist) + kAngleSlack;
       if (MaxDepth(lo - spread, hi + spread) + kDepthSlack < dist - rho_) return false;
-    }
-    // Rounded down, so that the cast never thinks the item farther than it is.
-    if (entry != nullptr) {
-      entry->distance = dist > rho_ + kNear ? std::nextafter(static_cast<float>(dist), 0.0f) : 0.0f;
     }
     return true;
   }
@@ -380,8 +376,7 @@ class CellBuilder {
     return true;
   }
 
-  bool ItemOpen(std::int32_t id, WallIndex::VisibleItem& entry) const {
-    entry.id = id;
+  bool ItemOpen(std::int32_t id) const {
     if (id < 0) {
       const Circle& c = index_.map().circles[~id];
       const double d = std::sqrt((c.center.x - o_.x) * (c.center.x - o_.x) +
@@ -389,7 +384,7 @@ class CellBuilder {
       if (d - c.radius - rho_ > range_) return false;
       const double mid = Angle(c.center.y - o_.y, c.center.x - o_.x);
       const double half = d > c.radius ? AsinBound(c.radius / d) + kAngleSlack : kTwoPi;
-      return Open(mid - half, mid + half, d - c.radius, &entry);
+      return Open(mid - half, mid + half, d - c.radius);
     }
     const WallIndex::Edge& g = index_.edges()[id];
     if (BackFacing(g)) return false;
@@ -397,11 +392,11 @@ class CellBuilder {
     if (dist - rho_ > range_) return false;
     const double a = Angle(g.a.y - o_.y, g.a.x - o_.x);
     const double b = a + Wrap(Angle(g.a.y + g.e.y - o_.y, g.a.x + g.e.x - o_.x) - a);
-    return Open(std::min(a, b), std::max(a, b), dist, &entry);
+    return Open(std::min(a, b), std::max(a, b), dist);
   }
 
   // Walks the tree again, skipping what lies behind the depth buffer, and lists what is left.
-  void Cull(std::vector<WallIndex::VisibleItem>& out) {
+  void Cull(std::vector<std::int32_t>& out) {
     const auto& nodes = index_.nodes();
     const auto& items = index_.items();
     const size_t first = out.size();
@@ -423,15 +418,11 @@ class CellBuilder {
         continue;
       }
       for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
-        WallIndex::VisibleItem entry{};
-        if (ItemOpen(items[k], entry)) out.push_back(entry);
+        if (ItemOpen(items[k])) out.push_back(items[k]);
       }
     }
-    // Front to back, so that the cast can skip what its nearer items already hide.
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-              [](const WallIndex::VisibleItem& a, const WallIndex::VisibleItem& b) {
-                return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
-              });
+    // Circles (negative ids) first, as the cast takes them; then the surfaces in memory order.
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   }
 
   const WallIndex& index_;
@@ -468,7 +459,7 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const int cells = set_cols_ * set_rows_;
   const double rho = set_cell_ * std::numbers::sqrt2 / 2 + kNear;
   const Links links = LinkEdges(edges_);
-  std::vector<std::vector<VisibleItem>> sets(cells);
+  std::vector<std::vector<std::int32_t>> sets(cells);
   set_clearance_.assign(cells, -std::numeric_limits<float>::infinity());
   std::atomic<int> next{0};
   std::atomic<std::size_t> entries{0}, work{0};
@@ -505,18 +496,14 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool WallIndex::VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first,
-                            const VisibleItem*& last, Vec2* centre) const {
+bool WallIndex::VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
+                            const std::int32_t*& last) const {
   if (set_start_.empty()) return false;
   const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;
   const int k = static_cast<int>(fy) * set_cols_ + static_cast<int>(fx);
   if (set_clearance_[k] < range_min && Clearance(p) - map_.import.simplify < range_min) {
     return false;
-  }
-  if (centre != nullptr) {
-    const int col = k % set_cols_, row = k / set_cols_;
-    *centre = {set_origin_.x + (col + 0.5) * set_cell_, set_origin_.y + (row + 0.5) * set_cell_};
   }
   first = set_items_.data() + set_start_[k];
   last = set_items_.data() + set_start_[k + 1];

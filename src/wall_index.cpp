@@ -251,7 +251,7 @@ std::size_t WallIndex::MemoryBytes() const {
   return edges_.size() * sizeof(Edge) + nodes_.size() * sizeof(Node) +
          (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
              sizeof(std::int32_t) +
-         set_items_.size() * sizeof(VisibleItem) + set_clearance_.size() * sizeof(float) +
+         set_items_.size() * sizeof(std::int32_t) + set_clearance_.size() * sizeof(float) +
          box_frames_.size() * sizeof(BoxFrame);
 }
 

@@ -267,7 +267,7 @@ TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
   off.visible_sets_from = 0;
   on.visible_sets_from = 1;
   const WallIndex tree(m, off), sets(m, on);
-  const WallIndex::VisibleItem *first = nullptr, *last = nullptr;
+  const std::int32_t *first = nullptr, *last = nullptr;
   // Off the grid, and nearer to a wall than range_min: no set.
   EXPECT_FALSE(sets.VisibleFrom({m.lower.x - 1, m.lower.y - 1}, 0.2, first, last));
   const Pose near = FreePoses(m, tree, 1, 0.05, 3).front();

@@ -55,25 +55,18 @@ class WallIndex {
   const std::vector<std::int32_t>& items() const { return items_; }
   int depth() const { return depth_; }  // levels of the tree, the root alone being 1
 
-  // One entry of a visible set: an item and how near it can come to the cell. A point q of the
-  // cell, w meters from its centre, sees the item no nearer than distance - w.
-  struct VisibleItem {
-    std::int32_t id;  // items() encoding: surface >= 0, circle ~index
-    float distance;   // meters from the cell's centre to the item's nearest point
-  };
-
   // Bytes held by the index's own tables (not counting the Map).
   std::size_t MemoryBytes() const;
 
   // The potentially visible set of the grid cell holding `p`: every surface or circle (items()
   // encoding) that can be the first return of a beam of at most visible_set_range() meters from
   // any point of the cell whose clearance is at least `range_min`. Conservative by construction
-  // (see README "Performance"), so a scan cast against it equals the full tree walk bit for bit.
-  // Entries are sorted by distance. Returns false when there is none for `p` (sets off, `p` off
-  // the grid, or `p` nearer than `range_min` to a solid); then `first` and `last` are left alone.
-  // `centre` is set to the centre of the cell.
-  bool VisibleFrom(Vec2 p, double range_min, const VisibleItem*& first, const VisibleItem*& last,
-                   Vec2* centre = nullptr) const;
+  // (see docs/internals.md "Big maps"), so a scan cast against it equals the full tree walk bit
+  // for bit. Sorted: circles (negative) first, then surfaces in memory order. Returns false when
+  // there is none for `p` (sets off, `p` off the grid, or `p` nearer than `range_min` to a solid);
+  // then `first` and `last` are left alone.
+  bool VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first,
+                   const std::int32_t*& last) const;
   bool has_visible_sets() const { return !set_start_.empty(); }
   double visible_set_range() const { return set_range_; }  // meters
   int visible_set_cells() const { return set_cols_ * set_rows_; }
@@ -114,7 +107,7 @@ class WallIndex {
   Vec2 set_origin_;
   int set_cols_ = 0, set_rows_ = 0;
   std::vector<std::int32_t> set_start_;
-  std::vector<VisibleItem> set_items_;
+  std::vector<std::int32_t> set_items_;
   std::vector<float> set_clearance_;
 };
 
