@@ -83,8 +83,8 @@ int Run(int argc, char** argv) {
   if (!wf::ImportLine(map).empty()) std::printf("          %s\n", wf::ImportLine(map).c_str());
   if (index.has_visible_sets()) {
     std::printf("visible   %d cells of %g m, %.1f items per set on average, built in %.3f s\n",
-                index.visible_set_cells(), wf::WallIndexConfig{}.visible_set_cell,
-                index.MeanVisibleSetSize(), index.visible_set_build_s());
+                index.visible_set_cells(), index.visible_set_cell(), index.MeanVisibleSetSize(),
+                index.visible_set_build_s());
   }
   PrintPoses(map);
   if (!out.empty()) {

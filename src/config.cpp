@@ -230,8 +230,8 @@ std::vector<Row> IndexRows() {
        Ref<double>{&At<&Config::index, &WallIndexConfig::clearance_margin>, R::kPositive}},
       {"index.visible_sets_from", "surfaces; visible sets for maps this big, 0: off",
        Ref<int>{&At<&Config::index, &WallIndexConfig::visible_sets_from>, R::kNonNegative}},
-      {"index.visible_set_cell", "m, cell side of the visible sets",
-       Ref<double>{&At<&Config::index, &WallIndexConfig::visible_set_cell>, R::kPositive}},
+      {"index.visible_set_cell", "m, cell side of the visible sets, 0: from the map's area",
+       Ref<double>{&At<&Config::index, &WallIndexConfig::visible_set_cell>, R::kNonNegative}},
       {"index.visible_set_range", "m, the longest lidar.range_max the sets serve",
        Ref<double>{&At<&Config::index, &WallIndexConfig::visible_set_range>, R::kPositive}},
   };
@@ -533,9 +533,12 @@ void ValidateRanges(const Config& c) {
   at_most("index.clearance_margin", c.index.clearance_margin, 100, "meters");
   at_most("index.leaf_size", c.index.leaf_size, 1024, "surfaces");
   at_most("index.visible_set_range", c.index.visible_set_range, 1000, "meters");
-  if (c.index.visible_set_cell < 0.05 || c.index.visible_set_cell > 100) {
-    throw InputError("config", "index.visible_set_cell: expected from 0.05 to 100 meters, got " +
-                                   FormatDouble(c.index.visible_set_cell));
+  if (c.index.visible_set_cell != 0 &&
+      (c.index.visible_set_cell < 0.05 || c.index.visible_set_cell > 100)) {
+    throw InputError("config",
+                     "index.visible_set_cell: expected 0 (automatic) or from 0.05 to 100 meters, "
+                     "got " +
+                         FormatDouble(c.index.visible_set_cell));
   }
   at_most("perception.aligned_within", e.perception.aligned_within, 90, "degrees");
   at_most("perception.fit_min_points", e.perception.fit_min_points, e.lidar.num_beams,

@@ -445,13 +445,18 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
-  const double cols = std::ceil((map_.upper.x - map_.lower.x) / config.visible_set_cell);
-  const double rows = std::ceil((map_.upper.y - map_.lower.y) / config.visible_set_cell);
+  const double width = map_.upper.x - map_.lower.x, height = map_.upper.y - map_.lower.y;
+  const double cell = config.visible_set_cell > 0
+                          ? config.visible_set_cell
+                          : std::clamp(std::sqrt(width * height / kAutoVisibleSetCells),
+                                       kMinAutoVisibleSetCell, kMaxAutoVisibleSetCell);
+  const double cols = std::ceil(width / cell);
+  const double rows = std::ceil(height / cell);
   // Too big a grid, or too sparse a map for sets to pay: the tree serves every scan.
   if (!(cols * rows <= kMaxCells) || cols * rows > std::max(kMinCellCap, kCellsPerItem * items)) {
     return;
   }
-  set_cell_ = config.visible_set_cell;
+  set_cell_ = cell;
   set_range_ = config.visible_set_range;
   set_origin_ = map_.lower;
   set_cols_ = std::max(1, static_cast<int>(cols));

@@ -288,9 +288,24 @@ TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
   }
 }
 
+TEST(VisibleSets, CellsFollowTheMapsArea) {
+  // A 20 m x 20 m building: the smallest automatic cell; the 60 m one: about 14,400 cells.
+  const WallIndex small(SlamLikeMap());
+  EXPECT_EQ(small.visible_set_cell(), kMinAutoVisibleSetCell);
+  const Map big = GenerateBenchScene("slam60");
+  const WallIndex large(big);
+  EXPECT_NEAR(large.visible_set_cell(), 0.5, 0.01);
+  EXPECT_LE(large.visible_set_cells(), 1.02 * kAutoVisibleSetCells);
+  // An explicit cell is kept.
+  WallIndexConfig config;
+  config.visible_set_cell = 0.4;
+  EXPECT_EQ(WallIndex(SlamLikeMap(), config).visible_set_cell(), 0.4);
+}
+
 TEST(VisibleSets, AreSkippedWhereTheyCannotPay) {
-  // 80 short walls spread over 400 m x 400 m: a grid of 640,000 cells for almost nothing in each
-  // (a fuzz finding, as a ROS map rotated into a huge bounding box). The tree serves it.
+  // 80 short walls spread over 400 m x 400 m: even at the largest automatic cell (2 m) a grid of
+  // 40,000 cells for almost nothing in each (a fuzz finding, as a ROS map rotated into a huge
+  // bounding box). The tree serves it.
   std::string yaml = "walls:\n";
   Rng rng(4);
   for (int k = 0; k < 80; ++k) {

@@ -6,14 +6,23 @@
 
 namespace wallfollow {
 
+// The automatic visible-set cell (WallIndexConfig::visible_set_cell = 0): a 60 m x 60 m building
+// gets 0.5 m cells, maps of 30 m x 30 m and less 0.25 m ones, maps over 240 m x 240 m 2 m ones.
+// Smaller cells see fewer items (a faster scan) but take longer to build.
+constexpr double kAutoVisibleSetCells = 14400;   // cells
+constexpr double kMinAutoVisibleSetCell = 0.25;  // meters
+constexpr double kMaxAutoVisibleSetCell = 2.0;   // meters
+
 // Tuning of the spatial index built once per map.
 struct WallIndexConfig {
   int leaf_size = 4;              // surfaces and circles per leaf of the LiDAR's tree, at most
   double clearance_margin = 1.0;  // meters, distance up to which Clearance() is exact
   // Potentially visible sets (see WallIndex::VisibleFrom), built for maps of at least
   // `visible_sets_from` surfaces and circles; 0 turns them off.
-  int visible_sets_from = 65;       // surfaces and circles
-  double visible_set_cell = 0.5;    // meters, side of a cell of the visible-set grid
+  int visible_sets_from = 65;  // surfaces and circles
+  // Meters, side of a cell of the visible-set grid; 0: from the map's area, about
+  // kAutoVisibleSetCells cells of kMinAutoVisibleSetCell to kMaxAutoVisibleSetCell.
+  double visible_set_cell = 0.0;
   double visible_set_range = 10.0;  // meters, the longest LiDAR range the sets serve
   int build_threads = 0;            // threads for building the sets; 0: all cores
 };
@@ -70,6 +79,7 @@ class WallIndex {
   bool has_visible_sets() const { return !set_start_.empty(); }
   double visible_set_range() const { return set_range_; }  // meters
   int visible_set_cells() const { return set_cols_ * set_rows_; }
+  double visible_set_cell() const { return set_cell_; }        // meters, the side of a cell
   double visible_set_build_s() const { return set_build_s_; }  // seconds it took to build them
   // Mean set size over the cells that have one.
   double MeanVisibleSetSize() const;
