@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr const char* kUsage = R"(Usage: wallfollow-bench [options]
-Prints one JSON object with, per scene, the median of --repeats runs of: training steps per second
+Prints one JSON object with, per scene, the best of --repeats runs of: training steps per second
 on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan, their agreement,
 the index's build time and memory, each scene's scan time and steps per second as ratios to
 largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
@@ -36,7 +36,7 @@ Options:
   --scene NAME   largemaze, maze1000, scatter1000, rosgrid, slam60 or all [all]
   --map F        also bench this map (wallfollow or ROS map_server YAML); repeatable
   --quick        fewer repeats, steps and poses: the whole bench in about a minute
-  --repeats N    repeats per measurement; the median is reported [5; --quick 1]
+  --repeats N    repeats per measurement; the best is reported [5; --quick 1]
   --threads N    threads for the all-threads measurement [all cores]
   --steps N      training steps per throughput measurement [2000000; --quick 200000]
   --poses N      random poses for the LiDAR measurements [2000; --quick 300]
@@ -51,10 +51,14 @@ double Seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+// The best of the repeats: the shortest time and the highest rate. On a shared machine noise
+// only ever slows a run down, so the best run is the one nearest the code's own speed (a median
+// of three moved by half between identical runs here).
+double Fastest(const std::vector<double>& seconds) {
+  return *std::min_element(seconds.begin(), seconds.end());
+}
+double Highest(const std::vector<double>& rates) {
+  return *std::max_element(rates.begin(), rates.end());
 }
 
 struct Scene {
@@ -166,9 +170,9 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
   }
   out["nodes_per_scan"] = nodes / static_cast<double>(poses.size());
   out["items_per_scan"] = items / static_cast<double>(poses.size());
-  out["lidar_us_per_scan"] = Median(ours_us);
-  out["box2d_raycast_us_per_scan"] = Median(box2d_us);
-  out["lidar_speedup"] = Median(box2d_us) / Median(ours_us);
+  out["lidar_us_per_scan"] = Fastest(ours_us);
+  out["box2d_raycast_us_per_scan"] = Fastest(box2d_us);
+  out["lidar_speedup"] = Fastest(box2d_us) / Fastest(ours_us);
   if (sink == 12345.0f) out["sink"] = sink;  // keeps the timed scans from being optimised away
 }
 
@@ -182,9 +186,9 @@ void BenchTraining(const wf::WallIndex& index, const wf::Config& config, const O
     plain.push_back(TrainingThroughput(index, config, 1, o.steps, seed, false));
     recorded.push_back(TrainingThroughput(index, config, 1, o.steps, seed, true));
   }
-  out["env_steps_per_s_1thread_no_figures"] = Median(plain);
-  out["env_steps_per_s_1thread_figures"] = Median(recorded);
-  out["figures_overhead_pct"] = 100.0 * (1.0 - Median(recorded) / Median(plain));
+  out["env_steps_per_s_1thread_no_figures"] = Highest(plain);
+  out["env_steps_per_s_1thread_figures"] = Highest(recorded);
+  out["figures_overhead_pct"] = 100.0 * (1.0 - Highest(recorded) / Highest(plain));
   int episodes = 0;
   for (int r = 0; r < o.repeats; ++r) {
     wf::Env env(index, config.env);
@@ -195,7 +199,7 @@ void BenchTraining(const wf::WallIndex& index, const wf::Config& config, const O
     walls.push_back(Seconds(t0));
     episodes = res.converged ? res.converged_episode + 1 : -1;
   }
-  out["train_wall_s"] = Median(walls);
+  out["train_wall_s"] = Fastest(walls);
   out["train_episodes"] = episodes;
 }
 
@@ -221,10 +225,10 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
     one.push_back(TrainingThroughput(index, config, 1, o.steps, seed));
     all.push_back(TrainingThroughput(index, config, o.threads, o.steps, seed));
   }
-  out["env_steps_per_s_1thread"] = Median(one);
-  out["env_steps_per_s_all_threads"] = Median(all);
+  out["env_steps_per_s_1thread"] = Highest(one);
+  out["env_steps_per_s_all_threads"] = Highest(all);
   out["threads"] = o.threads;
-  out["thread_speedup"] = Median(all) / Median(one);
+  out["thread_speedup"] = Highest(all) / Highest(one);
   if (s.name == "largemaze") BenchTraining(index, config, o, out);
   return out;
 }
