@@ -32,10 +32,13 @@ struct LidarConfig {
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
 // little scratch state); the WallIndex is shared read-only.
 //
-// A scan walks the index's tree front to back (nearer child first) and casts the surfaces and
-// circles of each leaf against the beams of its angular window with a vectorised kernel. A node
-// is skipped when every beam of its window already has a return nearer than the node's box, or
-// the box is beyond range_max, so the work follows what the sensor can see, not the map's size.
+// On a map of at most 64 items, and from a cell with a potentially visible set (see
+// WallIndex::VisibleFrom), a scan casts that list in two passes: four surfaces at a time into a
+// scratch table (robot-frame kernel inputs and padded beam window), then each surface against
+// eight beams at a time from its window's first beam, with no per-surface branch. Elsewhere it
+// walks the index's tree front to back (nearer child first), skipping a node when every beam of
+// its window already has a return nearer than the node's box or the box is beyond range_max. Either
+// way the work follows what the sensor can see, not the map's size.
 class Lidar {
  public:
   // `index` must outlive the Lidar.
