@@ -183,47 +183,38 @@ struct LidarCaster {
     ForGroupsAt(f, f + (hi - lo) * inv_increment, fn);
   }
 
-  // The groups of the beams in [f, g] (beam coordinates, f in [0, period)), padded.
-  template <typename Fn>
-  [[gnu::always_inline]] void ForGroupsAt(double f, double g, Fn&& fn) const {
-    int i0 = CeilInt(f - kBeamPad);
-    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
-    if (i0 < 0) {
-      // The padding reaches below beam 0: those beams sit one period up.
-      const int w0 = CeilInt(f - kBeamPad + period);
-      if (w0 < n) fn(w0 / kLanes, (n + kLanes - 1) / kLanes);
-      i0 = 0;
-    }
-    if (i0 <= i1) fn(i0 / kLanes, i1 / kLanes + 1);
-    if (g + kBeamPad >= period) {
-      // Past angle_min + 2 pi the interval continues at beam 0.
-      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
-      if (w1 >= 0) fn(0, w1 / kLanes + 1);
-    }
-  }
-
-  // Calls fn(i0, i1) for the runs of beams [i0, i1] whose coordinates lie in [f, g] (f in
-  // [0, period)), padded as ForGroupsAt pads them.
+  // Calls fn(i0, i1) for the runs of beams [i0, i1] whose coordinates lie in [f, g] (beam
+  // coordinates, f in [0, period)), padded by a fraction of a beam.
   template <typename Fn>
   [[gnu::always_inline]] void ForBeams(double f, double g, Fn&& fn) const {
     int i0 = CeilInt(f - kBeamPad);
     const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
     if (i0 < 0) {
+      // The padding reaches below beam 0: those beams sit one period up.
       const int w0 = CeilInt(f - kBeamPad + period);
       if (w0 < n) fn(w0, n - 1);
       i0 = 0;
     }
     if (i0 <= i1) fn(i0, i1);
     if (g + kBeamPad >= period) {
+      // Past angle_min + 2 pi the interval continues at beam 0.
       const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
       if (w1 >= 0) fn(0, w1);
     }
   }
 
-  // Beams [i0, i1] against one edge, as EdgeGroups, eight beams at a time from i0 (beams past i1
-  // are tested too, which the exact test allows; the arrays hold a spare group of beams that
-  // never hit).
-  // `near` and `far` hold rmin and rmax in every lane.
+  // The groups of the beams in [f, g] (beam coordinates, f in [0, period)), padded.
+  template <typename Fn>
+  [[gnu::always_inline]] void ForGroupsAt(double f, double g, Fn&& fn) const {
+    ForBeams(f, g, [&](int i0, int i1) { fn(i0 / kLanes, i1 / kLanes + 1); });
+  }
+
+  // Beams [i0, i1] (i0 <= i1) against one edge in the robot frame: it starts at (ax, ay) and
+  // runs along (ex, ey); cross = ax * ey - ay * ex > 0 (an edge that cannot hit gets a cross < 0).
+  // Eight beams at a time from i0, branch-free over the eight: the test is exact on any beam, so
+  // beams outside the edge's window, and past i1, just miss (the arrays hold a spare group of
+  // beams that never hit). `near` and `far` hold rmin and rmax in every lane. Returns the runs of
+  // eight it tested.
   [[gnu::always_inline]] int EdgeBeams(int i0, int i1, float ax, float ay, float ex, float ey,
                                        float cross, const Float8& near, const Float8& far) const {
     const Float8 none = Float8{} + kNoReturn;
@@ -237,7 +228,7 @@ struct LidarCaster {
       Load8(bs + i, sv);
       Load8(bo + i, o);
       const Float8 denom = cv * ey - sv * ex;
-      const Float8 u = ax * sv - ay * cv;
+      const Float8 u = ax * sv - ay * cv;  // the hit's edge parameter times denom
       const Float8 t = cross / denom;
       const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= near) & (t <= far);
       const Float8 r = hit ? t : none;
@@ -264,20 +255,11 @@ struct LidarCaster {
     }
   }
 
-  // Groups [g0, g1) against one edge in the robot frame: it starts at (ax, ay) and runs along
-  // (ex, ey); cross = ax * ey - ay * ex > 0. The test is exact on any beam, so a group's beams
-  // outside the edge's window just miss. Branch-free over the eight beams of a group.
+  // Groups [g0, g1) (g0 < g1) against one edge, as EdgeBeams.
   [[gnu::always_inline]] void EdgeGroups(int g0, int g1, float ax, float ay, float ex, float ey,
                                          float cross) const {
-    const Float8 none = Float8{} + kNoReturn;
-    Groups(g0, g1, [&](const Float8& cv, const Float8& sv, Float8& result) {
-      const Float8 denom = cv * ey - sv * ex;
-      const Float8 u = ax * sv - ay * cv;  // the hit's edge parameter times denom
-      const Float8 t = cross / denom;
-      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= rmin) & (t <= rmax);
-      result = hit ? t : none;
-    });
-    work->groups += g1 - g0;
+    const Float8 near = Float8{} + rmin, far = Float8{} + rmax;
+    work->groups += EdgeBeams(g0 * kLanes, g1 * kLanes - 1, ax, ay, ex, ey, cross, near, far);
   }
 
   // Groups [g0, g1) against a circle centred at (cx, cy) with d2 - r2 = |c|^2 - r^2 > 0.
