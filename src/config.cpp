@@ -572,6 +572,9 @@ void ValidateConfig(const Config& c) {
     fail("perception.close_below", "at most perception.far_above");
   }
   if (c.env.lidar.num_beams > 100000) fail("lidar.num_beams", "at most 100000 beams");
+  if (c.env.lidar.angle_increment < 1e-5) {
+    fail("lidar.angle_increment", "at least 1e-5 radians");
+  }
   if (c.env.world.substeps > 1000) fail("world.substeps", "at most 1000");
   for (double v : c.env.actions.linear) {
     if (v < 0) fail("actions.linear", "non-negative speeds");

@@ -12,9 +12,12 @@ namespace wallfollow {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Angular padding, in beams, around an item's computed interval; covers TableAtan2's error. Beams
-// outside the item are rejected by the exact test.
+// Angular padding around an item's computed interval, in beams: kBeamPad, plus the arctangents'
+// error (1e-5 rad, with margin) and the float rounding of beam coordinates, which matter for very
+// fine beams (Lidar::pad_). Beams outside the item are rejected by the exact test.
 constexpr double kBeamPad = 0.05;
+constexpr double kAngleError = 3e-5;    // radians
+constexpr double kFloatError = 2.4e-7;  // relative, twice float's half ulp
 constexpr float kNoReturn = std::numeric_limits<float>::infinity();
 constexpr int kLanes = 8;  // beams per group; Lidar::kGroup
 // Maps of at most this many surfaces and circles are cast whole, without the tree.
@@ -62,6 +65,8 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   assert(config.num_beams > 0 && config.angle_increment > 0);
   inv_increment_ = 1.0 / config.angle_increment;
   period_ = kTwoPi * inv_increment_;
+  assert(period_ < 1 << 24);  // beam coordinates fit a float's integers
+  pad_ = kBeamPad + kAngleError * inv_increment_ + kFloatError * period_;
   for (int i = 0; i < config.num_beams; ++i) {
     const double a = config.angle_min + i * config.angle_increment;
     cos_.push_back(static_cast<float>(std::cos(a)));
@@ -104,15 +109,10 @@ inline int CeilInt(double x) {
 // Eight beams at a time, with GCC/Clang vector extensions (two SSE registers or one AVX one).
 using Float8 = float __attribute__((vector_size(32)));
 
-// The same, at any float's alignment. Loads and stores through it are float accesses, which the
-// compiler knows cannot change the caster's pointers (a memcpy could change anything, so every
-// field would be loaded again after each store).
-using Float8Unaligned = float __attribute__((vector_size(32), aligned(4)));
-
 // Vectors go by reference: passing them by value would depend on the target's vector ABI.
-inline void Load8(const float* p, Float8& v) { v = *reinterpret_cast<const Float8Unaligned*>(p); }
+inline void Load8(const float* p, Float8& v) { std::memcpy(&v, p, sizeof v); }
 
-inline void Store8(float* p, const Float8& v) { *reinterpret_cast<Float8Unaligned*>(p) = v; }
+inline void Store8(float* p, const Float8& v) { std::memcpy(p, &v, sizeof v); }
 
 inline float Max8(const Float8& in) {
   // A tree of maxima: halves, quarters, pairs.
@@ -155,6 +155,7 @@ struct LidarCaster {
   float* out;  // ranges, whole groups
   int n;       // beams
   double angle_min, inv_increment, period;
+  double pad;        // beams of padding around a computed window
   double range_max;  // meters
   float rmin, rmax;  // meters
   const WallIndex::Edge* edges;
@@ -187,18 +188,18 @@ struct LidarCaster {
   // coordinates, f in [0, period)), padded by a fraction of a beam.
   template <typename Fn>
   [[gnu::always_inline]] void ForBeams(double f, double g, Fn&& fn) const {
-    int i0 = CeilInt(f - kBeamPad);
-    const int i1 = std::min(FloorInt(g + kBeamPad), n - 1);
+    int i0 = CeilInt(f - pad);
+    const int i1 = std::min(FloorInt(g + pad), n - 1);
     if (i0 < 0) {
       // The padding reaches below beam 0: those beams sit one period up.
-      const int w0 = CeilInt(f - kBeamPad + period);
+      const int w0 = CeilInt(f - pad + period);
       if (w0 < n) fn(w0, n - 1);
       i0 = 0;
     }
     if (i0 <= i1) fn(i0, i1);
-    if (g + kBeamPad >= period) {
+    if (g + pad >= period) {
       // Past angle_min + 2 pi the interval continues at beam 0.
-      const int w1 = std::min(FloorInt(g + kBeamPad - period), n - 1);
+      const int w1 = std::min(FloorInt(g + pad - period), n - 1);
       if (w1 >= 0) fn(0, w1);
     }
   }
@@ -454,7 +455,7 @@ struct LidarCaster {
     const Float4 g = flive ? f + (hi - lo) * static_cast<float>(inv_increment) : f;
     // The padded window's first and last beams (CeilInt and FloorInt, four at a time); a window
     // that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
-    const Float4 a = f - static_cast<float>(kBeamPad), b = g + static_cast<float>(kBeamPad);
+    const Float4 a = f - static_cast<float>(pad), b = g + static_cast<float>(pad);
     const Int4 ta = __builtin_convertvector(a, Int4), tb = __builtin_convertvector(b, Int4);
     const Int4 i0 = ta + ((a > __builtin_convertvector(ta, Float4)) & 1);
     const Int4 i1 = tb - ((b < __builtin_convertvector(tb, Float4)) & 1);
@@ -547,6 +548,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       config_.angle_min,
       inv_increment_,
       period_,
+      pad_,
       config_.range_max,
       static_cast<float>(config_.range_min),
       static_cast<float>(config_.range_max),

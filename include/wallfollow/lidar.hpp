@@ -69,6 +69,7 @@ class Lidar {
   LidarConfig config_;
   double inv_increment_ = 0;
   double period_ = 0;             // beams per full turn (2 pi / angle_increment)
+  double pad_ = 0;                // beams of padding around each computed window
   std::vector<float> cos_, sin_;  // beam directions, robot frame, padded to whole groups
   std::vector<float> buffer_;     // the scan being cast, padded to whole groups
   struct Pending {
