@@ -124,27 +124,6 @@ inline float Max8(const Float8& in) {
   return std::max(v[0], v[1]);
 }
 
-// FastAtan2Into on eight floats, with the same polynomial in float.
-inline void FastAtan2Float8(const Float8& y, const Float8& x, Float8& out) {
-  const Float8 ax = x < 0.0f ? -x : x, ay = y < 0.0f ? -y : y;
-  const Float8 mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-  const Float8 a = mn / (mx > 0.0f ? mx : Float8{} + 1.0f);
-  const Float8 s = a * a;
-  Float8 r =
-      ((((((-0.0040540580f * s + 0.0218612288f) * s - 0.0559098861f) * s + 0.0964200441f) * s -
-         0.1390853351f) *
-            s +
-        0.1994653599f) *
-           s -
-       0.3332985605f) *
-          s * a +
-      a;
-  constexpr auto kPi = static_cast<float>(std::numbers::pi);
-  r = ay > ax ? kPi / 2 - r : r;
-  r = x < 0.0f ? kPi - r : r;
-  out = y < 0.0f ? -r : r;
-}
-
 }  // namespace
 
 // One scan's view of a Lidar's tables and the pose, with every step of the cast inlined into
@@ -290,6 +269,15 @@ struct LidarCaster {
     return Max8(most) > distance;
   }
 
+  // Whether an edge faces the sensor (cross = r x e > 0, r from the sensor to its start) and its
+  // line lies within range_max (cross / |e|, with ee = |e|^2): one formula for every path, on a
+  // scalar or four lanes (the mask goes out by reference, as a returned vector would depend on the
+  // target's vector ABI).
+  template <typename V, typename Mask>
+  [[gnu::always_inline]] void FacesWithinRange(const V& cross, const V& ee, Mask& live) const {
+    live = (cross > 0.0) & (cross * cross <= range_max * range_max * ee);
+  }
+
   // One edge against the beams of `window` (radians, robot frame) when given (it holds the
   // edge's own), else of the edge's own window.
   [[gnu::always_inline]] void Edge(std::int32_t id, const double* window) const {
@@ -297,7 +285,9 @@ struct LidarCaster {
     const double rx = g.a.x - p.x, ry = g.a.y - p.y;
     // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
     const double cross = rx * g.e.y - ry * g.e.x;
-    if (cross <= 0.0 || cross * g.inv_length > range_max) return;
+    bool live;
+    FacesWithinRange(cross, g.e.x * g.e.x + g.e.y * g.e.y, live);
+    if (!live) return;
     // The start point and the edge in the robot frame.
     const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
     const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
@@ -428,7 +418,8 @@ struct LidarCaster {
     const Double4 rx = gax - p.x, ry = gay - p.y;
     const Double4 cross = rx * gey - ry * gex;
     const Double4 ee = gex * gex + gey * gey;
-    const auto live = (cross > 0.0) & (cross * cross <= range_max * range_max * ee);
+    decltype(cross > 0.0) live;
+    FacesWithinRange(cross, ee, live);
     const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
     const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
     const Float4 vax = __builtin_convertvector(ax, Float4),
@@ -441,8 +432,8 @@ struct LidarCaster {
     const Float4 bx = __builtin_convertvector(ax + ex, Float4);
     const Float4 by = __builtin_convertvector(ay + ey, Float4);
     Float8 angle;
-    FastAtan2Float8(Float8(__builtin_shufflevector(vay, by, 0, 1, 2, 3, 4, 5, 6, 7)),
-                    Float8(__builtin_shufflevector(vax, bx, 0, 1, 2, 3, 4, 5, 6, 7)), angle);
+    FastAtan2Into(Float8(__builtin_shufflevector(vay, by, 0, 1, 2, 3, 4, 5, 6, 7)),
+                  Float8(__builtin_shufflevector(vax, bx, 0, 1, 2, 3, 4, 5, 6, 7)), angle);
     const Float4 lo = __builtin_shufflevector(angle, angle, 0, 1, 2, 3);
     Float4 hi = __builtin_shufflevector(angle, angle, 4, 5, 6, 7);
     const auto flive = __builtin_convertvector(live, Int4) != 0;

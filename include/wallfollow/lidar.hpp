@@ -4,6 +4,8 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 #include <wallfollow/map.hpp>
 #include <wallfollow/rng.hpp>
@@ -89,27 +91,42 @@ class Lidar {
 // division and one interpolation. atan2(0, 0) = 0. What the caster uses for beam windows.
 double TableAtan2(double y, double x);
 
+// The element type of a GCC/Clang vector extension type; a scalar type is its own.
+template <typename V>
+struct VectorElement {
+  using type = V;
+};
+template <typename V>
+requires requires(V v) { v[0]; }
+struct VectorElement<V> {
+  using type = std::remove_cvref_t<decltype(std::declval<V>()[0])>;
+};
+
 // Fast branch-free atan2 (max error about 1e-5 rad); atan2(0, 0) = 0. A template so that the
-// caster runs the same polynomial on vectors of four (GCC/Clang vector extensions); the result
-// goes out by reference, as returning a vector would depend on the target's vector ABI.
+// caster runs the same polynomial on vectors (GCC/Clang vector extensions, of float or double);
+// the result goes out by reference, as returning a vector would depend on the target's vector ABI.
 template <typename V>
 inline void FastAtan2Into(const V& y, const V& x, V& out) {
-  const V ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
+  using E = typename VectorElement<V>::type;
+  constexpr E kZero = 0, kOne = 1, kPi = std::numbers::pi_v<E>;
+  const V ax = x < kZero ? -x : x, ay = y < kZero ? -y : y;
   const V mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-  const V a = mn / (mx > 0.0 ? mx : V{} + 1.0);
+  const V a = mn / (mx > kZero ? mx : V{} + kOne);
   const V s = a * a;
   // Minimax polynomial for atan on [0, 1].
-  V r = ((((((-0.0040540580 * s + 0.0218612288) * s - 0.0559098861) * s + 0.0964200441) * s -
-           0.1390853351) *
-              s +
-          0.1994653599) *
+  V r =
+      ((((((E(-0.0040540580) * s + E(0.0218612288)) * s - E(0.0559098861)) * s + E(0.0964200441)) *
              s -
-         0.3332985605) *
-            s * a +
-        a;
-  r = ay > ax ? std::numbers::pi / 2 - r : r;
-  r = x < 0.0 ? std::numbers::pi - r : r;
-  out = y < 0.0 ? -r : r;
+         E(0.1390853351)) *
+            s +
+        E(0.1994653599)) *
+           s -
+       E(0.3332985605)) *
+          s * a +
+      a;
+  r = ay > ax ? kPi / 2 - r : r;
+  r = x < kZero ? kPi - r : r;
+  out = y < kZero ? -r : r;
 }
 
 inline double FastAtan2(double y, double x) {
