@@ -37,7 +37,7 @@ constexpr double kNear = 1e-6;        // meters
 constexpr double kStepPerMeter = 0.2;
 constexpr double kMinStep = 0.1;                           // meters
 constexpr double kMaxStep = 2.0;                           // meters
-constexpr std::size_t kMaxEntries = std::size_t{4} << 20;  // 48 MB of set entries at most
+constexpr std::size_t kMaxEntries = std::size_t{4} << 20;  // 16 MB of set entries at most
 constexpr long long kMaxCells = 1 << 20;                   // a 500 m x 500 m map at 0.5 m
 // Sets pay where items are dense: at most this many cells per item (a 60 m SLAM building has 2,
 // a 20 m maze of 107 walls 15), or kMinCellCap cells.
