@@ -88,8 +88,9 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
     for (std::int32_t k = circles; k > 0; --k) whole_.push_back(-k);
     for (std::int32_t e = 0; e < edges; ++e) whole_.push_back(e);
   }
-  // The scratch table: a row per edge of the longest list cast, plus a row of four's slack.
-  rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 4;
+  // The scratch table: a row per edge of the longest list cast, plus eight rows' slack (the first
+  // pass writes whole groups of four or eight).
+  rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 8;
   rows_f_.assign(static_cast<size_t>(rows_cap_) * 7, 0.0f);
   rows_i_.assign(static_cast<size_t>(rows_cap_) * 2, 0);
 }
@@ -138,6 +139,7 @@ struct LidarCaster {
   double range_max;  // meters
   float rmin, rmax;  // meters
   const WallIndex::Edge* edges;
+  const WallIndex::FloatEdge* float_edges;  // null: surfaces in double precision
   const Circle* circles;
   const WallIndex::Node* nodes;
   const std::int32_t* items;
@@ -151,6 +153,16 @@ struct LidarCaster {
   } rows;
   Vec2 p;
   double c, s;  // cos and sin of the yaw
+  // With float_edges: the sensor relative to WallIndex::float_origin(), and the yaw's cos and sin.
+  float fpx, fpy, fc, fs;
+
+  // A vector (x, y) turned into the robot frame: one formula for every path and precision.
+  template <typename V, typename S>
+  [[gnu::always_inline]] static void ToRobot(S cosine, S sine, const V& x, const V& y, V& rx,
+                                             V& ry) {
+    rx = cosine * x + sine * y;
+    ry = -sine * x + cosine * y;
+  }
 
   // Calls fn(g0, g1) for the groups [g0, g1) holding the beams whose angle lies in [lo, hi]
   // (radians, robot frame, lo <= hi < lo + pi), padded by a fraction of a beam.
@@ -275,28 +287,43 @@ struct LidarCaster {
   // target's vector ABI).
   template <typename V, typename Mask>
   [[gnu::always_inline]] void FacesWithinRange(const V& cross, const V& ee, Mask& live) const {
-    live = (cross > 0.0) & (cross * cross <= range_max * range_max * ee);
+    using E = typename VectorElement<V>::type;
+    const auto range2 = static_cast<E>(range_max * range_max);
+    live = (cross > E{0}) & (cross * cross <= range2 * ee);
   }
 
   // One edge against the beams of `window` (radians, robot frame) when given (it holds the
   // edge's own), else of the edge's own window.
   [[gnu::always_inline]] void Edge(std::int32_t id, const double* window) const {
-    const WallIndex::Edge& g = edges[id];
-    const double rx = g.a.x - p.x, ry = g.a.y - p.y;
+    if (float_edges != nullptr) {
+      const WallIndex::FloatEdge& g = float_edges[id];
+      EdgeIn<float>(g.ax - fpx, g.ay - fpy, g.ex, g.ey, fc, fs, window);
+    } else {
+      const WallIndex::Edge& g = edges[id];
+      EdgeIn<double>(g.a.x - p.x, g.a.y - p.y, g.e.x, g.e.y, c, s, window);
+    }
+  }
+
+  // Edge() for an edge from (rx, ry) relative to the sensor along (gx, gy), world frame, in
+  // precision T.
+  template <typename T>
+  [[gnu::always_inline]] void EdgeIn(T rx, T ry, T gx, T gy, T cosine, T sine,
+                                     const double* window) const {
     // Back faces and surfaces beyond range are skipped; cross / |e| is the perpendicular distance.
-    const double cross = rx * g.e.y - ry * g.e.x;
+    const T cross = rx * gy - ry * gx;
     bool live;
-    FacesWithinRange(cross, g.e.x * g.e.x + g.e.y * g.e.y, live);
+    FacesWithinRange(cross, gx * gx + gy * gy, live);
     if (!live) return;
     // The start point and the edge in the robot frame.
-    const double ax = c * rx + s * ry, ay = -s * rx + c * ry;
-    const double ex = c * g.e.x + s * g.e.y, ey = -s * g.e.x + c * g.e.y;
+    T ax, ay, ex, ey;
+    ToRobot(cosine, sine, rx, ry, ax, ay);
+    ToRobot(cosine, sine, gx, gy, ex, ey);
     double lo, hi;
     if (window != nullptr) {
       lo = window[0], hi = window[1];
     } else {
       lo = TableAngle(ay, ax);
-      hi = TableAngle(ay + ey, ax + ex);
+      hi = TableAngle(static_cast<double>(ay + ey), static_cast<double>(ax + ex));
       if (hi < lo) hi += kTwoPi;
     }
     ForGroups(lo, hi, [&](int g0, int g1) {
@@ -420,8 +447,9 @@ struct LidarCaster {
     const Double4 ee = gex * gex + gey * gey;
     decltype(cross > 0.0) live;
     FacesWithinRange(cross, ee, live);
-    const Double4 ax = c * rx + s * ry, ay = -s * rx + c * ry;
-    const Double4 ex = c * gex + s * gey, ey = -s * gex + c * gey;
+    Double4 ax, ay, ex, ey;
+    ToRobot(c, s, rx, ry, ax, ay);
+    ToRobot(c, s, gex, gey, ex, ey);
     const Float4 vax = __builtin_convertvector(ax, Float4),
                  vay = __builtin_convertvector(ay, Float4);
     const Float4 vex = __builtin_convertvector(ex, Float4),
@@ -435,34 +463,79 @@ struct LidarCaster {
     FastAtan2Into(Float8(__builtin_shufflevector(vay, by, 0, 1, 2, 3, 4, 5, 6, 7)),
                   Float8(__builtin_shufflevector(vax, bx, 0, 1, 2, 3, 4, 5, 6, 7)), angle);
     const Float4 lo = __builtin_shufflevector(angle, angle, 0, 1, 2, 3);
-    Float4 hi = __builtin_shufflevector(angle, angle, 4, 5, 6, 7);
-    const auto flive = __builtin_convertvector(live, Int4) != 0;
+    const Float4 hi = __builtin_shufflevector(angle, angle, 4, 5, 6, 7);
+    StoreRows(vax, vay, vex, vey, vc, __builtin_convertvector(live, Int4) != 0, lo, hi, at);
+  }
+
+  // Stores rows [at, at + lanes of FV) of the scratch table: the kernel inputs, and the beam
+  // windows from the robot-frame angles of each edge's ends, lo and end (radians, from
+  // FastAtan2Into); `live` marks the edges that can hit (an edge that cannot gets one beam).
+  template <typename FV, typename Mask>
+  [[gnu::always_inline]] void StoreRows(const FV& ax, const FV& ay, const FV& ex, const FV& ey,
+                                        const FV& cross, const Mask& live, const FV& lo,
+                                        const FV& end, int at) const {
+    using IV = Mask;
+    static_assert(sizeof(IV) == sizeof(FV));
     const auto fperiod = static_cast<float>(period);
-    hi = hi < lo ? hi + static_cast<float>(kTwoPi) : hi;
+    const FV hi = end < lo ? end + static_cast<float>(kTwoPi) : end;
     // Beam coordinates, the start folded into [0, period).
-    Float4 f = (lo - static_cast<float>(angle_min)) * static_cast<float>(inv_increment);
+    FV f = (lo - static_cast<float>(angle_min)) * static_cast<float>(inv_increment);
     for (int k = 0; k < 2; ++k) f = f < 0.0f ? f + fperiod : f;
     for (int k = 0; k < 2; ++k) f = f >= fperiod ? f - fperiod : f;
-    const Float4 g = flive ? f + (hi - lo) * static_cast<float>(inv_increment) : f;
-    // The padded window's first and last beams (CeilInt and FloorInt, four at a time); a window
-    // that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
-    const Float4 a = f - static_cast<float>(pad), b = g + static_cast<float>(pad);
-    const Int4 ta = __builtin_convertvector(a, Int4), tb = __builtin_convertvector(b, Int4);
-    const Int4 i0 = ta + ((a > __builtin_convertvector(ta, Float4)) & 1);
-    const Int4 i1 = tb - ((b < __builtin_convertvector(tb, Float4)) & 1);
-    const Int4 wraps = (b >= fperiod) | (i0 < 0);
-    const Int4 first = wraps ? Int4{} - 1 : (i0 < n ? i0 : Int4{} + n);
-    const Int4 last = i1 < n - 1 ? i1 : Int4{} + (n - 1);
+    const FV g = live ? f + (hi - lo) * static_cast<float>(inv_increment) : f;
+    // The padded window's first and last beams (CeilInt and FloorInt, all lanes at once); a
+    // window that reaches below beam 0 or past a full turn is marked (-1) for ForBeams.
+    const FV a = f - static_cast<float>(pad), b = g + static_cast<float>(pad);
+    const IV ta = __builtin_convertvector(a, IV), tb = __builtin_convertvector(b, IV);
+    const IV i0 = ta + ((a > __builtin_convertvector(ta, FV)) & 1);
+    const IV i1 = tb - ((b < __builtin_convertvector(tb, FV)) & 1);
+    const IV wraps = (b >= fperiod) | (i0 < 0);
+    const IV first = wraps ? IV{} - 1 : (i0 < n ? i0 : IV{} + n);
+    const IV last = i1 < n - 1 ? i1 : IV{} + (n - 1);
     const Rows& t = rows;
-    std::memcpy(t.ax + at, &vax, sizeof vax);
-    std::memcpy(t.ay + at, &vay, sizeof vay);
-    std::memcpy(t.ex + at, &vex, sizeof vex);
-    std::memcpy(t.ey + at, &vey, sizeof vey);
-    std::memcpy(t.cross + at, &vc, sizeof vc);
+    std::memcpy(t.ax + at, &ax, sizeof ax);
+    std::memcpy(t.ay + at, &ay, sizeof ay);
+    std::memcpy(t.ex + at, &ex, sizeof ex);
+    std::memcpy(t.ey + at, &ey, sizeof ey);
+    std::memcpy(t.cross + at, &cross, sizeof cross);
     std::memcpy(t.first + at, &first, sizeof first);
     std::memcpy(t.last + at, &last, sizeof last);
     std::memcpy(t.f + at, &f, sizeof f);
     std::memcpy(t.g + at, &g, sizeof g);
+  }
+
+  // Prepare4 on eight edges in single precision (float_edges; lanes past `lanes` repeat the
+  // first edge), each computed exactly as Edge() computes it.
+  [[gnu::always_inline]] void Prepare8(const std::int32_t* ids, int lanes, int at) const {
+    using Float4 = float __attribute__((vector_size(16)));
+    using Int8 = std::int32_t __attribute__((vector_size(32)));
+    static_assert(sizeof(WallIndex::FloatEdge) == sizeof(Float4));
+    // Eight (ax, ay, ex, ey) records, transposed into four vectors of eight.
+    Float4 r[8];
+    for (int j = 0; j < 8; ++j)
+      std::memcpy(&r[j], float_edges + ids[j < lanes ? j : 0], sizeof r[j]);
+    Float8 q[4];
+    for (int j = 0; j < 4; ++j)
+      q[j] = __builtin_shufflevector(r[j], r[j + 4], 0, 1, 2, 3, 4, 5, 6, 7);
+    const Float8 t0 = __builtin_shufflevector(q[0], q[1], 0, 8, 1, 9, 4, 12, 5, 13);
+    const Float8 t1 = __builtin_shufflevector(q[0], q[1], 2, 10, 3, 11, 6, 14, 7, 15);
+    const Float8 t2 = __builtin_shufflevector(q[2], q[3], 0, 8, 1, 9, 4, 12, 5, 13);
+    const Float8 t3 = __builtin_shufflevector(q[2], q[3], 2, 10, 3, 11, 6, 14, 7, 15);
+    const Float8 gax = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+    const Float8 gay = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+    const Float8 gex = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+    const Float8 gey = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+    const Float8 rx = gax - fpx, ry = gay - fpy;
+    const Float8 cross = rx * gey - ry * gex;
+    Int8 live;
+    FacesWithinRange(cross, gex * gex + gey * gey, live);
+    Float8 ax, ay, ex, ey;
+    ToRobot(fc, fs, rx, ry, ax, ay);
+    ToRobot(fc, fs, gex, gey, ex, ey);
+    Float8 lo, hi;
+    FastAtan2Into(ay, ax, lo);
+    FastAtan2Into(ay + ey, ax + ex, hi);
+    StoreRows(ax, ay, ex, ey, live ? cross : Float8{} - 1.0f, live, lo, hi, at);
   }
 
   // The second pass: rows [0, count) of the scratch table, eight beams at a time from each
@@ -485,11 +558,16 @@ struct LidarCaster {
     work->groups += runs;
   }
 
-  // Every item of a list: circles (negative ids, sorted first) one by one, then the edges.
+  // Every item of a list: circles (negative ids, sorted first) one by one, then the edges, in
+  // single precision when float_edges is set.
   [[gnu::always_inline]] void List(const std::int32_t* first, const std::int32_t* last) const {
     for (; first != last && *first < 0; ++first) Item(*first, nullptr);
     const auto count = static_cast<int>(last - first);
-    for (int k = 0; k < count; k += 4) Prepare4(first + k, std::min(4, count - k), k);
+    if (float_edges != nullptr) {
+      for (int k = 0; k < count; k += 8) Prepare8(first + k, std::min(8, count - k), k);
+    } else {
+      for (int k = 0; k < count; k += 4) Prepare4(first + k, std::min(4, count - k), k);
+    }
     CastPrepared(count);
   }
 };
@@ -531,6 +609,12 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   float* r = buffer_.data();
   std::fill(r, r + n, kNoReturn);
   work_ = {};
+  // Maps too big to cast whole cast in single precision where the index has its surfaces so and
+  // the sensor lies as near the centre (small maps keep double, so their scans never change).
+  const Vec2 from{pose.x - index_.float_origin().x, pose.y - index_.float_origin().y};
+  const bool single = whole_.empty() && !index_.float_edges().empty() &&
+                      std::abs(from.x) <= kFloatFrameExtent &&
+                      std::abs(from.y) <= kFloatFrameExtent;
   const LidarCaster caster{
       cos_.data(),
       sin_.data(),
@@ -544,6 +628,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       static_cast<float>(config_.range_min),
       static_cast<float>(config_.range_max),
       index_.edges().data(),
+      single ? index_.float_edges().data() : nullptr,
       index_.map().circles.data(),
       index_.nodes().data(),
       index_.items().data(),
@@ -554,7 +639,11 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
        rows_i_.data() + rows_cap_, rows_f_.data() + 5 * rows_cap_, rows_f_.data() + 6 * rows_cap_},
       {pose.x, pose.y},
       std::cos(pose.yaw),
-      std::sin(pose.yaw)};
+      std::sin(pose.yaw),
+      static_cast<float>(from.x),
+      static_cast<float>(from.y),
+      static_cast<float>(std::cos(pose.yaw)),
+      static_cast<float>(std::sin(pose.yaw))};
   const std::int32_t *first = nullptr, *last = nullptr;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());

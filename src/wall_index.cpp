@@ -197,6 +197,17 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
     const double len = std::hypot(e.x, e.y);
     if (len > 0.0) edges_.push_back({s.a, e, 1.0 / len});
   }
+  float_origin_ = {0.5 * (map.lower.x + map.upper.x), 0.5 * (map.lower.y + map.upper.y)};
+  for (const Edge& g : edges_) {
+    const double ax = g.a.x - float_origin_.x, ay = g.a.y - float_origin_.y;
+    const double bx = ax + g.e.x, by = ay + g.e.y;
+    if (std::max({std::abs(ax), std::abs(ay), std::abs(bx), std::abs(by)}) > kFloatFrameExtent) {
+      float_edges_.clear();
+      break;
+    }
+    float_edges_.push_back({static_cast<float>(ax), static_cast<float>(ay),
+                            static_cast<float>(g.e.x), static_cast<float>(g.e.y)});
+  }
   const double pad = 1e-6;
   const Vec2 origin{map.lower.x - pad, map.lower.y - pad};
   const double width = map.upper.x - map.lower.x + 2 * pad;
@@ -248,7 +259,8 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
 }
 
 std::size_t WallIndex::MemoryBytes() const {
-  return edges_.size() * sizeof(Edge) + nodes_.size() * sizeof(Node) +
+  return edges_.size() * sizeof(Edge) + float_edges_.size() * sizeof(FloatEdge) +
+         nodes_.size() * sizeof(Node) +
          (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
              sizeof(std::int32_t) +
          set_items_.size() * sizeof(std::int32_t) + set_clearance_.size() * sizeof(float) +

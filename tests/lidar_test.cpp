@@ -244,6 +244,33 @@ TEST(VisibleSets, ScansEqualTheTreeWalkOnASlamLikeMap) {
   ExpectSetsEqualTreeWalk(SlamLikeMap("simplify: 0.025\n"), 0.5, 0.2);
 }
 
+TEST(VisibleSets, ScansEqualTheTreeWalkInDoublePrecisionOnAMapTooBigForFloats) {
+  // A 160 m x 160 m building at 0.4 m: its surfaces reach past kFloatFrameExtent from the centre,
+  // so both casts work in double precision.
+  constexpr int kSize = 400;
+  const Map m = ParseRosMap("image: b.pgm\nresolution: 0.4\norigin: [0.0, 0.0, 0.0]\n", "b.yaml",
+                            kSize, kSize, GenerateSlamImage(kSize, kSize, 0.4, 11));
+  ASSERT_TRUE(WallIndex(m).float_edges().empty());
+  ExpectSetsEqualTreeWalk(m, 2.0, 0.2);
+}
+
+TEST(WallIndex, KeepsSurfacesInSinglePrecisionNearTheCentre) {
+  const Map m = SlamLikeMap();
+  const WallIndex index(m);
+  ASSERT_EQ(index.float_edges().size(), index.edges().size());
+  const Vec2 o = index.float_origin();
+  EXPECT_DOUBLE_EQ(o.x, 0.5 * (m.lower.x + m.upper.x));
+  double worst = 0;
+  for (size_t k = 0; k < index.edges().size(); ++k) {
+    const WallIndex::Edge& g = index.edges()[k];
+    const WallIndex::FloatEdge& f = index.float_edges()[k];
+    worst = std::max({worst, std::abs(f.ax - (g.a.x - o.x)), std::abs(f.ay - (g.a.y - o.y)),
+                      std::abs(f.ex - g.e.x), std::abs(f.ey - g.e.y)});
+  }
+  // The map spans 20 m: a float's half ulp at 10 m.
+  EXPECT_LE(worst, 4.8e-7);
+}
+
 TEST(VisibleSets, ScansEqualTheTreeWalkAmongFreeStandingWallsAndPosts) {
   std::string yaml = "walls:\n  - points: [[0, 0], [15, 0], [15, 15], [0, 15], [0, 0]]\n";
   Rng rng(8);

@@ -13,6 +13,11 @@ constexpr double kAutoVisibleSetCells = 14400;   // cells
 constexpr double kMinAutoVisibleSetCell = 0.25;  // meters
 constexpr double kMaxAutoVisibleSetCell = 2.0;   // meters
 
+// Maps whose surfaces all lie within this many meters of the map's centre (on each axis) also get
+// their surfaces in single precision (WallIndex::float_edges), which the caster reads on maps too
+// big to cast whole: a float's rounding there is at most 3.8e-6 m.
+constexpr double kFloatFrameExtent = 64.0;  // meters
+
 // Tuning of the spatial index built once per map.
 struct WallIndexConfig {
   int leaf_size = 4;              // surfaces and circles per leaf of the LiDAR's tree, at most
@@ -47,6 +52,12 @@ class WallIndex {
   // `map` must outlive the index.
   explicit WallIndex(const Map& map, WallIndexConfig config = {});
 
+  // One surface in single precision, its start relative to float_origin().
+  struct FloatEdge {
+    float ax, ay;  // meters, a - float_origin()
+    float ex, ey;  // meters, b - a
+  };
+
   // One node of the tree: an axis-aligned box (rounded outwards to float) around its items. A
   // leaf (count > 0) holds items()[first, first + count); an inner node (count == 0) has its two
   // children at nodes()[first] and nodes()[first + 1]. Node 0 is the root.
@@ -58,6 +69,10 @@ class WallIndex {
 
   const Map& map() const { return map_; }
   const std::vector<Edge>& edges() const { return edges_; }
+  // edges() in single precision, in the same order; empty when some surface lies more than
+  // kFloatFrameExtent from float_origin() on an axis.
+  const std::vector<FloatEdge>& float_edges() const { return float_edges_; }
+  Vec2 float_origin() const { return float_origin_; }  // meters, the centre of the map's bounds
   const std::vector<Node>& nodes() const { return nodes_; }
   // Leaf items: surfaces are indices >= 0 into edges(), circles are ~index (< 0) into
   // map().circles.
@@ -96,6 +111,8 @@ class WallIndex {
 
   const Map& map_;
   std::vector<Edge> edges_;
+  std::vector<FloatEdge> float_edges_;
+  Vec2 float_origin_;
   std::vector<Node> nodes_;
   std::vector<std::int32_t> items_;
   int depth_ = 1;
