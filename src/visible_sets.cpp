@@ -48,6 +48,8 @@ constexpr double kMinCellCap = 4096;
 // make it run for long.
 constexpr std::size_t kMaxWork = std::size_t{300} << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Cells per side of a block, whose set is the pool its cells' sets are built from.
+constexpr int kBlockCells = 4;
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
@@ -123,10 +125,14 @@ class CellBuilder {
     visited_.assign(n, 0);
   }
 
-  // The set of the cell centred at `o`, appended to `out`; returns the candidates looked at.
-  std::size_t Build(Vec2 o, std::vector<std::int32_t>& out) {
+  // The set of the cell centred at `o`, appended to `out`, from the items within range (a walk of
+  // the tree) or, given `pool`, from those: the set of a cell that contains this one; returns the
+  // candidates looked at.
+  std::size_t Build(Vec2 o, std::vector<std::int32_t>& out,
+                    const std::vector<std::int32_t>* pool = nullptr) {
     o_ = o;
     ++stamp_;
+    pool_ = pool;
     Gather();
     // Nothing within range: an empty set, without the fixed cost of a depth buffer.
     if (candidates_.empty()) return 1;
@@ -395,11 +401,19 @@ class CellBuilder {
     return Open(std::min(a, b), std::max(a, b), dist);
   }
 
-  // Walks the tree again, skipping what lies behind the depth buffer, and lists what is left.
+  // Walks the tree again (or the pool), skipping what lies behind the depth buffer, and lists
+  // what is left.
   void Cull(std::vector<std::int32_t>& out) {
     const auto& nodes = index_.nodes();
     const auto& items = index_.items();
     const size_t first = out.size();
+    if (pool_ != nullptr) {
+      // The pool is sorted already.
+      for (const std::int32_t id : *pool_) {
+        if (ItemOpen(id)) out.push_back(id);
+      }
+      return;
+    }
     if (items.empty()) return;
     stack_.assign(1, 0);
     while (!stack_.empty()) {
@@ -429,6 +443,7 @@ class CellBuilder {
   const Links& links_;
   const double rho_, range_;
   Vec2 o_;
+  const std::vector<std::int32_t>* pool_ = nullptr;
   std::uint32_t stamp_ = 0;
   std::vector<std::uint32_t> in_range_, visited_;
   std::vector<std::int32_t> candidates_, chain_, stack_, order_, bucket_count_, parent_;
@@ -471,6 +486,26 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const int threads = config.build_threads > 0
                           ? config.build_threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // First the sets of blocks of kBlockCells x kBlockCells cells; then each cell's. A cell's
+  // occluders are still every surface within range (occlusion from a subset is looser: 8 % more
+  // items on a 20 m building), but only its block's set needs testing against them.
+  const int block_cols = (set_cols_ + kBlockCells - 1) / kBlockCells;
+  const int block_rows = (set_rows_ + kBlockCells - 1) / kBlockCells;
+  const int blocks = block_cols * block_rows;
+  const double block = set_cell_ * kBlockCells;
+  std::vector<std::vector<std::int32_t>> pools(blocks);
+  std::vector<char> pooled(blocks, 0);
+  OnThreads(std::min(threads, blocks), [&](int) {
+    CellBuilder builder(*this, links, block * std::numbers::sqrt2 / 2 + kNear, set_range_);
+    for (int k = next++; k < blocks && work < kMaxWork; k = next++) {
+      const int col = k % block_cols, row = k / block_cols;
+      const Vec2 o{set_origin_.x + (col + 0.5) * block, set_origin_.y + (row + 0.5) * block};
+      if (Clearance(o) < -block * std::numbers::sqrt2 / 2) continue;  // all inside a solid
+      work += builder.Build(o, pools[k]);
+      pooled[k] = 1;
+    }
+  });
+  next = 0;
   OnThreads(std::min(threads, cells), [&](int) {
     CellBuilder builder(*this, links, rho, set_range_);
     for (int k = next++; k < cells && entries < kMaxEntries && work < kMaxWork; k = next++) {
@@ -481,7 +516,8 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
       if (clearance < -rho) continue;  // inside a solid: no point of the cell is free
       // A simplified boundary strays up to `simplify` from the solids: less clearance to it.
       set_clearance_[k] = static_cast<float>(clearance - rho - map_.import.simplify);
-      work += builder.Build(o, sets[k]);
+      const int b = row / kBlockCells * block_cols + col / kBlockCells;
+      work += builder.Build(o, sets[k], pooled[b] ? &pools[b] : nullptr);
       entries += sets[k].size();
     }
   });
