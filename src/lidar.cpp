@@ -63,6 +63,8 @@ double TableAtan2(double y, double x) { return TableAngle(y, x); }
 
 Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index), config_(config) {
   assert(config.num_beams > 0 && config.angle_increment > 0);
+  // The kernels rely on a finite range window (EdgeBeams).
+  assert(config.range_min >= 0 && std::isfinite(config.range_max));
   inv_increment_ = 1.0 / config.angle_increment;
   period_ = kTwoPi * inv_increment_;
   assert(period_ < 1 << 24);  // beam coordinates fit a float's integers
@@ -222,7 +224,9 @@ struct LidarCaster {
       const Float8 denom = cv * ey - sv * ex;
       const Float8 u = ax * sv - ay * cv;  // the hit's edge parameter times denom
       const Float8 t = cross / denom;
-      const auto hit = (denom > 0.0f) & (u >= 0.0f) & (u <= denom) & (t >= near) & (t <= far);
+      // 0 <= u <= denom implies denom >= 0, and denom = 0 gives t = +-infinity, outside the
+      // finite [near, far]: no separate test that the beam meets the edge's front.
+      const auto hit = (u >= 0.0f) & (u <= denom) & (t >= near) & (t <= far);
       const Float8 r = hit ? t : none;
       o = r < o ? r : o;
       Store8(bo + i, o);
