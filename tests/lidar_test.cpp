@@ -350,14 +350,17 @@ TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) { CompareWithBox2D(SlamLikeMap
 
 TEST(Lidar, AgreesWithADoublePrecisionCastOnA60mBuilding) {
   // Box2D keeps world coordinates in float32: 60 m from the origin its own error near grazing
-  // exceeds 1e-4 m, so away from grazing (5 degrees) and against an exact cast instead.
+  // exceeds 1e-4 m, so away from grazing (5 degrees) and against an exact cast instead. This map
+  // is cast in single precision (float surfaces relative to its centre): a float's rounding on a
+  // long wall, a few 1e-6 m across it, grows to 5-8e-5 m along a beam 1 degree from grazing.
   const Map m = GenerateBenchScene("slam60");
   const WallIndex index(m);
+  ASSERT_FALSE(index.float_edges().empty());
   const Agreement a =
       wallfollow::CompareWithBox2D(m, index, LidarConfig{}, FreePoses(m, index, 40, 0.3, 9));
   EXPECT_EQ(a.return_mismatches, 0);
   EXPECT_LE(a.max_abs_diff_steep, 1e-4);
-  EXPECT_LE(a.max_abs_diff_exact, 5e-5);
+  EXPECT_LE(a.max_abs_diff_exact, 1e-4);
   EXPECT_GT(a.compared, 40 * 300);
 }
 

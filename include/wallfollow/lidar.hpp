@@ -35,12 +35,15 @@ struct LidarConfig {
 // little scratch state); the WallIndex is shared read-only.
 //
 // On a map of at most 64 items, and from a cell with a potentially visible set (see
-// WallIndex::VisibleFrom), a scan casts that list in two passes: four surfaces at a time into a
+// WallIndex::VisibleFrom), a scan casts that list in two passes: several surfaces at a time into a
 // scratch table (robot-frame kernel inputs and padded beam window), then each surface against
 // eight beams at a time from its window's first beam, with no per-surface branch. Elsewhere it
 // walks the index's tree front to back (nearer child first), skipping a node when every beam of
-// its window already has a return nearer than the node's box or the box is beyond range_max. Either
-// way the work follows what the sensor can see, not the map's size.
+// its window already has a return nearer than the node's box or the box is beyond range_max.
+// Either way the work follows what the sensor can see, not the map's size. A small map's surfaces
+// are prepared four at a time in double precision, so its scans never change; a bigger map's
+// eight at a time in single precision (WallIndex::float_edges, when it has them), and its tree
+// walk computes each surface the same way, so that both give the same ranges bit for bit.
 class Lidar {
  public:
   // `index` must outlive the Lidar.
