@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -147,19 +148,31 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
   std::vector<float> ours(lc.num_beams), theirs(lc.num_beams);
   std::vector<double> ours_us, box2d_us;
   float sink = 0;
-  for (int r = 0; r < o.repeats; ++r) {
-    auto t0 = Clock::now();
-    int scans = 0;
+  // Each repeat keeps its fastest pass over the poses: a pass takes milliseconds, so a burst of
+  // load on a shared machine spoils the passes it overlaps, not the whole repeat.
+  const auto fastest_pass = [](const auto& pass, double per_pass) {
+    double best = std::numeric_limits<double>::infinity();
+    const auto t0 = Clock::now();
     do {
-      for (const auto& p : poses) lidar.Scan(p, ours);
-      sink += ours[0];
-      scans += static_cast<int>(poses.size());
+      const auto t1 = Clock::now();
+      pass();
+      best = std::min(best, Seconds(t1) * 1e6 / per_pass);
     } while (Seconds(t0) < 0.2);
-    ours_us.push_back(Seconds(t0) * 1e6 / scans);
-    t0 = Clock::now();
-    const size_t n = std::max<size_t>(poses.size() / 4, 1);
-    for (size_t k = 0; k < n; ++k) wf::Box2DScan(world, poses[k], lc, theirs);
-    box2d_us.push_back(Seconds(t0) * 1e6 / static_cast<double>(n));
+    return best;
+  };
+  const size_t n = std::max<size_t>(poses.size() / 4, 1);
+  for (int r = 0; r < o.repeats; ++r) {
+    ours_us.push_back(fastest_pass(
+        [&] {
+          for (const auto& p : poses) lidar.Scan(p, ours);
+          sink += ours[0];
+        },
+        static_cast<double>(poses.size())));
+    box2d_us.push_back(fastest_pass(
+        [&] {
+          for (size_t k = 0; k < n; ++k) wf::Box2DScan(world, poses[k], lc, theirs);
+        },
+        static_cast<double>(n)));
   }
   // What a scan touches, on average: tree nodes tested and surfaces or circles cast.
   double nodes = 0, items = 0;
