@@ -613,8 +613,9 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   float* r = buffer_.data();
   std::fill(r, r + n, kNoReturn);
   work_ = {};
-  // Maps too big to cast whole cast in single precision where the index has its surfaces so and
-  // the sensor lies as near the centre (small maps keep double, so their scans never change).
+  // A map too big to cast whole is cast in single precision when the index holds its surfaces in
+  // float and the sensor lies within the same extent of the centre (a small map keeps double, so
+  // that its scans never change).
   const Vec2 from{pose.x - index_.float_origin().x, pose.y - index_.float_origin().y};
   const bool single = whole_.empty() && !index_.float_edges().empty() &&
                       std::abs(from.x) <= kFloatFrameExtent &&

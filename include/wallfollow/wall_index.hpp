@@ -15,7 +15,7 @@ constexpr double kMaxAutoVisibleSetCell = 2.0;   // meters
 
 // Maps whose surfaces all lie within this many meters of the map's centre (on each axis) also get
 // their surfaces in single precision (WallIndex::float_edges), which the caster reads on maps too
-// big to cast whole: a float's rounding there is at most 3.8e-6 m.
+// big to cast whole: a float's rounding there is at most 1.9e-6 m (half its spacing at 64 m).
 constexpr double kFloatFrameExtent = 64.0;  // meters
 
 // Tuning of the spatial index built once per map.
