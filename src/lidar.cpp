@@ -620,6 +620,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   const bool single = whole_.empty() && !index_.float_edges().empty() &&
                       std::abs(from.x) <= kFloatFrameExtent &&
                       std::abs(from.y) <= kFloatFrameExtent;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const LidarCaster caster{
       cos_.data(),
       sin_.data(),
@@ -643,12 +644,12 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
        rows_f_.data() + 3 * rows_cap_, rows_f_.data() + 4 * rows_cap_, rows_i_.data(),
        rows_i_.data() + rows_cap_, rows_f_.data() + 5 * rows_cap_, rows_f_.data() + 6 * rows_cap_},
       {pose.x, pose.y},
-      std::cos(pose.yaw),
-      std::sin(pose.yaw),
+      c,
+      s,
       static_cast<float>(from.x),
       static_cast<float>(from.y),
-      static_cast<float>(std::cos(pose.yaw)),
-      static_cast<float>(std::sin(pose.yaw))};
+      static_cast<float>(c),
+      static_cast<float>(s)};
   const std::int32_t *first = nullptr, *last = nullptr;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());
