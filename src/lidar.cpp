@@ -607,8 +607,7 @@ void Lidar::AddNoise(float* r, Rng& noise) const {
   }
 }
 
-void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
-  assert(static_cast<int>(out.size()) >= config_.num_beams);
+LidarCaster Lidar::Caster(const Pose& pose) {
   const int n = config_.num_beams;
   float* r = buffer_.data();
   std::fill(r, r + n, kNoReturn);
@@ -621,7 +620,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
                       std::abs(from.x) <= kFloatFrameExtent &&
                       std::abs(from.y) <= kFloatFrameExtent;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const LidarCaster caster{
+  return LidarCaster{
       cos_.data(),
       sin_.data(),
       r,
@@ -650,6 +649,12 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       static_cast<float>(from.y),
       static_cast<float>(c),
       static_cast<float>(s)};
+}
+
+void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
+  assert(static_cast<int>(out.size()) >= config_.num_beams);
+  const int n = config_.num_beams;
+  const LidarCaster caster = Caster(pose);
   const std::int32_t *first = nullptr, *last = nullptr;
   if (!whole_.empty()) {
     CastList(caster, whole_.data(), whole_.data() + whole_.size());
@@ -665,10 +670,26 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   } else if (!index_.items().empty()) {
     CastTree(caster);
   }
-  r = std::copy(r, r + n, out.data()) - n;
+  float* r = std::copy(buffer_.data(), buffer_.data() + n, out.data()) - n;
   if (noise != nullptr && (config_.noise_stddev > 0.0 || config_.dropout > 0.0)) {
     AddNoise(r, *noise);
   }
+}
+
+void Lidar::ScanOnly(const Pose& pose, std::span<const std::int32_t> items, std::span<float> out) {
+  assert(static_cast<int>(out.size()) >= config_.num_beams);
+  assert(std::is_sorted(items.begin(), items.end()));
+  assert(items.empty() ||
+         (items.front() >= -static_cast<std::int32_t>(index_.map().circles.size()) &&
+          items.back() < static_cast<std::int32_t>(index_.edges().size())));
+  const LidarCaster caster = Caster(pose);
+  // In pieces that fit the scratch table (it keeps eight rows of slack).
+  const auto piece = static_cast<std::size_t>(rows_cap_ - 8);
+  for (std::size_t k = 0; k < items.size(); k += piece) {
+    const std::size_t end = std::min(items.size(), k + piece);
+    CastList(caster, items.data() + k, items.data() + end);
+  }
+  std::copy(buffer_.data(), buffer_.data() + config_.num_beams, out.data());
 }
 
 DropoutValue ParseDropoutValue(const std::string& name) {

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/scenes.hpp>
 #include <wallfollow/trainer.hpp>
@@ -92,6 +93,20 @@ TEST(Alloc, StepLoopDoesNotAllocate) {
     EXPECT_GT(steps, 5000) << name;
     EXPECT_EQ(g_allocations.load(), 0) << name << ": allocations in " << steps << " steps";
   }
+}
+
+TEST(Alloc, ScanOfGivenSurfacesDoesNotAllocate) {
+  const Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  const WallIndex index(map);
+  Lidar lidar(index, LidarConfig{});
+  std::vector<std::int32_t> all(index.edges().size());
+  for (std::size_t e = 0; e < all.size(); ++e) all[e] = static_cast<std::int32_t>(e);
+  std::vector<float> scan(360);
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 100; ++k) lidar.ScanOnly({1.0 + 0.01 * k, 1.0, 0.1 * k}, all, scan);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
 }
 
 }  // namespace

@@ -254,6 +254,61 @@ TEST(VisibleSets, ScansEqualTheTreeWalkInDoublePrecisionOnAMapTooBigForFloats) {
   ExpectSetsEqualTreeWalk(m, 2.0, 0.2);
 }
 
+// A scan of only the items that the full scan hits is the full scan, bit for bit; a scan of all
+// but one of them differs; no items give no returns.
+void ExpectScanOfHitItemsIsTheScan(const Map& map) {
+  const WallIndex index(map);
+  Lidar lidar(index, LidarConfig{});
+  std::vector<float> full(360), part(360);
+  // Every item: circles (~index), then surfaces.
+  std::vector<std::int32_t> all;
+  for (auto k = static_cast<std::int32_t>(map.circles.size()); k > 0; --k) all.push_back(-k);
+  for (std::size_t e = 0; e < index.edges().size(); ++e) {
+    all.push_back(static_cast<std::int32_t>(e));
+  }
+  long long differing = 0, hits = 0, poses_with_hits = 0, unchanged_without_one = 0;
+  for (const Pose& p : FreePoses(map, index, 30, 0.2, 7)) {
+    lidar.Scan(p, full);
+    // Every item alone: hit where it gives some beam the full scan's return.
+    std::vector<std::int32_t> hit;
+    for (const std::int32_t e : all) {
+      lidar.ScanOnly(p, std::span(&e, 1), part);
+      for (int i = 0; i < 360; ++i) {
+        if (std::isfinite(full[i]) && part[i] == full[i]) {
+          hit.push_back(e);
+          break;
+        }
+      }
+    }
+    lidar.ScanOnly(p, hit, part);
+    for (int i = 0; i < 360; ++i) differing += std::memcmp(&full[i], &part[i], sizeof(float)) != 0;
+    // Every item at once (on the building, in pieces that fit the scratch table): the same scan.
+    lidar.ScanOnly(p, all, part);
+    for (int i = 0; i < 360; ++i) differing += std::memcmp(&full[i], &part[i], sizeof(float)) != 0;
+    if (hit.empty()) continue;
+    ++poses_with_hits;
+    hits += static_cast<long long>(hit.size());
+    hit.erase(hit.begin() + static_cast<std::ptrdiff_t>(hit.size() / 2));
+    lidar.ScanOnly(p, hit, part);
+    unchanged_without_one += std::memcmp(full.data(), part.data(), 360 * sizeof(float)) == 0;
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(poses_with_hits, 20);
+  EXPECT_EQ(unchanged_without_one, 0);
+  // A scan hits fewer items than the map holds.
+  EXPECT_LT(hits, poses_with_hits * static_cast<long long>(all.size()));
+  lidar.ScanOnly({1, 1, 0}, {}, part);
+  for (int i = 0; i < 360; ++i) EXPECT_TRUE(std::isinf(part[i])) << i;
+}
+
+TEST(Lidar, ScansOnlyTheGivenItems) {
+  // Single precision, from visible sets: a 20 m building.
+  ExpectScanOfHitItemsIsTheScan(SlamLikeMap());
+  // Double precision, cast whole: a wall and a post, and the large maze.
+  ExpectScanOfHitItemsIsTheScan(ParseMap(kWallAndPost, "inline"));
+  ExpectScanOfHitItemsIsTheScan(LoadMap(testing::SourcePath("maps/largemaze.yaml")));
+}
+
 TEST(WallIndex, KeepsSurfacesInSinglePrecisionNearTheCentre) {
   const Map m = SlamLikeMap();
   const WallIndex index(m);

@@ -31,6 +31,8 @@ struct LidarConfig {
   DropoutValue dropout_value = DropoutValue::kInfinity;  // what a dropped beam reads
 };
 
+struct LidarCaster;  // one scan's view of a Lidar (src/lidar.cpp)
+
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
 // little scratch state); the WallIndex is shared read-only.
 //
@@ -55,7 +57,12 @@ class Lidar {
   // `noise` is used only when noise_stddev > 0 or dropout > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
 
-  // Work counters of the last Scan, for benchmarks.
+  // Writes the ranges of a scan that sees only `items` (ascending, numbered as in
+  // WallIndex::items()), cast exactly as Scan casts them, without noise. For benchmarks: given
+  // the items a scan hits, it measures a caster that knew them in advance. Allocation-free.
+  void ScanOnly(const Pose& pose, std::span<const std::int32_t> items, std::span<float> out);
+
+  // Work counters of the last Scan or ScanOnly, for benchmarks.
   struct Work {
     int nodes = 0;   // tree nodes whose window was tested
     int items = 0;   // surfaces and circles cast
@@ -65,6 +72,9 @@ class Lidar {
 
  private:
   friend struct LidarCaster;  // the cast itself (src/lidar.cpp)
+  // Clears the scan buffer and the work counters, and returns the cast's view of the tables
+  // and `pose` (src/lidar.cpp).
+  LidarCaster Caster(const Pose& pose);
   // Range noise, then dropout, from `noise`.
   void AddNoise(float* out, Rng& noise) const;
 
