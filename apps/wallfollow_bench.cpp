@@ -3,16 +3,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <thread>
+#include <vector>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/parallel.hpp>
 #include <wallfollow/reference_caster.hpp>
@@ -29,7 +34,8 @@ namespace {
 constexpr const char* kUsage = R"(Usage: wallfollow-bench [options]
 Prints one JSON object with, per scene, the best of --repeats runs of: training steps per second
 on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan, their agreement,
-the index's build time and memory, each scene's scan time and steps per second as ratios to
+the index's build time and memory, the items a scan hits and the time of a scan of only those
+(what ideal visibility would cost), each scene's scan time and steps per second as ratios to
 largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
 generated 4000 x 4000 SLAM-like map. A readable table goes to stderr.
 
@@ -134,6 +140,42 @@ std::vector<wf::Pose> RandomPoses(const wf::Map& map, int n) {
   return poses;
 }
 
+// Per pose, the items (numbered as WallIndex::items()) that give some beam its return, found by
+// casting each candidate alone: the cell's visible set, or on a map without sets every item.
+// Empty when a pose has more than kMaxCandidates candidates (too slow to find).
+std::vector<std::vector<std::int32_t>> HitItems(const wf::WallIndex& index, wf::Lidar& lidar,
+                                                const std::vector<wf::Pose>& poses) {
+  constexpr std::size_t kMaxCandidates = 4096;
+  std::vector<std::int32_t> all;
+  for (auto k = static_cast<std::int32_t>(index.map().circles.size()); k > 0; --k)
+    all.push_back(-k);
+  for (std::size_t e = 0; e < index.edges().size(); ++e)
+    all.push_back(static_cast<std::int32_t>(e));
+  const wf::LidarConfig& lc = lidar.config();
+  std::vector<float> full(lc.num_beams), alone(lc.num_beams);
+  std::vector<std::vector<std::int32_t>> hits(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    std::span<const std::int32_t> candidates = all;
+    const std::int32_t *first = nullptr, *last = nullptr;
+    if (lc.range_max <= index.visible_set_range() &&
+        index.VisibleFrom({poses[k].x, poses[k].y}, lc.range_min, first, last)) {
+      candidates = {first, last};
+    }
+    if (candidates.size() > kMaxCandidates) return {};
+    lidar.Scan(poses[k], full);
+    for (const std::int32_t item : candidates) {
+      lidar.ScanOnly(poses[k], {&item, 1}, alone);
+      for (int i = 0; i < lc.num_beams; ++i) {
+        if (std::isfinite(full[i]) && alone[i] == full[i]) {
+          hits[k].push_back(item);
+          break;
+        }
+      }
+    }
+  }
+  return hits;
+}
+
 // Our LiDAR against Box2D's ray cast on the same poses: agreement and time per scan.
 void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& config,
                 const Options& o, nlohmann::json& out) {
@@ -173,6 +215,24 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
           for (size_t k = 0; k < n; ++k) wf::Box2DScan(world, poses[k], lc, theirs);
         },
         static_cast<double>(n)));
+  }
+  // The same scans from only the items each one hits: what a caster that knew them in advance
+  // would cost with our kernels.
+  const auto ideal = HitItems(index, lidar, poses);
+  if (!ideal.empty()) {
+    double hit = 0;
+    for (const auto& list : ideal) hit += static_cast<double>(list.size());
+    std::vector<double> ideal_us;
+    for (int r = 0; r < o.repeats; ++r) {
+      ideal_us.push_back(fastest_pass(
+          [&] {
+            for (size_t k = 0; k < poses.size(); ++k) lidar.ScanOnly(poses[k], ideal[k], ours);
+            sink += ours[0];
+          },
+          static_cast<double>(poses.size())));
+    }
+    out["hit_items_per_scan"] = hit / static_cast<double>(poses.size());
+    out["ideal_lidar_us_per_scan"] = Fastest(ideal_us);
   }
   // What a scan touches, on average: tree nodes tested and surfaces or circles cast.
   double nodes = 0, items = 0;
@@ -297,17 +357,28 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
 void AddRatios(nlohmann::json& result) {
   if (!result.contains("scenes") || !result["scenes"].contains("largemaze")) return;
   const nlohmann::json base = result["scenes"]["largemaze"];
-  std::fprintf(stderr, "\n%-24s %12s %12s %9s %9s %7s\n", "vs largemaze", "scan ratio",
-               "steps ratio", "build_s", "index_mb", "items");
+  std::fprintf(stderr, "\n%-24s %12s %12s %9s %9s %7s %7s %12s\n", "vs largemaze", "scan ratio",
+               "steps ratio", "build_s", "index_mb", "items", "hit", "ideal ratio");
   for (auto& [name, r] : result["scenes"].items()) {
-    r["scan_ratio_to_largemaze"] =
-        r["lidar_us_per_scan"].get<double>() / base["lidar_us_per_scan"].get<double>();
+    const double scan = base["lidar_us_per_scan"].get<double>();
+    r["scan_ratio_to_largemaze"] = r["lidar_us_per_scan"].get<double>() / scan;
     r["steps_ratio_to_largemaze"] =
         r["env_steps_per_s_1thread"].get<double>() / base["env_steps_per_s_1thread"].get<double>();
-    std::fprintf(stderr, "%-24s %12.2f %12.2f %9.3f %9.1f %7.1f\n", name.c_str(),
+    // The scan from only the items it hits, against largemaze's real scan.
+    const bool ideal = r.contains("ideal_lidar_us_per_scan");
+    if (ideal)
+      r["ideal_scan_ratio_to_largemaze"] = r["ideal_lidar_us_per_scan"].get<double>() / scan;
+    std::array<char, 32> hit{"-"}, ratio{"-"};
+    if (ideal) {
+      std::snprintf(hit.data(), hit.size(), "%.1f", r["hit_items_per_scan"].get<double>());
+      std::snprintf(ratio.data(), ratio.size(), "%.2f",
+                    r["ideal_scan_ratio_to_largemaze"].get<double>());
+    }
+    std::fprintf(stderr, "%-24s %12.2f %12.2f %9.3f %9.1f %7.1f %7s %12s\n", name.c_str(),
                  r["scan_ratio_to_largemaze"].get<double>(),
                  r["steps_ratio_to_largemaze"].get<double>(), r["index_build_s"].get<double>(),
-                 r["index_mb"].get<double>(), r["items_per_scan"].get<double>());
+                 r["index_mb"].get<double>(), r["items_per_scan"].get<double>(), hit.data(),
+                 ratio.data());
   }
 }
 
