@@ -126,17 +126,13 @@ inline void FastAtan2Into(const V& y, const V& x, V& out) {
   const V mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
   const V a = mn / (mx > kZero ? mx : V{} + kOne);
   const V s = a * a;
-  // Minimax polynomial for atan on [0, 1].
-  V r =
-      ((((((E(-0.0040540580) * s + E(0.0218612288)) * s - E(0.0559098861)) * s + E(0.0964200441)) *
-             s -
-         E(0.1390853351)) *
-            s +
-        E(0.1994653599)) *
-           s -
-       E(0.3332985605)) *
-          s * a +
-      a;
+  // Minimax polynomial for atan on [0, 1], by Estrin's scheme: a shorter dependency chain than
+  // Horner's, so that the windows of eight surfaces overlap the kernels better.
+  const V s2 = s * s, s4 = s2 * s2;
+  const V p01 = E(-0.3332985605) + E(0.1994653599) * s;
+  const V p23 = E(-0.1390853351) + E(0.0964200441) * s;
+  const V p46 = E(-0.0559098861) + E(0.0218612288) * s + E(-0.0040540580) * s2;
+  V r = (a * s) * ((p01 + s2 * p23) + s4 * p46) + a;
   r = ay > ax ? kPi / 2 - r : r;
   r = x < kZero ? kPi - r : r;
   out = y < kZero ? -r : r;
