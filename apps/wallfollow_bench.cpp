@@ -34,9 +34,9 @@ namespace {
 constexpr const char* kUsage = R"(Usage: wallfollow-bench [options]
 Prints one JSON object with, per scene, the best of --repeats runs of: training steps per second
 on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan, their agreement,
-the index's build time and memory, the items a scan hits and the time of a scan of only those
-(what ideal visibility would cost), each scene's scan time and steps per second as ratios to
-largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
+the index's build time and memory, the items a scan hits, why its other candidates do not hit
+and the time of a scan of only the hit ones (what ideal visibility would cost), each scene's scan
+time and steps per second as ratios to largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
 generated 4000 x 4000 SLAM-like map. A readable table goes to stderr.
 
 Options:
@@ -141,10 +141,44 @@ std::vector<wf::Pose> RandomPoses(const wf::Map& map, int n) {
 }
 
 // Per pose, the items (numbered as WallIndex::items()) that give some beam its return, found by
-// casting each candidate alone: the cell's visible set, or on a map without sets every item.
-// Empty when a pose has more than kMaxCandidates candidates (too slow to find).
-std::vector<std::vector<std::int32_t>> HitItems(const wf::WallIndex& index, wf::Lidar& lidar,
-                                                const std::vector<wf::Pose>& poses) {
+// casting each candidate alone: the cell's visible set, or on a map without sets every item. And
+// why the other candidates give none, on average per scan. Empty `hits` when a pose has more than
+// kMaxCandidates candidates (too slow to find).
+struct Visibility {
+  std::vector<std::vector<std::int32_t>> hits;
+  double candidates = 0;
+  double facing_away = 0;    // a back face, or a line beyond range_max
+  double between_beams = 0;  // the surface's window holds no beam
+  double hidden = 0;         // behind nearer returns (or beyond range along every beam)
+};
+
+// Whether a surface from `r` (relative to the sensor) along `e`, world frame, faces the sensor
+// within range_max, and whether some beam of a sensor with yaw `yaw` points into its window.
+struct Facing {
+  bool facing = false, beam = false;
+};
+Facing FacingAndBeam(const wf::LidarConfig& lc, double yaw, double rx, double ry, double ex,
+                     double ey) {
+  Facing f;
+  const double cross = rx * ey - ry * ex;
+  f.facing = cross > 0 && cross * cross <= lc.range_max * lc.range_max * (ex * ex + ey * ey);
+  if (!f.facing) return f;
+  const double turn = 2 * kPi;
+  double lo = std::remainder(std::atan2(ry, rx) - yaw - lc.angle_min, turn);
+  if (lo < 0) lo += turn;
+  double hi = std::atan2(ry + ey, rx + ex) - yaw - lc.angle_min;
+  hi = lo + std::remainder(hi - lo, turn);
+  if (hi < lo) hi += turn;
+  const auto period = static_cast<long long>(std::llround(turn / lc.angle_increment));
+  for (auto k = static_cast<long long>(std::ceil(lo / lc.angle_increment));
+       k <= static_cast<long long>(std::floor(hi / lc.angle_increment)) && !f.beam; ++k) {
+    f.beam = k % period < lc.num_beams;
+  }
+  return f;
+}
+
+Visibility HitItems(const wf::WallIndex& index, wf::Lidar& lidar,
+                    const std::vector<wf::Pose>& poses) {
   constexpr std::size_t kMaxCandidates = 4096;
   std::vector<std::int32_t> all;
   for (auto k = static_cast<std::int32_t>(index.map().circles.size()); k > 0; --k)
@@ -153,27 +187,43 @@ std::vector<std::vector<std::int32_t>> HitItems(const wf::WallIndex& index, wf::
     all.push_back(static_cast<std::int32_t>(e));
   const wf::LidarConfig& lc = lidar.config();
   std::vector<float> full(lc.num_beams), alone(lc.num_beams);
-  std::vector<std::vector<std::int32_t>> hits(poses.size());
+  Visibility v;
+  v.hits.resize(poses.size());
   for (size_t k = 0; k < poses.size(); ++k) {
+    const wf::Pose& p = poses[k];
     std::span<const std::int32_t> candidates = all;
     const std::int32_t *first = nullptr, *last = nullptr;
     if (lc.range_max <= index.visible_set_range() &&
-        index.VisibleFrom({poses[k].x, poses[k].y}, lc.range_min, first, last)) {
+        index.VisibleFrom({p.x, p.y}, lc.range_min, first, last)) {
       candidates = {first, last};
     }
     if (candidates.size() > kMaxCandidates) return {};
-    lidar.Scan(poses[k], full);
+    v.candidates += static_cast<double>(candidates.size());
+    lidar.Scan(p, full);
     for (const std::int32_t item : candidates) {
-      lidar.ScanOnly(poses[k], {&item, 1}, alone);
-      for (int i = 0; i < lc.num_beams; ++i) {
-        if (std::isfinite(full[i]) && alone[i] == full[i]) {
-          hits[k].push_back(item);
-          break;
-        }
+      lidar.ScanOnly(p, {&item, 1}, alone);
+      bool hit = false;
+      for (int i = 0; i < lc.num_beams && !hit; ++i) {
+        hit = std::isfinite(full[i]) && alone[i] == full[i];
       }
+      if (hit) {
+        v.hits[k].push_back(item);
+        continue;
+      }
+      Facing f{true, true};
+      if (item >= 0) {
+        const wf::WallIndex::Edge& g = index.edges()[static_cast<std::size_t>(item)];
+        f = FacingAndBeam(lc, p.yaw, g.a.x - p.x, g.a.y - p.y, g.e.x, g.e.y);
+      }
+      (!f.facing ? v.facing_away : !f.beam ? v.between_beams : v.hidden) += 1;
     }
   }
-  return hits;
+  const auto n = static_cast<double>(poses.size());
+  v.candidates /= n;
+  v.facing_away /= n;
+  v.between_beams /= n;
+  v.hidden /= n;
+  return v;
 }
 
 // Our LiDAR against Box2D's ray cast on the same poses: agreement and time per scan.
@@ -218,10 +268,16 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
   }
   // The same scans from only the items each one hits: what a caster that knew them in advance
   // would cost with our kernels.
-  const auto ideal = HitItems(index, lidar, poses);
+  const Visibility visibility = HitItems(index, lidar, poses);
+  const auto& ideal = visibility.hits;
   if (!ideal.empty()) {
     double hit = 0;
     for (const auto& list : ideal) hit += static_cast<double>(list.size());
+    // Why a scan's other candidates give no return.
+    out["candidates_per_scan"] = visibility.candidates;
+    out["candidates_facing_away_per_scan"] = visibility.facing_away;
+    out["candidates_between_beams_per_scan"] = visibility.between_beams;
+    out["candidates_hidden_per_scan"] = visibility.hidden;
     std::vector<double> ideal_us;
     for (int r = 0; r < o.repeats; ++r) {
       ideal_us.push_back(fastest_pass(
