@@ -683,8 +683,10 @@ void Lidar::ScanOnly(const Pose& pose, std::span<const std::int32_t> items, std:
          (items.front() >= -static_cast<std::int32_t>(index_.map().circles.size()) &&
           items.back() < static_cast<std::int32_t>(index_.edges().size())));
   const LidarCaster caster = Caster(pose);
-  // In pieces that fit the scratch table (it keeps eight rows of slack).
-  const auto piece = static_cast<std::size_t>(rows_cap_ - 8);
+  // In pieces that fit the scratch table: it keeps eight rows of slack beyond its longest list,
+  // and has at least eight rows (a map without lists, cast by the tree, has no more).
+  assert(rows_cap_ >= 8);
+  const auto piece = static_cast<std::size_t>(std::max(rows_cap_ - 8, 8));
   for (std::size_t k = 0; k < items.size(); k += piece) {
     const std::size_t end = std::min(items.size(), k + piece);
     CastList(caster, items.data() + k, items.data() + end);

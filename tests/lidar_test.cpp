@@ -256,8 +256,8 @@ TEST(VisibleSets, ScansEqualTheTreeWalkInDoublePrecisionOnAMapTooBigForFloats) {
 
 // A scan of only the items that the full scan hits is the full scan, bit for bit; a scan of all
 // but one of them differs; no items give no returns.
-void ExpectScanOfHitItemsIsTheScan(const Map& map) {
-  const WallIndex index(map);
+void ExpectScanOfHitItemsIsTheScan(const Map& map, const WallIndexConfig& config = {}) {
+  const WallIndex index(map, config);
   Lidar lidar(index, LidarConfig{});
   std::vector<float> full(360), part(360);
   // Every item: circles (~index), then surfaces.
@@ -302,8 +302,12 @@ void ExpectScanOfHitItemsIsTheScan(const Map& map) {
 }
 
 TEST(Lidar, ScansOnlyTheGivenItems) {
-  // Single precision, from visible sets: a 20 m building.
+  // Single precision, from visible sets: a 20 m building; and without sets, cast by the tree,
+  // whose scratch table holds only eight rows.
   ExpectScanOfHitItemsIsTheScan(SlamLikeMap());
+  WallIndexConfig tree;
+  tree.visible_sets_from = 0;
+  ExpectScanOfHitItemsIsTheScan(SlamLikeMap(), tree);
   // Double precision, cast whole: a wall and a post, and the large maze.
   ExpectScanOfHitItemsIsTheScan(ParseMap(kWallAndPost, "inline"));
   ExpectScanOfHitItemsIsTheScan(LoadMap(testing::SourcePath("maps/largemaze.yaml")));
