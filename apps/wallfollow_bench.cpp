@@ -36,8 +36,9 @@ Prints one JSON object with, per scene, the best of --repeats runs of: training 
 on one thread and on --threads threads, our LiDAR and Box2D's ray cast per scan, their agreement,
 the index's build time and memory, the items a scan hits, why its other candidates do not hit
 and the time of a scan of only the hit ones (what ideal visibility would cost), each scene's scan
-time and steps per second as ratios to largemaze's, (largemaze) the wall time of a training run to convergence, and the import time of a
-generated 4000 x 4000 SLAM-like map. A readable table goes to stderr.
+time and steps per second as ratios to largemaze's, (largemaze) the wall time of a training run
+to convergence, and the import time of a generated 4000 x 4000 SLAM-like map. A readable table
+goes to stderr.
 
 Options:
   --scene NAME   largemaze, maze1000, scatter1000, rosgrid, slam60 or all [all]
@@ -140,10 +141,10 @@ std::vector<wf::Pose> RandomPoses(const wf::Map& map, int n) {
   return poses;
 }
 
-// Per pose, the items (numbered as WallIndex::items()) that give some beam its return, found by
-// casting each candidate alone: the cell's visible set, or on a map without sets every item. And
-// why the other candidates give none, on average per scan. Empty `hits` when a pose has more than
-// kMaxCandidates candidates (too slow to find).
+// The census of a scan's candidates (the cell's visible set, or on a map without sets every
+// item). Per pose, the items (numbered as WallIndex::items()) that give some beam its return,
+// found by casting each candidate alone; and why the others give none, on average per scan.
+// Empty `hits` when a pose has more than kMaxCandidates candidates (too slow to find).
 struct Visibility {
   std::vector<std::vector<std::int32_t>> hits;
   double candidates = 0;
@@ -177,8 +178,8 @@ Facing FacingAndBeam(const wf::LidarConfig& lc, double yaw, double rx, double ry
   return f;
 }
 
-Visibility HitItems(const wf::WallIndex& index, wf::Lidar& lidar,
-                    const std::vector<wf::Pose>& poses) {
+Visibility Census(const wf::WallIndex& index, wf::Lidar& lidar,
+                  const std::vector<wf::Pose>& poses) {
   constexpr std::size_t kMaxCandidates = 4096;
   std::vector<std::int32_t> all;
   for (auto k = static_cast<std::int32_t>(index.map().circles.size()); k > 0; --k)
@@ -268,7 +269,7 @@ void BenchLidar(const Scene& s, const wf::WallIndex& index, const wf::Config& co
   }
   // The same scans from only the items each one hits: what a caster that knew them in advance
   // would cost with our kernels.
-  const Visibility visibility = HitItems(index, lidar, poses);
+  const Visibility visibility = Census(index, lidar, poses);
   const auto& ideal = visibility.hits;
   if (!ideal.empty()) {
     double hit = 0;
@@ -421,11 +422,9 @@ void AddRatios(nlohmann::json& result) {
     r["steps_ratio_to_largemaze"] =
         r["env_steps_per_s_1thread"].get<double>() / base["env_steps_per_s_1thread"].get<double>();
     // The scan from only the items it hits, against largemaze's real scan.
-    const bool ideal = r.contains("ideal_lidar_us_per_scan");
-    if (ideal)
-      r["ideal_scan_ratio_to_largemaze"] = r["ideal_lidar_us_per_scan"].get<double>() / scan;
     std::array<char, 32> hit{"-"}, ratio{"-"};
-    if (ideal) {
+    if (r.contains("ideal_lidar_us_per_scan")) {
+      r["ideal_scan_ratio_to_largemaze"] = r["ideal_lidar_us_per_scan"].get<double>() / scan;
       std::snprintf(hit.data(), hit.size(), "%.1f", r["hit_items_per_scan"].get<double>());
       std::snprintf(ratio.data(), ratio.size(), "%.2f",
                     r["ideal_scan_ratio_to_largemaze"].get<double>());
