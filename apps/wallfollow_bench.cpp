@@ -181,11 +181,7 @@ Facing FacingAndBeam(const wf::LidarConfig& lc, double yaw, double rx, double ry
 Visibility Census(const wf::WallIndex& index, wf::Lidar& lidar,
                   const std::vector<wf::Pose>& poses) {
   constexpr std::size_t kMaxCandidates = 4096;
-  std::vector<std::int32_t> all;
-  for (auto k = static_cast<std::int32_t>(index.map().circles.size()); k > 0; --k)
-    all.push_back(-k);
-  for (std::size_t e = 0; e < index.edges().size(); ++e)
-    all.push_back(static_cast<std::int32_t>(e));
+  const std::vector<std::int32_t> all = index.AllItems();
   const wf::LidarConfig& lc = lidar.config();
   std::vector<float> full(lc.num_beams), alone(lc.num_beams);
   Visibility v;

@@ -21,7 +21,7 @@ constexpr double kFloatError = 2.4e-7;  // relative, twice float's half ulp
 constexpr float kNoReturn = std::numeric_limits<float>::infinity();
 constexpr int kLanes = 8;  // beams per group; Lidar::kGroup
 // Maps of at most this many surfaces and circles are cast whole, without the tree.
-constexpr std::int32_t kCastWhole = 64;
+constexpr std::size_t kCastWhole = 64;
 
 // TableAtan2's table: the angle within a quadrant against the "diamond" coordinate
 // D = |y| / (|x| + |y|) (for the first quadrant), at kAngleBins + 1 knots, with the slope to the
@@ -84,12 +84,7 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   buffer_.assign(static_cast<size_t>(groups + 1) * kGroup, 0.0f);
   stack_.resize(static_cast<size_t>(index.depth()) + 2);
   // A small map is cast whole, without the tree: circles first, then every edge.
-  const auto circles = static_cast<std::int32_t>(index.map().circles.size());
-  const auto edges = static_cast<std::int32_t>(index.edges().size());
-  if (circles + edges <= kCastWhole) {
-    for (std::int32_t k = circles; k > 0; --k) whole_.push_back(-k);
-    for (std::int32_t e = 0; e < edges; ++e) whole_.push_back(e);
-  }
+  if (index.map().circles.size() + index.edges().size() <= kCastWhole) whole_ = index.AllItems();
   // The scratch table: a row per edge of the longest list cast, plus eight rows' slack (the first
   // pass writes whole groups of four or eight).
   rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 8;

@@ -258,6 +258,14 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   BuildVisibleSets(config);
 }
 
+std::vector<std::int32_t> WallIndex::AllItems() const {
+  std::vector<std::int32_t> all;
+  all.reserve(map_.circles.size() + edges_.size());
+  for (auto k = static_cast<std::int32_t>(map_.circles.size()); k > 0; --k) all.push_back(-k);
+  for (std::size_t e = 0; e < edges_.size(); ++e) all.push_back(static_cast<std::int32_t>(e));
+  return all;
+}
+
 std::size_t WallIndex::MemoryBytes() const {
   return edges_.size() * sizeof(Edge) + float_edges_.size() * sizeof(FloatEdge) +
          nodes_.size() * sizeof(Node) +

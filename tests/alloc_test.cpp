@@ -99,8 +99,7 @@ TEST(Alloc, ScanOfGivenSurfacesDoesNotAllocate) {
   const Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
   const WallIndex index(map);
   Lidar lidar(index, LidarConfig{});
-  std::vector<std::int32_t> all(index.edges().size());
-  for (std::size_t e = 0; e < all.size(); ++e) all[e] = static_cast<std::int32_t>(e);
+  const std::vector<std::int32_t> all = index.AllItems();
   std::vector<float> scan(360);
   g_allocations = 0;
   g_counting = true;

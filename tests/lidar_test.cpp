@@ -260,12 +260,7 @@ void ExpectScanOfHitItemsIsTheScan(const Map& map, const WallIndexConfig& config
   const WallIndex index(map, config);
   Lidar lidar(index, LidarConfig{});
   std::vector<float> full(360), part(360);
-  // Every item: circles (~index), then surfaces.
-  std::vector<std::int32_t> all;
-  for (auto k = static_cast<std::int32_t>(map.circles.size()); k > 0; --k) all.push_back(-k);
-  for (std::size_t e = 0; e < index.edges().size(); ++e) {
-    all.push_back(static_cast<std::int32_t>(e));
-  }
+  const std::vector<std::int32_t> all = index.AllItems();
   long long differing = 0, hits = 0, poses_with_hits = 0, unchanged_without_one = 0;
   for (const Pose& p : FreePoses(map, index, 30, 0.2, 7)) {
     lidar.Scan(p, full);

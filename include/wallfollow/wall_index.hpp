@@ -77,6 +77,8 @@ class WallIndex {
   // Leaf items: surfaces are indices >= 0 into edges(), circles are ~index (< 0) into
   // map().circles.
   const std::vector<std::int32_t>& items() const { return items_; }
+  // Every item once, numbered as items() and ascending: the circles, then the surfaces.
+  std::vector<std::int32_t> AllItems() const;
   int depth() const { return depth_; }  // levels of the tree, the root alone being 1
 
   // Bytes held by the index's own tables (not counting the Map).
