@@ -282,8 +282,8 @@ struct LidarCaster {
 
   // Whether an edge faces the sensor (cross = r x e > 0, r from the sensor to its start) and its
   // line lies within range_max (cross / |e|, with ee = |e|^2): one formula for every path, on a
-  // scalar or four lanes (the mask goes out by reference, as a returned vector would depend on the
-  // target's vector ABI).
+  // scalar, four double lanes or eight float lanes (the mask goes out by reference, as a returned
+  // vector would depend on the target's vector ABI).
   template <typename V, typename Mask>
   [[gnu::always_inline]] void FacesWithinRange(const V& cross, const V& ee, Mask& live) const {
     using E = typename VectorElement<V>::type;
