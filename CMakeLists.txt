@@ -64,61 +64,61 @@ function(wallfollow_library name)
 endfunction()
 
 wallfollow_library(core
-  src/env.cpp
-  src/env_set.cpp
-  src/error.cpp
-  src/image.cpp
-  src/io.cpp
-  src/lidar.cpp
-  src/map.cpp
-  src/map_loader.cpp
-  src/parallel.cpp
-  src/perception.cpp
-  src/reference_caster.cpp
-  src/scenes.cpp
-  src/spaces.cpp
-  src/text.cpp
-  src/vec_env.cpp
-  src/visible_sets.cpp
-  src/wall_index.cpp
-  src/world.cpp
+  src/core/env.cpp
+  src/core/env_set.cpp
+  src/core/error.cpp
+  src/core/image.cpp
+  src/core/io.cpp
+  src/core/lidar.cpp
+  src/core/map.cpp
+  src/core/map_loader.cpp
+  src/core/parallel.cpp
+  src/core/perception.cpp
+  src/core/reference_caster.cpp
+  src/core/scenes.cpp
+  src/core/spaces.cpp
+  src/core/text.cpp
+  src/core/vec_env.cpp
+  src/core/visible_sets.cpp
+  src/core/wall_index.cpp
+  src/core/world.cpp
 )
 target_link_libraries(wallfollow_core PRIVATE box2d::box2d Eigen3::Eigen yaml-cpp PNG::PNG
                                               Threads::Threads)
 
 wallfollow_library(learning
-  src/controller.cpp
-  src/course_gen.cpp
-  src/evaluate.cpp
-  src/learner.cpp
-  src/qtable.cpp
-  src/stats.cpp
-  src/suite.cpp
-  src/trainer.cpp
+  src/learning/controller.cpp
+  src/learning/course_gen.cpp
+  src/learning/evaluate.cpp
+  src/learning/learner.cpp
+  src/learning/qtable.cpp
+  src/learning/stats.cpp
+  src/learning/suite.cpp
+  src/learning/trainer.cpp
 )
 target_link_libraries(wallfollow_learning PUBLIC wallfollow_core
                                           PRIVATE nlohmann_json::nlohmann_json)
 
 wallfollow_library(io
-  src/config.cpp
-  src/experiment.cpp
-  src/run_store.cpp
-  src/sweep.cpp
+  src/io/config.cpp
+  src/io/experiment.cpp
+  src/io/run_store.cpp
+  src/io/sweep.cpp
 )
 target_link_libraries(wallfollow_io PUBLIC wallfollow_learning
                                     PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 wallfollow_library(figures
-  src/figures.cpp
-  src/render/gif.cpp
-  src/render/osmesa_canvas.cpp
+  src/figures/figures.cpp
+  src/figures/render/gif.cpp
+  src/figures/render/osmesa_canvas.cpp
 )
-# OSMesa is loaded with dlopen at run time (src/render/osmesa_canvas.cpp); only its headers are
+# OSMesa is loaded with dlopen at run time (src/figures/render/osmesa_canvas.cpp); only its headers are
 # needed here.
 target_include_directories(wallfollow_figures PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(wallfollow_figures PUBLIC wallfollow_learning PRIVATE GIF::GIF ${CMAKE_DL_LIBS})
 # Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
-set_source_files_properties(src/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)
+set_source_files_properties(src/figures/figures.cpp PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 
 # The shipped maps, beside the programs in the build tree as in an installed prefix
 # (<bin>/share/wallfollow/maps and <prefix>/share/wallfollow/maps); programs look there.

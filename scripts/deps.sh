@@ -35,7 +35,10 @@ wallfollow_install_deps() {
 # Configures and builds into $1 (Release).
 wallfollow_build() {
   local dir=$1
+  local launcher=()
+  # ccache, when the machine has it, shares compiled objects between build folders and worktrees.
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   cmake -S "$WALLFOLLOW_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_EXPORT_COMPILE_COMMANDS=ON "${@:2}" >/dev/null
+    -DCMAKE_EXPORT_COMPILE_COMMANDS=ON "${launcher[@]}" "${@:2}" >/dev/null
   cmake --build "$dir" --parallel "$(nproc)"
 }

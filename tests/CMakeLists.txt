@@ -1,22 +1,23 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# <library>/<module>_test.cpp, one executable per module, grouped by the library it tests.
 set(WALLFOLLOW_UNIT_TESTS
-  config
-  e2e
-  env
-  figures
-  learner
-  lidar
-  map_loader
-  perception
-  qtable
-  reward
-  run_store
-  stats
-  suite
-  sweep
-  trainer
+  core/env
+  core/lidar
+  core/map_loader
+  core/perception
+  core/reward
+  learning/e2e
+  learning/learner
+  learning/qtable
+  learning/stats
+  learning/suite
+  learning/trainer
+  io/config
+  io/run_store
+  io/sweep
+  figures/figures
 )
 # Mesa keeps a few one-time allocations of libOSMesa (never unloaded) alive at exit: lsan.supp.
 # The allocation test replaces malloc, which the sanitizers also do. Under the sanitizers, llvmpipe
@@ -25,7 +26,7 @@ set(WALLFOLLOW_UNIT_TESTS
 # process that has dlopen'ed OSMesa, depending on the memory layout (seen on cli.ros_map);
 # use_tls=0 leaves thread-local storage out of the scan (use_ld_allocations=0 did not help).
 if(NOT WALLFOLLOW_SANITIZE)
-  list(APPEND WALLFOLLOW_UNIT_TESTS alloc)
+  list(APPEND WALLFOLLOW_UNIT_TESTS core/alloc)
   set(WALLFOLLOW_TEST_ENV
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 else()
@@ -33,8 +34,10 @@ else()
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:use_tls=0"
       "LP_NUM_THREADS=0")
 endif()
-foreach(name IN LISTS WALLFOLLOW_UNIT_TESTS)
-  add_executable(${name}_test ${name}_test.cpp)
+foreach(path IN LISTS WALLFOLLOW_UNIT_TESTS)
+  get_filename_component(name ${path} NAME)
+  add_executable(${name}_test ${path}_test.cpp)
+  target_include_directories(${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name}_test PRIVATE wallfollow_io wallfollow_figures wallfollow_warnings
                                              GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE WALLFOLLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,7 +31,7 @@ struct LidarConfig {
   DropoutValue dropout_value = DropoutValue::kInfinity;  // what a dropped beam reads
 };
 
-struct LidarCaster;  // one scan's view of a Lidar (src/lidar.cpp)
+struct LidarCaster;  // one scan's view of a Lidar (src/core/lidar.cpp)
 
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
 // little scratch state); the WallIndex is shared read-only.
@@ -71,9 +71,9 @@ class Lidar {
   const Work& last_work() const { return work_; }
 
  private:
-  friend struct LidarCaster;  // the cast itself (src/lidar.cpp)
+  friend struct LidarCaster;  // the cast itself (src/core/lidar.cpp)
   // Clears the scan buffer and the work counters, and returns the cast's view of the tables
-  // and `pose` (src/lidar.cpp).
+  // and `pose` (src/core/lidar.cpp).
   LidarCaster Caster(const Pose& pose);
   // Range noise, then dropout, from `noise`.
   void AddNoise(float* out, Rng& noise) const;
@@ -93,7 +93,7 @@ class Lidar {
   };
   std::vector<Pending> stack_;       // the walk's stack, sized once from the tree's depth
   std::vector<std::int32_t> whole_;  // a small map's items, cast without the tree
-  // The scratch table of the list and visible-set casts (src/lidar.cpp), rows_cap_ rows.
+  // The scratch table of the list and visible-set casts (src/core/lidar.cpp), rows_cap_ rows.
   int rows_cap_ = 0;
   std::vector<float> rows_f_;
   std::vector<std::int32_t> rows_i_;

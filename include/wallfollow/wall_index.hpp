@@ -108,7 +108,7 @@ class WallIndex {
   double clearance_margin() const { return margin_; }  // meters
 
  private:
-  // Builds the visible sets (src/visible_sets.cpp).
+  // Builds the visible sets (src/core/visible_sets.cpp).
   void BuildVisibleSets(const WallIndexConfig& config);
 
   const Map& map_;

@@ -1,4 +1,4 @@
-"""The state encoder of wallfollow, bit for bit with the C++ perception (src/perception.cpp).
+"""The state encoder of wallfollow, bit for bit with the C++ perception (src/core/perception.cpp).
 
 Every operation that decides a bin is done as the C++ code does it, in IEEE double: beam angles
 wrapped with ``math.remainder`` (C's remainder), the sector minimum over float32 ranges, the

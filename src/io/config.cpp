@@ -12,7 +12,7 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/text.hpp>
 
-#include "yaml_util.hpp"
+#include "../core/yaml_util.hpp"
 
 namespace wallfollow {
 namespace {

@@ -1,5 +1,5 @@
 // yaml-cpp errors as wallfollow's one input error type, shared by the map and config loaders.
-// Private to src/.
+// Private to src/ (core and io).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
