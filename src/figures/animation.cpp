@@ -1,0 +1,75 @@
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+#include <wallfollow/figures.hpp>
+#include <wallfollow/image.hpp>
+
+#include "plot.hpp"
+#include "render/gif.hpp"
+
+namespace wallfollow {
+
+using namespace plot;
+
+void AnimationRecorder::operator()(const Env& env, const Command& command, const StepResult* step) {
+  if (step == nullptr) return;  // the reset; frames start with the first step
+  if (steps_++ % every_ != 0) return;
+  AnimationFrame f;
+  f.pose = env.pose();
+  f.state = env.observation().state();
+  f.command = command;
+  f.time_s = steps_ * env.config().world.control_period;
+  const LidarConfig& lc = env.config().lidar;
+  const auto scan = env.scan();
+  for (int i = 0; i < lc.num_beams; i += stride_) {
+    if (!std::isfinite(scan[i]) || scan[i] < lc.range_min) continue;
+    const double a = f.pose.yaw + lc.angle_min + i * lc.angle_increment;
+    f.hits.push_back({f.pose.x + scan[i] * std::cos(a), f.pose.y + scan[i] * std::sin(a)});
+  }
+  frames_.push_back(std::move(f));
+}
+
+void WriteEvalAnimation(const std::string& path, const Map& map, const Task& task,
+                        const TaskResult& result, const std::vector<AnimationFrame>& frames,
+                        double seconds_per_frame) {
+  constexpr float kLeft = 60, kTop = 50, kPlot = 420;
+  const PixelFrame frame = TrajectoryFrame(task, result);
+  const MapPlot plot(frame.lower_world, frame.upper_world, kLeft, kTop, kPlot, kPlot);
+  const WorldView& v = plot.view;
+  std::vector<RgbImage> images;
+  std::vector<Point> path_so_far;
+  auto c =
+      render::MakeCanvas(static_cast<int>(kLeft + kPlot + 90), static_cast<int>(kTop + kPlot + 80));
+  for (const AnimationFrame& f : frames) {
+    c->Clear(kWhite);
+    plot.Grid(*c, kGrid);
+    DrawWalls(*c, map, v, kWall);
+    DrawGoal(*c, v, task.goal);
+    for (const Vec2& hit : f.hits) {
+      c->Lines({v(f.pose.x, f.pose.y), v(hit.x, hit.y)}, 1.0f, {250, 160, 160});
+    }
+    path_so_far.push_back(v(f.pose.x, f.pose.y));
+    c->Lines(path_so_far, 3.0f, {31, 119, 180});
+    std::vector<Point> body;
+    constexpr double kRadius = 0.1;  // meters, the robot's base
+    for (int i = 0; i < 24; ++i) {
+      const double a = 2 * std::numbers::pi * i / 24;
+      body.push_back(v(f.pose.x + kRadius * std::cos(a), f.pose.y + kRadius * std::sin(a)));
+    }
+    c->Polygon(body, {44, 160, 44});
+    c->Lines({v(f.pose.x, f.pose.y),
+              v(f.pose.x + 0.25 * std::cos(f.pose.yaw), f.pose.y + 0.25 * std::sin(f.pose.yaw))},
+             2.5f, kBlack);
+    plot.Finish(*c);
+    Title(*c, task.name + "  t = " + Format(std::round(f.time_s * 10) / 10) + " s");
+    char label[96];
+    std::snprintf(label, sizeof label, "state %s   v %.2f m/s  w %+.2f rad/s",
+                  StateName(f.state).c_str(), f.command.v, f.command.w);
+    c->Text(kLeft, kTop + kPlot + 50, label, kSmallFont, kBlack);
+    images.push_back(c->Read());
+  }
+  render::WriteGif(path, images, static_cast<int>(std::lround(seconds_per_frame * 100)));
+}
+
+}  // namespace wallfollow
