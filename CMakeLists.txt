@@ -100,10 +100,16 @@ target_link_libraries(wallfollow_learning PUBLIC wallfollow_core
                                           PRIVATE nlohmann_json::nlohmann_json)
 
 wallfollow_library(io
-  src/io/config.cpp
+  src/io/config_schema.cpp
+  src/io/config_validate.cpp
+  src/io/config_values.cpp
+  src/io/config_yaml.cpp
   src/io/experiment.cpp
-  src/io/run_store.cpp
+  src/io/presets.cpp
+  src/io/run_folder.cpp
+  src/io/shard_merge.cpp
   src/io/sweep.cpp
+  src/io/sweep_summary.cpp
 )
 target_link_libraries(wallfollow_io PUBLIC wallfollow_learning
                                     PRIVATE yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,49 @@
+#include <wallfollow/config.hpp>
+#include <wallfollow/error.hpp>
+
+// The named recipes a configuration starts from, and the order its sources apply in.
+namespace wallfollow {
+
+std::vector<std::string> PresetNames() { return {"report", "default"}; }
+
+void ApplyPreset(Config& config, const std::string& name, const std::string& where) {
+  if (name == "report") {
+    config = Config{};
+    return;
+  }
+  if (name != "default") {
+    throw InputError(where, "expected a preset name (report or default), got '" + name + "'");
+  }
+  // The default recipe (README "Training recipes"): the report's state, action and reward
+  // definitions, trained on generated courses with validation-based selection.
+  Config c;
+  c.train.suite = "gen:90:100000";
+  c.train.map_weight = 0.2;
+  c.train.epsilon_min = 0.05;
+  c.train.truncate_after = 150;
+  c.train.max_steps = 3000;
+  c.train.max_episodes = 6000;
+  c.train.max_total_steps = 300000;
+  c.train.fallback = UnvisitedFallback::kNearest;
+  c.train.validation.every = 50;
+  c.train.validation.patience = 3;
+  c.train.validation.suite = "gen:18:200000";
+  c.env.spawn = SpawnMode::kStarts;
+  c.env.start_jitter = 0.15;
+  c.env.start_jitter_yaw = 0.3;
+  config = c;
+}
+
+Config ResolveConfig(const ConfigSources& sources) {
+  Config config;
+  ApplyPreset(config, sources.preset);
+  if (!sources.file.empty()) LoadConfigFile(config, sources.file);
+  if (sources.seed) config.train.seed = *sources.seed;
+  if (sources.max_episodes) config.train.max_episodes = *sources.max_episodes;
+  if (!sources.spawn.empty()) SetConfigValue(config, "env.spawn", sources.spawn, "--spawn");
+  for (const auto& s : sources.sets) ApplySetting(config, s);
+  ValidateConfig(config);
+  return config;
+}
+
+}  // namespace wallfollow

@@ -1,0 +1,221 @@
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/run_store.hpp>
+#include <wallfollow/text.hpp>
+
+// A run folder: the files one training run leaves behind, written together and read back.
+namespace wallfollow {
+namespace {
+
+constexpr int kMaxRuns = 10000000;
+
+std::string EpisodesCsv(const TrainResult& r) {
+  std::string out =
+      "episode,epsilon,return,steps,outcome,max_streak,start_x,start_y,start_yaw,world\n";
+  for (const auto& e : r.episodes) {
+    out += std::to_string(e.episode) + "," + FormatDouble(e.epsilon) + "," +
+           FormatDouble(e.episode_return) + "," + std::to_string(e.steps) + "," +
+           OutcomeName(e.outcome) + "," + std::to_string(e.max_streak) + "," +
+           FormatDouble(e.start.x) + "," + FormatDouble(e.start.y) + "," +
+           FormatDouble(e.start.yaw) + "," + std::to_string(e.world) + "\n";
+  }
+  return out;
+}
+
+void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
+                   const TrainResult& result, double wall_time_s,
+                   const std::vector<TaskResult>& eval, const RunSpec* spec);
+
+}  // namespace
+
+std::string RunFolderName(int run) {
+  char name[32];
+  std::snprintf(name, sizeof name, "run-%03d", run);
+  return name;
+}
+
+void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
+                    const TrainResult& result, double wall_time_s,
+                    const std::vector<TaskResult>& eval, const RunSpec* spec) {
+  // Everything is written into a staging folder first and moved in at the end (run.json last), so
+  // a failure half way (a full disk) leaves neither partial nor mixed files in `dir`.
+  const std::filesystem::path out(dir);
+  CreateFolder(dir);
+  const std::filesystem::path stage = out / (".staging-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(stage);
+  CreateFolder(stage.string());
+  try {
+    WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec);
+    for (const char* f : {"qtable.csv", "qtable.npy", "episodes.csv", "config.yaml", "eval.json",
+                          "summary.json", "run.json"}) {
+      if (std::filesystem::exists(stage / f)) std::filesystem::rename(stage / f, out / f);
+    }
+    std::filesystem::remove_all(stage);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::filesystem::remove_all(stage);
+    throw OutputError(dir, e.code().message());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(stage, ec);
+    throw;
+  }
+}
+
+namespace {
+
+void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
+                   const TrainResult& result, double wall_time_s,
+                   const std::vector<TaskResult>& eval, const RunSpec* spec) {
+  SaveQTable(result.q, config.env.actions, (out / "qtable.csv").string());
+  SaveQTable(result.q, config.env.actions, (out / "qtable.npy").string());
+  WriteFileAtomic((out / "episodes.csv").string(), EpisodesCsv(result));
+  WriteFileAtomic((out / "config.yaml").string(), ConfigToYaml(config));
+  if (!eval.empty()) WriteFileAtomic((out / "eval.json").string(), EvalJson(eval));
+  const double steps_per_s =
+      wall_time_s > 0 ? static_cast<double>(result.total_steps) / wall_time_s : 0.0;
+  nlohmann::json summary = {
+      {"converged", result.converged},
+      {"converged_episode", result.converged_episode},
+      {"episodes", result.episodes.size()},
+      {"total_steps", result.total_steps},
+      {"wall_time_s", wall_time_s},
+      {"steps_per_s", steps_per_s},
+      {"seed", config.train.seed},
+      {"map", map.source},
+      {"spawn", SpawnModeName(config.env.spawn)},
+      {"interrupted", result.interrupted},
+      {"stop_reason", result.stop_reason},
+      {"version", WALLFOLLOW_VERSION},
+  };
+  int truncated = 0;
+  for (const auto& e : result.episodes) truncated += e.outcome == Outcome::kTruncated ? 1 : 0;
+  summary["truncated_episodes"] = truncated;
+  nlohmann::json unvisited = nlohmann::json::array();
+  for (int st : result.unvisited) unvisited.push_back(StateName(st));
+  summary["unvisited_states"] = unvisited;
+  summary["fallback"] = FallbackName(config.train.fallback);
+  if (!result.checks.empty()) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const auto& c : result.checks) {
+      checks.push_back({{"episode", c.episode},
+                        {"passed", c.score.passed},
+                        {"total", c.score.total},
+                        {"good_fraction", c.score.quality}});
+    }
+    const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
+    summary["validation"] = checks;
+    summary["kept_table"] = {
+        {"check", result.kept_check},
+        {"episode", kept.episode},
+        {"passed", kept.score.passed},
+        {"total", kept.score.total},
+        {"why",
+         "the validation check with the most courses passed (ties: higher mean Good "
+         "fraction, then the later check)"}};
+  } else {
+    summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
+  }
+  WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
+  if (spec != nullptr) {
+    nlohmann::json settings = nlohmann::json::array();
+    for (const auto& [k, v] : spec->settings) settings.push_back({k, v});
+    nlohmann::json passes = nlohmann::json::array();
+    nlohmann::json detail = nlohmann::json::array();
+    for (const auto& t : eval) {
+      passes.push_back({t.name, t.success});
+      detail.push_back(
+          {t.name, t.family, t.success, t.collided, t.steps, t.mean_abs_distance_error_m, t.set});
+    }
+    const nlohmann::json run = {{"run", spec->run},
+                                {"combo", spec->combo},
+                                {"settings", settings},
+                                {"seed", config.train.seed},
+                                {"converged", result.converged},
+                                {"converged_episode", result.converged_episode},
+                                {"episodes", result.episodes.size()},
+                                {"total_steps", result.total_steps},
+                                {"wall_time_s", wall_time_s},
+                                {"eval", passes},
+                                {"eval_detail", detail}};
+    // Moved in last: a folder with run.json is a finished run.
+    WriteFileAtomic((out / "run.json").string(), run.dump(2) + "\n");
+  }
+}
+
+}  // namespace
+
+RunRecord ReadRunRecord(const std::string& dir) {
+  const std::filesystem::path in(dir);
+  const std::string path = (in / "run.json").string();
+  RunRecord r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(path));
+    r.run = j.at("run").get<int>();
+    r.combo = j.at("combo").get<int>();
+    for (const auto& kv : j.at("settings"))
+      r.settings.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.converged = j.at("converged").get<bool>();
+    r.converged_episode = j.at("converged_episode").get<int>();
+    r.episodes = j.at("episodes").get<int>();
+    r.total_steps = j.at("total_steps").get<std::int64_t>();
+    r.wall_time_s = j.at("wall_time_s").get<double>();
+    for (const auto& kv : j.at("eval"))
+      r.eval.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<bool>());
+    if (j.contains("eval_detail")) {
+      for (const auto& d : j.at("eval_detail")) {
+        TaskResult t;
+        t.name = d.at(0).get<std::string>();
+        t.family = d.at(1).get<std::string>();
+        t.success = d.at(2).get<bool>();
+        t.collided = d.at(3).get<bool>();
+        t.steps = d.at(4).get<int>();
+        t.mean_abs_distance_error_m = d.at(5).get<double>();
+        t.set = d.at(6).get<std::string>();
+        r.eval_detail.push_back(std::move(t));
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path,
+                     std::string("a run record written by wallfollow-train (") + e.what() + ")");
+  }
+  const std::string episodes = (in / "episodes.csv").string();
+  std::istringstream lines(ReadFile(episodes));
+  std::string line;
+  int line_no = 0;
+  while (std::getline(lines, line)) {
+    if (++line_no == 1 || line.empty()) continue;
+    const auto cells = Split(line, ',');
+    char* end = nullptr;
+    const double v = cells.size() > 2 ? std::strtod(cells[2].c_str(), &end) : NAN;
+    if (cells.size() < 3 || *end != '\0' || !std::isfinite(v)) {
+      throw InputError(episodes, line_no, "a numeric return in column 3");
+    }
+    r.returns.push_back(v);
+  }
+  if (static_cast<int>(r.returns.size()) != r.episodes) {
+    throw InputError(episodes,
+                     "as many episodes as run.json says (" + std::to_string(r.episodes) + ")");
+  }
+  // Indices a sweep can have, and the folder its run index names.
+  if (r.run < 0 || r.run >= kMaxRuns || r.combo < 0 || r.combo >= kMaxRuns || r.episodes < 0 ||
+      r.total_steps < 0) {
+    throw InputError(path, "run and combo in [0, " + std::to_string(kMaxRuns) +
+                               ") and non-negative counts, found run " + std::to_string(r.run) +
+                               ", combo " + std::to_string(r.combo));
+  }
+  if (in.filename() != RunFolderName(r.run)) {
+    throw InputError(path, "the record of " + in.filename().string() + ", but it says run " +
+                               std::to_string(r.run));
+  }
+  return r;
+}
+
+}  // namespace wallfollow
