@@ -48,13 +48,19 @@ endforeach()
 set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_set_key
     malformed_map start_in_wall bad_qtable no_partial_output ros_map eval_custom_task
     sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt figures
-    figures_without_osmesa default_recipe gen_suite readme_keys map_preview resume_after_kill output_folders)
+    figures_without_osmesa default_recipe gen_suite map_preview resume_after_kill output_folders)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 endforeach()
+
+# The quoted outputs of README.md and docs/*.md are what the programs print now (times and rates
+# masked); scripts/docs rewrites them.
+add_test(NAME docs.quoted_outputs
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs --check $<TARGET_FILE_DIR:wallfollow-train>)
+set_tests_properties(docs.quoted_outputs PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
 # The benchmark must keep running: a tiny smoke run, no thresholds.
 add_test(NAME bench.smoke

@@ -84,11 +84,6 @@ case $case_name in
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"
     [ "$(head -c 8 "$tmp/m.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || fail "preview is not a PNG"
     expect_exit 2 "$bin/wallfollow-map"; one_line_error "one map file" ;;
-  readme_keys)
-    # The README's configuration block is --list-keys' output, defaults and units included.
-    expect_exit 0 "$train_default" --list-keys
-    sed -n '/<!-- list-keys -->/,/<!-- \/list-keys -->/p' "$src/README.md" | sed '1,2d;$d' | sed '$d' >"$tmp/readme"
-    cmp -s "$tmp/out" "$tmp/readme" || fail "README keys differ: $(diff "$tmp/out" "$tmp/readme" | head -5)" ;;
   version)
     expect_exit 0 "$train" --version; grep -q "wallfollow-train [0-9]" "$tmp/out" || fail "version"
     expect_exit 0 "$eval" --version ;;
