@@ -64,17 +64,22 @@ function(wallfollow_library name)
 endfunction()
 
 wallfollow_library(core
+  src/core/despeckle.cpp
   src/core/env.cpp
   src/core/env_set.cpp
   src/core/error.cpp
+  src/core/grid_boundary.cpp
+  src/core/grid_import.cpp
   src/core/image.cpp
   src/core/io.cpp
   src/core/lidar.cpp
   src/core/map.cpp
-  src/core/map_loader.cpp
+  src/core/map_image.cpp
+  src/core/map_yaml.cpp
   src/core/parallel.cpp
   src/core/perception.cpp
   src/core/reference_caster.cpp
+  src/core/ros_map.cpp
   src/core/scenes.cpp
   src/core/spaces.cpp
   src/core/text.cpp
@@ -83,6 +88,9 @@ wallfollow_library(core
   src/core/wall_index.cpp
   src/core/world.cpp
 )
+# The caster's entry points start on a cache line, so that where the linker puts them does not move
+# their loops across fetch boundaries (a 3 % difference in scan time otherwise, layout alone).
+set_source_files_properties(src/core/lidar.cpp PROPERTIES COMPILE_OPTIONS -falign-functions=64)
 target_link_libraries(wallfollow_core PRIVATE box2d::box2d Eigen3::Eigen yaml-cpp PNG::PNG
                                               Threads::Threads)
 
@@ -160,6 +168,8 @@ foreach(app IN LISTS WALLFOLLOW_PROGRAMS)
                                                   wallfollow_warnings)
   target_compile_definitions(wallfollow-${app} PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
 endforeach()
+target_sources(wallfollow-bench PRIVATE apps/bench/census.cpp apps/bench/lidar.cpp
+                                        apps/bench/training.cpp)
 target_link_libraries(wallfollow-bench PRIVATE nlohmann_json::nlohmann_json)
 
 install(TARGETS wallfollow_core wallfollow_learning wallfollow_io wallfollow_figures

@@ -31,7 +31,7 @@ struct LidarConfig {
   DropoutValue dropout_value = DropoutValue::kInfinity;  // what a dropped beam reads
 };
 
-struct LidarCaster;  // one scan's view of a Lidar (src/core/lidar.cpp)
+struct LidarCaster;  // one scan's view of a Lidar (src/core/lidar_caster.hpp)
 
 // Casts every beam of a scan against a WallIndex. Each environment owns one Lidar (it keeps a
 // little scratch state); the WallIndex is shared read-only.
@@ -71,7 +71,7 @@ class Lidar {
   const Work& last_work() const { return work_; }
 
  private:
-  friend struct LidarCaster;  // the cast itself (src/core/lidar.cpp)
+  friend struct LidarCaster;  // the cast itself (src/core/lidar_caster.hpp)
   // Clears the scan buffer and the work counters, and returns the cast's view of the tables
   // and `pose` (src/core/lidar.cpp).
   LidarCaster Caster(const Pose& pose);

@@ -1,0 +1,143 @@
+// Grid-to-boundary tracing: the surfaces between solid and free cells, and their simplification.
+#include "grid_boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+namespace wallfollow {
+
+void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
+                 Map& map) {
+  const Cells cells(grid);
+  const int lines = flip ? grid.width : grid.height, length = flip ? grid.height : grid.width;
+  // solid(u, v): u along the line, v across it; `before` is the cell on the line's lower side.
+  const auto solid = [&](int u, int v) { return flip ? cells.solid(v, u) : cells.solid(u, v); };
+  const auto add = [&](int u0, int u1, int v) {
+    const auto corner = [&](int u) {
+      return flip ? CellCorner(origin, resolution, v, u) : CellCorner(origin, resolution, u, v);
+    };
+    map.surfaces.push_back({corner(u0), corner(u1)});
+  };
+  for (int v = 0; v <= lines; ++v) {
+    for (int u = 0; u < length;) {
+      const bool before = solid(u, v - 1), after = solid(u, v);
+      if (before == after) {
+        ++u;
+        continue;
+      }
+      int k = u;
+      while (k < length && solid(k, v - 1) == before && solid(k, v) == after) ++k;
+      // Horizontal lines run +x when the solid is below; vertical ones run +y when it is right.
+      if (before != flip) {
+        add(u, k, v);
+      } else {
+        add(k, u, v);
+      }
+      u = k;
+    }
+  }
+}
+
+namespace {
+
+using StartIndex = std::map<std::pair<long long, long long>, std::vector<int>>;
+
+std::pair<long long, long long> PointKey(Vec2 p) {
+  return {std::llround(p.x * 1e6), std::llround(p.y * 1e6)};
+}
+
+// The closed loop of surfaces through `first` (following unused surfaces that start where the
+// last one ends), as the midpoints of its cell-sized pieces.
+void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int first,
+               double resolution, std::vector<std::uint8_t>& used, std::vector<Vec2>& line) {
+  line.clear();
+  for (int e = first; e >= 0;) {
+    used[e] = 1;
+    const Surface& s = in[e];
+    const int pieces = std::max(
+        1, static_cast<int>(std::lround(std::hypot(s.b.x - s.a.x, s.b.y - s.a.y) / resolution)));
+    for (int k = 0; k < pieces; ++k) {
+      const double t = (k + 0.5) / pieces;
+      line.push_back({s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
+    }
+    int next = -1;
+    const auto it = starts.find(PointKey(s.b));
+    if (it != starts.end()) {
+      for (int c : it->second) {
+        if (!used[c]) {
+          next = c;
+          break;
+        }
+      }
+    }
+    e = next;
+  }
+}
+
+}  // namespace
+
+std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
+                                      double tolerance) {
+  const double dp = tolerance - std::sqrt(2.0) / 4 * resolution;
+  if (dp < 0) return in;
+  StartIndex starts;
+  for (size_t n = 0; n < in.size(); ++n) starts[PointKey(in[n].a)].push_back(static_cast<int>(n));
+  std::vector<std::uint8_t> used(in.size(), 0);
+  std::vector<Surface> out;
+  std::vector<Vec2> line;
+  std::vector<std::pair<size_t, size_t>> todo;
+  std::vector<std::uint8_t> keep;
+  const auto simplify = [&]() {
+    keep.assign(line.size(), 0);
+    keep.front() = keep.back() = 1;
+    todo.assign(1, {0, line.size() - 1});
+    while (!todo.empty()) {
+      const auto [i, j] = todo.back();
+      todo.pop_back();
+      const Vec2 a = line[i], b = line[j];
+      const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+      double far = -1;
+      size_t at = i;
+      for (size_t k = i + 1; k < j; ++k) {
+        const double d = len > 0 ? std::abs((line[k].x - a.x) * dy - (line[k].y - a.y) * dx) / len
+                                 : std::hypot(line[k].x - a.x, line[k].y - a.y);
+        if (d > far) far = d, at = k;
+      }
+      if (far > dp) {
+        keep[at] = 1;
+        todo.push_back({i, at});
+        todo.push_back({at, j});
+      }
+    }
+    size_t last = 0;
+    for (size_t k = 1; k < line.size(); ++k) {
+      if (keep[k]) {
+        out.push_back({line[last], line[k]});
+        last = k;
+      }
+    }
+  };
+  for (size_t n = 0; n < in.size(); ++n) {
+    if (used[n]) continue;
+    TraceLoop(in, starts, static_cast<int>(n), resolution, used, line);
+    // Closed: simplified as two halves, so that the far side survives.
+    line.push_back(line.front());
+    if (line.size() < 4) {
+      for (size_t k = 0; k + 1 < line.size(); ++k) out.push_back({line[k], line[k + 1]});
+      continue;
+    }
+    const std::vector<Vec2> loop = line;
+    const size_t half = loop.size() / 2;
+    line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
+    simplify();
+    line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());
+    simplify();
+  }
+  return out;
+}
+
+}  // namespace wallfollow

@@ -1,0 +1,46 @@
+// Occupancy grid cells in world coordinates, and the boundary between solid and free cells traced
+// as surfaces. Private to src/core.
+#pragma once
+
+#include <cmath>
+#include <vector>
+#include <wallfollow/map.hpp>
+#include <wallfollow/map_loader.hpp>
+
+namespace wallfollow {
+
+// The world position of grid corner (i, j) (cells, j from the bottom row) of a map whose lower
+// left corner lies at `origin`, `res` meters per cell.
+inline Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
+  const double c = std::cos(origin.yaw), s = std::sin(origin.yaw);
+  const double x = i * res, y = j * res;
+  return {origin.x + c * x - s * y, origin.y + s * x + c * y};
+}
+
+// Cell (i, j) of an occupancy image, j counted from the bottom row; outside is free.
+class Cells {
+ public:
+  explicit Cells(const OccupancyImage& g) : g_(g) {}
+  bool solid(int i, int j) const {
+    if (i < 0 || j < 0 || i >= g_.width || j >= g_.height) return false;
+    return g_.cells[static_cast<size_t>(g_.height - 1 - j) * g_.width + i] != 0;
+  }
+
+ private:
+  const OccupancyImage& g_;
+};
+
+// Boundary surfaces, merged along each grid line; free space on the left of a -> b. `flip`
+// traces the vertical grid lines (i and j swapped).
+void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
+                 Map& map);
+
+// Joins boundary surfaces end to start into closed loops and simplifies each: the loop's vertices
+// become the midpoints of its cell-sized edges (a polyline within sqrt(2)/4 of a cell of the cell
+// edges, on which a staircase at 45 degrees is straight), then Douglas-Peucker keeps the ends
+// and, recursively, the point farthest from the chord while it is farther than what is left of
+// the tolerance. The result lies within `tolerance` meters of the cell edges.
+std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
+                                      double tolerance);
+
+}  // namespace wallfollow

@@ -1,0 +1,99 @@
+// An occupancy grid turned into a map: solid boxes for the physics, boundary surfaces for the
+// LiDAR, and the line that says how.
+#include <cstdio>
+#include <string>
+#include <vector>
+#include <wallfollow/io.hpp>
+#include <wallfollow/map_loader.hpp>
+
+#include "grid_boundary.hpp"
+
+namespace wallfollow {
+namespace {
+
+// Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
+// Runs of a row and the open rectangles are both sorted by their first cell, so one merge walk
+// per row pairs them.
+void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose& origin, Map& map) {
+  const Cells cells(grid);
+  const int w = grid.width, h = grid.height;
+  struct Run {
+    int i0, i1, j0;  // cells [i0, i1), first row j0
+  };
+  std::vector<Run> open, next, row;
+  auto emit = [&](const Run& r, int j1) {
+    const Vec2 a = CellCorner(origin, resolution, r.i0, r.j0);
+    const Vec2 b = CellCorner(origin, resolution, r.i1, j1);
+    Box box;
+    box.center = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    box.half_length = 0.5 * (r.i1 - r.i0) * resolution;
+    box.half_width = 0.5 * (j1 - r.j0) * resolution;
+    box.angle = origin.yaw;
+    map.boxes.push_back(box);
+  };
+  for (int j = 0; j <= h; ++j) {
+    row.clear();
+    for (int i = 0; i < w && j < h;) {
+      if (!cells.solid(i, j)) {
+        ++i;
+        continue;
+      }
+      int k = i;
+      while (k < w && cells.solid(k, j)) ++k;
+      row.push_back({i, k, j});
+      i = k;
+    }
+    next.clear();
+    size_t o = 0;
+    for (const Run& r : row) {
+      while (o < open.size() && open[o].i0 < r.i0) emit(open[o++], j);
+      if (o < open.size() && open[o].i0 == r.i0 && open[o].i1 == r.i1) {
+        next.push_back(open[o++]);
+      } else {
+        next.push_back(r);
+      }
+    }
+    while (o < open.size()) emit(open[o++], j);
+    open.swap(next);
+  }
+}
+
+}  // namespace
+
+Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
+                     const ImportOptions& options) {
+  Map map;
+  map.import.width = grid.width;
+  map.import.height = grid.height;
+  map.import.resolution = resolution;
+  map.import.despeckle = options.despeckle;
+  map.import.simplify = options.simplify;
+  Despeckle(grid, options.despeckle, &map.import.speckle_cells, &map.import.hole_cells);
+  AddOccupiedBoxes(grid, resolution, origin, map);
+  AddBoundary(grid, resolution, origin, false, map);
+  AddBoundary(grid, resolution, origin, true, map);
+  map.import.traced_surfaces = static_cast<int>(map.surfaces.size());
+  if (options.simplify > 0.0) {
+    map.surfaces = SimplifyBoundary(map.surfaces, resolution, options.simplify);
+  }
+  return map;
+}
+
+std::string ImportLine(const Map& map) {
+  const ImportInfo& i = map.import;
+  if (i.width == 0) return "";
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "imported %s: %d x %d cells at %g m; despeckle %d removed %d speckle and filled "
+                "%d hole cells; %zu boxes, %zu surfaces%s; %.3f s",
+                map.source.c_str(), i.width, i.height, i.resolution, i.despeckle, i.speckle_cells,
+                i.hole_cells, map.boxes.size(), map.surfaces.size(),
+                i.simplify > 0 ? (" (" + std::to_string(i.traced_surfaces) + " before simplify " +
+                                  FormatDouble(i.simplify) + " m)")
+                                     .c_str()
+                               : "",
+                i.seconds);
+  return line;
+}
+
+}  // namespace wallfollow

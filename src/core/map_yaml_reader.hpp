@@ -1,0 +1,126 @@
+// The pieces shared by the two YAML map formats (wallfollow maps and ROS map_server maps):
+// a field reader that turns every problem into an InputError at the node's line, the starts and
+// tasks both formats may carry, and the hand-over from the YAML loader to the ROS importer.
+// Private to src/core.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <string>
+#include <vector>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/map.hpp>
+
+namespace wallfollow {
+
+constexpr double kMaxCoordinate = 1e4;  // meters
+
+// Reads YAML values, turning every problem into an InputError at the node's line.
+class MapReader {
+ public:
+  explicit MapReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
+                         const std::string& expected) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw InputError(source_, line, field + ": expected " + expected);
+  }
+
+  double Number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "a number (missing)");
+    if (!node.IsScalar()) Fail(node, field, "a number");
+    double value = 0.0;
+    if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+      Fail(node, field, "a finite number, got '" + node.Scalar() + "'");
+    }
+    return value;
+  }
+
+  double Positive(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (v <= 0.0) Fail(node, field, "a positive number, got " + node.Scalar());
+    return v;
+  }
+
+  // Coordinates, lengths and radii: within +-kMaxCoordinate meters, where Box2D's float32 still
+  // resolves a millimetre.
+  std::vector<double> Tuple(const YAML::Node& node, const std::string& field, size_t n,
+                            const std::string& shape) const {
+    if (!node.IsDefined()) Fail(node, field, shape + " (missing)");
+    if (!node.IsSequence() || node.size() != n) Fail(node, field, shape);
+    std::vector<double> out;
+    for (size_t i = 0; i < n; ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      out.push_back(Number(node[i], f));
+      if (std::abs(out.back()) > kMaxCoordinate) {
+        Fail(node[i], f, "a value within +-" + FormatDouble(kMaxCoordinate) + " (meters, radians)");
+      }
+    }
+    return out;
+  }
+
+  double Length(const YAML::Node& node, const std::string& field) const {
+    const double v = Positive(node, field);
+    if (v > kMaxCoordinate) Fail(node, field, "at most " + FormatDouble(kMaxCoordinate) + " m");
+    return v;
+  }
+
+  Pose PoseOf(const YAML::Node& node, const std::string& field) const {
+    const auto v = Tuple(node, field, 3, "[x, y, yaw] in meters and radians");
+    return {v[0], v[1], v[2]};
+  }
+
+  Circle CircleOf(const YAML::Node& node, const std::string& field) const {
+    const auto v = Tuple(node, field, 3, "[x, y, r] in meters");
+    if (v[2] <= 0.0) Fail(node, field, "a positive radius");
+    return {{v[0], v[1]}, v[2]};
+  }
+
+  std::string String(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "a string (missing)");
+    if (!node.IsScalar()) Fail(node, field, "a string");
+    return node.Scalar();
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsDefined()) Fail(node, field, "true/false or 0/1 (missing)");
+    if (!node.IsScalar()) Fail(node, field, "true/false or 0/1");
+    bool b = false;
+    if (YAML::convert<bool>::decode(node, b)) return b;
+    int i = 0;
+    if (YAML::convert<int>::decode(node, i) && (i == 0 || i == 1)) return i == 1;
+    Fail(node, field, "true/false or 0/1, got '" + node.Scalar() + "'");
+  }
+
+  void CheckKeys(const YAML::Node& node, const std::string& field,
+                 std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) Fail(node, field, "a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        Fail(kv.first, field.empty() ? key : field + "." + key, "one of the keys " + list);
+      }
+    }
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+// Reads `starts` and `tasks` into `map`, whose solids are already loaded, rejecting start poses
+// inside them.
+void ParsePoses(const YAML::Node& root, const MapReader& r, Map& map);
+
+// Imports the ROS map_server map whose YAML file `path` holds `root` (it has an `image` key):
+// reads the image beside it and turns its occupancy grid into geometry.
+Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& path);
+
+}  // namespace wallfollow

@@ -1,0 +1,145 @@
+// ROS map_server maps: the YAML fields, map_server's occupancy rule, and the import of the image
+// beside the YAML file into geometry.
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/map_loader.hpp>
+
+#include "map_yaml_reader.hpp"
+#include "yaml_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+RosMapInfo ParseRosInfo(const YAML::Node& root, const MapReader& r) {
+  r.CheckKeys(root, "",
+              {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
+               "unknown", "despeckle", "simplify", "starts", "tasks", "name"});
+  RosMapInfo info;
+  info.image = r.String(root["image"], "image");
+  info.resolution = r.Positive(root["resolution"], "resolution");
+  if (info.resolution > 100) r.Fail(root["resolution"], "resolution", "at most 100 m per cell");
+  info.origin = r.PoseOf(root["origin"], "origin");
+  if (root["negate"]) info.negate = r.Bool(root["negate"], "negate");
+  if (root["occupied_thresh"])
+    info.occupied_thresh = r.Number(root["occupied_thresh"], "occupied_thresh");
+  if (root["free_thresh"]) info.free_thresh = r.Number(root["free_thresh"], "free_thresh");
+  if (info.occupied_thresh <= 0.0 || info.occupied_thresh > 1.0) {
+    r.Fail(root["occupied_thresh"], "occupied_thresh", "a probability in (0, 1]");
+  }
+  if (info.free_thresh < 0.0 || info.free_thresh >= info.occupied_thresh) {
+    r.Fail(root["free_thresh"], "free_thresh", "a probability in [0, occupied_thresh)");
+  }
+  if (root["mode"]) {
+    info.mode = r.String(root["mode"], "mode");
+    if (info.mode != "trinary" && info.mode != "scale" && info.mode != "raw") {
+      r.Fail(root["mode"], "mode", "trinary, scale or raw");
+    }
+  }
+  if (root["unknown"]) {
+    const std::string u = r.String(root["unknown"], "unknown");
+    if (u != "wall" && u != "free") r.Fail(root["unknown"], "unknown", "wall or free");
+    info.unknown_is_wall = u == "wall";
+  }
+  if (root["despeckle"]) {
+    const double d = r.Number(root["despeckle"], "despeckle");
+    if (d < 0 || d > 1e6 || d != std::floor(d)) {
+      r.Fail(root["despeckle"], "despeckle", "a whole number of cells from 0 (off) to 1000000");
+    }
+    info.despeckle = static_cast<int>(d);
+  }
+  if (root["simplify"]) {
+    info.simplify = r.Number(root["simplify"], "simplify");
+    if (info.simplify < 0 || info.simplify > 0.5 * info.resolution) {
+      r.Fail(root["simplify"], "simplify",
+             "a tolerance from 0 to half a cell (" + FormatDouble(0.5 * info.resolution) + " m)");
+    }
+  }
+  return info;
+}
+
+}  // namespace
+
+OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
+                                 const std::vector<std::uint8_t>& gray) {
+  OccupancyImage grid;
+  grid.width = width;
+  grid.height = height;
+  grid.cells.resize(gray.size());
+  for (size_t i = 0; i < gray.size(); ++i) {
+    const double v = gray[i];
+    bool solid;
+    if (info.mode == "raw") {
+      // Raw: the sample is the occupancy in percent; anything above 100 is unknown.
+      if (v > 100.0) {
+        solid = info.unknown_is_wall;
+      } else {
+        solid = v / 100.0 > info.occupied_thresh ||
+                (v / 100.0 >= info.free_thresh && info.unknown_is_wall);
+      }
+    } else {
+      const double p = info.negate ? v / 255.0 : (255.0 - v) / 255.0;
+      if (p > info.occupied_thresh) {
+        solid = true;
+      } else if (p < info.free_thresh) {
+        solid = false;
+      } else {
+        solid = info.unknown_is_wall;
+      }
+    }
+    grid.cells[i] = solid ? 1 : 0;
+  }
+  return grid;
+}
+
+namespace {
+
+Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo& info, int width,
+                   int height, const std::vector<std::uint8_t>& gray, const std::string& path) {
+  const double extent = std::max(std::abs(info.origin.x), std::abs(info.origin.y)) +
+                        std::max(width, height) * info.resolution;
+  if (extent > kMaxCoordinate) {
+    r.Fail(root["resolution"], "resolution",
+           "a map within +-" + FormatDouble(kMaxCoordinate) + " m of the origin, but it reaches " +
+               FormatDouble(extent) + " m");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution,
+                             info.origin, {info.despeckle, info.simplify});
+  map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  map.source = path;
+  map.name =
+      root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+  // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
+  ParsePoses(root, r, map);
+  ComputeBounds(map);
+  return map;
+}
+
+}  // namespace
+
+Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& path) {
+  const RosMapInfo info = ParseRosInfo(root, r);
+  std::filesystem::path image = info.image;
+  if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> gray;
+  ReadGrayImage(image.string(), width, height, gray);
+  return RosMapFromNode(root, r, info, width, height, gray, path);
+}
+
+Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
+                const std::vector<std::uint8_t>& gray) {
+  return GuardYaml(source, "a well-formed map", [&] {
+    const MapReader r(source);
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    if (!root.IsMap() || !root["image"]) throw InputError(source, 1, "a ROS map YAML with image");
+    return RosMapFromNode(root, r, ParseRosInfo(root, r), width, height, gray, source);
+  });
+}
+
+}  // namespace wallfollow
