@@ -36,7 +36,8 @@ Options:
   --config F         configuration; default: config.yaml beside the Q-table, if present
   --set KEY=VALUE    override one configuration field (repeatable)
   --seed N           seeds the range noise, if enabled [0]
-  --json F           write the results as JSON to F
+  --json F           write the results as JSON to F (with a Q-table, each task also holds the
+                     PD controller's outcome, mean speed and time to goal on it)
   --out DIR          write eval_<task>.png (walls, start, goal, trajectory) into DIR
   --log F            write every step as CSV to F: task, step, time, pose, sector minima, the
                      fitted wall angle, state, command, reward and the ranges of every beam (the
@@ -219,17 +220,56 @@ struct StepLog {
   std::string task, text;
 };
 
-void PrintResults(const std::vector<wf::TaskResult>& results) {
-  std::printf("%-16s %-8s %6s %9s %10s %9s %6s\n", "task", "result", "steps", "sim_s", "dist_m",
-              "err_m", "good");
+const char* Verdict(const wf::TaskResult& r) {
+  return r.success ? "PASS" : (r.collided ? "COLLIDE" : "TIMEOUT");
+}
+
+// The time to the goal as text, "-" when it was not reached.
+std::string GoalTime(const wf::TaskResult& r) {
+  if (!r.success) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", r.time_to_goal_s());
+  return text;
+}
+
+// The speed line of a Q-table's results against the PD controller's on the same tasks.
+void PrintSpeed(const std::vector<wf::TaskResult>& results, const std::vector<wf::TaskResult>& pd) {
+  const wf::SpeedComparison c = wf::CompareSpeed(results, pd);
+  int pd_passed = 0, also = 0;
+  for (size_t k = 0; k < results.size(); ++k) {
+    pd_passed += pd[k].success ? 1 : 0;
+    also += pd[k].success && results[k].success ? 1 : 0;
+  }
+  std::printf(
+      "PD controller passed %d/%zu; the table passed %d of those; on the %d both pass: mean speed "
+      "%.3f m/s against PD's %.3f (ratio %.2f), time to goal %.1f s against %.1f s\n",
+      pd_passed, results.size(), also, c.both_passed,
+      c.both_passed > 0 ? c.speed_sum / c.both_passed : 0.0,
+      c.both_passed > 0 ? c.reference_sum / c.both_passed : 0.0, c.ratio(), c.time_sum,
+      c.reference_time_sum);
+}
+
+// One line per task; with `pd` (the PD controller on the same tasks) its outcome beside.
+void PrintResults(const std::vector<wf::TaskResult>& results,
+                  const std::vector<wf::TaskResult>* pd) {
+  std::printf("%-16s %-8s %6s %9s %10s %9s %6s %7s %7s", "task", "result", "steps", "sim_s",
+              "dist_m", "err_m", "good", "speed", "goal_s");
+  std::printf(pd != nullptr ? " %-8s %7s %7s\n" : "\n", "pd", "pd_spd", "pd_goal");
   int passed = 0;
-  for (const auto& r : results) {
+  for (size_t k = 0; k < results.size(); ++k) {
+    const wf::TaskResult& r = results[k];
     passed += r.success ? 1 : 0;
-    const char* verdict = r.success ? "PASS" : (r.collided ? "COLLIDE" : "TIMEOUT");
-    std::printf("%-16s %-8s %6d %9.1f %10.2f %9.3f %6.2f\n", r.name.c_str(), verdict, r.steps,
-                r.sim_time_s, r.distance_m, r.mean_abs_distance_error_m, r.good_fraction);
+    std::printf("%-16s %-8s %6d %9.1f %10.2f %9.3f %6.2f %7.3f %7s", r.name.c_str(), Verdict(r),
+                r.steps, r.sim_time_s, r.distance_m, r.mean_abs_distance_error_m, r.good_fraction,
+                r.mean_speed_mps(), GoalTime(r).c_str());
+    if (pd != nullptr) {
+      const wf::TaskResult& p = (*pd)[k];
+      std::printf(" %-8s %7.3f %7s", Verdict(p), p.mean_speed_mps(), GoalTime(p).c_str());
+    }
+    std::printf("\n");
   }
   std::printf("passed %d/%zu\n", passed, results.size());
+  if (pd != nullptr) PrintSpeed(results, *pd);
 }
 
 // Draws a figure; a renderer that cannot run is a warning, an output that cannot be written an
@@ -257,9 +297,12 @@ void DrawTrajectories(const std::string& dir, const wf::Map& map,
 
 // A whole suite: one line per family and the overall pass rate.
 int RunSuite(const std::string& spec, const wf::Config& config, const wf::Controller& controller,
-             std::uint64_t seed, const std::string& json_path) {
+             bool compare, std::uint64_t seed, const std::string& json_path) {
   const wf::Suite suite = wf::Suite::Load(spec, "--suite", config.index);
-  const auto results = wf::EvaluateSuite(suite, config.env, controller, seed);
+  wf::SuiteRunner runner(suite, config.env);
+  const auto results = runner.Run(controller, seed);
+  std::vector<wf::TaskResult> pd;
+  if (compare) pd = runner.Run(wf::PdController(), seed);
   const wf::Scorecard s = wf::Score(results);
   std::printf("%-16s %7s %7s\n", "family", "passed", "rate");
   for (const auto& [name, c] : s.families) {
@@ -270,7 +313,10 @@ int RunSuite(const std::string& spec, const wf::Config& config, const wf::Contro
       "mean |distance error| %.3f m\n",
       s.all.passed, s.all.total, 100.0 * s.all.rate(), s.worst_family.c_str(), s.collisions,
       s.collisions_per_10k_steps(), s.mean_abs_distance_error_m);
-  if (!json_path.empty()) wf::WriteFileAtomic(json_path, wf::EvalJson(results, true));
+  if (compare) PrintSpeed(results, pd);
+  if (!json_path.empty()) {
+    wf::WriteFileAtomic(json_path, wf::EvalJson(results, true, compare ? &pd : nullptr));
+  }
   return 0;
 }
 
@@ -285,7 +331,11 @@ int Run(int argc, char** argv) {
   const wf::QTable q = o.qtable_path.empty() ? wf::QTable{} : wf::LoadQTable(o.qtable_path);
   const wf::Controller controller =
       o.qtable_path.empty() ? wf::PdController() : wf::GreedyController(q, config.env.actions);
-  if (!o.suite_spec.empty()) return RunSuite(o.suite_spec, config, controller, o.seed, o.json_path);
+  // A Q-table is compared with the PD controller on the same tasks.
+  const bool compare = !o.qtable_path.empty();
+  if (!o.suite_spec.empty()) {
+    return RunSuite(o.suite_spec, config, controller, compare, o.seed, o.json_path);
+  }
   const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
   if (!wf::ImportLine(map).empty()) std::fprintf(stderr, "%s\n", wf::ImportLine(map).c_str());
   const std::vector<wf::Task> tasks = SelectTasks(o, map, config);
@@ -305,8 +355,14 @@ int Run(int argc, char** argv) {
         wf::EvaluateTask(env, controller, tasks[k], wf::DeriveSeed(o.seed, k), true, observer));
   }
   if (!o.log_path.empty()) wf::WriteFileAtomic(o.log_path, log.text);
-  PrintResults(results);
-  if (!o.json_path.empty()) wf::WriteFileAtomic(o.json_path, wf::EvalJson(results));
+  std::vector<wf::TaskResult> pd;
+  for (size_t k = 0; compare && k < tasks.size(); ++k) {
+    pd.push_back(wf::EvaluateTask(env, wf::PdController(), tasks[k], wf::DeriveSeed(o.seed, k)));
+  }
+  PrintResults(results, compare ? &pd : nullptr);
+  if (!o.json_path.empty()) {
+    wf::WriteFileAtomic(o.json_path, wf::EvalJson(results, false, compare ? &pd : nullptr));
+  }
   if (!o.out_dir.empty()) DrawTrajectories(o.out_dir, map, tasks, results);
   if (o.animate) {
     for (size_t k = 0; k < tasks.size(); ++k) {

@@ -101,7 +101,10 @@ case $case_name in
     cmp -s "$tmp/run/episodes.csv" "$tmp/again/episodes.csv" || fail "episodes differ"
     expect_exit 0 "$eval" --qtable "$tmp/run/qtable.npy" --map "$src/maps/straight.yaml" --json "$tmp/e.json"
     grep -q '"total": 1' "$tmp/e.json" || fail "eval json"
-    grep -q "straight" "$tmp/out" || fail "eval table" ;;
+    grep -q "straight" "$tmp/out" || fail "eval table"
+    # A table's run is compared with the PD controller's on the same task.
+    grep -q '"pd":' "$tmp/e.json" && grep -q '"mean_speed_mps"' "$tmp/e.json" || fail "eval json: pd"
+    grep -q "PD controller passed 1/1" "$tmp/out" || fail "eval: pd line" ;;
   default_recipe)
     # The default recipe: generated training courses, validation-based selection, a fallback.
     expect_exit 0 "$train_default" --seed 3 --out "$tmp/d" --quiet --no-figures --eval

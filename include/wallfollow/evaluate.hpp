@@ -25,7 +25,26 @@ struct TaskResult {
   double mean_abs_distance_error_m = 0;  // mean |right-sector minimum - target_distance| over steps
   double good_fraction = 0;              // fraction of steps whose right sector is Good
   std::vector<Pose> trajectory;          // the start pose, then one pose per step
+
+  // m/s, the mean forward speed: path length over simulated time (0 for a run of no steps).
+  double mean_speed_mps() const { return sim_time_s > 0 ? distance_m / sim_time_s : 0.0; }
+  // Simulated seconds to the goal, or a negative value when the goal was not reached.
+  double time_to_goal_s() const { return success ? sim_time_s : -1.0; }
 };
+
+// A policy's speed against a reference's (the PD controller) on the same tasks, over the tasks
+// that both pass: the ratio of their summed mean forward speeds (1: as fast).
+struct SpeedComparison {
+  int both_passed = 0;       // tasks both runs passed
+  double speed_sum = 0;      // m/s, the policy's mean speeds summed over those tasks
+  double reference_sum = 0;  // m/s, the reference's, over the same tasks
+  double time_sum = 0;       // simulated seconds to the goal, the policy's, over those tasks
+  double reference_time_sum = 0;
+  double ratio() const { return reference_sum > 0 ? speed_sum / reference_sum : 0.0; }
+};
+// Compares results task by task; `policy` and `reference` must hold the same tasks in order.
+SpeedComparison CompareSpeed(const std::vector<TaskResult>& policy,
+                             const std::vector<TaskResult>& reference);
 
 // The distance the wall follower should keep, meters: the middle of the Good band.
 constexpr double kTargetWallDistance = 0.75;
@@ -75,8 +94,11 @@ struct Scorecard {
 };
 Scorecard Score(const std::vector<TaskResult>& results);
 
-// The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard.
-std::string EvalJson(const std::vector<TaskResult>& results, bool families = false);
+// The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard. With
+// `reference` (the PD controller's results on the same tasks, in order) each task also holds the
+// reference's outcome, speed and time, and the whole the speed comparison.
+std::string EvalJson(const std::vector<TaskResult>& results, bool families = false,
+                     const std::vector<TaskResult>* reference = nullptr);
 
 // The family of a task name: the part before the first '-' ("u_turn-200004" -> "u_turn").
 std::string FamilyOf(const std::string& task_name);

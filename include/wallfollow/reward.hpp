@@ -10,6 +10,7 @@ struct RewardConfig {
   double close = -5.0;          // reward units: otherwise, if any sector is Close
   double follow_step = 10.0;    // reward units per step of the current wall-following streak
   double collision = -10000.0;  // reward units on collision
+  double progress = 0.0;        // reward units per m/s of commanded speed on a wall-following step
 };
 
 // Wall following: the right sector is Good and the front is not Close.
@@ -22,8 +23,12 @@ constexpr int NextStreak(const Observation& o, int streak) {
   return IsWallFollowing(o) ? streak + 1 : 0;
 }
 
-// The reward of a step that ended in `o` with the updated `streak`.
-constexpr double Reward(const RewardConfig& c, const Observation& o, int streak, bool collided) {
+// The reward of a step that ended in `o` with the updated `streak`, commanded at `speed` m/s.
+// The progress term (off in the report's reward) pays for speed along the wall, so that a table
+// that follows walls at 0.8 m/s earns more than one that weaves along them at 0.2 m/s.
+constexpr double Reward(const RewardConfig& c, const Observation& o, int streak, bool collided,
+                        double speed = 0.0) {
+  const double progress = c.progress != 0.0 && IsWallFollowing(o) ? c.progress * speed : 0.0;
   double proximity = 0.0;
   if (o.right_bin == DistanceBin::kGood && o.orientation == Orientation::kAligned) {
     proximity = c.good_aligned;
@@ -31,7 +36,7 @@ constexpr double Reward(const RewardConfig& c, const Observation& o, int streak,
              o.right_bin == DistanceBin::kClose) {
     proximity = c.close;
   }
-  return proximity + c.follow_step * streak + (collided ? c.collision : 0.0);
+  return proximity + c.follow_step * streak + (collided ? c.collision : 0.0) + progress;
 }
 
 }  // namespace wallfollow

@@ -103,6 +103,7 @@ void Env::Observe() {
 }
 
 StepResult Env::StepCommand(double v, double w) {
+  const double commanded = v;
   if (config_.v_noise > 0.0) v *= std::max(0.0, 1.0 + config_.v_noise * noise_.Normal());
   if (config_.w_noise > 0.0) w += config_.w_noise * noise_.Normal();
   world_.Step(v, w);
@@ -115,7 +116,7 @@ StepResult Env::StepCommand(double v, double w) {
   r.observation = &observation_;
   r.collided = collided;
   r.streak = streak_;
-  r.reward = Reward(config_.reward, observation_, streak_, collided);
+  r.reward = Reward(config_.reward, observation_, streak_, collided, commanded);
   return r;
 }
 

@@ -162,6 +162,8 @@ std::vector<Row> SensorRows() {
        Ref<double>{&At<&Config::env, &EnvConfig::reward, &RewardConfig::follow_step>}},
       {"reward.collision", "reward units",
        Ref<double>{&At<&Config::env, &EnvConfig::reward, &RewardConfig::collision>}},
+      {"reward.progress", "reward units per m/s of commanded speed on a wall-following step",
+       Ref<double>{&At<&Config::env, &EnvConfig::reward, &RewardConfig::progress>}},
       {"actions.linear", "m/s, three values",
        Ref<Triple>{&At<&Config::env, &EnvConfig::actions, &ActionSet::linear>}},
       {"actions.angular", "rad/s, three values",

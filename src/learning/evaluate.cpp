@@ -1,3 +1,4 @@
+#include <cassert>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <wallfollow/evaluate.hpp>
@@ -103,10 +104,36 @@ Scorecard Score(const std::vector<TaskResult>& results) {
   return s;
 }
 
-std::string EvalJson(const std::vector<TaskResult>& results, bool families) {
+SpeedComparison CompareSpeed(const std::vector<TaskResult>& policy,
+                             const std::vector<TaskResult>& reference) {
+  assert(policy.size() == reference.size());
+  SpeedComparison c;
+  for (size_t k = 0; k < policy.size(); ++k) {
+    if (!policy[k].success || !reference[k].success) continue;
+    ++c.both_passed;
+    c.speed_sum += policy[k].mean_speed_mps();
+    c.reference_sum += reference[k].mean_speed_mps();
+    c.time_sum += policy[k].sim_time_s;
+    c.reference_time_sum += reference[k].sim_time_s;
+  }
+  return c;
+}
+
+namespace {
+
+nlohmann::json TimeToGoal(const TaskResult& r) {
+  return r.success ? nlohmann::json(r.time_to_goal_s()) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string EvalJson(const std::vector<TaskResult>& results, bool families,
+                     const std::vector<TaskResult>* reference) {
+  assert(reference == nullptr || reference->size() == results.size());
   nlohmann::json tasks = nlohmann::json::array();
   int passed = 0;
-  for (const auto& r : results) {
+  for (size_t k = 0; k < results.size(); ++k) {
+    const TaskResult& r = results[k];
     passed += r.success ? 1 : 0;
     nlohmann::json t = {{"name", r.name},
                         {"success", r.success},
@@ -116,11 +143,37 @@ std::string EvalJson(const std::vector<TaskResult>& results, bool families) {
                         {"sim_time_s", r.sim_time_s},
                         {"distance_m", r.distance_m},
                         {"mean_abs_distance_error_m", r.mean_abs_distance_error_m},
-                        {"good_fraction", r.good_fraction}};
+                        {"good_fraction", r.good_fraction},
+                        {"mean_speed_mps", r.mean_speed_mps()},
+                        {"time_to_goal_s", TimeToGoal(r)}};
     if (families) t["family"] = r.family;
+    if (!r.set.empty()) t["set"] = r.set;
+    if (reference != nullptr) {
+      const TaskResult& p = (*reference)[k];
+      t["pd"] = {{"success", p.success},
+                 {"collided", p.collided},
+                 {"mean_speed_mps", p.mean_speed_mps()},
+                 {"time_to_goal_s", TimeToGoal(p)}};
+    }
     tasks.push_back(t);
   }
   nlohmann::json j = {{"tasks", tasks}, {"passed", passed}, {"total", results.size()}};
+  if (reference != nullptr) {
+    const SpeedComparison c = CompareSpeed(results, *reference);
+    int pd_passed = 0, passed_where_pd = 0;
+    for (size_t k = 0; k < results.size(); ++k) {
+      pd_passed += (*reference)[k].success ? 1 : 0;
+      passed_where_pd += (*reference)[k].success && results[k].success ? 1 : 0;
+    }
+    j["pd"] = {{"passed", pd_passed},
+               {"passed_where_pd_passes", passed_where_pd},
+               {"both_passed", c.both_passed},
+               {"speed_sum_mps", c.speed_sum},
+               {"pd_speed_sum_mps", c.reference_sum},
+               {"speed_ratio", c.ratio()},
+               {"time_to_goal_sum_s", c.time_sum},
+               {"pd_time_to_goal_sum_s", c.reference_time_sum}};
+  }
   if (families) {
     const Scorecard s = Score(results);
     nlohmann::json f = nlohmann::json::object();

@@ -50,5 +50,17 @@ TEST(Reward, CollisionAddsTheBigPenalty) {
   EXPECT_DOUBLE_EQ(Reward(c, Obs(kC, kC, kC, Orientation::kAligned), 0, true), -5 - 10000);
 }
 
+TEST(Reward, ProgressPaysForSpeedOnlyWhileFollowing) {
+  RewardConfig c;
+  const Observation follow = Obs(kF, kG, kG, Orientation::kAligned);
+  const Observation lost = Obs(kF, kF, kF, Orientation::kAligned);
+  // Off by default: the speed changes nothing (the report's reward).
+  EXPECT_EQ(Reward(c, follow, 3, false, 0.8), Reward(c, follow, 3, false, 0.2));
+  c.progress = 25;
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 3, false, 0.8), 10 + 30 + 20);
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 3, false, 0.2), 10 + 30 + 5);
+  EXPECT_DOUBLE_EQ(Reward(c, lost, 0, false, 0.8), 0);
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -51,6 +51,37 @@ TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
   EXPECT_FALSE(r.success);
 }
 
+TEST(Evaluate, SpeedAndTimeToGoalComparedWithTheReference) {
+  const GeneratedCourse c = GenerateCourse(0, 900000);  // an inside corner
+  const Map m = CourseMap(c);
+  const WallIndex index(m);
+  Env env(index, EnvConfig{});
+  const TaskResult pd = EvaluateTask(env, PdController(), m.tasks[0], 0, false);
+  ASSERT_TRUE(pd.success);
+  EXPECT_DOUBLE_EQ(pd.mean_speed_mps(), pd.distance_m / pd.sim_time_s);
+  EXPECT_GT(pd.mean_speed_mps(), 0.2 - 1e-9);
+  EXPECT_LE(pd.mean_speed_mps(), 0.8 + 1e-9);
+  EXPECT_DOUBLE_EQ(pd.time_to_goal_s(), pd.sim_time_s);
+  // Always the slowest action, straight on: slower, and it never turns at the corner.
+  const TaskResult slow = EvaluateTask(
+      env,
+      [](const Observation&) {
+        return Command{0.2, 0.0};
+      },
+      m.tasks[0], 0, false);
+  EXPECT_FALSE(slow.success);
+  EXPECT_LT(slow.time_to_goal_s(), 0);
+  EXPECT_EQ(CompareSpeed({slow}, {pd}).both_passed, 0);
+  const SpeedComparison same = CompareSpeed({pd, pd}, {pd, pd});
+  EXPECT_EQ(same.both_passed, 2);
+  EXPECT_DOUBLE_EQ(same.ratio(), 1.0);
+  EXPECT_DOUBLE_EQ(same.time_sum, 2 * pd.sim_time_s);
+  const std::vector<TaskResult> one{pd}, ref{pd};
+  const std::string json = EvalJson(one, false, &ref);
+  EXPECT_NE(json.find("\"speed_ratio\": 1.0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"time_to_goal_s\""), std::string::npos);
+}
+
 TEST(Suite, GenSpecsParseAndRejectNonsense) {
   EXPECT_EQ(ParseGenSpec("gen:12", "x")->count, 12);
   EXPECT_EQ(ParseGenSpec("gen:12", "x")->first_seed, 900000u);
