@@ -19,6 +19,9 @@ constexpr const char* kCourseFamilies[] = {
     "curve",           // a polygonal arc, convex or concave
     "doorway",         // out of a room through a doorway and back along its outside
     "slam_grid",       // a noisy occupancy-grid room (ROS map_server) with a notch
+    "pillar_wall",     // past a pillar 0.6-1.5 m from the wall
+    "nook",            // an outside corner, then an inside one, with clutter in the nook
+    "clutter",         // a wall with legs, boxes and shelves against it
 };
 constexpr int kNumCourseFamilies = sizeof(kCourseFamilies) / sizeof(kCourseFamilies[0]);
 

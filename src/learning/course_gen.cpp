@@ -190,6 +190,69 @@ Draft SlamRoom(Rng& r) {
   return d;
 }
 
+// A square box of half side h centred at c, as a closed wall.
+Wall Box(Vec2 c, double h) {
+  return {{{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h},
+           {c.x - h, c.y - h}}};
+}
+
+Draft PillarNearWall(Rng& r) {
+  const double len = r.Uniform(7, 9), gap = r.Uniform(0.6, 1.5);  // gap: wall to pillar, meters
+  const double x = r.Uniform(2.5, 4);
+  Draft d;
+  d.walls.push_back({{{-3, 0}, {len, 0}}});
+  if (r.Uniform() < 0.5) {
+    const double radius = r.Uniform(0.1, 0.5);
+    d.obstacles.push_back({{x, kThin / 2 + gap + radius}, radius});
+  } else {
+    const double h = r.Uniform(0.1, 0.4);
+    d.walls.push_back(Box({x, kThin + gap + h}, h));
+  }
+  d.start = {0, kOffset, 0};
+  d.goal = {{len - 1.5, kOffset}, 0.5};
+  return d;
+}
+
+Draft Nook(Rng& r) {
+  // An outside corner, then an inside one: the wall steps away by `depth` and goes on.
+  const double a = r.Uniform(2.5, 4), depth = r.Uniform(0.8, 2.0), b = r.Uniform(3, 5);
+  const double turn = r.Uniform(60, 120) * kDeg;
+  const Vec2 p1{a, 0}, p2 = p1 + depth * Dir(-turn);
+  Draft d;
+  d.walls.push_back({{{-3, 0}, p1, p2, p2 + b * Dir(0)}});
+  // Clutter in the nook: small boxes or legs against its walls.
+  const int items = static_cast<int>(r.Below(3));
+  for (int k = 0; k < items; ++k) {
+    const double size = r.Uniform(0.05, 0.15);
+    const Vec2 on = p2 + r.Uniform(0.3, 1.5) * Dir(0);
+    d.obstacles.push_back({on + (size + kThin / 2) * Vec2{0, 1}, size});
+  }
+  d.start = {0, kOffset, 0};
+  d.goal = GoalAlong(p2, Dir(0), b - 1.0);
+  return d;
+}
+
+Draft Clutter(Rng& r) {
+  // A long wall with furniture against it: legs, boxes and shelves 0-0.4 m off the wall.
+  const double len = r.Uniform(8, 10);
+  Draft d;
+  d.walls.push_back({{{-3, 0}, {len, 0}}});
+  double x = r.Uniform(1.0, 2.0);
+  while (x < len - 3) {
+    const double off = r.Uniform(0.0, 0.4), size = r.Uniform(0.05, 0.3);
+    if (r.Uniform() < 0.5) {
+      d.obstacles.push_back({{x, kThin / 2 + off + size}, size});
+    } else {
+      d.walls.push_back(Box({x, kThin + off + size}, size));
+    }
+    x += r.Uniform(1.0, 2.5);
+  }
+  d.start = {0, kOffset, 0};
+  d.goal = {{len - 1.5, kOffset}, 0.5};
+  d.time_limit = 90;
+  return d;
+}
+
 double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
   const double ex = b.x - a.x, ey = b.y - a.y;
   const double t =
@@ -267,8 +330,14 @@ Draft DraftOf(int family, Rng& r) {
       return Curve(r);
     case 7:
       return Doorway(r);
-    default:
+    case 8:
       return SlamRoom(r);
+    case 9:
+      return PillarNearWall(r);
+    case 10:
+      return Nook(r);
+    default:
+      return Clutter(r);
   }
 }
 
