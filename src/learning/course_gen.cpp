@@ -192,7 +192,10 @@ Draft SlamRoom(Rng& r) {
 
 // A square box of half side h centred at c, as a closed wall.
 Wall Box(Vec2 c, double h) {
-  return {{{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h},
+  return {{{c.x - h, c.y - h},
+           {c.x + h, c.y - h},
+           {c.x + h, c.y + h},
+           {c.x - h, c.y + h},
            {c.x - h, c.y - h}}};
 }
 
