@@ -87,6 +87,10 @@ int Run(int argc, char** argv) {
   if (building > 0) return WriteBuilding(out_dir, building);
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
+  if (gen->scale != 1.0) {
+    throw wf::InputError(
+        "--suite", "no SCALE: the files are written at the report's scale, got '" + spec + "'");
+  }
   wf::CreateFolder(out_dir);
   int unsolved = 0;
   for (int k = 0; k < gen->count; ++k) {

@@ -46,8 +46,11 @@ struct SpeedComparison {
 SpeedComparison CompareSpeed(const std::vector<TaskResult>& policy,
                              const std::vector<TaskResult>& reference);
 
-// The distance the wall follower should keep, meters: the middle of the Good band.
-constexpr double kTargetWallDistance = 0.75;
+// The distance the wall follower should keep, meters: the middle of the Good band (0.75 m for the
+// report's bands of 0.5 and 1.0 m).
+constexpr double TargetWallDistance(const PerceptionConfig& p) {
+  return (p.close_below + p.far_above) / 2;
+}
 
 // What drives the robot in an evaluation: a command for each observation.
 using Controller = std::function<Command(const Observation&)>;

@@ -84,6 +84,11 @@ void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out);
 // Recomputes `map.lower` / `map.upper` from its solids, starts and tasks.
 void ComputeBounds(Map& map);
 
+// `map` with every length multiplied by `scale` (> 0) about the world origin: solids, surfaces,
+// starts, tasks (start, goal centre and radius; time limits unchanged) and bounds. A robot whose
+// lengths and speeds are scaled alike sees the same course.
+Map ScaledMap(const Map& map, double scale);
+
 // Signed distance from `p` to the solid `box`, meters (negative inside).
 double DistanceToBox(const Box& box, Vec2 p);
 

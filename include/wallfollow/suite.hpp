@@ -14,21 +14,23 @@
 
 namespace wallfollow {
 
-// A generated suite "gen:N[:SEED]": N courses with seeds SEED, SEED+1, ..., families in turn.
+// A generated suite "gen:N[:SEED[:SCALE]]": N courses with seeds SEED, SEED+1, ..., families in
+// turn, every length multiplied by SCALE (for a robot smaller than the report's; see ScaledMap).
 struct GenSpec {
   int count = 0;
   std::uint64_t first_seed = 900000;  // the default is the test suite's range
+  double scale = 1.0;                 // factor on every length of the courses
 };
-// Parses "gen:N[:SEED]"; std::nullopt if `spec` does not start with "gen:". Throws InputError
-// naming `where` for a malformed one.
+// Parses "gen:N[:SEED[:SCALE]]"; std::nullopt if `spec` does not start with "gen:". Throws
+// InputError naming `where` for a malformed one.
 std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where);
 
 // A set of maps loaded once and shared read-only (maps with their wall indices).
 class Suite {
  public:
   Suite() = default;
-  // Loads `spec`: "gen:N[:SEED]", a folder of map YAML files (in name order) or a comma-separated
-  // list of map files. Throws InputError naming `where`.
+  // Loads `spec`: "gen:N[:SEED[:SCALE]]", a folder of map YAML files (in name order) or a
+  // comma-separated list of map files. Throws InputError naming `where`.
   static Suite Load(const std::string& spec, const std::string& where,
                     const WallIndexConfig& index = {});
 

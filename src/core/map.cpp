@@ -53,6 +53,30 @@ void ComputeBounds(Map& map) {
   map.upper = {ux, uy};
 }
 
+Map ScaledMap(const Map& map, double scale) {
+  Map m = map;
+  const auto scaled = [scale](Vec2 p) { return Vec2{p.x * scale, p.y * scale}; };
+  for (Box& b : m.boxes) {
+    b.center = scaled(b.center);
+    b.half_length *= scale;
+    b.half_width *= scale;
+  }
+  for (Circle& c : m.circles) {
+    c.center = scaled(c.center);
+    c.radius *= scale;
+  }
+  for (Surface& s : m.surfaces) s = {scaled(s.a), scaled(s.b)};
+  for (Pose& p : m.starts) p = {p.x * scale, p.y * scale, p.yaw};
+  for (Task& t : m.tasks) {
+    t.start = {t.start.x * scale, t.start.y * scale, t.start.yaw};
+    t.goal = {scaled(t.goal.center), t.goal.radius * scale};
+  }
+  m.import.resolution *= scale;
+  m.import.simplify *= scale;
+  ComputeBounds(m);
+  return m;
+}
+
 double DistanceToBox(const Box& box, Vec2 p) {
   const double c = std::cos(box.angle), s = std::sin(box.angle);
   const double dx = p.x - box.center.x, dy = p.y - box.center.y;

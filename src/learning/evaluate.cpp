@@ -31,6 +31,7 @@ TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task
   if (keep_trajectory) r.trajectory.push_back(pose);
   const double dt = env.config().world.control_period;
   const int max_steps = static_cast<int>(std::ceil(task.time_limit / dt - 1e-9));
+  const double target = TargetWallDistance(env.config().perception);
   double error_sum = 0;
   int error_count = 0, good = 0;
   const auto in_goal = [&](const Pose& p) {
@@ -47,7 +48,7 @@ TaskResult EvaluateTask(Env& env, const Controller& controller, const Task& task
     pose = next;
     if (keep_trajectory) r.trajectory.push_back(pose);
     if (std::isfinite(obs->right)) {
-      error_sum += std::abs(obs->right - kTargetWallDistance);
+      error_sum += std::abs(obs->right - target);
       ++error_count;
     }
     if (obs->right_bin == DistanceBin::kGood) ++good;

@@ -19,19 +19,25 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
   if (spec.rfind("gen:", 0) != 0) return std::nullopt;
   const std::vector<std::string> parts = Split(spec.substr(4), ':');
   const auto bad = [&] {
-    return InputError(where, "expected gen:N[:SEED] with 1 <= N <= " +
-                                 std::to_string(kMaxGenerated) + ", got '" + spec + "'");
+    return InputError(
+        where, "expected gen:N[:SEED[:SCALE]] with 1 <= N <= " + std::to_string(kMaxGenerated) +
+                   " and 0.01 <= SCALE <= 100, got '" + spec + "'");
   };
-  if (parts.empty() || parts.size() > 2) throw bad();
+  if (parts.empty() || parts.size() > 3) throw bad();
   GenSpec g;
   char* end = nullptr;
   const long long n = std::strtoll(parts[0].c_str(), &end, 10);
   if (parts[0].empty() || *end != '\0' || n < 1 || n > kMaxGenerated) throw bad();
   g.count = static_cast<int>(n);
-  if (parts.size() == 2) {
+  if (parts.size() >= 2) {
     const unsigned long long s = std::strtoull(parts[1].c_str(), &end, 10);
     if (parts[1].empty() || *end != '\0' || parts[1][0] == '-') throw bad();
     g.first_seed = s;
+  }
+  if (parts.size() == 3) {
+    const double scale = std::strtod(parts[2].c_str(), &end);
+    if (parts[2].empty() || *end != '\0' || !(scale >= 0.01 && scale <= 100)) throw bad();
+    g.scale = scale;
   }
   return g;
 }
@@ -51,7 +57,8 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     for (int k = 0; k < gen->count; ++k) {
       const GeneratedCourse c =
           GenerateCourse(k % kNumCourseFamilies, gen->first_seed + static_cast<std::uint64_t>(k));
-      s.Add(CourseMap(c), courses);
+      // Solved at the report's scale, then scaled: the same drafts for every robot.
+      s.Add(gen->scale == 1.0 ? CourseMap(c) : ScaledMap(CourseMap(c), gen->scale), courses);
     }
     return s;
   }
@@ -67,7 +74,8 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     for (const std::string& p : Split(spec, ',')) {
       if (!Trim(p).empty()) paths.push_back(Trim(p));
     }
-    if (paths.empty()) throw InputError(where, "gen:N[:SEED], a folder of maps or map files");
+    if (paths.empty())
+      throw InputError(where, "gen:N[:SEED[:SCALE]], a folder of maps or map files");
   }
   for (const std::string& p : paths) s.Add(LoadMap(p), index);
   return s;
@@ -124,7 +132,7 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
     if (!ParseGenSpec(train.validation.suite, "validate.suite")) {
       throw InputError(
           "validate.suite",
-          "generated courses gen:N[:SEED] (validation never uses evaluation maps), got '" +
+          "generated courses gen:N[:SEED[:SCALE]] (validation never uses evaluation maps), got '" +
               train.validation.suite + "'");
     }
     w->validation = Suite::Load(train.validation.suite, "validate.suite", index);

@@ -86,9 +86,29 @@ TEST(Suite, GenSpecsParseAndRejectNonsense) {
   EXPECT_EQ(ParseGenSpec("gen:12", "x")->count, 12);
   EXPECT_EQ(ParseGenSpec("gen:12", "x")->first_seed, 900000u);
   EXPECT_EQ(ParseGenSpec("gen:3:7", "x")->first_seed, 7u);
+  EXPECT_DOUBLE_EQ(ParseGenSpec("gen:3:7", "x")->scale, 1.0);
+  EXPECT_DOUBLE_EQ(ParseGenSpec("gen:3:7:0.4", "x")->scale, 0.4);
   EXPECT_FALSE(ParseGenSpec("maps/", "x").has_value());
-  for (const char* bad : {"gen:", "gen:0", "gen:x", "gen:3:-1", "gen:3:4:5", "gen:1000001"}) {
+  for (const char* bad : {"gen:", "gen:0", "gen:x", "gen:3:-1", "gen:3:4:0", "gen:3:4:x",
+                          "gen:3:4:500", "gen:3:4:0.5:1", "gen:1000001"}) {
     EXPECT_THROW(ParseGenSpec(bad, "x"), InputError) << bad;
+  }
+}
+
+TEST(Suite, AScaledSuiteHoldsTheSameCoursesScaled) {
+  const Suite plain = Suite::Load("gen:9:100", "x");
+  const Suite small = Suite::Load("gen:9:100:0.4", "x");
+  ASSERT_EQ(small.size(), plain.size());
+  for (size_t k = 0; k < plain.size(); ++k) {
+    const Map& a = plain.map(k);
+    const Map& b = small.map(k);
+    ASSERT_EQ(b.surfaces.size(), a.surfaces.size());
+    EXPECT_DOUBLE_EQ(b.surfaces.front().a.x, 0.4 * a.surfaces.front().a.x);
+    EXPECT_DOUBLE_EQ(b.upper.y, 0.4 * a.upper.y);
+    ASSERT_EQ(b.tasks.size(), 1u);
+    EXPECT_DOUBLE_EQ(b.tasks[0].start.y, 0.4 * a.tasks[0].start.y);
+    EXPECT_DOUBLE_EQ(b.tasks[0].goal.radius, 0.4 * a.tasks[0].goal.radius);
+    EXPECT_DOUBLE_EQ(b.tasks[0].time_limit, a.tasks[0].time_limit);
   }
 }
 
