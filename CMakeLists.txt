@@ -113,7 +113,9 @@ wallfollow_library(io
   src/io/config_values.cpp
   src/io/config_yaml.cpp
   src/io/experiment.cpp
+  src/io/policy.cpp
   src/io/presets.cpp
+  src/io/robot_profile.cpp
   src/io/run_folder.cpp
   src/io/shard_merge.cpp
   src/io/sweep.cpp
@@ -154,7 +156,7 @@ set_source_files_properties(
 # The shipped maps, beside the programs in the build tree as in an installed prefix
 # (<bin>/share/wallfollow/maps and <prefix>/share/wallfollow/maps); programs look there.
 set(WALLFOLLOW_MAPS largemaze.yaml straight.yaml inside_corner.yaml outside_corner.yaml
-                    i_turn.yaml u_turn.yaml)
+                    i_turn.yaml u_turn.yaml turtlebot3_world.yaml)
 foreach(map IN LISTS WALLFOLLOW_MAPS)
   configure_file(maps/${map} ${CMAKE_BINARY_DIR}/share/wallfollow/maps/${map} COPYONLY)
   install(FILES maps/${map} DESTINATION ${CMAKE_INSTALL_DATADIR}/wallfollow/maps)
@@ -194,23 +196,43 @@ if(WALLFOLLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Python bindings (pybind11): wallfollow._core beside a copy of the pure-Python package in
-# <build>/python, for the system Python that has numpy (Debian's python3-numpy).
+# Python bindings (pybind11): wallfollow._core beside a copy of the pure-Python package and the
+# maps in <build>/python, for the system Python that has numpy (Debian's python3-numpy). Under
+# pip (scikit-build-core, pyproject.toml) the Python is the one running pip, pybind11 comes from
+# PyPI, and the "python" install component is the wheel: _core and the maps in wallfollow/.
 option(WALLFOLLOW_BUILD_PYTHON "Build the Python bindings when pybind11 is found" ON)
 if(WALLFOLLOW_BUILD_PYTHON)
-  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  if(NOT Python_EXECUTABLE AND NOT SKBUILD AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  if(SKBUILD AND Python_FOUND)
+    # The pybind11 that pip installed into the build environment, before any system copy.
+    execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir
+                    OUTPUT_VARIABLE pybind11_pip_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                    RESULT_VARIABLE pybind11_pip_result ERROR_QUIET)
+    if(pybind11_pip_result EQUAL 0)
+      set(pybind11_DIR ${pybind11_pip_dir})
+    endif()
+  endif()
   find_package(pybind11 CONFIG)
+endif()
+if(SKBUILD AND NOT (Python_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "pip install needs Python's development headers and pybind11")
 endif()
 if(WALLFOLLOW_BUILD_PYTHON AND Python_FOUND AND pybind11_FOUND)
   pybind11_add_module(wallfollow_python python/src/bindings.cpp)
   target_link_libraries(wallfollow_python PRIVATE wallfollow_io)
   set_target_properties(wallfollow_python PROPERTIES OUTPUT_NAME _core
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/wallfollow)
-  foreach(file __init__.py encoder.py robot.py gym.py)
+  foreach(file __init__.py encoder.py gym.py policy.py robot.py)
     configure_file(python/wallfollow/${file} ${CMAKE_BINARY_DIR}/python/wallfollow/${file} COPYONLY)
   endforeach()
+  foreach(map IN LISTS WALLFOLLOW_MAPS)
+    configure_file(maps/${map} ${CMAKE_BINARY_DIR}/python/wallfollow/maps/${map} COPYONLY)
+    install(FILES maps/${map} DESTINATION wallfollow/maps COMPONENT python EXCLUDE_FROM_ALL)
+  endforeach()
+  install(TARGETS wallfollow_python LIBRARY DESTINATION wallfollow COMPONENT python
+          EXCLUDE_FROM_ALL)
   set(WALLFOLLOW_PYTHON_BUILT ON)
 endif()

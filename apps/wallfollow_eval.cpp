@@ -9,6 +9,8 @@
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/policy.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/wall_index.hpp>
 
@@ -24,15 +26,19 @@ Runs the greedy policy (epsilon = 0) of a Q-table on each task of a map, or on a
 courses (a scorecard per course family), prints a table and optionally writes JSON.
 
 Options:
-  --qtable F         Q-table (.csv or .npy), required unless --controller pd
+  --qtable F         policy.json (a table with the settings it was trained with), or a table
+                     (.csv or .npy) whose settings come from policy.json beside it, else
+                     config.yaml beside it, else the report preset (with a warning); required
+                     unless --controller pd
   --controller pd    evaluate the classical PD wall follower instead of a Q-table
   --map F            map with tasks (wallfollow YAML or ROS map_server YAML)
-  --suite SPEC       gen:N[:SEED] (N generated courses, seeds SEED.. [900000]), a folder of maps,
-                     or F,F,...: pass rates per course and per family
+  --suite SPEC       gen:N[:SEED[:SCALE]] (N generated courses, seeds SEED.. [900000], scaled for
+                     the robot), a folder of maps, or F,F,...: pass rates per course and family
   --task NAME        evaluate only this task of the map
   --start X,Y,YAW    a task of your own (meters, radians) ...
   --goal X,Y,R       ... its goal circle (meters) ...
   --time-limit S     ... and its time limit (simulated seconds) [60]
+  --robot NAME       robot profile: triton (the report's) or turtlebot3_burger [triton]
   --config F         configuration; default: config.yaml beside the Q-table, if present
   --set KEY=VALUE    override one configuration field (repeatable)
   --seed N           seeds the range noise, if enabled [0]
@@ -45,12 +51,13 @@ Options:
   --animate          with --out, also eval_<task>.gif: the run animated, with the robot, its
                      LiDAR beams, its state and its command
   --help, --version
+Settings of the table's policy that --robot, --config or --set contradict are refused.
 Exit status: 0 when it ran (whatever the outcome), 2 bad input.
 )";
 
 struct Options {
   std::string qtable_path, map_path, task_name, config_path, json_path, out_dir;
-  std::string start_text, goal_text, suite_spec, controller_name, log_path;
+  std::string start_text, goal_text, suite_spec, controller_name, log_path, robot;
   double time_limit = 60.0;  // seconds, for --start/--goal
   bool time_limit_given = false, animate = false;
   std::uint64_t seed = 0;
@@ -81,6 +88,11 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          o.time_limit_given = true;
        }},
       {"config", true, [&](V v) { o.config_path = v; }},
+      {"robot", true,
+       [&](V v) {
+         wf::FindRobot(v);
+         o.robot = v;
+       }},
       {"set", true, [&](V v) { o.sets.push_back(v); }},
       {"seed", true,
        [&](V v) {
@@ -123,10 +135,17 @@ void CheckOptions(const Options& o) {
   }
 }
 
-// The configuration: --config, else config.yaml beside the Q-table (said on the first line).
-wf::Config LoadConfig(const Options& o) {
+bool EndsWith(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+// The configuration: --robot, --config (else config.yaml beside the table, said on the first
+// line) and --set over the report preset; then the settings of the table's policy, which these
+// may not contradict. Fills `q` with the table.
+wf::Config LoadConfig(const Options& o, wf::QTable& q) {
   wf::ConfigSources sources;
   sources.preset = "report";
+  sources.robot = o.robot;
   sources.file = o.config_path;
   if (sources.file.empty() && !o.qtable_path.empty()) {
     const auto beside = std::filesystem::path(o.qtable_path).parent_path() / "config.yaml";
@@ -136,17 +155,53 @@ wf::Config LoadConfig(const Options& o) {
     }
   }
   sources.sets = o.sets;
-  return wf::ResolveConfig(sources);
+  wf::Config config = wf::ResolveConfig(sources);
+  if (o.qtable_path.empty()) return config;
+  const bool json = EndsWith(o.qtable_path, ".json");
+  const std::string policy_path = json ? o.qtable_path : wf::PolicyBeside(o.qtable_path);
+  if (policy_path.empty()) {
+    q = wf::LoadQTable(o.qtable_path);
+    if (sources.file.empty()) {
+      std::fprintf(stderr,
+                   "wallfollow-eval: warning: %s carries no settings (no %s or config.yaml beside "
+                   "it): assuming the report preset with robot %s; give --robot or --config if it "
+                   "was trained otherwise\n",
+                   o.qtable_path.c_str(), wf::kPolicyFileName,
+                   o.robot.empty() ? "triton" : o.robot.c_str());
+    }
+    return config;
+  }
+  const wf::Policy policy = wf::LoadPolicy(policy_path);
+  q = json ? policy.q : wf::LoadQTable(o.qtable_path);
+  // The user's own flags may not contradict the policy (config.yaml beside it is its run's).
+  wf::ConfigSources explicit_only = sources, preset_only;
+  explicit_only.file = o.config_path;
+  preset_only.preset = sources.preset;
+  wf::Config given = wf::ResolveConfig(explicit_only);
+  wf::ApplyPolicy(policy, given, wf::ResolveConfig(preset_only));
+  wf::ApplyPolicy(policy, config, config);
+  if (!json) std::printf("policy: %s (robot %s)\n", policy_path.c_str(), policy.robot.c_str());
+  return config;
 }
 
 // A start nearer a wall than the collision distance would collide at the first step.
 void CheckClearance(const std::string& where, const std::string& what, double clearance,
                     const wf::Config& config) {
   if (clearance < config.env.collision_distance) {
+    // A course built for a smaller robot: say which profile fits it.
+    std::string hint;
+    for (const auto& p : wf::RobotProfiles()) {
+      wf::Config smaller;
+      wf::ApplyRobot(smaller, p.name);
+      if (hint.empty() && clearance >= smaller.env.collision_distance) {
+        hint = " (a course for a smaller robot? --robot " + p.name + " collides at " +
+               wf::FormatDouble(smaller.env.collision_distance) + " m)";
+      }
+    }
     throw wf::InputError(where, what + " at least " +
                                     wf::FormatDouble(config.env.collision_distance) +
                                     " m (env.collision_distance) from every wall, but it is " +
-                                    wf::FormatDouble(clearance) + " m from one");
+                                    wf::FormatDouble(clearance) + " m from one" + hint);
   }
 }
 
@@ -296,8 +351,13 @@ void DrawTrajectories(const std::string& dir, const wf::Map& map,
 }
 
 // A whole suite: one line per family and the overall pass rate.
-int RunSuite(const std::string& spec, const wf::Config& config, const wf::Controller& controller,
+int RunSuite(const std::string& given, const wf::Config& config, const wf::Controller& controller,
              bool compare, std::uint64_t seed, const std::string& json_path) {
+  // Generated courses are scaled for the robot the settings describe.
+  const std::string robot = wf::MatchingRobot(config);
+  const std::string spec =
+      robot == "custom" ? given : wf::ScaledSuiteSpec(given, wf::FindRobot(robot).length_scale);
+  if (spec != given) std::printf("suite: %s (scaled for %s)\n", spec.c_str(), robot.c_str());
   const wf::Suite suite = wf::Suite::Load(spec, "--suite", config.index);
   wf::SuiteRunner runner(suite, config.env);
   const auto results = runner.Run(controller, seed);
@@ -327,8 +387,8 @@ int Run(int argc, char** argv) {
   CheckOptions(o);
   // The output folder first: a run that cannot draw must not leave its --json behind.
   if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
-  const wf::Config config = LoadConfig(o);
-  const wf::QTable q = o.qtable_path.empty() ? wf::QTable{} : wf::LoadQTable(o.qtable_path);
+  wf::QTable q;
+  const wf::Config config = LoadConfig(o, q);
   const wf::Controller controller =
       o.qtable_path.empty() ? wf::PdController() : wf::GreedyController(q, config.env.actions);
   // A Q-table is compared with the PD controller on the same tasks.

@@ -11,6 +11,7 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/qtable.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/suite.hpp>
 
@@ -36,8 +37,10 @@ runs.csv, curve.csv and sweep.json.
 Options:
   --preset NAME         the recipe to start from: default (README "Training recipes") or report
                         (the report's experiment, bit for bit) [default]
+  --robot NAME          robot profile: triton (the report's) or turtlebot3_burger (its radius,
+                        LDS-01 LiDAR, speeds, bands, and generated courses scaled to it) [triton]
   --map F               map to train on (wallfollow YAML or ROS map_server YAML); repeat for
-                        several, each episode draws one [maps/largemaze.yaml]
+                        several, each episode draws one [the robot's: maps/largemaze.yaml]
   --config F            YAML configuration (sections train, env, world, lidar, perception, reward, actions)
   --seed N              master seed; a sweep's runs use N, N+1, ... [1]
   --max-episodes N      cap on episodes per learner [3000]
@@ -53,7 +56,7 @@ Options:
   --grid KEY=V1,V2,...  sweep a field over values (repeatable; combinations x runs)
   --shard I/N           run only the runs with index % N == I (0-based), for cluster arrays
   --merge               combine the shard folders given as arguments into --out
-  --eval                evaluate each learner's greedy policy on the shipped courses
+  --eval                evaluate each learner's greedy policy on the robot's shipped courses
   --eval-maps F,F,...   maps to evaluate on instead of the shipped courses (implies --eval)
   --eval-suite SPEC     also evaluate on a suite: gen:N[:SEED] or a folder of maps (implies --eval)
   --eval-noisy KEY=VAL  also evaluate the courses with this setting changed, e.g.
@@ -65,9 +68,6 @@ Options:
   --help, --version
 Exit status: 0 trained (converged or not), 2 bad input, 130 interrupted.
 )";
-
-constexpr const char* kCourses[] = {"straight", "inside_corner", "outside_corner",
-                                    "i_turn",   "u_turn",        "largemaze"};
 
 struct Options {
   wf::ConfigSources config;
@@ -167,6 +167,11 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   const std::vector<wf::cli::Flag> flags = {
       {"map", true, [&](V v) { o.map_paths.push_back(v); }},
       {"preset", true, [&](V v) { o.config.preset = v; }},
+      {"robot", true,
+       [&](V v) {
+         wf::FindRobot(v);
+         o.config.robot = v;
+       }},
       {"config", true, [&](V v) { o.config.file = v; }},
       {"seed", true,
        [&](V v) { o.config.seed = wf::cli::ParseInteger("--seed", v, 0, INT64_MAX / 2); }},
@@ -236,13 +241,14 @@ int Merge(const Options& o) {
 wf::EvaluationSets LoadEvaluation(const Options& o, const wf::Config& config) {
   if (!o.eval) return {};
   std::string courses = o.eval_maps;
+  const wf::RobotProfile& robot = wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot);
   if (courses.empty()) {
-    for (const char* c : kCourses) {
-      courses += (courses.empty() ? "" : ",") +
-                 wf::cli::ResolveMapPath(std::string("maps/") + c + ".yaml");
+    for (const std::string& c : robot.courses) {
+      courses += (courses.empty() ? "" : ",") + wf::cli::ResolveMapPath("maps/" + c + ".yaml");
     }
   }
-  return wf::EvaluationSets::Load(courses, o.eval_suite, o.eval_noisy, config);
+  return wf::EvaluationSets::Load(courses, wf::ScaledSuiteSpec(o.eval_suite, robot.length_scale),
+                                  o.eval_noisy, config);
 }
 
 void WriteRunFigures(const std::string& dir, const wf::Config& config, const wf::Map& map,
@@ -367,7 +373,10 @@ int Run(int argc, char** argv) {
                          "goes with --runs N");
   }
   const wf::Config config = wf::ResolveConfig(o.config);
-  if (o.map_paths.empty()) o.map_paths.emplace_back("maps/largemaze.yaml");
+  if (o.map_paths.empty()) {
+    o.map_paths.push_back(
+        "maps/" + wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot).map + ".yaml");
+  }
   for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
   const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
   for (size_t k = 0; k < worlds->maps.size() && !o.quiet; ++k) {

@@ -105,6 +105,44 @@ case $case_name in
     # A table's run is compared with the PD controller's on the same task.
     grep -q '"pd":' "$tmp/e.json" && grep -q '"mean_speed_mps"' "$tmp/e.json" || fail "eval json: pd"
     grep -q "PD controller passed 1/1" "$tmp/out" || fail "eval: pd line" ;;
+  robot_profile)
+    # A TurtleBot3 Burger trained with its profile follows the walls of the hexagon with pillars
+    # that the report's bands cannot start in; its policy drives the evaluation.
+    expect_exit 0 "$train_default" --robot turtlebot3_burger --seed 1 --out "$tmp/tb" --quiet \
+      --no-figures --eval
+    grep -q '"robot": "turtlebot3_burger"' "$tmp/tb/policy.json" || fail "policy robot"
+    grep -q '"name": "hexagon_loop"' "$tmp/tb/eval.json" && grep -q '"success": true' "$tmp/tb/eval.json" ||
+      fail "hexagon_loop: $(cat "$tmp/tb/eval.json")"
+    expect_exit 0 "$eval" --qtable "$tmp/tb/policy.json" --map "$src/maps/turtlebot3_world.yaml"
+    grep -q "hexagon_loop *PASS" "$tmp/out" || fail "eval with the policy: $(cat "$tmp/out")"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/turtlebot3_world.yaml"
+    one_line_error "--robot turtlebot3_burger"
+    expect_exit 2 "$train_default" --robot roomba --out "$tmp/x"; one_line_error "triton, turtlebot3_burger" ;;
+  policy_file)
+    # policy.json carries the settings; flags that contradict them are refused, a bare table warned.
+    expect_exit 0 "$train" --seed 2 --out "$tmp/run" --quiet --no-figures
+    [ -s "$tmp/run/policy.json" ] || fail "no policy.json"
+    mkdir "$tmp/alone" && cp "$tmp/run/qtable.npy" "$tmp/alone/"
+    for table in "$tmp/run/policy.json" "$tmp/run/qtable.npy" "$tmp/alone/qtable.npy"; do
+      expect_exit 0 "$eval" --qtable "$table" --map "$src/maps/u_turn.yaml"
+      grep "u_turn" "$tmp/out" >>"$tmp/results"
+    done
+    [ "$(sort -u "$tmp/results" | wc -l)" -eq 1 ] || fail "the three forms differ: $(cat "$tmp/results")"
+    grep -q "warning: .*alone/qtable.npy carries no settings.*report preset with robot triton" "$tmp/err" ||
+      fail "bare table warning: $(cat "$tmp/err")"
+    expect_exit 2 "$eval" --qtable "$tmp/run/policy.json" --map "$src/maps/u_turn.yaml" \
+      --set perception.far_above=1.2
+    one_line_error "perception.far_above: the table was trained with 1"
+    expect_exit 2 "$eval" --qtable "$tmp/run/qtable.npy" --map "$src/maps/u_turn.yaml" \
+      --robot turtlebot3_burger
+    one_line_error "policy.json: world.robot_radius"
+    # Settings that are not the policy's (noise) are the evaluation's own.
+    expect_exit 0 "$eval" --qtable "$tmp/run/policy.json" --map "$src/maps/u_turn.yaml" \
+      --set lidar.noise_stddev=0.02
+    # A table that does not fit its settings is refused, naming the field.
+    sed '0,/^    \[/s/^    \[[^,]*,/    [/' "$tmp/run/policy.json" >"$tmp/short.json"
+    expect_exit 2 "$eval" --qtable "$tmp/short.json" --map "$src/maps/u_turn.yaml"
+    one_line_error "qtable: expected 81 rows (one per state) of 9 values (one per action), found row 0 with 8" ;;
   default_recipe)
     # The default recipe: generated training courses, validation-based selection, a fallback.
     expect_exit 0 "$train_default" --seed 3 --out "$tmp/d" --quiet --no-figures --eval

@@ -35,10 +35,11 @@ std::vector<std::string> PresetNames();
 // Replaces `config` by the named preset. Throws InputError naming `where` for an unknown name.
 void ApplyPreset(Config& config, const std::string& name, const std::string& where = "--preset");
 
-// Where a program's configuration comes from, lowest precedence first: the preset, the file, the
-// dedicated flags, then every --set in order.
+// Where a program's configuration comes from, lowest precedence first: the preset, the robot
+// profile, the file, the dedicated flags, then every --set in order.
 struct ConfigSources {
   std::string preset = "default";     // see PresetNames()
+  std::string robot;                  // a robot profile (robot_profile.hpp; "": the preset's)
   std::string file;                   // a YAML configuration file ("": none)
   std::optional<std::uint64_t> seed;  // --seed
   std::optional<int> max_episodes;    // --max-episodes

@@ -1,5 +1,6 @@
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
+#include <wallfollow/robot_profile.hpp>
 
 // The named recipes a configuration starts from, and the order its sources apply in.
 namespace wallfollow {
@@ -37,6 +38,7 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
 Config ResolveConfig(const ConfigSources& sources) {
   Config config;
   ApplyPreset(config, sources.preset);
+  if (!sources.robot.empty()) ApplyRobot(config, sources.robot);
   if (!sources.file.empty()) LoadConfigFile(config, sources.file);
   if (sources.seed) config.train.seed = *sources.seed;
   if (sources.max_episodes) config.train.max_episodes = *sources.max_episodes;

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/policy.hpp>
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/text.hpp>
 
@@ -53,8 +54,8 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
   CreateFolder(stage.string());
   try {
     WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec);
-    for (const char* f : {"qtable.csv", "qtable.npy", "episodes.csv", "config.yaml", "eval.json",
-                          "summary.json", "run.json"}) {
+    for (const char* f : {"qtable.csv", "qtable.npy", kPolicyFileName, "episodes.csv",
+                          "config.yaml", "eval.json", "summary.json", "run.json"}) {
       if (std::filesystem::exists(stage / f)) std::filesystem::rename(stage / f, out / f);
     }
     std::filesystem::remove_all(stage);
@@ -75,6 +76,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
                    const std::vector<TaskResult>& eval, const RunSpec* spec) {
   SaveQTable(result.q, config.env.actions, (out / "qtable.csv").string());
   SaveQTable(result.q, config.env.actions, (out / "qtable.npy").string());
+  WriteFileAtomic((out / kPolicyFileName).string(), PolicyToJson(MakePolicy(result.q, config)));
   WriteFileAtomic((out / "episodes.csv").string(), EpisodesCsv(result));
   WriteFileAtomic((out / "config.yaml").string(), ConfigToYaml(config));
   if (!eval.empty()) WriteFileAtomic((out / "eval.json").string(), EvalJson(eval));

@@ -1,0 +1,193 @@
+"""Policy files: a Q-table together with the settings it was trained with (docs/policy.md).
+
+``wallfollow-train`` writes ``policy.json`` beside ``qtable.npy`` and ``qtable.csv``.
+``load_policy`` reads it, or a bare table (with ``policy.json`` beside it if there is one, else the
+report preset's robot and a warning), and checks that the table fits its settings.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import warnings
+from dataclasses import dataclass, fields
+from typing import Dict, Optional, Tuple
+
+import numpy as np
+
+from .encoder import NUM_ACTIONS, NUM_STATES, PerceptionConfig, load_qtable, state_name
+
+POLICY_FORMAT = "wallfollow-policy"
+POLICY_VERSION = 1
+POLICY_FILE = "policy.json"
+
+# The settings of the report's robot (the Triton), which a bare table is assumed to have been
+# trained with: the defaults of the C++ configuration (wallfollow-train --list-keys).
+REPORT_SETTINGS: Dict[str, object] = {
+    "world.robot_radius": 0.1,
+    "world.control_period": 0.1,
+    "env.collision_distance": 0.3,
+    "lidar.num_beams": 360,
+    "lidar.angle_min": 0.0,
+    "lidar.angle_increment": math.pi / 180.0,
+    "lidar.range_min": 0.2,
+    "lidar.range_max": 10.0,
+    **{f"perception.{f.name}": f.default for f in fields(PerceptionConfig)},
+    "actions.linear": [0.2, 0.5, 0.8],
+    "actions.angular": [-math.pi / 4, 0.0, math.pi / 4],
+}
+
+
+def action_name(v: float, w: float) -> str:
+    """The trainer's action name, ``v0.2_w-0.785`` (C's ``v%.3g_w%+.3f``)."""
+    return "v%.3g_w%+.3f" % (v, w)
+
+
+@dataclass
+class Policy:
+    """A table and the settings it was trained with."""
+
+    q: np.ndarray  # (81, 9) float64, [state, action]
+    settings: Dict[str, object]  # the policy fields (docs/policy.md), e.g. "perception.close_below"
+    robot: str = "triton"  # the matching robot profile, or "custom"
+    source: str = ""  # the file it came from
+    from_file: bool = True  # False: the settings were assumed (a bare table)
+
+    @property
+    def perception(self) -> PerceptionConfig:
+        return PerceptionConfig(**{f.name: self.settings[f"perception.{f.name}"]
+                                   for f in fields(PerceptionConfig)})
+
+    @property
+    def actions_linear(self) -> Tuple[float, float, float]:
+        return tuple(float(v) for v in self.settings["actions.linear"])  # type: ignore[return-value]
+
+    @property
+    def actions_angular(self) -> Tuple[float, float, float]:
+        return tuple(float(w) for w in self.settings["actions.angular"])  # type: ignore[return-value]
+
+    @property
+    def target_distance(self) -> float:
+        """The wall distance to keep, m: the middle of the Good band (as the C++ evaluation)."""
+        p = self.perception
+        return (p.close_below + p.far_above) / 2
+
+    @property
+    def robot_radius(self) -> float:
+        return float(self.settings["world.robot_radius"])
+
+    @property
+    def collision_distance(self) -> float:
+        return float(self.settings["env.collision_distance"])
+
+    @property
+    def control_period(self) -> float:
+        return float(self.settings["world.control_period"])
+
+    def lidar(self) -> Dict[str, float]:
+        """The LiDAR layout of training: num_beams, angle_min, angle_increment, range_min/max."""
+        return {k.split(".", 1)[1]: self.settings[k] for k in self.settings if k.startswith("lidar.")}
+
+    def command(self, action: int) -> Tuple[float, float]:
+        """(v m/s, w rad/s) of action 0..8 (index 3 * iv + iw)."""
+        return self.actions_linear[action // 3], self.actions_angular[action % 3]
+
+
+def _fail(source: str, what: str) -> ValueError:
+    return ValueError(f"{source}: {what}")
+
+
+def _check_settings(settings: object, source: str) -> Dict[str, object]:
+    if not isinstance(settings, dict):
+        raise _fail(source, "settings: expected an object of configuration fields")
+    unknown = [k for k in settings if k not in REPORT_SETTINGS]
+    if unknown:
+        raise _fail(source, f"settings.{unknown[0]}: not a policy setting (docs/policy.md)")
+    for key, default in REPORT_SETTINGS.items():
+        if key not in settings:
+            raise _fail(source, f"settings.{key}: missing")
+        v = settings[key]
+        if isinstance(default, list):
+            ok = isinstance(v, list) and len(v) == 3 and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)
+        else:
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+        if not ok:
+            raise _fail(source, f"settings.{key}: expected {'three numbers' if isinstance(default, list) else 'a number'}, found {v!r}")
+    return dict(settings)
+
+
+def parse_policy(text: str, source: str = "policy.json") -> Policy:
+    """A Policy from the text of policy.json; raises ValueError naming the field on bad input."""
+    try:
+        root = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise _fail(source, f"a JSON policy file ({e})") from None
+    if not isinstance(root, dict) or root.get("format") != POLICY_FORMAT:
+        raise _fail(source, f'a wallfollow policy: an object with "format": "{POLICY_FORMAT}"')
+    if root.get("version") != POLICY_VERSION:
+        raise _fail(source, f"version: expected {POLICY_VERSION}, found {root.get('version')!r}")
+    for key in ("robot", "settings", "states", "actions", "qtable"):
+        if key not in root:
+            raise _fail(source, f"a field '{key}'")
+    settings = _check_settings(root["settings"], source)
+    policy = Policy(np.zeros((NUM_STATES, NUM_ACTIONS)), settings, str(root["robot"]), source)
+    states = [state_name(s) for s in range(NUM_STATES)]
+    actions = [action_name(*policy.command(a)) for a in range(NUM_ACTIONS)]
+    for name, expected, what in (("states", states, "state"), ("actions", actions, "action")):
+        given = root[name]
+        if not isinstance(given, list) or len(given) != len(expected):
+            n = len(given) if isinstance(given, list) else "no list"
+            raise _fail(source, f"{name}: expected {len(expected)} {what} names, found {n}")
+        for k, (g, e) in enumerate(zip(given, expected)):
+            if g != e:
+                raise _fail(source, f"{name}[{k}]: expected '{e}' (the {what} order of the settings), found {g!r}")
+    table = root["qtable"]
+    shape_error = _fail(source, f"qtable: expected {NUM_STATES} rows (one per state) of {NUM_ACTIONS} values (one per action), found ")
+    if not isinstance(table, list) or len(table) != NUM_STATES:
+        raise ValueError(f"{shape_error}{len(table) if isinstance(table, list) else 'no list'} rows")
+    for s, row in enumerate(table):
+        if not isinstance(row, list) or len(row) != NUM_ACTIONS:
+            raise ValueError(f"{shape_error}row {s} with {len(row) if isinstance(row, list) else 'no list of'} values")
+        for a, v in enumerate(row):
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise _fail(source, f"qtable[{s}][{a}]: expected a finite number, found {v!r}")
+    policy.q = np.array(table, dtype=np.float64)
+    return policy
+
+
+def load_policy(path: str, warn: bool = True) -> Policy:
+    """The policy in ``path``: a policy.json, or a qtable.npy/.csv with policy.json beside it
+    (its settings, the given table), or a bare table: the report preset's robot is assumed, with a
+    warning (``warn=False`` silences it)."""
+    path = os.fspath(path)
+    if path.endswith(".json"):
+        with open(path) as f:
+            return parse_policy(f.read(), path)
+    q = load_qtable(path)
+    beside = os.path.join(os.path.dirname(path), POLICY_FILE)
+    if os.path.isfile(beside):
+        with open(beside) as f:
+            policy = parse_policy(f.read(), beside)
+        policy.q = q
+        policy.source = path
+        return policy
+    if warn:
+        warnings.warn(f"{path} carries no settings (no {POLICY_FILE} beside it): assuming the report "
+                      "preset with robot triton (bands 0.5/1.0 m, actions 0.2-0.8 m/s); "
+                      "use the policy.json that wallfollow-train wrote if it was trained otherwise",
+                      stacklevel=2)
+    return Policy(q, dict(REPORT_SETTINGS), "triton", path, from_file=False)
+
+
+def policy_from_table(q: np.ndarray, settings: Optional[Dict[str, object]] = None,
+                      robot: str = "custom") -> Policy:
+    """A Policy from a table in memory (e.g. ``wallfollow.train(...)["qtable"]``) and settings
+    (defaults: the report's robot)."""
+    s = dict(REPORT_SETTINGS)
+    s.update(settings or {})
+    q = np.asarray(q, dtype=np.float64)
+    if q.shape != (NUM_STATES, NUM_ACTIONS):
+        raise ValueError(f"expected a ({NUM_STATES}, {NUM_ACTIONS}) table, found {q.shape}")
+    return Policy(q, _check_settings(s, "settings"), robot if settings else "triton", "", from_file=False)

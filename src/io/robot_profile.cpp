@@ -1,0 +1,100 @@
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/robot_profile.hpp>
+#include <wallfollow/suite.hpp>
+#include <wallfollow/text.hpp>
+
+namespace wallfollow {
+
+const std::vector<RobotProfile>& RobotProfiles() {
+  // The Triton's values are the defaults of every config struct (the report's robot); they are
+  // listed so that a profile says what it is. The TurtleBot3 Burger: ROBOTIS' published radius
+  // (0.105 m) and speeds (up to 0.22 m/s), its LDS-01 (360 beams, 0.12-3.5 m), and the report's
+  // bands and collision distance scaled by 0.4 (Good 0.2-0.4 m, collision 0.12 m): its
+  // 5 m world has gaps of about half a meter between pillars and walls.
+  static const std::vector<RobotProfile> profiles = {
+      {"triton",
+       "the report's robot: radius 0.1 m, 360-beam LiDAR 0.2-10 m, 0.2-0.8 m/s, Good band 0.5-1 m",
+       1.0,
+       {{"world.robot_radius", "0.1"},
+        {"lidar.num_beams", "360"},
+        {"lidar.angle_min", "0"},
+        {"lidar.angle_increment", "0.017453292519943295"},
+        {"lidar.range_min", "0.2"},
+        {"lidar.range_max", "10"},
+        {"perception.close_below", "0.5"},
+        {"perception.far_above", "1"},
+        {"perception.fit_max_range", "3"},
+        {"env.collision_distance", "0.3"},
+        {"actions.linear", "[0.2, 0.5, 0.8]"},
+        {"actions.angular", "[-0.7853981633974483, 0, 0.7853981633974483]"}},
+       {"straight", "inside_corner", "outside_corner", "i_turn", "u_turn", "largemaze"},
+       "largemaze"},
+      {"turtlebot3_burger",
+       "ROBOTIS TurtleBot3 Burger: radius 0.105 m, LDS-01 360 beams 0.12-3.5 m, 0.05-0.22 m/s, "
+       "Good band 0.2-0.4 m",
+       0.4,
+       {{"world.robot_radius", "0.105"},
+        {"lidar.num_beams", "360"},
+        {"lidar.angle_min", "0"},
+        {"lidar.angle_increment", "0.017453292519943295"},
+        {"lidar.range_min", "0.12"},
+        {"lidar.range_max", "3.5"},
+        {"perception.close_below", "0.2"},
+        {"perception.far_above", "0.4"},
+        {"perception.fit_max_range", "1.2"},
+        {"env.collision_distance", "0.12"},
+        {"actions.linear", "[0.05, 0.13, 0.22]"},
+        {"actions.angular", "[-0.7853981633974483, 0, 0.7853981633974483]"}},
+       {"turtlebot3_world"},
+       "turtlebot3_world"},
+  };
+  return profiles;
+}
+
+std::vector<std::string> RobotNames() {
+  std::vector<std::string> names;
+  for (const auto& p : RobotProfiles()) names.push_back(p.name);
+  return names;
+}
+
+const RobotProfile& FindRobot(const std::string& name, const std::string& where) {
+  std::string names;
+  for (const auto& p : RobotProfiles()) {
+    if (p.name == name) return p;
+    names += (names.empty() ? "" : ", ") + p.name;
+  }
+  throw InputError(where, "expected a robot profile (" + names + "), got '" + name + "'");
+}
+
+std::string ScaledSuiteSpec(const std::string& spec, double scale) {
+  const auto gen = ParseGenSpec(spec, "suite");
+  if (!gen || scale == 1.0 || gen->scale != 1.0) return spec;
+  return "gen:" + std::to_string(gen->count) + ":" + std::to_string(gen->first_seed) + ":" +
+         FormatDouble(scale);
+}
+
+void ApplyRobot(Config& config, const std::string& name, const std::string& where) {
+  const RobotProfile& p = FindRobot(name, where);
+  config.env.start_jitter *= p.length_scale;
+  config.env.spawn_clearance *= p.length_scale;
+  config.train.suite = ScaledSuiteSpec(config.train.suite, p.length_scale);
+  config.train.validation.suite = ScaledSuiteSpec(config.train.validation.suite, p.length_scale);
+  for (const auto& [key, value] : p.settings)
+    SetConfigValue(config, key, value, where + " " + name);
+}
+
+std::string MatchingRobot(const Config& config) {
+  for (const auto& p : RobotProfiles()) {
+    bool all = true;
+    for (const auto& [key, value] : p.settings) {
+      Config expected = config;
+      SetConfigValue(expected, key, value, "robot");
+      all = all && GetConfigValue(expected, key) == GetConfigValue(config, key);
+    }
+    if (all) return p.name;
+  }
+  return "custom";
+}
+
+}  // namespace wallfollow

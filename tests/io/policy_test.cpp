@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <wallfollow/config.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/policy.hpp>
+
+namespace wallfollow {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+QTable Numbered() {
+  QTable q;
+  for (size_t i = 0; i < q.values.size(); ++i) q.values[i] = 0.1 * static_cast<double>(i) - 7;
+  return q;
+}
+
+Config TurtleBot() {
+  ConfigSources s;
+  s.robot = "turtlebot3_burger";
+  return ResolveConfig(s);
+}
+
+// The JSON of a policy, edited by `edit`, parsed back.
+Policy Edited(const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = nlohmann::json::parse(PolicyToJson(MakePolicy(Numbered(), Config{})));
+  edit(j);
+  return ParsePolicyJson(j.dump(), "p.json");
+}
+
+TEST(Policy, RoundTripsTheTableAndSettingsExactly) {
+  const Policy p = MakePolicy(Numbered(), TurtleBot());
+  EXPECT_EQ(p.robot, "turtlebot3_burger");
+  const Policy back = ParsePolicyJson(PolicyToJson(p), "p.json");
+  EXPECT_EQ(back.q.values, p.q.values);
+  EXPECT_EQ(back.settings, p.settings);
+  EXPECT_EQ(back.robot, p.robot);
+}
+
+TEST(Policy, ApplyingItGivesTheTrainingSettings) {
+  const Policy p = MakePolicy(Numbered(), TurtleBot());
+  Config c;  // the report preset
+  ApplyPolicy(p, c, Config{});
+  for (const std::string& key : PolicyKeys()) {
+    EXPECT_EQ(GetConfigValue(c, key), GetConfigValue(TurtleBot(), key)) << key;
+  }
+}
+
+TEST(Policy, ContradictingSettingsAreRefusedAndAgreeingOnesKept) {
+  const Policy p = MakePolicy(Numbered(), TurtleBot());
+  Config user;
+  ApplySetting(user, "perception.close_below=0.3");
+  const std::string e = ErrorOf([&] { ApplyPolicy(p, user, Config{}); });
+  EXPECT_NE(e.find("perception.close_below: the table was trained with 0.2"), std::string::npos)
+      << e;
+  Config agreeing;
+  ApplySetting(agreeing, "perception.close_below=0.2");
+  ApplySetting(agreeing, "lidar.noise_stddev=0.02");  // not a policy setting: kept
+  ApplyPolicy(p, agreeing, Config{});
+  EXPECT_DOUBLE_EQ(agreeing.env.lidar.noise_stddev, 0.02);
+  EXPECT_DOUBLE_EQ(agreeing.env.perception.far_above, 0.4);
+}
+
+TEST(Policy, AShapeThatDoesNotFitTheSettingsIsRefused) {
+  EXPECT_NE(ErrorOf([] { Edited([](auto& j) { j["qtable"].erase(80); }); })
+                .find("qtable: expected 81 rows (one per state) of 9 values (one per action), "
+                      "found 80 rows"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["qtable"][3].erase(8); });
+            }).find("found row 3 with 8 values"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { Edited([](auto& j) { j["qtable"][3][2] = "x"; }); }).find("qtable[3][2]"),
+            std::string::npos);
+  // Actions renamed by other speeds than the settings' are another table's.
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["settings"]["actions.linear"] = {0.05, 0.13, 0.22}; });
+            }).find("actions[0]: expected 'v0.05_w-0.785'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["states"].erase(0); });
+            }).find("states: expected 81 state names, found 80"),
+            std::string::npos);
+}
+
+TEST(Policy, MalformedFilesNameTheField) {
+  EXPECT_NE(ErrorOf([] { ParsePolicyJson("{", "p.json"); }).find("p.json: a JSON policy file"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              ParsePolicyJson("{\"format\": \"x\"}", "p.json");
+            }).find("\"format\": \"wallfollow-policy\""),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { Edited([](auto& j) { j["version"] = 2; }); }).find("version: expected 1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["settings"].erase("lidar.range_min"); });
+            }).find("settings.lidar.range_min: missing"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["settings"]["train.alpha"] = 0.3; });
+            }).find("settings.train.alpha: not a policy setting"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["settings"]["lidar.range_min"] = "near"; });
+            }).find("settings.lidar.range_min: expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Edited([](auto& j) { j["settings"]["lidar.range_max"] = -1; });
+            }).find("lidar.range_max"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace wallfollow

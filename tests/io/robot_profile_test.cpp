@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include <wallfollow/config.hpp>
+#include <wallfollow/error.hpp>
+#include <wallfollow/robot_profile.hpp>
+
+namespace wallfollow {
+namespace {
+
+Config Resolved(const std::string& preset, const std::string& robot) {
+  ConfigSources s;
+  s.preset = preset;
+  s.robot = robot;
+  return ResolveConfig(s);
+}
+
+TEST(RobotProfile, TritonIsThePresetsOwnRobot) {
+  for (const std::string& preset : PresetNames()) {
+    EXPECT_EQ(ConfigToYaml(Resolved(preset, "triton")), ConfigToYaml(Resolved(preset, "")))
+        << preset;
+    EXPECT_EQ(MatchingRobot(Resolved(preset, "")), "triton");
+  }
+}
+
+TEST(RobotProfile, TurtleBotSetsItsBodySensorSpeedsAndBands) {
+  const Config c = Resolved("default", "turtlebot3_burger");
+  EXPECT_DOUBLE_EQ(c.env.world.robot_radius, 0.105);
+  EXPECT_EQ(c.env.lidar.num_beams, 360);
+  EXPECT_DOUBLE_EQ(c.env.lidar.range_min, 0.12);
+  EXPECT_DOUBLE_EQ(c.env.lidar.range_max, 3.5);
+  EXPECT_DOUBLE_EQ(c.env.actions.linear[0], 0.05);
+  EXPECT_DOUBLE_EQ(c.env.actions.linear[2], 0.22);
+  EXPECT_DOUBLE_EQ(c.env.perception.close_below, 0.2);
+  EXPECT_DOUBLE_EQ(c.env.perception.far_above, 0.4);
+  EXPECT_DOUBLE_EQ(c.env.collision_distance, 0.12);
+  // The recipe's own lengths and its generated courses are scaled with it.
+  const Config d = Resolved("default", "");
+  EXPECT_DOUBLE_EQ(c.env.start_jitter, 0.4 * d.env.start_jitter);
+  EXPECT_EQ(c.train.suite, "gen:90:100000:0.4");
+  EXPECT_EQ(c.train.validation.suite, "gen:18:200000:0.4");
+  EXPECT_EQ(MatchingRobot(c), "turtlebot3_burger");
+}
+
+TEST(RobotProfile, FileAndSetStillOverrideIt) {
+  ConfigSources s;
+  s.robot = "turtlebot3_burger";
+  s.sets = {"perception.far_above=0.5"};
+  const Config c = ResolveConfig(s);
+  EXPECT_DOUBLE_EQ(c.env.perception.far_above, 0.5);
+  EXPECT_EQ(MatchingRobot(c), "custom");
+}
+
+TEST(RobotProfile, UnknownNamesAreRefusedWithTheChoices) {
+  try {
+    Resolved("default", "roomba");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("triton, turtlebot3_burger"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RobotProfile, SuiteSpecsScaleOnlyGeneratedUnscaledSuites) {
+  EXPECT_EQ(ScaledSuiteSpec("gen:180", 0.4), "gen:180:900000:0.4");
+  EXPECT_EQ(ScaledSuiteSpec("gen:180:5:0.5", 0.4), "gen:180:5:0.5");
+  EXPECT_EQ(ScaledSuiteSpec("maps/", 0.4), "maps/");
+  EXPECT_EQ(ScaledSuiteSpec("gen:180", 1.0), "gen:180");
+  EXPECT_EQ(ScaledSuiteSpec("", 0.4), "");
+}
+
+}  // namespace
+}  // namespace wallfollow
