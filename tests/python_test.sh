@@ -11,7 +11,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
 "$bin/wallfollow-gen" --out "$tmp/courses" --suite gen:18:900000 >/dev/null
-maps=("$src"/maps/*.yaml "$tmp"/courses/*.yaml)
+"$bin/wallfollow-train" --preset report --robot turtlebot3_burger --seed 3 --out "$tmp/tb" \
+  --no-figures --quiet >/dev/null
+# The report's robot on its courses; the TurtleBot3's world (too tight for it) below.
+maps=()
+for m in "$src"/maps/*.yaml "$tmp"/courses/*.yaml; do
+  [ "$(basename "$m")" = turtlebot3_world.yaml ] || maps+=("$m")
+done
 mkdir -p "$tmp/logs"
 k=0
 for noise in "" "--set lidar.noise_stddev=0.02" \
@@ -25,6 +31,14 @@ for noise in "" "--set lidar.noise_stddev=0.02" \
     done
   done
 done
+# A policy trained with other bands, range limits and speeds (the TurtleBot3 Burger's).
+mkdir -p "$tmp/tb-logs"
+for noise in "" "--set lidar.dropout=0.05 --set lidar.dropout_value=zero"; do
+  # shellcheck disable=SC2086
+  "$bin/wallfollow-eval" --qtable "$tmp/tb/policy.json" --map "$src/maps/turtlebot3_world.yaml" \
+    --seed "$k" $noise --log "$tmp/tb-logs/$k.csv" >/dev/null
+  k=$((k + 1))
+done
 echo "reference scans: $(cat "$tmp"/logs/*.csv | grep -vc "^task,")"
 # The package beside the built bindings when there are any, else the pure-Python sources.
 pkg=$src/python
@@ -36,5 +50,6 @@ if "$python" -m venv --system-site-packages "$tmp/venv" >/dev/null 2>&1 &&
   python=$tmp/venv/bin/python
 fi
 cd "$pkg"
-PYTHONPATH=$pkg WALLFOLLOW_LOGS="$tmp/logs" WALLFOLLOW_BIN="$bin" \
+PYTHONPATH=$pkg WALLFOLLOW_LOGS="$tmp/logs" WALLFOLLOW_BIN="$bin" WALLFOLLOW_TB_LOGS="$tmp/tb-logs" \
+  WALLFOLLOW_RUN="$tmp/table" WALLFOLLOW_TB_RUN="$tmp/tb" \
   "$python" -m pytest -q -p no:cacheprovider -rs "$src/python/tests"

@@ -10,6 +10,8 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/policy.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/vec_env.hpp>
 #include <wallfollow/wall_index.hpp>
@@ -33,9 +35,11 @@ std::shared_ptr<MapHandle> LoadMapHandle(const std::string& path) {
   return h;
 }
 
-wf::Config MakeConfig(const std::string& preset, const py::dict& settings) {
+wf::Config MakeConfig(const std::string& preset, const py::dict& settings,
+                      const std::string& robot = "") {
   wf::ConfigSources s;
   s.preset = preset;
+  s.robot = robot;
   for (const auto& [k, v] : settings) {
     s.sets.push_back(py::str(k).cast<std::string>() + "=" + py::str(v).cast<std::string>());
   }
@@ -57,9 +61,9 @@ py::dict Info(const wf::Env& env, int state) {
 class PyEnv {
  public:
   PyEnv(std::shared_ptr<MapHandle> map, const py::dict& settings, const std::string& preset,
-        std::uint64_t seed, const std::string& observation)
+        std::uint64_t seed, const std::string& observation, const std::string& robot)
       : map_(std::move(map)),
-        config_(MakeConfig(preset, settings)),
+        config_(MakeConfig(preset, settings, robot)),
         env_(map_->suite.index(0), config_.env),
         seed_(seed),
         state_obs_(observation == "state") {
@@ -111,8 +115,8 @@ class PyEnv {
 class PyVecEnv {
  public:
   PyVecEnv(int n, std::shared_ptr<MapHandle> map, const py::dict& settings,
-           const std::string& preset, std::uint64_t seed, int threads)
-      : map_(std::move(map)), config_(MakeConfig(preset, settings)) {
+           const std::string& preset, std::uint64_t seed, int threads, const std::string& robot)
+      : map_(std::move(map)), config_(MakeConfig(preset, settings, robot)) {
     if (n < 1) throw py::value_error("n >= 1");
     worlds_.indices.push_back(&map_->suite.index(0));
     vec_ = std::make_unique<wf::VecEnv>(worlds_, config_.env, n, seed, threads,
@@ -180,8 +184,8 @@ wf::QTable TableFrom(const py::array_t<double, py::array::c_style | py::array::f
 
 // wallfollow-train for one learner: the same worlds, recipe and seeds.
 py::dict Train(const std::vector<std::string>& maps, const std::string& preset, std::uint64_t seed,
-               const py::dict& settings) {
-  wf::Config config = MakeConfig(preset, settings);
+               const py::dict& settings, const std::string& robot) {
+  wf::Config config = MakeConfig(preset, settings, robot);
   config.train.seed = seed;
   const auto worlds = wf::PrepareTraining(maps, config.train, config.index);
   wf::TrainResult r;
@@ -199,6 +203,7 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
   out["stop_reason"] = r.stop_reason;
   out["returns"] = py::array_t<double>(static_cast<py::ssize_t>(returns.size()), returns.data());
   out["unvisited"] = r.unvisited;
+  out["policy"] = wf::PolicyToJson(wf::MakePolicy(r.q, config));
   return out;
 }
 
@@ -206,8 +211,8 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
 // k).
 py::list Evaluate(const py::array_t<double, py::array::c_style | py::array::forcecast>& qtable,
                   const std::string& map, const std::string& preset, std::uint64_t seed,
-                  const py::dict& settings) {
-  const wf::Config config = MakeConfig(preset, settings);
+                  const py::dict& settings, const std::string& robot) {
+  const wf::Config config = MakeConfig(preset, settings, robot);
   const wf::QTable q = TableFrom(qtable);
   const wf::Map m = wf::LoadMap(map);
   const wf::WallIndex index(m, config.index);
@@ -226,6 +231,31 @@ py::list Evaluate(const py::array_t<double, py::array::c_style | py::array::forc
     d["mean_abs_distance_error_m"] = r.mean_abs_distance_error_m;
     d["good_fraction"] = r.good_fraction;
     out.append(d);
+  }
+  return out;
+}
+
+// Every configuration field of a preset and robot with --set-style overrides, as text.
+py::dict ResolvedConfig(const std::string& preset, const std::string& robot,
+                        const py::dict& settings) {
+  const wf::Config config = MakeConfig(preset, settings, robot);
+  py::dict out;
+  for (const auto& f : wf::ConfigFields()) out[py::str(f.key)] = wf::GetConfigValue(config, f.key);
+  return out;
+}
+
+py::dict RobotProfiles() {
+  py::dict out;
+  for (const auto& p : wf::RobotProfiles()) {
+    py::dict settings;
+    for (const auto& [k, v] : p.settings) settings[py::str(k)] = v;
+    py::dict d;
+    d["description"] = p.description;
+    d["length_scale"] = p.length_scale;
+    d["settings"] = settings;
+    d["courses"] = p.courses;
+    d["map"] = p.map;
+    out[py::str(p.name)] = d;
   }
   return out;
 }
@@ -250,24 +280,31 @@ PYBIND11_MODULE(_core, m) {
       });
   m.def("load_map", &LoadMapHandle, py::arg("path"), "Loads a wallfollow or ROS map YAML file.");
   py::class_<PyEnv>(m, "Env")
-      .def(
-          py::init<std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, std::string>(),
-          py::arg("map"), py::arg("settings") = py::dict(), py::arg("preset") = "report",
-          py::arg("seed") = 0, py::arg("observation") = "ranges")
+      .def(py::init<std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, std::string,
+                    std::string>(),
+           py::arg("map"), py::arg("settings") = py::dict(), py::arg("preset") = "report",
+           py::arg("seed") = 0, py::arg("observation") = "ranges", py::arg("robot") = "")
       .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::Step, py::arg("action"))
       .def_property_readonly("num_beams", &PyEnv::num_beams)
       .def_property_readonly("range_max", &PyEnv::range_max)
       .def_property_readonly("state_observation", &PyEnv::state_observation);
   py::class_<PyVecEnv>(m, "VecEnv")
-      .def(py::init<int, std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, int>(),
+      .def(py::init<int, std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, int,
+                    std::string>(),
            py::arg("n"), py::arg("map"), py::arg("settings") = py::dict(),
-           py::arg("preset") = "report", py::arg("seed") = 0, py::arg("threads") = 2)
+           py::arg("preset") = "report", py::arg("seed") = 0, py::arg("threads") = 2,
+           py::arg("robot") = "")
       .def("reset", &PyVecEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyVecEnv::Step, py::arg("actions"))
       .def_property_readonly("num_envs", &PyVecEnv::size);
   m.def("train", &Train, py::arg("maps"), py::arg("preset") = "default", py::arg("seed") = 1,
-        py::arg("settings") = py::dict());
+        py::arg("settings") = py::dict(), py::arg("robot") = "");
   m.def("evaluate", &Evaluate, py::arg("qtable"), py::arg("map"), py::arg("preset") = "report",
-        py::arg("seed") = 0, py::arg("settings") = py::dict());
+        py::arg("seed") = 0, py::arg("settings") = py::dict(), py::arg("robot") = "");
+  m.def("resolve_config", &ResolvedConfig, py::arg("preset") = "default", py::arg("robot") = "",
+        py::arg("settings") = py::dict(),
+        "Every configuration field (key -> text) of a preset, robot profile and overrides.");
+  m.def("robot_profiles", &RobotProfiles,
+        "The robot profiles: name -> description, length_scale, settings, courses, map.");
 }

@@ -87,3 +87,36 @@ def test_gymnasium_check_env():
     wallfollow.gym.register()
     env = gymnasium.make("WallFollow-v0", map_path=MAZE).unwrapped
     check_env(env, skip_render_check=True)
+
+
+def test_gymnasium_make_works_after_import_with_the_shipped_map_and_default_preset():
+    gymnasium = pytest.importorskip("gymnasium")
+    import wallfollow  # registers WallFollow-v0
+
+    env = gymnasium.make("WallFollow-v0").unwrapped
+    assert env._env.num_beams == 360
+    obs, info = env.reset(seed=1)
+    assert obs.shape == (360,) and 0 <= info["state"] < 81
+    # The default preset truncates at 3000 steps, the report's at 50000.
+    assert wallfollow.resolve_config("default")["train.max_steps"] == "3000"
+    assert wallfollow.map_path("largemaze").endswith("largemaze.yaml")
+
+
+def test_robot_profiles_are_exposed_with_their_settings():
+    tb = wallfollow.robot_profile("turtlebot3_burger")
+    assert tb["lidar.range_min"] == 0.12 and tb["lidar.range_max"] == 3.5
+    assert tb["actions.linear"] == [0.05, 0.13, 0.22] and tb["world.robot_radius"] == 0.105
+    assert wallfollow.robot_profiles()["turtlebot3_burger"]["length_scale"] == 0.4
+    cfg = wallfollow.resolve_config("default", "turtlebot3_burger")
+    assert cfg["perception.close_below"] == "0.2" and cfg["train.suite"] == "gen:90:100000:0.4"
+    env = wallfollow.Env(wallfollow.load_map(wallfollow.map_path("turtlebot3_world")),
+                         robot="turtlebot3_burger")
+    obs, _ = env.reset(seed=0)
+    assert np.all(np.isinf(obs) | (obs <= 3.5))
+    with pytest.raises(ValueError, match="turtlebot3_burger"):
+        wallfollow.Env(wallfollow.load_map(MAZE), robot="roomba")
+    r = wallfollow.train([wallfollow.map_path("turtlebot3_world")], preset="report", seed=2,
+                         robot="turtlebot3_burger")
+    p = wallfollow.parse_policy(r["policy"])
+    assert p.robot == "turtlebot3_burger"
+    np.testing.assert_array_equal(p.q, r["qtable"])

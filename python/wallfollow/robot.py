@@ -2,6 +2,8 @@
 
 ``TableController`` takes LaserScan-like messages and gives the (v, w) command to publish. The
 ROS 1 and ROS 2 nodes in ros/ only subscribe, publish at the control period and pass parameters.
+It runs a policy (policy.py): the table with the perception bands, sectors and actions it was
+trained with, read from ``policy.json`` (or from the one beside ``qtable.npy``).
 """
 
 from __future__ import annotations
@@ -13,16 +15,14 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 from .encoder import (
-    ACTIONS_ANGULAR,
-    ACTIONS_LINEAR,
     NUM_ACTIONS,
     NUM_STATES,
     PerceptionConfig,
     StateEncoder,
-    load_qtable,
     state_name,
     unvisited_states,
 )
+from .policy import POLICY_FILE, Policy, load_policy, policy_from_table
 
 FALLBACKS = ("nearest", "stop", "table")
 
@@ -31,7 +31,7 @@ FALLBACKS = ("nearest", "stop", "table")
 class ControllerParams:
     """The node parameters (ROS parameter names in brackets)."""
 
-    qtable: str = "qtable.npy"  # [~qtable] path of qtable.npy or qtable.csv
+    qtable: str = "qtable.npy"  # [~qtable] path of policy.json, or of qtable.npy / qtable.csv
     speed_scale: float = 1.0  # [~speed_scale] multiplies v and w (e.g. 0.5 for a first run)
     safety_stop: float = 0.25  # [~safety_stop] m; a front return nearer than this stops the robot
     safety_half_angle: float = 30.0  # [~safety_half_angle] degrees either side of straight ahead
@@ -52,14 +52,34 @@ class TableController:
     """Scan in, command out: the greedy policy of a wallfollow Q-table."""
 
     def __init__(self, params: ControllerParams, q: Optional[np.ndarray] = None,
-                 perception: Optional[PerceptionConfig] = None) -> None:
+                 perception: Optional[PerceptionConfig] = None,
+                 policy: Optional[Policy] = None) -> None:
+        """The policy comes from ``policy``, else from the table ``q`` (with ``perception``, else
+        the report's settings), else from the file ``params.qtable``. A ``perception`` that
+        contradicts the policy's own is refused (ValueError)."""
         if params.fallback not in FALLBACKS:
             raise ValueError(f"fallback: expected one of {', '.join(FALLBACKS)}, got {params.fallback!r}")
         self.params = params
-        self.q = load_qtable(params.qtable) if q is None else np.asarray(q, dtype=np.float64)
+        self.settings_warning: Optional[str] = None
+        if policy is None and q is not None:
+            settings = None
+            if perception is not None:
+                settings = {f"perception.{k}": v for k, v in vars(perception).items()}
+            policy = policy_from_table(q, settings)
+        elif policy is None:
+            policy = load_policy(params.qtable, warn=False)
+            if not policy.from_file:
+                self.settings_warning = (
+                    f"{params.qtable} carries no settings (no {POLICY_FILE} beside it): assuming "
+                    "the report preset with robot triton (bands 0.5/1.0 m, actions 0.2-0.8 m/s)")
+        if perception is not None and (q is None or policy.from_file) and perception != policy.perception:
+            raise ValueError(f"perception: {perception} contradicts the settings the table was trained "
+                             f"with ({policy.source or 'the policy'}: {policy.perception})")
+        self.policy = policy
+        self.q = policy.q
         if self.q.shape != (NUM_STATES, NUM_ACTIONS):
             raise ValueError(f"expected a (81, 9) table, found {self.q.shape}")
-        self.perception = perception or PerceptionConfig()
+        self.perception = policy.perception
         self.unvisited = unvisited_states(self.q)
         self._encoder: Optional[StateEncoder] = None
         self._layout = None
@@ -71,12 +91,13 @@ class TableController:
             self._nearest[s] = best
 
     def startup_warning(self) -> Optional[str]:
-        """The warning to log at start-up if the table has rows it never learned."""
-        if not self.unvisited:
-            return None
-        names = ", ".join(state_name(s) for s in self.unvisited)
-        return (f"{len(self.unvisited)} of 81 states were never visited in training "
-                f"(fallback: {self.params.fallback}): {names}")
+        """The warning to log at start-up: a table without its settings, rows it never learned."""
+        parts = [self.settings_warning] if self.settings_warning else []
+        if self.unvisited:
+            names = ", ".join(state_name(s) for s in self.unvisited)
+            parts.append(f"{len(self.unvisited)} of 81 states were never visited in training "
+                         f"(fallback: {self.params.fallback}): {names}")
+        return "; ".join(parts) or None
 
     def _encoder_for(self, msg) -> StateEncoder:
         layout = (len(msg.ranges), float(msg.angle_min), float(msg.angle_increment), float(msg.range_min))
@@ -105,6 +126,5 @@ class TableController:
                 return 0.0, 0.0
             if self.params.fallback == "nearest" and self._nearest[state] is not None:
                 row = self._nearest[state]
-        action = int(np.argmax(self.q[row]))
-        v, w = ACTIONS_LINEAR[action // 3], ACTIONS_ANGULAR[action % 3]
+        v, w = self.policy.command(int(np.argmax(self.q[row])))
         return v * self.params.speed_scale, w * self.params.speed_scale
