@@ -139,9 +139,22 @@ bool EndsWith(const std::string& s, const std::string& end) {
   return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
 }
 
-// The configuration: --robot, --config (else config.yaml beside the table, said on the first
-// line) and --set over the report preset; then the settings of the table's policy, which these
-// may not contradict. Fills `q` with the table.
+// Applies the policy's settings to `config`; `sources` without the config.yaml found beside the
+// table are the user's own, which may not contradict them.
+void ApplyPolicyOf(const wf::Policy& policy, const wf::ConfigSources& sources,
+                   const std::string& config_path, wf::Config& config) {
+  wf::ConfigSources explicit_only = sources, preset_only;
+  explicit_only.file = config_path;
+  preset_only.preset = sources.preset;
+  wf::Config given = wf::ResolveConfig(explicit_only);
+  wf::ApplyPolicy(policy, given, wf::ResolveConfig(preset_only));
+  wf::ApplyPolicy(policy, config, config);
+}
+
+// The configuration: --robot, --config (else config.yaml beside the table) and --set over the
+// report preset; then the settings of the table's policy (policy.json given, or beside the
+// table). What was found beside the table is said on the first line, unless --config is given.
+// Fills `q` with the table.
 wf::Config LoadConfig(const Options& o, wf::QTable& q) {
   wf::ConfigSources sources;
   sources.preset = "report";
@@ -149,17 +162,24 @@ wf::Config LoadConfig(const Options& o, wf::QTable& q) {
   sources.file = o.config_path;
   if (sources.file.empty() && !o.qtable_path.empty()) {
     const auto beside = std::filesystem::path(o.qtable_path).parent_path() / "config.yaml";
-    if (std::filesystem::exists(beside)) {
-      sources.file = beside.string();
-      std::printf("config: %s\n", sources.file.c_str());
-    }
+    if (std::filesystem::exists(beside)) sources.file = beside.string();
   }
   sources.sets = o.sets;
   wf::Config config = wf::ResolveConfig(sources);
-  if (o.qtable_path.empty()) return config;
+  std::string note =
+      o.config_path.empty() && !sources.file.empty() ? "config: " + sources.file : "";
   const bool json = EndsWith(o.qtable_path, ".json");
-  const std::string policy_path = json ? o.qtable_path : wf::PolicyBeside(o.qtable_path);
-  if (policy_path.empty()) {
+  const std::string policy_path =
+      json || o.qtable_path.empty() ? o.qtable_path : wf::PolicyBeside(o.qtable_path);
+  if (!policy_path.empty()) {
+    const wf::Policy policy = wf::LoadPolicy(policy_path);
+    q = json ? policy.q : wf::LoadQTable(o.qtable_path);
+    ApplyPolicyOf(policy, sources, o.config_path, config);
+    if (!json) {
+      note += (note.empty() ? "" : ", ") + std::string("policy: ") + policy_path + " (robot " +
+              policy.robot + ")";
+    }
+  } else if (!o.qtable_path.empty()) {
     q = wf::LoadQTable(o.qtable_path);
     if (sources.file.empty()) {
       std::fprintf(stderr,
@@ -169,18 +189,9 @@ wf::Config LoadConfig(const Options& o, wf::QTable& q) {
                    o.qtable_path.c_str(), wf::kPolicyFileName,
                    o.robot.empty() ? "triton" : o.robot.c_str());
     }
-    return config;
   }
-  const wf::Policy policy = wf::LoadPolicy(policy_path);
-  q = json ? policy.q : wf::LoadQTable(o.qtable_path);
-  // The user's own flags may not contradict the policy (config.yaml beside it is its run's).
-  wf::ConfigSources explicit_only = sources, preset_only;
-  explicit_only.file = o.config_path;
-  preset_only.preset = sources.preset;
-  wf::Config given = wf::ResolveConfig(explicit_only);
-  wf::ApplyPolicy(policy, given, wf::ResolveConfig(preset_only));
-  wf::ApplyPolicy(policy, config, config);
-  if (!json) std::printf("policy: %s (robot %s)\n", policy_path.c_str(), policy.robot.c_str());
+  // Scripts that give --config read the table from the first line.
+  if (!note.empty() && o.config_path.empty()) std::printf("%s\n", note.c_str());
   return config;
 }
 
