@@ -52,8 +52,7 @@ void Axes::Draw(Canvas& c, const std::string& title, const std::string& xlabel,
     c.Text(left - 10 - render::TextWidth(s, kSmallFont), Y(t) - 5, s, kSmallFont, kAxis);
   }
   c.Lines({{left, top}, {left, bottom}, {right, bottom}, {right, top}, {left, top}}, 1.5f, kAxis);
-  c.Text((left + right) / 2 - render::TextWidth(title, kFont) / 2, top - 30, title, kFont,
-         kBlack);
+  c.Text((left + right) / 2 - render::TextWidth(title, kFont) / 2, top - 30, title, kFont, kBlack);
   c.Text((left + right) / 2 - render::TextWidth(xlabel, kFont) / 2, bottom + 34, xlabel, kFont,
          kAxis);
   c.Text(8, top - 30, ylabel, kFont, kAxis);
