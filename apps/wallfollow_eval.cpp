@@ -173,14 +173,15 @@ wf::Config LoadConfig(const Options& o, wf::QTable& q) {
       json || o.qtable_path.empty() ? o.qtable_path : wf::PolicyBeside(o.qtable_path);
   if (!policy_path.empty()) {
     const wf::Policy policy = wf::LoadPolicy(policy_path);
-    q = json ? policy.q : wf::LoadQTable(o.qtable_path);
     ApplyPolicyOf(policy, sources, o.config_path, config);
+    // A CSV header must name the actions the policy drives with.
+    q = json ? policy.q : wf::LoadQTable(o.qtable_path, config.env.actions);
     if (!json) {
       note += (note.empty() ? "" : ", ") + std::string("policy: ") + policy_path + " (robot " +
               policy.robot + ")";
     }
   } else if (!o.qtable_path.empty()) {
-    q = wf::LoadQTable(o.qtable_path);
+    q = wf::LoadQTable(o.qtable_path, config.env.actions);
     if (sources.file.empty()) {
       std::fprintf(stderr,
                    "wallfollow-eval: warning: %s carries no settings (no %s or config.yaml beside "

@@ -22,10 +22,11 @@ std::string QTableToCsv(const QTable& q, const ActionSet& actions);
 // NPY 1.0: little-endian float64, C order, shape (81, 9).
 std::string QTableToNpy(const QTable& q);
 
-// Loads a .csv or .npy table, checking its shape, state order and values. Throws InputError
+// Loads a .csv or .npy table, checking its shape, state order and values, and for a CSV that its
+// header names `actions` in index order (an NPY file carries no action names). Throws InputError
 // naming the file and line (CSV) or header field (NPY).
-QTable LoadQTable(const std::string& path);
-QTable ParseQTableCsv(const std::string& text, const std::string& source);
+QTable LoadQTable(const std::string& path, const ActionSet& actions);
+QTable ParseQTableCsv(const std::string& text, const std::string& source, const ActionSet& actions);
 QTable ParseQTableNpy(const std::string& bytes, const std::string& source);
 
 // Writes qtable.csv and qtable.npy-style files atomically.

@@ -4,7 +4,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
@@ -12,6 +19,7 @@
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/policy.hpp>
 #include <wallfollow/robot_profile.hpp>
+#include <wallfollow/qtable.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/vec_env.hpp>
 #include <wallfollow/wall_index.hpp>
@@ -20,6 +28,11 @@ namespace py = pybind11;
 namespace wf = wallfollow;
 
 namespace {
+
+// The most environments and C++ threads one VecEnv may hold: beyond this a typo (n=10**9, or
+// threads=3000) would exhaust memory or the process's threads instead of failing.
+constexpr int kMaxVecEnvs = 65536;
+constexpr int kMaxThreads = 256;
 
 // A loaded map and its index, shared by the environments made on it.
 struct MapHandle {
@@ -79,11 +92,15 @@ class PyEnv {
     }
     wf::Rng rng(wf::DeriveSeed(seed_, episode_++));
     const int state = env_.Reset(rng).state();
+    started_ = true;
     return py::make_tuple(Obs(state), Info(env_, state));
   }
 
   py::tuple Step(int action) {
-    if (action < 0 || action >= wf::kNumActions) throw py::value_error("action in 0..8");
+    if (!started_) throw py::value_error("Env.step: call reset() first");
+    if (action < 0 || action >= wf::kNumActions) {
+      throw py::value_error("Env.step: an action in 0..8, got " + std::to_string(action));
+    }
     const wf::StepResult r = env_.Step(action);
     const int state = r.observation->state();
     const bool truncated = !r.collided && env_.steps() >= config_.train.max_steps;
@@ -109,7 +126,33 @@ class PyEnv {
   std::uint64_t seed_;
   std::uint64_t episode_ = 0;
   bool state_obs_;
+  bool started_ = false;  // reset() was called: the robot has a pose
 };
+
+// The actions of a VecEnv step: an integer array of shape (n,) with values in 0..8. Floats are
+// refused rather than truncated, and the range is checked before any narrowing.
+std::vector<std::int32_t> CheckedActions(const py::array& a, py::ssize_t n) {
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u') {
+    throw py::type_error(std::string("VecEnv.step: integer actions, got dtype ") +
+                         py::str(a.dtype()).cast<std::string>());
+  }
+  if (a.ndim() != 1 || a.shape(0) != n) {
+    throw py::value_error("VecEnv.step: actions of shape (" + std::to_string(n) + ",)");
+  }
+  const auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<std::int32_t> out(static_cast<size_t>(n));
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const std::int64_t v = wide.data()[i];
+    // A uint64 above 2^63 reads negative here, and is refused like any out-of-range value.
+    if (v < 0 || v >= wf::kNumActions) {
+      throw py::value_error("VecEnv.step: actions in 0..8, got " + std::to_string(v) +
+                            " at index " + std::to_string(i));
+    }
+    out[static_cast<size_t>(i)] = static_cast<std::int32_t>(v);
+  }
+  return out;
+}
 
 // n environments stepped in C++ threads per call (see wallfollow::VecEnv), batched numpy outputs.
 class PyVecEnv {
@@ -117,7 +160,16 @@ class PyVecEnv {
   PyVecEnv(int n, std::shared_ptr<MapHandle> map, const py::dict& settings,
            const std::string& preset, std::uint64_t seed, int threads, const std::string& robot)
       : map_(std::move(map)), config_(MakeConfig(preset, settings, robot)) {
-    if (n < 1) throw py::value_error("n >= 1");
+    if (n < 1 || n > kMaxVecEnvs) {
+      throw py::value_error("VecEnv: n in 1.." + std::to_string(kMaxVecEnvs) + ", got " +
+                            std::to_string(n));
+    }
+    if (threads < 1 || threads > kMaxThreads) {
+      throw py::value_error("VecEnv: threads in 1.." + std::to_string(kMaxThreads) + ", got " +
+                            std::to_string(threads));
+    }
+    // More threads than environments would only wait.
+    threads = std::min(threads, n);
     worlds_.indices.push_back(&map_->suite.index(0));
     vec_ = std::make_unique<wf::VecEnv>(worlds_, config_.env, n, seed, threads,
                                         config_.train.max_steps);
@@ -127,32 +179,43 @@ class PyVecEnv {
     const auto n = static_cast<py::ssize_t>(vec_->size());
     py::array_t<float> obs({n, static_cast<py::ssize_t>(vec_->num_beams())});
     py::array_t<std::int32_t> state(n);
+    float* obs_out = obs.mutable_data();
+    std::int32_t* state_out = state.mutable_data();
     {
+      // The GIL is released while C++ threads step; the mutex keeps a second Python thread out
+      // of the same environments (taken after the release, so the two locks never deadlock).
       py::gil_scoped_release release;
-      vec_->Reset(seed.value_or(0), obs.mutable_data(), state.mutable_data());
+      const std::lock_guard<std::mutex> lock(busy_);
+      vec_->Reset(seed.value_or(0), obs_out, state_out);
+      started_ = true;
     }
     py::dict info;
     info["state"] = state;
     return py::make_tuple(obs, info);
   }
 
-  py::tuple Step(const py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>& a) {
+  py::tuple Step(const py::array& a) {
     const auto n = static_cast<py::ssize_t>(vec_->size());
-    if (a.ndim() != 1 || a.shape(0) != n) throw py::value_error("actions of shape (n,)");
-    for (py::ssize_t i = 0; i < n; ++i) {
-      if (a.data()[i] < 0 || a.data()[i] >= wf::kNumActions)
-        throw py::value_error("action in 0..8");
-    }
+    const std::vector<std::int32_t> actions = CheckedActions(a, n);
     py::array_t<float> obs({n, static_cast<py::ssize_t>(vec_->num_beams())});
     py::array_t<std::int32_t> state(n);
     py::array_t<double> reward(n);
     py::array_t<bool> terminated(n), truncated(n);
+    float* obs_out = obs.mutable_data();
+    std::int32_t* state_out = state.mutable_data();
+    double* reward_out = reward.mutable_data();
+    auto* terminated_out = reinterpret_cast<std::uint8_t*>(terminated.mutable_data());
+    auto* truncated_out = reinterpret_cast<std::uint8_t*>(truncated.mutable_data());
+    bool started = false;
     {
       py::gil_scoped_release release;
-      vec_->Step(a.data(), obs.mutable_data(), state.mutable_data(), reward.mutable_data(),
-                 reinterpret_cast<std::uint8_t*>(terminated.mutable_data()),
-                 reinterpret_cast<std::uint8_t*>(truncated.mutable_data()));
+      const std::lock_guard<std::mutex> lock(busy_);
+      started = started_;
+      if (started) {
+        vec_->Step(actions.data(), obs_out, state_out, reward_out, terminated_out, truncated_out);
+      }
     }
+    if (!started) throw py::value_error("VecEnv.step: call reset() first");
     py::dict info;
     info["state"] = state;
     return py::make_tuple(obs, reward, terminated, truncated, info);
@@ -165,6 +228,8 @@ class PyVecEnv {
   wf::Config config_;
   wf::WorldList worlds_;
   std::unique_ptr<wf::VecEnv> vec_;
+  std::mutex busy_;       // held while C++ threads step vec_
+  bool started_ = false;  // reset() was called (guarded by busy_)
 };
 
 py::array_t<double> TableArray(const wf::QTable& q) {
@@ -179,6 +244,14 @@ wf::QTable TableFrom(const py::array_t<double, py::array::c_style | py::array::f
   }
   wf::QTable q;
   std::copy(a.data(), a.data() + q.values.size(), q.values.begin());
+  // The CLI's loaders refuse NaN and infinite entries: a greedy policy over them is meaningless.
+  for (size_t k = 0; k < q.values.size(); ++k) {
+    if (!std::isfinite(q.values[k])) {
+      throw py::value_error("a Q-table of finite values, found " + std::to_string(q.values[k]) +
+                            " at state " + std::to_string(k / wf::kNumActions) + ", action " +
+                            std::to_string(k % wf::kNumActions));
+    }
+  }
   return q;
 }
 
@@ -188,11 +261,35 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
   wf::Config config = MakeConfig(preset, settings, robot);
   config.train.seed = seed;
   const auto worlds = wf::PrepareTraining(maps, config.train, config.index);
-  wf::TrainResult r;
+  // Training runs on a worker thread while this one, holding the GIL in short turns, checks for
+  // Ctrl-C: a KeyboardInterrupt stops training within one episode's 1024 steps.
+  std::atomic<bool> stop{false};
+  wf::TrainOptions options;
+  options.stop = &stop;
+  std::future<wf::TrainResult> training;
   {
     py::gil_scoped_release release;
-    r = wf::TrainOn(*worlds, config.env, config.train, 1, 1, {});
+    training = std::async(std::launch::async, [&] {
+      return wf::TrainOn(*worlds, config.env, config.train, 1, 1, options);
+    });
   }
+  for (;;) {
+    std::future_status status = std::future_status::timeout;
+    {
+      py::gil_scoped_release release;
+      status = training.wait_for(std::chrono::milliseconds(50));
+    }
+    if (status == std::future_status::ready) break;
+    if (PyErr_CheckSignals() != 0) {
+      stop = true;
+      {
+        py::gil_scoped_release release;
+        training.wait();
+      }
+      throw py::error_already_set();
+    }
+  }
+  const wf::TrainResult r = training.get();
   std::vector<double> returns;
   for (const auto& e : r.episodes) returns.push_back(e.episode_return);
   py::dict out;
@@ -260,6 +357,13 @@ py::dict RobotProfiles() {
   return out;
 }
 
+// The trainer's own loader: the same checks as wallfollow-eval --qtable (shape, state order,
+// finite values, a CSV header naming the configuration's actions in order).
+py::array_t<double> LoadTable(const std::string& path, const std::string& preset,
+                              const py::dict& settings, const std::string& robot) {
+  return TableArray(wf::LoadQTable(path, MakeConfig(preset, settings, robot).env.actions));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -300,6 +404,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("num_envs", &PyVecEnv::size);
   m.def("train", &Train, py::arg("maps"), py::arg("preset") = "default", py::arg("seed") = 1,
         py::arg("settings") = py::dict(), py::arg("robot") = "");
+  m.def("load_qtable", &LoadTable, py::arg("path"), py::arg("preset") = "report",
+        py::arg("settings") = py::dict(), py::arg("robot") = "",
+        "Loads a qtable.csv or qtable.npy with the trainer's checks; raises InputError.");
   m.def("evaluate", &Evaluate, py::arg("qtable"), py::arg("map"), py::arg("preset") = "report",
         py::arg("seed") = 0, py::arg("settings") = py::dict(), py::arg("robot") = "");
   m.def("resolve_config", &ResolvedConfig, py::arg("preset") = "default", py::arg("robot") = "",

@@ -120,3 +120,94 @@ def test_robot_profiles_are_exposed_with_their_settings():
     p = wallfollow.parse_policy(r["policy"])
     assert p.robot == "turtlebot3_burger"
     np.testing.assert_array_equal(p.q, r["qtable"])
+
+
+def test_stepping_before_reset_raises_instead_of_crashing():
+    m = wallfollow.load_map(MAZE)
+    with pytest.raises(ValueError, match="reset"):
+        wallfollow.Env(m).step(0)
+    with pytest.raises(ValueError, match="reset"):
+        wallfollow.VecEnv(4, m).step(np.zeros(4, dtype=np.int64))
+
+
+def test_vecenv_refuses_float_and_out_of_range_actions_and_unbounded_sizes():
+    m = wallfollow.load_map(MAZE)
+    vec = wallfollow.VecEnv(4, m, threads=2)
+    vec.reset(seed=1)
+    with pytest.raises(TypeError, match="integer actions"):
+        vec.step(np.array([0.5, 1, 2, 3]))
+    for bad in (np.array([0, 1, 2, 9]), np.array([0, 1, 2, -1]), np.array([0, 1, 2, 2**32 + 1]),
+                np.array([0, 1, 2, 2**63 + 5], dtype=np.uint64)):
+        with pytest.raises(ValueError, match="actions in 0..8"):
+            vec.step(bad)
+    vec.step(np.array([0, 1, 2, 8], dtype=np.uint8))  # any integer dtype in range is fine
+    with pytest.raises(TypeError):
+        wallfollow.Env(m).step(1.5)
+    for n, threads in ((0, 1), (10**6, 1), (4, 0), (4, 3000)):
+        with pytest.raises(ValueError, match="VecEnv"):
+            wallfollow.VecEnv(n, m, threads=threads)
+
+
+def test_vecenv_from_many_python_threads_is_serialised_not_corrupted():
+    import threading
+
+    m = wallfollow.load_map(MAZE)
+    vec = wallfollow.VecEnv(8, m, threads=2, settings={"train.max_steps": 40})
+    vec.reset(seed=3)
+    errors = []
+
+    def hammer(k):
+        rng = np.random.default_rng(k)
+        try:
+            for i in range(60):
+                if i % 25 == 0:
+                    vec.reset(seed=k)
+                obs, rew, term, trunc, info = vec.step(rng.integers(0, 9, size=8))
+                assert obs.shape == (8, 360) and np.all(np.isfinite(rew))
+        except Exception as e:  # noqa: BLE001 - collected for the assertion below
+            errors.append(e)
+
+    threads = [threading.Thread(target=hammer, args=(k,)) for k in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    # Still deterministic after the storm.
+    a = vec.reset(seed=9)[0]
+    b = wallfollow.VecEnv(8, m, threads=1, settings={"train.max_steps": 40}).reset(seed=9)[0]
+    assert np.array_equal(a, b)
+
+
+def test_evaluate_refuses_a_table_the_cli_would_refuse(tmp_path):
+    with pytest.raises(ValueError, match="finite"):
+        wallfollow.evaluate(np.full((81, 9), np.nan), UTURN)
+    q = np.zeros((81, 9))
+    q[5, 2] = np.inf
+    with pytest.raises(ValueError, match="state 5, action 2"):
+        wallfollow.evaluate(q, UTURN)
+
+
+def test_train_stops_promptly_on_ctrl_c():
+    import signal
+    import threading
+    import time
+
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        wallfollow.train([MAZE], preset="report", seed=1,
+                         settings={"train.max_episodes": 1000000, "train.return_threshold": 1e9})
+    assert time.monotonic() - start < 5
+
+
+def test_load_qtable_is_the_cpp_loader(tmp_path):
+    from wallfollow import _core
+
+    q = np.zeros((81, 9))
+    np.save(tmp_path / "q.npy", q[::-1, :].copy().reshape(9, 81))
+    with pytest.raises(ValueError, match="shape"):
+        _core.load_qtable(str(tmp_path / "q.npy"))
+    with pytest.raises(ValueError, match="q.npy"):
+        wallfollow.load_qtable(str(tmp_path / "q.npy"))

@@ -12,7 +12,17 @@ import os
 import numpy as np
 import pytest
 
-from wallfollow import StateEncoder, greedy_command, load_qtable, state_name, unvisited_states
+from wallfollow import (
+    ACTIONS_ANGULAR,
+    ACTIONS_LINEAR,
+    PerceptionConfig,
+    StateEncoder,
+    greedy_command,
+    load_qtable,
+    state_name,
+    unvisited_states,
+)
+from wallfollow.encoder import _load_qtable_python
 
 LOGS = os.environ.get("WALLFOLLOW_LOGS", "")
 
@@ -83,12 +93,72 @@ def test_any_beam_layout_reads_the_same_sectors():
         ros.state(wall_right(angles_ours))
 
 
+def csv_header(order=range(9)):
+    names = ["v%.3g_w%+.3f" % (ACTIONS_LINEAR[a // 3], ACTIONS_ANGULAR[a % 3]) for a in order]
+    return "state," + ",".join(names) + "\n"
+
+
+def write_csv(path, q, header=None, order=range(81)):
+    with open(path, "w") as f:
+        f.write(header or csv_header())
+        for s in order:
+            f.write(state_name(s) + "," + ",".join(repr(float(v)) for v in q[s]) + "\n")
+
+
+@pytest.mark.parametrize("loader", ["public", "python"])
+def test_qtable_loading_is_as_strict_as_the_trainers(tmp_path, loader):
+    load = load_qtable if loader == "public" else lambda p: _load_qtable_python(p, ACTIONS_LINEAR, ACTIONS_ANGULAR)
+    q = np.arange(81 * 9, dtype=np.float64).reshape(81, 9)
+    write_csv(tmp_path / "ok.csv", q)
+    assert np.array_equal(load(str(tmp_path / "ok.csv")), q)
+    cases = {
+        "swapped.csv": dict(header=csv_header([1, 0, 2, 3, 4, 5, 6, 7, 8])),
+        "reversed.csv": dict(order=range(80, -1, -1)),
+        "short.csv": dict(order=range(80)),
+    }
+    for name, kw in cases.items():
+        write_csv(tmp_path / name, q, **kw)
+        with pytest.raises(ValueError, match=name + ":"):
+            load(str(tmp_path / name))
+    nan = q.copy()
+    nan[3, 4] = np.nan
+    write_csv(tmp_path / "nan.csv", nan)
+    np.save(tmp_path / "nan.npy", nan)
+    np.save(tmp_path / "ints.npy", np.zeros((81, 9), dtype=np.int64))
+    np.save(tmp_path / "wide.npy", np.zeros((9, 81)))
+    for name in ("nan.csv", "nan.npy", "ints.npy", "wide.npy"):
+        with pytest.raises(ValueError, match=name):
+            load(str(tmp_path / name))
+    # Another action set: refused for the default actions, accepted when named.
+    other = (0.1, 0.5, 0.8)
+    header = "state," + ",".join("v%.3g_w%+.3f" % (other[a // 3], ACTIONS_ANGULAR[a % 3]) for a in range(9)) + "\n"
+    write_csv(tmp_path / "other.csv", q, header=header)
+    with pytest.raises(ValueError, match="column 2 of the header"):
+        load(str(tmp_path / "other.csv"))
+    if loader == "python":
+        assert np.array_equal(_load_qtable_python(str(tmp_path / "other.csv"), other, ACTIONS_ANGULAR), q)
+    else:
+        assert np.array_equal(load_qtable(str(tmp_path / "other.csv"), linear=other), q)
+
+
+@pytest.mark.parametrize("field,value", [("angle_min", math.inf), ("angle_min", math.nan),
+                                         ("angle_increment", 0.0), ("num_beams", 0),
+                                         ("num_beams", 3.5), ("range_min", -math.inf)])
+def test_encoder_refuses_a_non_finite_or_impossible_layout_in_one_line(field, value):
+    kw = dict(num_beams=360, angle_min=0.0, angle_increment=math.pi / 180, range_min=0.2)
+    kw[field] = value
+    with pytest.raises(ValueError, match=field):
+        StateEncoder(**kw)
+    with pytest.raises(ValueError, match="perception.close_below"):
+        StateEncoder(config=PerceptionConfig(close_below=math.nan))
+
+
 def test_qtables_load_from_npy_and_csv(tmp_path):
     q = np.zeros((81, 9))
     q[40, 7] = 3.0
     np.save(tmp_path / "q.npy", q)
     with open(tmp_path / "q.csv", "w") as f:
-        f.write("state," + ",".join(f"a{k}" for k in range(9)) + "\n")
+        f.write(csv_header())
         for s in range(81):
             f.write(state_name(s) + "," + ",".join(str(v) for v in q[s]) + "\n")
     for name in ("q.npy", "q.csv"):

@@ -103,6 +103,41 @@ def _solve_ldlt(sxx: float, sx: float, n: float, sxy: float, sy: float) -> float
     return x1 if swap else x0
 
 
+def _finite(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}")
+    return v
+
+
+def _check_layout(num_beams, angle_min, angle_increment, range_min, c: PerceptionConfig) -> None:
+    """The same bounds as the C++ configuration (src/io/config_validate.cpp), one clear line each."""
+    if isinstance(num_beams, bool) or not isinstance(num_beams, (int, np.integer)):
+        raise ValueError(f"num_beams: expected an integer, got {num_beams!r}")
+    if not 1 <= num_beams <= 100000:
+        raise ValueError(f"num_beams: expected 1 to 100000 beams, got {num_beams}")
+    if abs(_finite("angle_min", angle_min)) > 2 * math.pi:
+        raise ValueError(f"angle_min: expected at most 2 pi radians in magnitude, got {angle_min!r}")
+    inc = _finite("angle_increment", angle_increment)
+    if not 1e-5 <= abs(inc) <= 2 * math.pi:
+        raise ValueError(f"angle_increment: expected 1e-5 to 2 pi radians in magnitude, got {angle_increment!r}")
+    if _finite("range_min", range_min) < 0:
+        raise ValueError(f"range_min: expected a non-negative value, got {range_min!r}")
+    for name in ("front", "front_right", "right", "fit"):
+        lo = _finite(f"perception.{name}_from", getattr(c, f"{name}_from"))
+        hi = _finite(f"perception.{name}_to", getattr(c, f"{name}_to"))
+        if not -180 <= lo <= hi <= 180:
+            raise ValueError(f"perception.{name}_from/_to: expected -180 <= from <= to <= 180 degrees, got {lo} and {hi}")
+    for name in ("close_below", "far_above", "fit_max_range", "aligned_within"):
+        if _finite(f"perception.{name}", getattr(c, name)) <= 0:
+            raise ValueError(f"perception.{name}: expected a positive value, got {getattr(c, name)!r}")
+    if not isinstance(c.fit_min_points, (int, np.integer)) or c.fit_min_points < 1:
+        raise ValueError(f"perception.fit_min_points: expected a positive integer, got {c.fit_min_points!r}")
+
+
 class StateEncoder:
     """Scan -> Observation -> state index, for one beam layout.
 
@@ -119,6 +154,7 @@ class StateEncoder:
         config: PerceptionConfig | None = None,
     ) -> None:
         c = config or PerceptionConfig()
+        _check_layout(num_beams, angle_min, angle_increment, range_min, c)
         self.config = c
         self.num_beams = num_beams
         self.range_min = float(np.float32(range_min))  # the C++ compares with a float32 copy
@@ -196,19 +232,72 @@ def greedy_command(q: np.ndarray, state: int, linear=ACTIONS_LINEAR, angular=ACT
     return action_command(int(np.argmax(q[state])), linear, angular)
 
 
-def load_qtable(path: str) -> np.ndarray:
-    """A (81, 9) float64 table from the trainer's qtable.npy or qtable.csv."""
-    if str(path).endswith(".npy"):
-        q = np.load(path).astype(np.float64)
+def _action_name(linear, angular, action: int) -> str:
+    # As the C++ ActionName: printf's "v%.3g_w%+.3f".
+    return "v%.3g_w%+.3f" % (linear[action // 3], angular[action % 3])
+
+
+def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
+    """The trainer's checks without the C++ module: shape, state order, action header, finite."""
+    path = str(path)
+    if path.endswith(".npy"):
+        try:
+            q = np.load(path, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{path}: expected an NPY table ({e})") from None
+        if q.dtype not in (np.float64, np.float32):
+            raise ValueError(f"{path}: header field descr: '<f8' or '<f4', found {q.dtype}")
+        if q.shape != (NUM_STATES, NUM_ACTIONS):
+            raise ValueError(f"{path}: header field shape: (81, 9), found {q.shape}")
+        q = q.astype(np.float64)
+    elif path.endswith(".csv"):
+        with open(path, newline="", encoding="utf-8-sig") as f:
+            rows = [(n, r) for n, r in enumerate(csv.reader(f), 1) if any(c.strip() for c in r)]
+        if not rows:
+            raise ValueError(f"{path}:1: a header 'state' followed by 9 action columns")
+        n, header = rows[0]
+        if len(header) != 1 + NUM_ACTIONS or header[0].strip() != "state":
+            raise ValueError(f"{path}:{n}: a header 'state' followed by 9 action columns")
+        for a in range(NUM_ACTIONS):
+            want = _action_name(linear, angular, a)
+            if header[1 + a].strip() != want:
+                raise ValueError(f"{path}:{n}: column {a + 2} of the header: action '{want}', found '{header[1 + a].strip()}'")
+        body = rows[1:]
+        if len(body) != NUM_STATES:
+            line = body[NUM_STATES][0] if len(body) > NUM_STATES else (body[-1][0] if body else n)
+            raise ValueError(f"{path}:{line}: exactly 81 state rows, found {len(body)}")
+        q = np.zeros((NUM_STATES, NUM_ACTIONS))
+        for s, (n, row) in enumerate(body):
+            if len(row) != 1 + NUM_ACTIONS:
+                raise ValueError(f"{path}:{n}: a state name and 9 values, found {len(row)} columns")
+            if row[0].strip() != state_name(s):
+                raise ValueError(f"{path}:{n}: expected state '{state_name(s)}' in row {s}, found '{row[0]}'")
+            for a in range(NUM_ACTIONS):
+                cell = row[1 + a].strip()
+                try:
+                    q[s, a] = float(cell)
+                except ValueError:
+                    raise ValueError(f"{path}:{n}: a finite number in column {a + 2}, found '{cell}'") from None
     else:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-        if not rows or rows[0][0] != "state":
-            raise ValueError(f"{path}: expected a header starting with 'state'")
-        q = np.array([[float(v) for v in row[1:]] for row in rows[1:]], dtype=np.float64)
-    if q.shape != (NUM_STATES, NUM_ACTIONS):
-        raise ValueError(f"{path}: expected shape (81, 9), found {q.shape}")
+        raise ValueError(f"{path}: a Q-table file ending in .csv or .npy")
+    bad = np.argwhere(~np.isfinite(q))
+    if len(bad):
+        s, a = bad[0]
+        raise ValueError(f"{path}: a table of finite values, found {q[s, a]} at state {s}, action {a}")
     return q
+
+
+def load_qtable(path: str, linear=ACTIONS_LINEAR, angular=ACTIONS_ANGULAR) -> np.ndarray:
+    """A (81, 9) float64 table from the trainer's qtable.npy or qtable.csv, with the trainer's
+    checks (shape, state order, finite values, a CSV header naming the actions in order). Uses the
+    C++ loader when the bindings are built; raises ValueError naming the file (and line)."""
+    try:
+        from . import _core  # the trainer's own loader, when built
+    except ImportError:
+        return _load_qtable_python(path, linear, angular)
+    settings = {"actions.linear": ",".join(repr(float(v)) for v in linear),
+                "actions.angular": ",".join(repr(float(w)) for w in angular)}
+    return _core.load_qtable(str(path), "report", settings)
 
 
 def unvisited_states(q: np.ndarray) -> List[int]:

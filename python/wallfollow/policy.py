@@ -165,14 +165,15 @@ def load_policy(path: str, warn: bool = True) -> Policy:
     if path.endswith(".json"):
         with open(path) as f:
             return parse_policy(f.read(), path)
-    q = load_qtable(path)
     beside = os.path.join(os.path.dirname(path), POLICY_FILE)
     if os.path.isfile(beside):
         with open(beside) as f:
             policy = parse_policy(f.read(), beside)
-        policy.q = q
+        # A CSV header must name the actions the policy drives with.
+        policy.q = load_qtable(path, policy.actions_linear, policy.actions_angular)
         policy.source = path
         return policy
+    q = load_qtable(path)
     if warn:
         warnings.warn(f"{path} carries no settings (no {POLICY_FILE} beside it): assuming the report "
                       "preset with robot triton (bands 0.5/1.0 m, actions 0.2-0.8 m/s); "

@@ -81,7 +81,30 @@ std::string QTableToNpy(const QTable& q) {
   return out;
 }
 
-QTable ParseQTableCsv(const std::string& raw, const std::string& source) {
+namespace {
+
+// The header row must name the configuration's actions in index order: a table written for
+// another action set, or with its columns swapped, would steer the robot with the wrong commands.
+void CheckCsvHeader(const std::vector<std::string>& cells, const ActionSet& actions,
+                    const std::string& source, int line_no) {
+  if (cells.size() != 1 + kNumActions || Trim(cells[0]) != "state") {
+    throw InputError(source, line_no, "a header 'state' followed by 9 action columns");
+  }
+  for (int a = 0; a < kNumActions; ++a) {
+    const std::string name = Trim(cells[1 + static_cast<size_t>(a)]);
+    if (name != ActionName(actions, a)) {
+      throw InputError(
+          source, line_no,
+          "column " + std::to_string(a + 2) + " of the header: action '" + ActionName(actions, a) +
+              "' (the configuration's actions.linear/angular, in index order), found '" + name +
+              "'");
+    }
+  }
+}
+
+}  // namespace
+
+QTable ParseQTableCsv(const std::string& raw, const std::string& source, const ActionSet& actions) {
   // A UTF-8 byte order mark (spreadsheets write one) is not part of the header.
   const std::string text = raw.rfind("\xEF\xBB\xBF", 0) == 0 ? raw.substr(3) : raw;
   QTable q;
@@ -94,9 +117,7 @@ QTable ParseQTableCsv(const std::string& raw, const std::string& source) {
     if (Trim(line).empty()) continue;
     const auto cells = SplitCsv(line);
     if (row == -1) {
-      if (cells.size() != 1 + kNumActions || Trim(cells[0]) != "state") {
-        throw InputError(source, line_no, "a header 'state' followed by 9 action columns");
-      }
+      CheckCsvHeader(cells, actions, source, line_no);
       row = 0;
       continue;
     }
@@ -193,14 +214,14 @@ QTable ParseQTableNpy(const std::string& bytes, const std::string& source) {
   return q;
 }
 
-QTable LoadQTable(const std::string& path) {
+QTable LoadQTable(const std::string& path, const ActionSet& actions) {
   const std::string bytes = ReadFile(path);
   const auto ends = [&](const char* s) {
     const size_t n = std::strlen(s);
     return path.size() >= n && path.compare(path.size() - n, n, s) == 0;
   };
   if (ends(".npy")) return ParseQTableNpy(bytes, path);
-  if (ends(".csv")) return ParseQTableCsv(bytes, path);
+  if (ends(".csv")) return ParseQTableCsv(bytes, path, actions);
   throw InputError(path, "a Q-table file ending in .csv or .npy");
 }
 

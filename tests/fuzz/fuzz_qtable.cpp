@@ -8,7 +8,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   using namespace wallfollow;
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   try {
-    (void)ParseQTableCsv(bytes, "fuzz.csv");
+    (void)ParseQTableCsv(bytes, "fuzz.csv", ActionSet{});
   } catch (const InputError&) {
   }
   try {

@@ -4,6 +4,7 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/qtable.hpp>
+#include <wallfollow/text.hpp>
 
 #include "test_util.hpp"
 
@@ -18,7 +19,7 @@ QTable Sample() {
 
 std::string CsvError(const std::string& text) {
   try {
-    ParseQTableCsv(text, "q.csv");
+    ParseQTableCsv(text, "q.csv", ActionSet{});
   } catch (const InputError& e) {
     return e.what();
   }
@@ -27,7 +28,7 @@ std::string CsvError(const std::string& text) {
 
 TEST(QTable, CsvRoundTripsBitForBit) {
   const QTable q = Sample();
-  const QTable back = ParseQTableCsv(QTableToCsv(q, ActionSet{}), "q.csv");
+  const QTable back = ParseQTableCsv(QTableToCsv(q, ActionSet{}), "q.csv", ActionSet{});
   EXPECT_EQ(q.values, back.values);
 }
 
@@ -70,6 +71,26 @@ TEST(QTable, CsvRejectsNonNumericAndMisorderedRows) {
   EXPECT_NE(CsvError(swapped).find("expected"), std::string::npos);
 }
 
+TEST(QTable, CsvHeaderMustNameTheConfiguredActionsInOrder) {
+  const std::string csv = QTableToCsv(Sample(), ActionSet{});
+  const std::string header = csv.substr(0, csv.find('\n'));
+  // Columns 2 and 3 swapped: the values would drive the wrong commands.
+  auto cells = Split(header, ',');
+  std::swap(cells[1], cells[2]);
+  std::string swapped = "state";
+  for (size_t k = 1; k < cells.size(); ++k) swapped += "," + cells[k];
+  swapped += csv.substr(csv.find('\n'));
+  EXPECT_NE(CsvError(swapped).find("q.csv:1: column 2 of the header: action 'v0.2_w-0.785'"),
+            std::string::npos)
+      << CsvError(swapped);
+  // A table written for another action set is refused for the configured one, accepted for its own.
+  ActionSet other;
+  other.linear = {0.1, 0.5, 0.8};
+  const std::string theirs = QTableToCsv(Sample(), other);
+  EXPECT_THROW(ParseQTableCsv(theirs, "q.csv", ActionSet{}), InputError);
+  EXPECT_EQ(ParseQTableCsv(theirs, "q.csv", other).values, Sample().values);
+}
+
 TEST(QTable, NpyErrorsSayWhatWasFoundAndFloat32Loads) {
   std::string npy = QTableToNpy(Sample());
   std::string shape = npy;
@@ -93,7 +114,7 @@ TEST(QTable, NpyErrorsSayWhatWasFoundAndFloat32Loads) {
 
 TEST(QTable, CsvWithAByteOrderMarkLoads) {
   const std::string csv = QTableToCsv(Sample(), ActionSet{});
-  EXPECT_EQ(ParseQTableCsv("\xEF\xBB\xBF" + csv, "bom.csv").values, Sample().values);
+  EXPECT_EQ(ParseQTableCsv("\xEF\xBB\xBF" + csv, "bom.csv", ActionSet{}).values, Sample().values);
 }
 
 TEST(QTable, NpyRejectsWrongShapeAndType) {
@@ -112,11 +133,11 @@ TEST(QTable, LoadPicksTheFormatByExtension) {
   testing::TempDir dir;
   SaveQTable(Sample(), ActionSet{}, dir / "q.csv");
   SaveQTable(Sample(), ActionSet{}, dir / "q.npy");
-  EXPECT_EQ(LoadQTable(dir / "q.csv").values, Sample().values);
-  EXPECT_EQ(LoadQTable(dir / "q.npy").values, Sample().values);
+  EXPECT_EQ(LoadQTable(dir / "q.csv", ActionSet{}).values, Sample().values);
+  EXPECT_EQ(LoadQTable(dir / "q.npy", ActionSet{}).values, Sample().values);
   std::ofstream(dir / "q.txt") << "x";
-  EXPECT_THROW(LoadQTable(dir / "q.txt"), InputError);
-  EXPECT_THROW(LoadQTable(dir / "missing.csv"), InputError);
+  EXPECT_THROW(LoadQTable(dir / "q.txt", ActionSet{}), InputError);
+  EXPECT_THROW(LoadQTable(dir / "missing.csv", ActionSet{}), InputError);
 }
 
 TEST(Io, AtomicWriteLeavesNoTemporaryFile) {
