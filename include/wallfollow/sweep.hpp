@@ -18,12 +18,14 @@ struct RunSpec {
 };
 
 // Expands repeated "key=v1,v2,..." grid flags into combinations (first flag slowest). Each
-// combination applies its values to `base` with SetConfigValue; throws InputError.
+// combination applies its values to `base` with SetConfigValue; throws InputError, also for a key
+// given twice, a value listed twice or more than a million combinations.
 std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
     const std::vector<std::string>& grid_flags, const Config& base);
 
-// The runs of a sweep: for each combination, `runs` learners with seeds seed, seed + 1, ...
-// (the same seeds for every combination). Run index = combo * runs + r.
+// The runs of a sweep: for each combination, `runs` learners with seeds seed, seed + 1, ... where
+// seed is the combination's train.seed (gridded or the base's). Run index = combo * runs + r.
+// Throws InputError for more than a million runs.
 std::vector<RunSpec> PlanSweep(const Config& base, const std::vector<std::string>& grid_flags,
                                int runs);
 

@@ -2,16 +2,78 @@
 // Private to src/ (core and io).
 #pragma once
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <wallfollow/error.hpp>
 
 namespace wallfollow {
 
-// Parses YAML text; a syntax error is an InputError naming `source` and the line.
+// Walks a document's parse events before it is loaded, refusing what yaml-cpp accepts silently:
+// a key twice in one mapping (the later block would be dropped) and aliases (*name), which let a
+// small file expand to any size. Our files have no use for either.
+class YamlShapeCheck : public YAML::EventHandler {
+ public:
+  explicit YamlShapeCheck(const std::string& source) : source_(source) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { Node(nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw InputError(source_, mark.line + 1,
+                     "no YAML aliases (*name): write the value out where it is used");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    Node(&value, mark);
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(nullptr);
+    frames_.push_back({false, true, {}});
+  }
+  void OnSequenceEnd() override { frames_.pop_back(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(nullptr);
+    frames_.push_back({true, true, {}});
+  }
+  void OnMapEnd() override { frames_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool is_map;
+    bool expecting_key;
+    std::set<std::string> keys;
+  };
+
+  // One node in the innermost collection: in a mapping, keys and values alternate.
+  void Node(const std::string* scalar, const YAML::Mark& mark = YAML::Mark::null_mark()) {
+    if (frames_.empty() || !frames_.back().is_map) return;
+    Frame& f = frames_.back();
+    if (f.expecting_key && scalar != nullptr && !f.keys.insert(*scalar).second) {
+      throw InputError(source_, mark.line + 1,
+                       "each key once in a mapping, but '" + *scalar + "' is given again");
+    }
+    f.expecting_key = !f.expecting_key;
+  }
+
+  const std::string& source_;
+  std::vector<Frame> frames_;
+};
+
+// Parses YAML text; a syntax error, a duplicate key or an alias is an InputError naming `source`
+// and the line.
 inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    YamlShapeCheck check(source);
+    parser.HandleNextDocument(check);
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");

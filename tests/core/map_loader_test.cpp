@@ -74,6 +74,13 @@ TEST(MapLoader, MalformedYamlNamesTheLine) {
   EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
 }
 
+TEST(MapLoader, ADuplicateKeyInATaskIsRefusedWithItsLine) {
+  const std::string e = ErrorOf(
+      "walls:\n  - points: [[0, 0], [4, 0]]\ntasks:\n  - name: a\n    start: [1, 1, 0]\n"
+      "    goal: [3, 1, 0.5]\n    start: [2, 1, 0]\n");
+  EXPECT_EQ(e, "m.yaml:7: each key once in a mapping, but 'start' is given again");
+}
+
 TEST(MapLoader, MissingWallsIsAnError) {
   const std::string e = ErrorOf("name: x\n");
   EXPECT_NE(e.find("walls"), std::string::npos) << e;

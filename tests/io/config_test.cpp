@@ -70,6 +70,29 @@ TEST(Config, YamlFileNamesTheLineOfABadValue) {
   EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
 }
 
+TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
+  Config c;
+  EXPECT_EQ(ErrorOf([&] {
+              ParseConfigYaml(c, "train:\n  alpha: 0.3\n  alpha: 0.4\n", "run.yaml");
+            }),
+            "run.yaml:3: each key once in a mapping, but 'alpha' is given again");
+  EXPECT_EQ(ErrorOf([&] {
+              ParseConfigYaml(c, "train:\n  alpha: 0.3\nenv: {}\ntrain:\n  gamma: 0.5\n",
+                              "run.yaml");
+            }),
+            "run.yaml:4: each key once in a mapping, but 'train' is given again");
+  // The same key in two sections is two keys.
+  EXPECT_NO_THROW(ParseConfigYaml(c, "train:\n  seed: 3\nvalidate:\n  suite: x\n", "ok.yaml"));
+  // Aliases would let a small file expand without bound (the "billion laughs").
+  std::string laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char k = 'b'; k <= 'j'; ++k) {
+    laughs += std::string(1, k) + ": &" + k + " [*" + static_cast<char>(k - 1) + ", *" +
+              static_cast<char>(k - 1) + "]\n";
+  }
+  EXPECT_NE(ErrorOf([&] { ParseConfigYaml(c, laughs, "l.yaml"); }).find("l.yaml:2: no YAML aliases"),
+            std::string::npos);
+}
+
 TEST(Config, ResolvedYamlRoundTrips) {
   Config c;
   ApplySetting(c, "train.alpha=0.123456789");

@@ -27,5 +27,29 @@ TEST(Sweep, GridExpandsInOrderAndValidates) {
   EXPECT_DOUBLE_EQ(specs[4].config.train.learner.gamma, 0.9);
 }
 
+TEST(Sweep, AGriddedSeedIsTheSeedTheRunsTrainWith) {
+  const auto specs = PlanSweep(Config{}, {"train.seed=1,100"}, 2);
+  ASSERT_EQ(specs.size(), 4u);
+  EXPECT_EQ(specs[0].config.train.seed, 1u);
+  EXPECT_EQ(specs[1].config.train.seed, 2u);
+  EXPECT_EQ(specs[2].settings[0].second, "100");
+  EXPECT_EQ(specs[2].config.train.seed, 100u);
+  EXPECT_EQ(specs[3].config.train.seed, 101u);
+}
+
+TEST(Sweep, AKeyOrValueTwiceAndOversizedSweepsAreRefusedUpFront) {
+  const Config base;
+  EXPECT_THROW(ExpandGrid({"train.alpha=0.1,0.2", "train.alpha=0.3"}, base), InputError);
+  EXPECT_THROW(ExpandGrid({"train.alpha=0.1,0.1"}, base), InputError);
+  // 1000 x 1000 x 2 combinations are refused before they are expanded.
+  std::string thousand;
+  for (int k = 0; k < 1000; ++k) thousand += (k ? "," : "") + std::to_string(k + 1);
+  EXPECT_THROW(ExpandGrid({"train.max_steps=" + thousand, "train.max_episodes=" + thousand,
+                           "train.alpha=0.1,0.2"},
+                          base),
+               InputError);
+  EXPECT_THROW(PlanSweep(base, {"train.alpha=0.1,0.2"}, 600000), InputError);
+}
+
 }  // namespace
 }  // namespace wallfollow
