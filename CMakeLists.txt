@@ -82,6 +82,7 @@ wallfollow_library(core
   src/core/ros_map.cpp
   src/core/scenes.cpp
   src/core/spaces.cpp
+  src/core/task_check.cpp
   src/core/text.cpp
   src/core/vec_env.cpp
   src/core/visible_sets.cpp

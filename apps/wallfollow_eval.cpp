@@ -12,6 +12,7 @@
 #include <wallfollow/policy.hpp>
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
+#include <wallfollow/task_check.hpp>
 #include <wallfollow/wall_index.hpp>
 
 #include "cli.hpp"
@@ -77,8 +78,17 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"map", true, [&](V v) { o.map_path = v; }},
       {"suite", true, [&](V v) { o.suite_spec = v; }},
       {"task", true, [&](V v) { o.task_name = v; }},
-      {"start", true, [&](V v) { o.start_text = v; }},
-      {"goal", true, [&](V v) { o.goal_text = v; }},
+      // Parsed at once: an empty value would otherwise read as "not given".
+      {"start", true,
+       [&](V v) {
+         wf::cli::ParseNumbers("--start", v, 3, "X,Y,YAW");
+         o.start_text = v;
+       }},
+      {"goal", true,
+       [&](V v) {
+         wf::cli::ParseNumbers("--goal", v, 3, "X,Y,R");
+         o.goal_text = v;
+       }},
       {"time-limit", true,
        [&](V v) {
          o.time_limit = wf::cli::ParseNumbers("--time-limit", v, 1, "a number of seconds")[0];
@@ -227,19 +237,11 @@ wf::Task CustomTask(const Options& o, const wf::Map& map, const wf::Config& conf
   t.start = {s[0], s[1], s[2]};
   t.goal = {{g[0], g[1]}, g[2]};
   t.time_limit = o.time_limit;
-  const double clearance = wf::ClearanceBruteForce(map, {t.start.x, t.start.y});
-  if (clearance <= 0.0) {
-    throw wf::InputError("--start",
-                         "a pose in free space, but it is inside a wall of " + map.source);
-  }
-  CheckClearance("--start", "a pose", clearance, config);
-  const auto outside = [&](double x, double y) {
-    return x < map.lower.x || x > map.upper.x || y < map.lower.y || y > map.upper.y;
-  };
-  if (outside(t.start.x, t.start.y)) throw wf::InputError("--start", "a pose inside the map");
-  if (outside(t.goal.center.x, t.goal.center.y)) {
-    throw wf::InputError("--goal", "a goal inside the map");
-  }
+  // Finite and representable, inside the map, in free space, a goal not containing the start:
+  // the check every task passes (the map loader's too).
+  wf::CheckTask(map, t, "--start/--goal");
+  CheckClearance("--start", "a pose", wf::ClearanceBruteForce(map, {t.start.x, t.start.y}),
+                 config);
   return t;
 }
 

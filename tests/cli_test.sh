@@ -188,7 +188,21 @@ case $case_name in
     # A real table, so that the start is what fails.
     "$train" --max-episodes 2 --out "$tmp/t" --quiet --no-figures >/dev/null || fail "train"
     expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$src/maps/straight.yaml" --start 1,0,0 --goal 5,0,1
-    one_line_error "--start: a pose in free space, but it is inside a wall"
+    one_line_error "task custom: a start in free space, but (1, 0) is inside a wall"
+    # Numbers Box2D's float32 cannot hold, an empty value, a goal that already holds the start.
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/largemaze.yaml" --start 0,-3.25,1e300 --goal 3,2,0.4
+    one_line_error "a start of finite numbers within"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/largemaze.yaml" --start "" --goal 3,2,0.4
+    one_line_error "--start: expected X,Y,YAW, got ''"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/straight.yaml" --start 1,0.75,0 --goal 1.2,0.75,0.5
+    one_line_error "a goal circle that does not contain the start"
+    # Task names name figure files and CSV columns: '/', ',' and duplicates are refused at load.
+    for name in "a/b" "a,b"; do
+      printf 'walls:\n  - points: [[0, 0], [4, 0]]\ntasks:\n  - {name: "%s", start: [1, 1, 0], goal: [3, 1, 0.3]}\n' "$name" >"$tmp/n.yaml"
+      expect_exit 2 "$eval" --controller pd --map "$tmp/n.yaml"; one_line_error "n.yaml:4: a task name of"
+    done
+    printf 'walls:\n  - points: [[0, 0], [4, 0]]\ntasks:\n  - {name: a, start: [1, 1, 0], goal: [3, 1, 0.3]}\n  - {name: a, start: [1, 1, 0], goal: [2, 1, 0.3]}\n' >"$tmp/n.yaml"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/n.yaml"; one_line_error "n.yaml:5: each task name once"
     # Free but nearer a wall than env.collision_distance: it would collide at the first step.
     expect_exit 2 "$eval" --qtable "$tmp/t/qtable.csv" --map "$src/maps/straight.yaml" --start 1,0.2,0 --goal 5,0.75,1
     one_line_error "--start: a pose at least 0.3 m (env.collision_distance) from every wall"

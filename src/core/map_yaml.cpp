@@ -5,9 +5,11 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/task_check.hpp>
 
 #include "map_yaml_reader.hpp"
 #include "yaml_util.hpp"
@@ -39,6 +41,18 @@ void CheckStartFree(const MapReader& r, const Map& map, const YAML::Node& node,
 }
 
 }  // namespace
+
+void CheckParsedTasks(const YAML::Node& root, const MapReader& r, const Map& map) {
+  std::set<std::string> names;
+  for (size_t i = 0; i < map.tasks.size(); ++i) {
+    const std::string where = r.source() + ":" + std::to_string(root["tasks"][i].Mark().line + 1);
+    CheckTask(map, map.tasks[i], where);
+    if (!names.insert(map.tasks[i].name).second) {
+      throw InputError(where, "each task name once, but '" + map.tasks[i].name +
+                                  "' is given twice");
+    }
+  }
+}
 
 void ParsePoses(const YAML::Node& root, const MapReader& r, Map& map) {
   if (const YAML::Node starts = root["starts"]) {
@@ -126,6 +140,7 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
 
   ParsePoses(root, r, map);
   ComputeBounds(map);
+  CheckParsedTasks(root, r, map);
   return map;
 }
 

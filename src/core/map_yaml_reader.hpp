@@ -119,6 +119,10 @@ class MapReader {
 // inside them.
 void ParsePoses(const YAML::Node& root, const MapReader& r, Map& map);
 
+// Passes every task through the one task check (wallfollow/task_check.hpp), naming its line, and
+// refuses a task name given twice. Run once the bounds are known.
+void CheckParsedTasks(const YAML::Node& root, const MapReader& r, const Map& map);
+
 // Imports the ROS map_server map whose YAML file `path` holds `root` (it has an `image` key):
 // reads the image beside it and turns its occupancy grid into geometry.
 Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& path);

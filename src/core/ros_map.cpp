@@ -117,6 +117,7 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
   ParsePoses(root, r, map);
   ComputeBounds(map);
+  CheckParsedTasks(root, r, map);
   return map;
 }
 

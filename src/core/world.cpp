@@ -2,6 +2,9 @@
 
 #include <cassert>
 #include <cmath>
+#include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
+#include <wallfollow/task_check.hpp>
 #include <wallfollow/world.hpp>
 
 namespace wallfollow {
@@ -31,6 +34,12 @@ World::World(const Map& map, const WorldConfig& config)
 World::~World() = default;
 
 void World::Reset(const Pose& pose) {
+  // Every placement passes here (tasks, spawns, Python): Box2D asserts on what float32 cannot hold.
+  if (!PoseRepresentable(pose)) {
+    throw InputError("start pose", "finite numbers within +-" + FormatDouble(kMaxPoseValue) +
+                                       " (meters, radians), got (" + FormatDouble(pose.x) + ", " +
+                                       FormatDouble(pose.y) + ", " + FormatDouble(pose.yaw) + ")");
+  }
   if (robot_ != nullptr) world_->DestroyBody(robot_);
   b2BodyDef def;
   def.type = b2_dynamicBody;

@@ -29,6 +29,16 @@ struct Fixture {
   WallIndex index{map};
 };
 
+TEST(Env, APoseFloat32CannotHoldIsRefusedBeforeBox2DSeesIt) {
+  Fixture f;
+  Env env(f.index, EnvConfig{});
+  EXPECT_THROW(env.ResetTo({0, 1.5, 1e300}), InputError);
+  EXPECT_THROW(env.ResetTo({std::nan(""), 1.5, 0}), InputError);
+  EXPECT_THROW(env.ResetTo({2e4, 1.5, 0}), InputError);
+  env.ResetTo({0, 1.5, 0});  // and the env is still usable
+  EXPECT_NEAR(env.pose().y, 1.5, 1e-6);
+}
+
 TEST(Env, DrivesAtTheCommandedVelocity) {
   Fixture f;
   Env env(f.index, EnvConfig{});
