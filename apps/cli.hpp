@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -126,10 +127,41 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   return positional;
 }
 
-// Runs a program's body: bad input is one line on stderr and exit 2, anything else exit 1.
-inline int Main(const char* program, int (*run)(int, char**), int argc, char** argv) {
+// A path for an error line: very long ones are shortened in the middle.
+inline std::string ShortPath(const std::string& path) {
+  constexpr size_t kMax = 160;
+  if (path.size() <= kMax) return path;
+  return path.substr(0, kMax / 2) + "..." + path.substr(path.size() - kMax / 2) + " (" +
+         std::to_string(path.size()) + " characters)";
+}
+
+// A filesystem error as the user sees it: the path and the reason, exit 1 when the machine failed
+// (a full or read-only disk, an I/O error), exit 2 when the path given was bad (missing, no
+// permission, a symlink loop, too long, not a folder).
+inline int FilesystemError(const char* program, const std::filesystem::filesystem_error& e) {
+  const int code = e.code().value();
+  const bool runtime = code == ENOSPC || code == EDQUOT || code == EIO || code == EROFS;
+  const std::string path = e.path1().empty() ? std::string("a path") : ShortPath(e.path1());
+  std::fprintf(stderr, "%s: %s: %s\n", program, path.c_str(), e.code().message().c_str());
+  return runtime ? kExitFailure : kExitInputError;
+}
+
+// Everything written to stdout must have reached it (> /dev/full, a closed pipe): exit 1 if not.
+inline int FlushStdout(const char* program, int code) {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::fprintf(stderr, "%s: stdout: the output could not be written (%s)\n", program,
+                 std::strerror(errno));
+    return code == 0 ? kExitFailure : code;
+  }
+  return code;
+}
+
+// The program's body with every exception turned into one line and its exit code.
+inline int RunGuarded(const char* program, int (*run)(int, char**), int argc, char** argv) {
   try {
     return run(argc, argv);
+  } catch (const std::filesystem::filesystem_error& e) {
+    return FilesystemError(program, e);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", program, e.what());
     return kExitInputError;
@@ -140,6 +172,11 @@ inline int Main(const char* program, int (*run)(int, char**), int argc, char** a
     std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
     return 1;
   }
+}
+
+// Runs a program's body: bad input is one line on stderr and exit 2, anything else exit 1.
+inline int Main(const char* program, int (*run)(int, char**), int argc, char** argv) {
+  return FlushStdout(program, [&] { return RunGuarded(program, run, argc, argv); }());
 }
 
 }  // namespace wallfollow::cli

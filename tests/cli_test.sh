@@ -79,6 +79,38 @@ case $case_name in
     expect_exit 0 "$train" --runs 2 --shard 0/2 --out "$tmp/s0" --quiet --no-figures
     expect_exit 0 "$train" --runs 2 --shard 1/2 --set train.gamma=0.8 --out "$tmp/s1" --quiet --no-figures
     expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/s0" "$tmp/s1"; one_line_error "gamma" ;;
+  hostile_paths)
+    # Bad paths are bad input (exit 2) in one line, never "internal error".
+    ln -s loop "$tmp/loop"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/loop"; one_line_error "symbolic links"
+    long=$tmp/$(printf 'a%.0s' $(seq 5000))
+    expect_exit 2 "$train" --max-episodes 2 --out "$long" --quiet; one_line_error "5[0-9]* characters"
+    grep -q "internal error" "$tmp/err" && fail "internal error for a long path"
+    if [ "$(id -u)" -ne 0 ]; then  # root reads and writes everything
+      mkdir "$tmp/locked" && chmod 000 "$tmp/locked"
+      expect_exit 2 "$train" --max-episodes 2 --out "$tmp/locked/x" --quiet; one_line_error "Permission denied"
+      chmod 700 "$tmp/locked"
+    fi
+    # --json onto a device writes into it; onto a symlink replaces the target, keeps the link.
+    expect_exit 0 "$eval" --controller pd --map "$src/maps/straight.yaml" --json /dev/null
+    [ -c /dev/null ] || fail "/dev/null replaced"
+    echo old >"$tmp/target.json" && ln -s target.json "$tmp/link.json"
+    expect_exit 0 "$eval" --controller pd --map "$src/maps/straight.yaml" --json "$tmp/link.json"
+    [ -L "$tmp/link.json" ] || fail "symlink replaced by a file"
+    grep -q '"passed"' "$tmp/target.json" || fail "symlink target not written"
+    # A full stdout is a failure, not a success.
+    if [ -w /dev/full ]; then
+      "$train" --help >/dev/full 2>"$tmp/err"; [ $? -eq 1 ] || fail "--help > /dev/full exit 0"
+      one_line_error "stdout"
+      "$eval" --controller pd --map "$src/maps/straight.yaml" >/dev/full 2>"$tmp/err"
+      [ $? -eq 1 ] || fail "eval > /dev/full exit 0"
+    fi
+    # A gridded seed is the seed the runs train with, and labelled so.
+    expect_exit 0 "$train" --runs 1 --grid train.seed=1,100 --max-episodes 2 --out "$tmp/g" --quiet --no-figures
+    [ "$(cut -d, -f3,4 "$tmp/g/runs.csv" | tail -n 2 | tr '\n' ' ')" = "1,1 100,100 " ] ||
+      fail "seed labels: $(cut -d, -f1-4 "$tmp/g/runs.csv")"
+    expect_exit 2 "$train" --runs 1 --grid train.alpha=0.1 --grid train.alpha=0.2 --out "$tmp/g2" --quiet
+    one_line_error "given twice" ;;
   map_preview)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"

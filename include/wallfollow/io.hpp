@@ -5,7 +5,9 @@
 namespace wallfollow {
 
 // Writes `content` to `path` through a temporary file in the same directory and a rename, so
-// readers never see a partial file. Throws InputError if the directory is not writable.
+// readers never see a partial file. A symlink is kept and its target replaced; an existing
+// device or FIFO (/dev/stdout, /dev/null) is written in place, never replaced by a regular file.
+// Throws OutputError if the file cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
 // Reads a whole regular file of at most 1 GiB. Throws InputError naming the resolved path and the

@@ -15,23 +15,50 @@ namespace {
 constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;  // 1 GiB
 }  // namespace
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
+namespace {
+
+// Writes `content` into an existing non-regular file (a device such as /dev/stdout or /dev/null, a
+// FIFO): there is nothing to replace atomically, and replacing it would destroy it.
+void WriteInPlace(const std::string& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw OutputError(path, std::strerror(errno));
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.flush();
+  if (!out) throw OutputError(path, "the write failed (a full device?)");
+}
+
+}  // namespace
+
+void WriteFileAtomic(const std::string& requested, const std::string& content) {
+  std::error_code ec;
+  // A symlink stays a symlink: its target is what gets replaced.
+  std::string path = requested;
+  if (std::filesystem::is_symlink(requested, ec)) {
+    const auto target = std::filesystem::weakly_canonical(requested, ec);
+    if (ec) throw OutputError(requested, "a symlink that resolves (" + ec.message() + ")");
+    path = target.string();
+  }
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) throw OutputError(requested, "a file, not a folder");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    WriteInPlace(path, content);
+    return;
+  }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(path, std::strerror(errno));
+    if (!out) throw OutputError(requested, std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
       std::remove(tmp.c_str());
-      throw OutputError(path, "the disk is full or the write failed");
+      throw OutputError(requested, "the disk is full or the write failed");
     }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw OutputError(path, ec.message());
+    throw OutputError(requested, ec.message());
   }
 }
 
@@ -69,7 +96,18 @@ std::string FormatDouble(double v) {
 void CreateFolder(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
-  if (ec) throw OutputError(path, "creating the folder: " + ec.message());
+  if (!ec) return;
+  // A path the user gave that cannot be a folder is bad input; a machine that cannot create it
+  // (a full or read-only disk, a file in the way) is a failure.
+  const int code = ec.value();
+  if (code == ENAMETOOLONG || code == ELOOP || code == EACCES || code == EPERM) {
+    const std::string shown = path.size() > 160 ? path.substr(0, 80) + "..." +
+                                                      path.substr(path.size() - 80) + " (" +
+                                                      std::to_string(path.size()) + " characters)"
+                                                : path;
+    throw InputError(shown, "a folder that can be created (" + ec.message() + ")");
+  }
+  throw OutputError(path, "creating the folder: " + ec.message());
 }
 
 }  // namespace wallfollow
