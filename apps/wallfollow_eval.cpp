@@ -240,8 +240,7 @@ wf::Task CustomTask(const Options& o, const wf::Map& map, const wf::Config& conf
   // Finite and representable, inside the map, in free space, a goal not containing the start:
   // the check every task passes (the map loader's too).
   wf::CheckTask(map, t, "--start/--goal");
-  CheckClearance("--start", "a pose", wf::ClearanceBruteForce(map, {t.start.x, t.start.y}),
-                 config);
+  CheckClearance("--start", "a pose", wf::ClearanceBruteForce(map, {t.start.x, t.start.y}), config);
   return t;
 }
 

@@ -383,7 +383,8 @@ int Run(int argc, char** argv) {
     const std::string line = wf::ImportLine(worlds->maps.map(k));
     if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
   }
-  const wf::QTable table = o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path, config.env.actions);
+  const wf::QTable table =
+      o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path, config.env.actions);
   const wf::EvaluationSets eval = LoadEvaluation(o, config);
   // Fail on a map that cannot spawn before any output exists.
   for (size_t k = 0; k < worlds->maps.size(); ++k) {

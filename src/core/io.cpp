@@ -101,10 +101,10 @@ void CreateFolder(const std::string& path) {
   // (a full or read-only disk, a file in the way) is a failure.
   const int code = ec.value();
   if (code == ENAMETOOLONG || code == ELOOP || code == EACCES || code == EPERM) {
-    const std::string shown = path.size() > 160 ? path.substr(0, 80) + "..." +
-                                                      path.substr(path.size() - 80) + " (" +
-                                                      std::to_string(path.size()) + " characters)"
-                                                : path;
+    const std::string shown = path.size() > 160
+                                  ? path.substr(0, 80) + "..." + path.substr(path.size() - 80) +
+                                        " (" + std::to_string(path.size()) + " characters)"
+                                  : path;
     throw InputError(shown, "a folder that can be created (" + ec.message() + ")");
   }
   throw OutputError(path, "creating the folder: " + ec.message());

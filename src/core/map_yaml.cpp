@@ -48,8 +48,8 @@ void CheckParsedTasks(const YAML::Node& root, const MapReader& r, const Map& map
     const std::string where = r.source() + ":" + std::to_string(root["tasks"][i].Mark().line + 1);
     CheckTask(map, map.tasks[i], where);
     if (!names.insert(map.tasks[i].name).second) {
-      throw InputError(where, "each task name once, but '" + map.tasks[i].name +
-                                  "' is given twice");
+      throw InputError(where,
+                       "each task name once, but '" + map.tasks[i].name + "' is given twice");
     }
   }
 }

@@ -30,9 +30,10 @@ void CheckTaskName(const std::string& name, const std::string& where) {
     ok = ok && allowed;
   }
   if (!ok) {
-    throw InputError(where, "a task name of 1 to 64 letters, digits, '_', '-', '.' or spaces (it "
-                            "names a figure file and a CSV column), got '" +
-                                name + "'");
+    throw InputError(where,
+                     "a task name of 1 to 64 letters, digits, '_', '-', '.' or spaces (it "
+                     "names a figure file and a CSV column), got '" +
+                         name + "'");
   }
 }
 
@@ -59,8 +60,9 @@ void CheckTask(const Map& map, const Task& task, const std::string& where) {
                                 FormatDouble(start.y) + ") is inside a wall");
   }
   if (std::hypot(start.x - g.center.x, start.y - g.center.y) <= g.radius) {
-    throw InputError(where, what + "a goal circle that does not contain the start (it would pass "
-                                   "without moving)");
+    throw InputError(where, what +
+                                "a goal circle that does not contain the start (it would pass "
+                                "without moving)");
   }
   if (!(task.time_limit > 0) || !std::isfinite(task.time_limit)) {
     throw InputError(where, what + "a positive finite time limit");

@@ -44,8 +44,8 @@ std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
     }
     // A key swept twice would label each run with one value while it ran with the other.
     if (std::find(keys.begin(), keys.end(), key) != keys.end()) {
-      throw InputError("--grid", key + ": given twice; list all its values in one --grid " + key +
-                                     "=v1,v2,...");
+      throw InputError(
+          "--grid", key + ": given twice; list all its values in one --grid " + key + "=v1,v2,...");
     }
     keys.push_back(key);
     const auto values = Split(flag.substr(eq + 1), ',');

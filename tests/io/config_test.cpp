@@ -72,10 +72,9 @@ TEST(Config, YamlFileNamesTheLineOfABadValue) {
 
 TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
   Config c;
-  EXPECT_EQ(ErrorOf([&] {
-              ParseConfigYaml(c, "train:\n  alpha: 0.3\n  alpha: 0.4\n", "run.yaml");
-            }),
-            "run.yaml:3: each key once in a mapping, but 'alpha' is given again");
+  EXPECT_EQ(
+      ErrorOf([&] { ParseConfigYaml(c, "train:\n  alpha: 0.3\n  alpha: 0.4\n", "run.yaml"); }),
+      "run.yaml:3: each key once in a mapping, but 'alpha' is given again");
   EXPECT_EQ(ErrorOf([&] {
               ParseConfigYaml(c, "train:\n  alpha: 0.3\nenv: {}\ntrain:\n  gamma: 0.5\n",
                               "run.yaml");
@@ -89,8 +88,9 @@ TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
     laughs += std::string(1, k) + ": &" + k + " [*" + static_cast<char>(k - 1) + ", *" +
               static_cast<char>(k - 1) + "]\n";
   }
-  EXPECT_NE(ErrorOf([&] { ParseConfigYaml(c, laughs, "l.yaml"); }).find("l.yaml:2: no YAML aliases"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ParseConfigYaml(c, laughs, "l.yaml"); }).find("l.yaml:2: no YAML aliases"),
+      std::string::npos);
 }
 
 TEST(Config, ResolvedYamlRoundTrips) {
