@@ -18,8 +18,8 @@
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/policy.hpp>
-#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/qtable.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/vec_env.hpp>
 #include <wallfollow/wall_index.hpp>
