@@ -301,13 +301,20 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
       wf::TrainOn(worlds, config.env, config.train, static_cast<int>(o.batch), o.threads, options);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (show) std::fputc('\n', stderr);
+  if (result.interrupted && result.episodes.empty()) {
+    // Nothing learned: an earlier run's files in the folder stay as they were.
+    std::fprintf(stderr,
+                 "wallfollow-train: interrupted before the first episode; nothing written\n");
+    return 130;
+  }
   const auto results = o.eval ? eval.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
-  // Files of an earlier run that this one does not write again would mix two runs: remove them.
+  wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr);
+  // Files of an earlier run that this one did not write again would mix two runs: removed once
+  // the new ones are in place, never before.
   std::vector<const char*> stale;
   if (!o.eval) stale.push_back("eval.json");
   if (!o.figures) stale.insert(stale.end(), {"reward.png", "qtable_evolution.png", "heatmap.png"});
   for (const char* f : stale) std::filesystem::remove(std::filesystem::path(o.out_dir) / f);
-  wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr);
   if (o.figures && !result.episodes.empty()) {
     WriteRunFigures(o.out_dir, config, map, result, recorder);
   }
@@ -394,6 +401,7 @@ int Run(int argc, char** argv) {
   }
   wf::CreateFolder(o.out_dir);
   const wf::FolderLock lock(o.out_dir);
+  if (o.runs == 0) wf::RefuseOtherKind(o.out_dir, false);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));

@@ -111,6 +111,44 @@ case $case_name in
       fail "seed labels: $(cut -d, -f1-4 "$tmp/g/runs.csv")"
     expect_exit 2 "$train" --runs 1 --grid train.alpha=0.1 --grid train.alpha=0.2 --out "$tmp/g2" --quiet
     one_line_error "given twice" ;;
+  hostile_outputs)
+    # A folder holds one kind of result: a single run into a sweep folder and the reverse are refused.
+    expect_exit 0 "$train" --runs 2 --max-episodes 2 --out "$tmp/sw" --quiet --no-figures
+    expect_exit 2 "$train" --max-episodes 2 --out "$tmp/sw" --quiet; one_line_error "holds a sweep"
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/one" --quiet --no-figures
+    expect_exit 2 "$train" --runs 2 --max-episodes 2 --out "$tmp/one" --quiet; one_line_error "single run"
+    # Resuming with fewer runs or another map is refused (orphans, mixed maps).
+    expect_exit 2 "$train" --runs 1 --max-episodes 2 --resume "$tmp/sw" --quiet; one_line_error "run-001"
+    expect_exit 2 "$train" --runs 2 --max-episodes 2 --map "$src/maps/straight.yaml" --resume "$tmp/sw" --quiet
+    one_line_error "trained on"
+    # Staging folders a SIGKILL left behind are removed by the next writer.
+    mkdir -p "$tmp/sw/.staging-99999" "$tmp/sw/run-000/.staging-99998"
+    expect_exit 0 "$train" --runs 2 --max-episodes 2 --resume "$tmp/sw" --quiet --no-figures
+    [ -z "$(find "$tmp/sw" -name '.staging-*')" ] || fail "stale staging folders kept"
+    # Shards evaluated and not, or trained on other maps, do not merge.
+    expect_exit 0 "$train" --runs 2 --shard 0/2 --max-episodes 2 --out "$tmp/s0" --quiet --no-figures
+    expect_exit 0 "$train" --runs 2 --shard 1/2 --max-episodes 2 --eval --out "$tmp/s1" --quiet --no-figures
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/s0" "$tmp/s1"; one_line_error "--eval"
+    expect_exit 0 "$train" --runs 2 --shard 1/2 --max-episodes 2 --map "$src/maps/straight.yaml" --out "$tmp/s2" --quiet --no-figures
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/s0" "$tmp/s2"; one_line_error "trained on"
+    # Tampered records: a negative seed, a float run index, negative times are refused at merge.
+    cp -r "$tmp/s0" "$tmp/t0"
+    sed -i 's/"seed": [0-9]*/"seed": -5/' "$tmp/t0/run-000/run.json"
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/t0"; one_line_error "seed: a non-negative integer"
+    cp -r "$tmp/s0" "$tmp/t1"
+    sed -i 's/"run": 0/"run": 1e300/' "$tmp/t1/run-000/run.json"
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/t1"; one_line_error "run: an integer from 0"
+    cp -r "$tmp/s0" "$tmp/t2"
+    sed -i 's/"wall_time_s": [0-9.e-]*/"wall_time_s": -3/' "$tmp/t2/run-000/run.json"
+    expect_exit 2 "$train" --merge --out "$tmp/m" "$tmp/t2"; one_line_error "wall_time_s"
+    # A re-run without --eval keeps the old eval.json until its own files are in place.
+    expect_exit 0 "$train" --max-episodes 2 --eval --out "$tmp/ev" --quiet --no-figures
+    chmod 500 "$tmp/ev" 2>/dev/null
+    if [ "$(id -u)" -ne 0 ]; then
+      expect_exit 1 "$train" --max-episodes 2 --out "$tmp/ev" --quiet --no-figures
+      [ -f "$tmp/ev/eval.json" ] || fail "eval.json removed before the new run was written"
+    fi
+    chmod 700 "$tmp/ev" ;;
   map_preview)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"

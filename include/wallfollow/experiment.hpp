@@ -63,7 +63,16 @@ struct SweepSetup {
 // checking that it was trained with the same configuration; without it, a folder that already
 // holds runs is refused. Throws InputError for either problem.
 // Holds an exclusive lock on a folder's ".wallfollow.lock" for the life of the object, so that two
-// programs never write one output folder at once. Throws InputError if another holds it.
+// programs never write one output folder at once, and removes the ".staging-*" folders a killed
+// writer left in it (and in its run-*/ folders). Throws InputError if another holds it.
+// What an output folder already holds: nothing of ours, one run's files, or a sweep.
+enum class FolderContents { kEmpty, kSingleRun, kSweep };
+FolderContents ReadFolderContents(const std::string& dir);
+
+// A folder holds one kind of result: throws InputError if `dir` holds a single run and a sweep is
+// to be written (`sweep`), or the reverse.
+void RefuseOtherKind(const std::string& dir, bool sweep);
+
 class FolderLock {
  public:
   explicit FolderLock(const std::string& dir);

@@ -49,6 +49,10 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
                     const TrainResult& result, double wall_time_s,
                     const std::vector<TaskResult>& eval, const RunSpec* spec);
 
+// The map a run folder was trained on (summary.json's "map", the path as given). Throws
+// InputError.
+std::string RunMapSource(const std::string& dir);
+
 // Reads the run.json and episodes.csv of a run folder. Throws InputError.
 RunRecord ReadRunRecord(const std::string& dir);
 

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <vector>
 #include <wallfollow/error.hpp>
 #include <wallfollow/experiment.hpp>
 #include <wallfollow/parallel.hpp>
@@ -54,6 +56,26 @@ std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTa
   return out;
 }
 
+namespace {
+
+// Staging folders a killed writer left behind: with the lock held, none is in use.
+void RemoveStaleStaging(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(".staging-", 0) == 0) stale.push_back(e.path());
+    if (name.rfind("run-", 0) == 0 && e.is_directory(ec)) {
+      for (const auto& f : std::filesystem::directory_iterator(e.path(), ec)) {
+        if (f.path().filename().string().rfind(".staging-", 0) == 0) stale.push_back(f.path());
+      }
+    }
+  }
+  for (const auto& p : stale) std::filesystem::remove_all(p, ec);
+}
+
+}  // namespace
+
 FolderLock::FolderLock(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / ".wallfollow.lock").string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -65,6 +87,36 @@ FolderLock::FolderLock(const std::string& dir) {
                      "an output folder no other program is writing, but another "
                      "wallfollow-train holds its lock (.wallfollow.lock)");
   }
+  RemoveStaleStaging(dir);
+}
+
+FolderContents ReadFolderContents(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  std::error_code ec;
+  if (std::filesystem::exists(d / "sweep.json", ec)) return FolderContents::kSweep;
+  for (const auto& e : std::filesystem::directory_iterator(d, ec)) {
+    if (e.path().filename().string().rfind("run-", 0) == 0 && e.is_directory(ec)) {
+      return FolderContents::kSweep;
+    }
+  }
+  for (const char* f : {"summary.json", "qtable.csv", "qtable.npy"}) {
+    if (std::filesystem::exists(d / f, ec)) return FolderContents::kSingleRun;
+  }
+  return FolderContents::kEmpty;
+}
+
+void RefuseOtherKind(const std::string& dir, bool sweep) {
+  const FolderContents c = ReadFolderContents(dir);
+  if (sweep && c == FolderContents::kSingleRun) {
+    throw InputError(dir,
+                     "a folder for a sweep, but it holds a single run's results "
+                     "(summary.json, qtable.*); choose another --out");
+  }
+  if (!sweep && c == FolderContents::kSweep) {
+    throw InputError(dir,
+                     "a folder for a single run, but it holds a sweep (run-*/, sweep.json); "
+                     "choose another --out");
+  }
 }
 
 FolderLock::~FolderLock() {
@@ -74,9 +126,14 @@ FolderLock::~FolderLock() {
 namespace {
 
 // A finished run already in the folder, if it is the run `spec` would train.
-std::optional<RunRecord> FinishedRun(const std::string& dir, const RunSpec& spec) {
+std::optional<RunRecord> FinishedRun(const std::string& dir, const RunSpec& spec,
+                                     const std::string& map_source) {
   if (!std::filesystem::exists(std::filesystem::path(dir) / "run.json")) return std::nullopt;
   RunRecord r = ReadRunRecord(dir);
+  if (RunMapSource(dir) != map_source) {
+    throw InputError(dir, "a finished run of this sweep to resume, but it was trained on " +
+                              RunMapSource(dir) + ", not " + map_source);
+  }
   Config expected_config = spec.config;
   expected_config.train.seed = 0;
   const std::string expected = ConfigToYaml(expected_config);
@@ -102,11 +159,30 @@ void RefuseOldSweep(const std::string& out_dir) {
   }
 }
 
+// A resumed sweep must be the same sweep: a run folder it would not plan (resumed with fewer
+// --runs, or another grid) would stay behind, orphaned, beside the new summaries.
+void RefuseRunsOutsideThePlan(const std::string& out_dir, const std::vector<RunSpec>& specs) {
+  std::set<std::string> planned;
+  for (const RunSpec& s : specs) planned.insert(RunFolderName(s.run));
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(out_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("run-", 0) == 0 && e.is_directory(ec) && planned.count(name) == 0) {
+      throw InputError(out_dir, "the sweep it holds to resume, but it holds " + name +
+                                    ", which this sweep does not plan (" +
+                                    std::to_string(specs.size()) +
+                                    " runs); resume with the same --runs, --grid and --shard");
+    }
+  }
+}
+
 }  // namespace
 
 SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup) {
   const auto t0 = Clock::now();
+  RefuseOtherKind(setup.out_dir, true);
   if (!setup.resume) RefuseOldSweep(setup.out_dir);
+  if (setup.resume) RefuseRunsOutsideThePlan(setup.out_dir, specs);
   std::vector<std::optional<RunRecord>> slots(specs.size());
   SweepResult progress;
   progress.planned = specs.size();
@@ -133,7 +209,7 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           const std::string dir =
               (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
           if (setup.resume) {
-            if (const auto done = FinishedRun(dir, spec)) {
+            if (const auto done = FinishedRun(dir, spec, setup.worlds->maps.map(0).source)) {
               std::lock_guard<std::mutex> lock(mutex);
               finished(slot, *done);
               return;

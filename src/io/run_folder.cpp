@@ -153,22 +153,54 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
 
 }  // namespace
 
+std::string RunMapSource(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / "summary.json").string();
+  try {
+    return nlohmann::json::parse(ReadFile(path)).at("map").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path,
+                     std::string("a run summary written by wallfollow-train (") + e.what() + ")");
+  }
+}
+
 RunRecord ReadRunRecord(const std::string& dir) {
   const std::filesystem::path in(dir);
   const std::string path = (in / "run.json").string();
   RunRecord r;
+  // Integers are read as integers in range, never converted from a float (1e300 read as an int
+  // was -2147483648) or wrapped (a negative seed).
+  const auto integer = [&](const nlohmann::json& j, const char* key, double lo, double hi) {
+    const nlohmann::json& v = j.at(key);
+    const bool ok = (v.is_number_integer() || v.is_number_unsigned()) && v.get<double>() >= lo &&
+                    v.get<double>() <= hi;
+    if (!ok) {
+      throw InputError(path, std::string(key) + ": an integer from " + FormatDouble(lo) + " to " +
+                                 FormatDouble(hi) + ", found " + v.dump());
+    }
+    return v;
+  };
   try {
     const nlohmann::json j = nlohmann::json::parse(ReadFile(path));
-    r.run = j.at("run").get<int>();
-    r.combo = j.at("combo").get<int>();
+    r.run = integer(j, "run", 0, kMaxRuns - 1).get<int>();
+    r.combo = integer(j, "combo", 0, kMaxRuns - 1).get<int>();
     for (const auto& kv : j.at("settings"))
       r.settings.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+    if (!j.at("seed").is_number_unsigned() &&
+        !(j.at("seed").is_number_integer() && j.at("seed").get<std::int64_t>() >= 0)) {
+      throw InputError(path, "seed: a non-negative integer, found " + j.at("seed").dump());
+    }
     r.seed = j.at("seed").get<std::uint64_t>();
     r.converged = j.at("converged").get<bool>();
-    r.converged_episode = j.at("converged_episode").get<int>();
-    r.episodes = j.at("episodes").get<int>();
-    r.total_steps = j.at("total_steps").get<std::int64_t>();
+    r.episodes = integer(j, "episodes", 0, 1e9).get<int>();
+    r.converged_episode = integer(j, "converged_episode", -1, r.episodes - 1.0).get<int>();
+    if (r.converged != (r.converged_episode >= 0)) {
+      throw InputError(path, "converged_episode: -1 exactly when converged is false");
+    }
+    r.total_steps = integer(j, "total_steps", 0, 9e15).get<std::int64_t>();
     r.wall_time_s = j.at("wall_time_s").get<double>();
+    if (!std::isfinite(r.wall_time_s) || r.wall_time_s < 0) {
+      throw InputError(path, "wall_time_s: a non-negative number of seconds");
+    }
     for (const auto& kv : j.at("eval"))
       r.eval.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<bool>());
     if (j.contains("eval_detail")) {

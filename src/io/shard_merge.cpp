@@ -37,6 +37,19 @@ std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
                            ", but its config.yaml differs: " + FirstDifference(other, first));
     }
   }
+  // The same maps, and evaluated alike: a pooled pass rate over runs with and without --eval, or
+  // over two maps, would be no sweep's result.
+  for (size_t k = 1; k < records.size(); ++k) {
+    if (RunMapSource(folders[k]) != RunMapSource(folders[0])) {
+      throw InputError(folders[k], "a run of the same sweep as " + folders[0] +
+                                       ", but it was trained on " + RunMapSource(folders[k]) +
+                                       " against " + RunMapSource(folders[0]));
+    }
+    if (records[k].eval.empty() != records[0].eval.empty()) {
+      throw InputError(folders[k], "a run of the same sweep as " + folders[0] + ", but one has " +
+                                       "evaluation results (--eval) and the other not");
+    }
+  }
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
   for (size_t k = 1; k < records.size(); ++k) {
