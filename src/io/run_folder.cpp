@@ -163,44 +163,50 @@ std::string RunMapSource(const std::string& dir) {
   }
 }
 
-RunRecord ReadRunRecord(const std::string& dir) {
-  const std::filesystem::path in(dir);
-  const std::string path = (in / "run.json").string();
-  RunRecord r;
-  // Integers are read as integers in range, never converted from a float (1e300 read as an int
-  // was -2147483648) or wrapped (a negative seed).
-  const auto integer = [&](const nlohmann::json& j, const char* key, double lo, double hi) {
-    const nlohmann::json& v = j.at(key);
-    const bool ok = (v.is_number_integer() || v.is_number_unsigned()) && v.get<double>() >= lo &&
-                    v.get<double>() <= hi;
-    if (!ok) {
-      throw InputError(path, std::string(key) + ": an integer from " + FormatDouble(lo) + " to " +
-                                 FormatDouble(hi) + ", found " + v.dump());
-    }
-    return v;
-  };
+namespace {
+
+// Integers are read as integers in range, never converted from a float (1e300 read as an int was
+// -2147483648) or wrapped (a negative seed).
+const nlohmann::json& Integer(const nlohmann::json& j, const char* key, double lo, double hi,
+                              const std::string& path) {
+  const nlohmann::json& v = j.at(key);
+  const bool ok = (v.is_number_integer() || v.is_number_unsigned()) && v.get<double>() >= lo &&
+                  v.get<double>() <= hi;
+  if (!ok) {
+    throw InputError(path, std::string(key) + ": an integer from " + FormatDouble(lo) + " to " +
+                               FormatDouble(hi) + ", found " + v.dump());
+  }
+  return v;
+}
+
+// The counts and times of run.json, checked for what a real run can have.
+void ReadRunCounts(const nlohmann::json& j, const std::string& path, RunRecord& r) {
+  r.run = Integer(j, "run", 0, kMaxRuns - 1, path).get<int>();
+  r.combo = Integer(j, "combo", 0, kMaxRuns - 1, path).get<int>();
+  const nlohmann::json& seed = j.at("seed");
+  if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<std::int64_t>() >= 0)) {
+    throw InputError(path, "seed: a non-negative integer, found " + seed.dump());
+  }
+  r.seed = seed.get<std::uint64_t>();
+  r.converged = j.at("converged").get<bool>();
+  r.episodes = Integer(j, "episodes", 0, 1e9, path).get<int>();
+  r.converged_episode = Integer(j, "converged_episode", -1, r.episodes - 1.0, path).get<int>();
+  if (r.converged != (r.converged_episode >= 0)) {
+    throw InputError(path, "converged_episode: -1 exactly when converged is false");
+  }
+  r.total_steps = Integer(j, "total_steps", 0, 9e15, path).get<std::int64_t>();
+  r.wall_time_s = j.at("wall_time_s").get<double>();
+  if (!std::isfinite(r.wall_time_s) || r.wall_time_s < 0) {
+    throw InputError(path, "wall_time_s: a non-negative number of seconds");
+  }
+}
+
+void ReadRunJson(const std::string& path, RunRecord& r) {
   try {
     const nlohmann::json j = nlohmann::json::parse(ReadFile(path));
-    r.run = integer(j, "run", 0, kMaxRuns - 1).get<int>();
-    r.combo = integer(j, "combo", 0, kMaxRuns - 1).get<int>();
+    ReadRunCounts(j, path, r);
     for (const auto& kv : j.at("settings"))
       r.settings.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
-    if (!j.at("seed").is_number_unsigned() &&
-        !(j.at("seed").is_number_integer() && j.at("seed").get<std::int64_t>() >= 0)) {
-      throw InputError(path, "seed: a non-negative integer, found " + j.at("seed").dump());
-    }
-    r.seed = j.at("seed").get<std::uint64_t>();
-    r.converged = j.at("converged").get<bool>();
-    r.episodes = integer(j, "episodes", 0, 1e9).get<int>();
-    r.converged_episode = integer(j, "converged_episode", -1, r.episodes - 1.0).get<int>();
-    if (r.converged != (r.converged_episode >= 0)) {
-      throw InputError(path, "converged_episode: -1 exactly when converged is false");
-    }
-    r.total_steps = integer(j, "total_steps", 0, 9e15).get<std::int64_t>();
-    r.wall_time_s = j.at("wall_time_s").get<double>();
-    if (!std::isfinite(r.wall_time_s) || r.wall_time_s < 0) {
-      throw InputError(path, "wall_time_s: a non-negative number of seconds");
-    }
     for (const auto& kv : j.at("eval"))
       r.eval.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<bool>());
     if (j.contains("eval_detail")) {
@@ -220,6 +226,15 @@ RunRecord ReadRunRecord(const std::string& dir) {
     throw InputError(path,
                      std::string("a run record written by wallfollow-train (") + e.what() + ")");
   }
+}
+
+}  // namespace
+
+RunRecord ReadRunRecord(const std::string& dir) {
+  const std::filesystem::path in(dir);
+  const std::string path = (in / "run.json").string();
+  RunRecord r;
+  ReadRunJson(path, r);
   const std::string episodes = (in / "episodes.csv").string();
   std::istringstream lines(ReadFile(episodes));
   std::string line;
@@ -238,13 +253,7 @@ RunRecord ReadRunRecord(const std::string& dir) {
     throw InputError(episodes,
                      "as many episodes as run.json says (" + std::to_string(r.episodes) + ")");
   }
-  // Indices a sweep can have, and the folder its run index names.
-  if (r.run < 0 || r.run >= kMaxRuns || r.combo < 0 || r.combo >= kMaxRuns || r.episodes < 0 ||
-      r.total_steps < 0) {
-    throw InputError(path, "run and combo in [0, " + std::to_string(kMaxRuns) +
-                               ") and non-negative counts, found run " + std::to_string(r.run) +
-                               ", combo " + std::to_string(r.combo));
-  }
+  // The folder its run index names.
   if (in.filename() != RunFolderName(r.run)) {
     throw InputError(path, "the record of " + in.filename().string() + ", but it says run " +
                                std::to_string(r.run));
