@@ -374,6 +374,8 @@ int RunSuite(const std::string& given, const wf::Config& config, const wf::Contr
   const wf::Suite suite = wf::Suite::Load(spec, "--suite", config.index);
   wf::SuiteRunner runner(suite, config.env);
   const auto results = runner.Run(controller, seed);
+  // "passed 0/0" would read as success.
+  if (results.empty()) throw wf::InputError(spec, "a suite with at least one task, found none");
   std::vector<wf::TaskResult> pd;
   if (compare) pd = runner.Run(wf::PdController(), seed);
   const wf::Scorecard s = wf::Score(results);

@@ -148,7 +148,10 @@ case $case_name in
       expect_exit 1 "$train" --max-episodes 2 --out "$tmp/ev" --quiet --no-figures
       [ -f "$tmp/ev/eval.json" ] || fail "eval.json removed before the new run was written"
     fi
-    chmod 700 "$tmp/ev" ;;
+    chmod 700 "$tmp/ev"
+    # An empty suite is not a pass.
+    mkdir -p "$tmp/nosuite" && printf 'walls:\n  - points: [[0, 0], [4, 0]]\n' >"$tmp/nosuite/m.yaml"
+    expect_exit 2 "$eval" --controller pd --suite "$tmp/nosuite"; one_line_error "at least one task" ;;
   map_preview)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"
