@@ -168,3 +168,38 @@ def test_qtables_load_from_npy_and_csv(tmp_path):
     np.save(tmp_path / "bad.npy", np.zeros((80, 9)))
     with pytest.raises(ValueError, match="found"):
         load_qtable(str(tmp_path / "bad.npy"))
+
+
+def _f32(x):
+    return float(np.float32(x))
+
+
+@pytest.mark.parametrize("num_beams,angle_min,inc", [(360, 0.0, math.pi / 180), (360, -math.pi, math.pi / 180),
+                                                     (720, -math.pi, math.pi / 360)])
+def test_float32_rounded_layouts_select_the_same_beams(num_beams, angle_min, inc):
+    # A LaserScan carries angle_min and angle_increment as float32: every sector keeps its beams.
+    exact = StateEncoder(num_beams, angle_min, inc)
+    rounded = StateEncoder(num_beams, _f32(angle_min), _f32(inc))
+    assert _f32(inc) != inc
+    for name in ("front", "front_right", "right", "fit"):
+        assert getattr(rounded, name) == getattr(exact, name), name
+    # The bounds fall on beams: -15 degrees is in the front sector, -105 in the right one.
+    for deg, sector in ((-15, "front"), (15, "front"), (-60, "front_right"), (-105, "right"), (-135, "fit")):
+        beam = round((math.radians(deg) - angle_min) / inc) % num_beams
+        assert beam in getattr(rounded, sector), (deg, sector)
+
+
+@pytest.mark.skipif(not LOGS, reason="WALLFOLLOW_LOGS not set (run tests/python_test.sh)")
+def test_float32_messages_give_the_logged_states():
+    # The reference logs' layout (360 beams from 0, one degree apart) as a LaserScan sends it.
+    # The encoder knows the layout the table was trained with, and so the exact beam angles.
+    encoder = StateEncoder(360, _f32(0.0), _f32(math.pi / 180), trained_layout=(0.0, math.pi / 180))
+    assert encoder.fit_cos == StateEncoder().fit_cos
+    scans = 0
+    for path, header, first, row in rows():
+        ranges = np.array([float(v) for v in row[first:]], dtype=np.float32)
+        cpp = dict(zip(header[:first], row[:first]))
+        o = encoder.perceive(ranges)
+        assert o.state == int(cpp["state"]), f"{path} step {cpp['step']}: python {o} vs C++ {cpp}"
+        scans += 1
+    assert scans >= 10000

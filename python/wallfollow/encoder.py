@@ -70,14 +70,30 @@ def state_name(state: int) -> str:
     )
 
 
+def sector_tolerance(angle_increment: float) -> float:
+    """Degrees a beam may lie outside a sector's bounds and still belong to it (as the C++).
+
+    1 % of a beam step, at least 1e-4 degrees: a LaserScan's float32 angle_min and angle_increment
+    move a beam by up to ~4e-5 degrees, and a bound that falls on a beam must still select it.
+    """
+    return max(0.01 * angle_increment / _DEG, 1e-4)
+
+
+def _is_float32_of(angle_min: float, angle_increment: float, layout: Tuple[float, float]) -> bool:
+    """Whether (angle_min, angle_increment) is `layout` (doubles) or its float32 rounding."""
+    return all(float(v) == float(t) or float(v) == float(np.float32(t))
+               for v, t in zip((angle_min, angle_increment), layout))
+
+
 def _beams_in(num_beams: int, angle_min: float, angle_increment: float, lo: float, hi: float) -> List[int]:
+    tol = sector_tolerance(angle_increment)
     out = []
     for i in range(num_beams):
         a = (angle_min + i * angle_increment) / _DEG
         a = math.remainder(a, 360.0)
-        if a <= -180.0:
+        if a <= -180.0 + tol:
             a += 360.0
-        if lo - 1e-9 <= a <= hi + 1e-9:
+        if lo - tol <= a <= hi + tol:
             out.append(i)
     return out
 
@@ -152,11 +168,16 @@ class StateEncoder:
         angle_increment: float = math.pi / 180.0,
         range_min: float = 0.2,
         config: PerceptionConfig | None = None,
+        trained_layout: Tuple[float, float] | None = None,
     ) -> None:
         c = config or PerceptionConfig()
         _check_layout(num_beams, angle_min, angle_increment, range_min, c)
         self.config = c
         self.num_beams = num_beams
+        if trained_layout is not None and _is_float32_of(angle_min, angle_increment, trained_layout):
+            # A LaserScan's float32 copy of the layout the table was trained with: the trainer's
+            # doubles give its beam angles exactly (the fit's cos and sin, bit for bit).
+            angle_min, angle_increment = (float(v) for v in trained_layout)
         self.range_min = float(np.float32(range_min))  # the C++ compares with a float32 copy
         layout = (num_beams, angle_min, angle_increment)
         self.front = _beams_in(*layout, c.front_from, c.front_to)
@@ -168,9 +189,10 @@ class StateEncoder:
         self.aligned = c.aligned_within * _DEG
 
     @classmethod
-    def for_scan(cls, msg, config: PerceptionConfig | None = None) -> "StateEncoder":
+    def for_scan(cls, msg, config: PerceptionConfig | None = None,
+                 trained_layout: Tuple[float, float] | None = None) -> "StateEncoder":
         """An encoder for the layout of a LaserScan-like message."""
-        return cls(len(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min, config)
+        return cls(len(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min, config, trained_layout)
 
     def _bin(self, r: float) -> int:
         if r < self.config.close_below:

@@ -10,14 +10,23 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-// Beams whose angle, wrapped to (-180, 180] degrees, lies in [from, to].
+// How far outside a sector's bounds a beam still belongs to it: 1 % of a beam step, at least
+// 1e-4 degrees. A sensor_msgs/LaserScan carries angle_min and angle_increment as float32, which
+// moves a beam by up to ~4e-5 degrees (a full turn's rounding); a bound that falls on a beam must
+// select it all the same, and no beam between two bounds moves by a step.
+double SectorTolerance(const LidarConfig& lidar) {
+  return std::max(0.01 * lidar.angle_increment / kDegToRad, 1e-4);
+}
+
+// Beams whose angle, wrapped to (-180, 180] degrees, lies in [from, to] (within the tolerance).
 std::vector<int> BeamsIn(const LidarConfig& lidar, double from_deg, double to_deg) {
+  const double tol = SectorTolerance(lidar);
   std::vector<int> out;
   for (int i = 0; i < lidar.num_beams; ++i) {
     double a = (lidar.angle_min + i * lidar.angle_increment) / kDegToRad;
     a = std::remainder(a, 360.0);
-    if (a <= -180.0) a += 360.0;
-    if (a >= from_deg - 1e-9 && a <= to_deg + 1e-9) out.push_back(i);
+    if (a <= -180.0 + tol) a += 360.0;
+    if (a >= from_deg - tol && a <= to_deg + tol) out.push_back(i);
   }
   return out;
 }

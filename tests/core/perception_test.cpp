@@ -86,6 +86,45 @@ TEST(Perception, SectorMinimaAndBins) {
   EXPECT_EQ(p.Bin(kInf), DistanceBin::kFar);
 }
 
+// A sensor_msgs/LaserScan carries angle_min and angle_increment as float32. After that rounding
+// every beam must fall in the same sectors as with the double-precision layout: a single near
+// return on any beam reads the same minima and the same fit.
+TEST(Perception, Float32RoundedLayoutsSelectTheSameBeams) {
+  struct Layout {
+    int beams;
+    double angle_min, angle_increment;
+  };
+  for (const Layout& l : {Layout{360, 0.0, kPi / 180}, Layout{360, -kPi, kPi / 180},
+                          Layout{720, -kPi, kPi / 360}, Layout{1440, -kPi, kPi / 720}}) {
+    LidarConfig exact, rounded;
+    exact.num_beams = rounded.num_beams = l.beams;
+    exact.angle_min = l.angle_min;
+    exact.angle_increment = l.angle_increment;
+    // volatile: GCC 12 at -O2 and above drops this double -> float -> double round trip here.
+    volatile float min32 = static_cast<float>(l.angle_min);
+    volatile float inc32 = static_cast<float>(l.angle_increment);
+    rounded.angle_min = min32;
+    rounded.angle_increment = inc32;
+    ASSERT_NE(rounded.angle_increment, exact.angle_increment);
+    const Perception a(PerceptionConfig{}, exact), b(PerceptionConfig{}, rounded);
+    std::vector<float> scan(l.beams, kInf);
+    for (int i = 0; i < l.beams; ++i) {
+      scan[i] = 0.4f;
+      const Observation oa = a.Perceive(scan), ob = b.Perceive(scan);
+      EXPECT_EQ(oa.front, ob.front) << l.beams << " beams, beam " << i;
+      EXPECT_EQ(oa.front_right, ob.front_right) << l.beams << " beams, beam " << i;
+      EXPECT_EQ(oa.right, ob.right) << l.beams << " beams, beam " << i;
+      EXPECT_EQ(oa.fit_points, ob.fit_points) << l.beams << " beams, beam " << i;
+      scan[i] = kInf;
+    }
+    // The sector bounds fall on beams: the beam at -15 degrees is in the front sector.
+    scan[static_cast<int>(
+             std::lround((-15 * kPi / 180 - l.angle_min) / l.angle_increment + l.beams)) %
+         l.beams] = 0.4f;
+    EXPECT_EQ(b.Perceive(scan).front, 0.4f) << l.beams << " beams";
+  }
+}
+
 TEST(Spaces, StateIndexOrderIsTheFileFormat) {
   EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kClose,
                        Orientation::kLeftBiased),
