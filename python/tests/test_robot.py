@@ -1,5 +1,6 @@
 """The ROS nodes' logic with fake LaserScan messages (ROS is not needed)."""
 
+import json
 import math
 from types import SimpleNamespace
 
@@ -7,7 +8,7 @@ import numpy as np
 import pytest
 
 from wallfollow import StateEncoder, state_name
-from wallfollow.robot import ControllerParams, TableController
+from wallfollow.robot import ControllerParams, ScanWatchdog, TableController
 
 
 def scan(ranges, angle_min=0.0, inc=math.pi / 180, range_min=0.2):
@@ -69,3 +70,81 @@ def test_a_ros_driver_layout_gives_the_same_command():
     ros = c.command(scan(wall_right(n=720, angle_min=-math.pi, inc=math.pi / 360),
                          angle_min=-math.pi, inc=math.pi / 360))
     assert ours == ros == pytest.approx((0.5, 0.0))
+
+
+def test_scans_that_cannot_be_trusted_stop_the_robot():
+    q = table_for(StateEncoder().state(wall_right()), 8)  # full speed
+    c = TableController(ControllerParams(), q=q)
+    assert c.command(scan(wall_right())) == pytest.approx((0.8, math.pi / 4))
+    assert c.stop_reason is None
+    n = 360
+    untrusted = {
+        "no beams": [],
+        "all zero": np.zeros(n),
+        "all NaN": np.full(n, np.nan),
+        "all below range_min": np.full(n, 0.1),
+        "front blinded": np.where(np.arange(n) < 16, np.nan, wall_right()),
+        "right sector zeros": np.where((np.arange(n) >= 255) & (np.arange(n) <= 285), 0.0, wall_right()),
+    }
+    for name, r in untrusted.items():
+        assert c.command(scan(r)) == (0.0, 0.0), name
+        assert c.stop_reason is not None, name
+    # A few invalid beams (dropout) and no return at all (+inf, open space) are driven by.
+    r = wall_right()
+    r[::20] = np.nan
+    assert c.command(scan(r)) != (0.0, 0.0) and c.stop_reason is None
+    assert c.command(scan(np.full(n, np.inf))) != (0.0, 0.0)
+
+
+def test_float32_messages_read_the_sector_bounds():
+    # A wall seen only on the beam at -15 degrees (the front sector's first beam) is Close.
+    r = np.full(360, np.inf)
+    r[345] = 0.3
+    msg = scan(r, angle_min=float(np.float32(0.0)), inc=float(np.float32(math.pi / 180)))
+    c = TableController(ControllerParams(safety_stop=0.0), q=np.ones((81, 9)))
+    c.command(msg)
+    assert state_name(c.last_state).startswith("Close/")
+
+
+def test_the_stale_scan_timeout_follows_the_scan_rate():
+    w = ScanWatchdog(control_period=0.1)
+    assert not w.fresh(0.0)
+    w.on_scan(10.0)
+    assert w.fresh(10.5) and not w.fresh(11.1)  # period unknown yet: 1 s
+    w.on_scan(10.5)  # a 2 Hz LiDAR
+    assert w.fresh(11.5) and not w.fresh(11.8)  # 2.5 periods
+    fast = ScanWatchdog(control_period=0.1)
+    fast.on_scan(0.0, scan([]))
+    fast.on_scan(0.025, scan([]))  # 40 Hz: never less than two control periods
+    assert fast.fresh(0.2) and not fast.fresh(0.3)
+    told = ScanWatchdog(control_period=0.1)
+    told.on_scan(0.0, SimpleNamespace(scan_time=0.4))  # the driver fills scan_time
+    assert told.fresh(0.9) and not told.fresh(1.1)
+    fixed = ScanWatchdog(control_period=0.1, scan_timeout=0.3)
+    fixed.on_scan(0.0)
+    assert fixed.fresh(0.29) and not fixed.fresh(0.31)
+
+
+def test_the_warning_lists_the_trainers_unvisited_states(tmp_path):
+    # With fallback nearest the trainer fills unvisited rows: only summary.json says which they are.
+    q = np.ones((81, 9))
+    q[5] = 0.0
+    np.save(tmp_path / "qtable.npy", q)
+    alone = TableController(ControllerParams(qtable=str(tmp_path / "qtable.npy")))
+    assert alone.unvisited == [5]
+    (tmp_path / "summary.json").write_text(
+        json.dumps({"unvisited_states": [state_name(3), state_name(70)]}))
+    c = TableController(ControllerParams(qtable=str(tmp_path / "qtable.npy")))
+    assert c.unvisited == [3, 70]
+    w = c.startup_warning()
+    assert w.startswith("2 of 81 states") and state_name(3) in w and state_name(70) in w
+    assert state_name(5) not in w
+
+
+def test_a_scan_is_dated_by_its_stamp_when_the_clock_lags():
+    stamp = SimpleNamespace(to_sec=lambda: 17.0)
+    w = ScanWatchdog(control_period=0.1)
+    assert w.on_scan(16.8, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 17.0
+    assert w.fresh(17.2)
+    far = ScanWatchdog(control_period=0.1)  # another machine's clock, minutes off: not used
+    assert far.on_scan(200.0, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 200.0

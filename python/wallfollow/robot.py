@@ -8,7 +8,9 @@ trained with, read from ``policy.json`` (or from the one beside ``qtable.npy``).
 
 from __future__ import annotations
 
+import json
 import math
+import os
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
@@ -37,6 +39,102 @@ class ControllerParams:
     safety_half_angle: float = 30.0  # [~safety_half_angle] degrees either side of straight ahead
     fallback: str = "nearest"  # [~fallback] for never-visited states: nearest, stop or table
     control_period: float = 0.1  # [~control_period] s between published commands
+    min_valid_fraction: float = 0.5  # [~min_valid_fraction] of each sector's beams that must read
+    # a return (>= range_min) or +inf (nothing in range); fewer (NaN, 0, below range_min) stop the robot
+    scan_timeout: float = 0.0  # [~scan_timeout] s without a scan before stopping; 0: from the scan rate
+
+
+def _unvisited_from_summary(qtable_path: str) -> Optional[List[int]]:
+    """The trainer's list of never-visited states (summary.json beside the table), if there is one.
+
+    A table trained with ``fallback: nearest`` has those rows filled with a neighbour's values, so
+    its zero rows do not tell which states were never visited.
+    """
+    path = os.path.join(os.path.dirname(os.path.abspath(qtable_path)), "summary.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        names = json.load(f).get("unvisited_states")
+    if names is None:
+        return None
+    by_name = {state_name(s): s for s in range(NUM_STATES)}
+    try:
+        return sorted(by_name[n] for n in names)
+    except KeyError as e:
+        raise ValueError(f"{path}: unvisited_states: unknown state {e.args[0]!r}") from None
+
+
+def untrusted_reason(msg, encoder: StateEncoder, min_valid_fraction: float) -> Optional[str]:
+    """Why a scan cannot be trusted to drive by, or None.
+
+    A reading is trustworthy when it is a return at or beyond range_min or +inf (nothing within
+    range, REP 117); NaN, zero and readings below range_min are not. A scan with no beams, or whose
+    front, front-right or right sector has fewer trustworthy readings than ``min_valid_fraction`` of
+    its beams (all NaN, all zero, a blinded sensor...), is not trusted.
+    """
+    ranges = np.asarray(msg.ranges, dtype=np.float32)
+    if ranges.size == 0:
+        return "no beams"
+    trusted = (ranges >= encoder.range_min) | (ranges == np.inf)
+    if not np.any(trusted):
+        return "no valid reading (all NaN or below range_min)"
+    for name in ("front", "front_right", "right"):
+        beams = getattr(encoder, name)
+        if not beams:
+            return f"no beam in the {name} sector"
+        ok = int(np.count_nonzero(trusted[beams]))
+        if ok < min_valid_fraction * len(beams):
+            return f"{ok} of {len(beams)} {name} beams valid"
+    return None
+
+
+class ScanWatchdog:
+    """Whether the latest scan is fresh enough to drive by.
+
+    The timeout is ``scan_timeout`` when set, else 2.5 scan periods (the message's scan_time when
+    the driver fills it, else the interval between the last two scans), and never less than two
+    control periods: a 2 Hz LiDAR is not stale at 0.3 s. Before the period is known, 1 s.
+    """
+
+    def __init__(self, control_period: float, scan_timeout: float = 0.0, same_clock: bool = False) -> None:
+        """`same_clock`: the scans' header stamps are of the node's clock whatever their distance
+        (sim time, where the node's /clock may lag behind its scans by many steps at a high
+        real-time factor)."""
+        self.control_period = control_period
+        self.scan_timeout = scan_timeout
+        self.same_clock = same_clock
+        self.stamp: Optional[float] = None
+        self.period: Optional[float] = None
+
+    def on_scan(self, now: float, msg=None) -> float:
+        """Notes a scan that arrived at `now` (the node's clock); returns the time it is dated.
+
+        A header stamp within a second of `now` is of the same clock (sim time, or a driver on this
+        machine) and dates the scan when later than `now`: a node whose /clock lags behind its scans
+        does not see them as older than they are. Farther stamps (another machine's clock) are not
+        used, unless the watchdog was made with `same_clock`.
+        """
+        header = getattr(msg, "header", None)
+        stamp = header.stamp.to_sec() if header is not None and hasattr(header.stamp, "to_sec") else 0.0
+        if stamp > 0 and (self.same_clock or abs(stamp - now) < 1.0):
+            now = max(now, stamp)
+        scan_time = float(getattr(msg, "scan_time", 0.0) or 0.0)
+        if scan_time > 0:
+            self.period = scan_time
+        elif self.stamp is not None and now > self.stamp:
+            self.period = now - self.stamp
+        self.stamp = now
+        return now
+
+    def timeout(self) -> float:
+        if self.scan_timeout > 0:
+            return self.scan_timeout
+        if self.period is None:
+            return max(1.0, 2 * self.control_period)
+        return max(2.5 * self.period, 2 * self.control_period)
+
+    def fresh(self, now: float) -> bool:
+        return self.stamp is not None and now - self.stamp < self.timeout()
 
 
 def _bin_distance(a: int, b: int) -> int:
@@ -80,7 +178,14 @@ class TableController:
         if self.q.shape != (NUM_STATES, NUM_ACTIONS):
             raise ValueError(f"expected a (81, 9) table, found {self.q.shape}")
         self.perception = policy.perception
-        self.unvisited = unvisited_states(self.q)
+        lidar = policy.lidar()
+        # Scans whose float32 angles are the training LiDAR's rounding are encoded with its exact
+        # beam angles (the trainer's, bit for bit).
+        self.trained_layout: Tuple[float, float] = (float(lidar.get("angle_min", 0.0)),
+                                                    float(lidar.get("angle_increment", math.pi / 180.0)))
+        listed = _unvisited_from_summary(policy.source or params.qtable) if q is None else None
+        self.unvisited = unvisited_states(self.q) if listed is None else listed
+        self.stop_reason: Optional[str] = None
         self._encoder: Optional[StateEncoder] = None
         self._layout = None
         self.last_state: Optional[int] = None
@@ -102,7 +207,7 @@ class TableController:
     def _encoder_for(self, msg) -> StateEncoder:
         layout = (len(msg.ranges), float(msg.angle_min), float(msg.angle_increment), float(msg.range_min))
         if layout != self._layout:
-            self._encoder = StateEncoder(*layout, config=self.perception)
+            self._encoder = StateEncoder(*layout, config=self.perception, trained_layout=self.trained_layout)
             self._layout = layout
         return self._encoder
 
@@ -115,10 +220,17 @@ class TableController:
         return bool(np.any(ahead & valid & (ranges < self.params.safety_stop)))
 
     def command(self, msg) -> Tuple[float, float]:
-        """(v m/s, w rad/s) for one LaserScan-like message."""
-        state = self._encoder_for(msg).state(msg.ranges)
+        """(v m/s, w rad/s) for one LaserScan-like message; (0, 0) for a scan that cannot be trusted
+        (``stop_reason`` then says why) or with something close ahead."""
+        encoder = self._encoder_for(msg)
+        self.stop_reason = untrusted_reason(msg, encoder, self.params.min_valid_fraction)
+        if self.stop_reason is not None:
+            self.last_state = None
+            return 0.0, 0.0
+        state = encoder.state(msg.ranges)
         self.last_state = state
         if self._front_blocked(msg):
+            self.stop_reason = "obstacle ahead"
             return 0.0, 0.0
         row = state
         if state in self._nearest:

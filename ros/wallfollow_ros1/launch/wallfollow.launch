@@ -5,14 +5,21 @@
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="speed_scale" default="1.0"/>
   <arg name="safety_stop" default="0.25"/>
+  <arg name="safety_half_angle" default="30.0"/>
   <arg name="fallback" default="nearest"/>
+  <arg name="control_period" default="0.1"/>
+  <arg name="min_valid_fraction" default="0.5"/>
+  <arg name="scan_timeout" default="0.0"/>
   <node pkg="wallfollow_ros1" type="wallfollow_node" name="wallfollow" output="screen">
     <param name="qtable" value="$(arg qtable)"/>
     <param name="scan_topic" value="$(arg scan_topic)"/>
     <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
     <param name="speed_scale" value="$(arg speed_scale)"/>
     <param name="safety_stop" value="$(arg safety_stop)"/>
+    <param name="safety_half_angle" value="$(arg safety_half_angle)"/>
     <param name="fallback" value="$(arg fallback)"/>
-    <param name="control_period" value="0.1"/>
+    <param name="control_period" value="$(arg control_period)"/>
+    <param name="min_valid_fraction" value="$(arg min_valid_fraction)"/>
+    <param name="scan_timeout" value="$(arg scan_timeout)"/>
   </node>
 </launch>
