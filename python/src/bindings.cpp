@@ -107,6 +107,43 @@ class PyEnv {
     return py::make_tuple(Obs(state), r.reward, r.collided, truncated, Info(env_, state));
   }
 
+  // Places the robot at a pose (a new episode, as wallfollow-eval starts a task); `noise_seed`
+  // seeds the range noise. For simulators that place the robot themselves.
+  py::tuple ResetTo(double x, double y, double yaw, std::uint64_t noise_seed) {
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw)) {
+      throw py::value_error("Env.reset_to: a finite pose");
+    }
+    const int state = env_.ResetTo({x, y, yaw}, noise_seed).state();
+    started_ = true;
+    return py::make_tuple(Obs(state), Info(env_, state));
+  }
+
+  // Applies a command (v m/s, w rad/s) for one control period: (obs, collided, info).
+  py::tuple Command(double v, double w) {
+    if (!started_) throw py::value_error("Env.command: call reset() or reset_to() first");
+    if (!std::isfinite(v) || !std::isfinite(w)) {
+      throw py::value_error("Env.command: finite v and w");
+    }
+    const wf::StepResult r = env_.StepCommand(v, w);
+    const int state = r.observation->state();
+    return py::make_tuple(Obs(state), r.collided, Info(env_, state));
+  }
+
+  py::tuple pose() const {
+    const wf::Pose p = env_.pose();
+    return py::make_tuple(p.x, p.y, p.yaw);
+  }
+  double control_period() const { return config_.env.world.control_period; }
+  py::dict lidar() const {
+    const wf::LidarConfig& l = config_.env.lidar;
+    py::dict d;
+    d["num_beams"] = l.num_beams;
+    d["angle_min"] = l.angle_min;
+    d["angle_increment"] = l.angle_increment;
+    d["range_min"] = l.range_min;
+    d["range_max"] = l.range_max;
+    return d;
+  }
   int num_beams() const { return config_.env.lidar.num_beams; }
   double range_max() const { return config_.env.lidar.range_max; }
   bool state_observation() const { return state_obs_; }
@@ -377,10 +414,30 @@ PYBIND11_MODULE(_core, m) {
                                return py::make_tuple(h.map().lower.x, h.map().lower.y,
                                                      h.map().upper.x, h.map().upper.y);
                              })
-      .def_property_readonly("tasks", [](const MapHandle& h) {
-        std::vector<std::string> names;
-        for (const auto& t : h.map().tasks) names.push_back(t.name);
-        return names;
+      .def_property_readonly("tasks",
+                             [](const MapHandle& h) {
+                               std::vector<std::string> names;
+                               for (const auto& t : h.map().tasks) names.push_back(t.name);
+                               return names;
+                             })
+      .def_property_readonly("task_specs",
+                             [](const MapHandle& h) {
+                               py::list out;
+                               for (const auto& t : h.map().tasks) {
+                                 py::dict d;
+                                 d["name"] = t.name;
+                                 d["start"] = py::make_tuple(t.start.x, t.start.y, t.start.yaw);
+                                 d["goal"] = py::make_tuple(t.goal.center.x, t.goal.center.y,
+                                                            t.goal.radius);
+                                 d["time_limit"] = t.time_limit;
+                                 out.append(d);
+                               }
+                               return out;
+                             })
+      .def_property_readonly("start_poses", [](const MapHandle& h) {
+        py::list out;
+        for (const auto& p : h.map().starts) out.append(py::make_tuple(p.x, p.y, p.yaw));
+        return out;
       });
   m.def("load_map", &LoadMapHandle, py::arg("path"), "Loads a wallfollow or ROS map YAML file.");
   py::class_<PyEnv>(m, "Env")
@@ -390,6 +447,12 @@ PYBIND11_MODULE(_core, m) {
            py::arg("seed") = 0, py::arg("observation") = "ranges", py::arg("robot") = "")
       .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::Step, py::arg("action"))
+      .def("reset_to", &PyEnv::ResetTo, py::arg("x"), py::arg("y"), py::arg("yaw"),
+           py::arg("noise_seed") = 0)
+      .def("command", &PyEnv::Command, py::arg("v"), py::arg("w"))
+      .def_property_readonly("pose", &PyEnv::pose)
+      .def_property_readonly("control_period", &PyEnv::control_period)
+      .def_property_readonly("lidar", &PyEnv::lidar)
       .def_property_readonly("num_beams", &PyEnv::num_beams)
       .def_property_readonly("range_max", &PyEnv::range_max)
       .def_property_readonly("state_observation", &PyEnv::state_observation);

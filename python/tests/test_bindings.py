@@ -2,6 +2,7 @@
 returning the CLIs' numbers. Skipped when the bindings are not built."""
 
 import json
+import math
 import os
 import subprocess
 
@@ -211,3 +212,36 @@ def test_load_qtable_is_the_cpp_loader(tmp_path):
         _core.load_qtable(str(tmp_path / "q.npy"))
     with pytest.raises(ValueError, match="q.npy"):
         wallfollow.load_qtable(str(tmp_path / "q.npy"))
+
+
+def test_env_places_the_robot_and_takes_any_command():
+    m = wallfollow.load_map(UTURN)
+    spec = m.task_specs[0]
+    assert spec["name"] == m.tasks[0] and len(spec["start"]) == 3 and len(spec["goal"]) == 3
+    env = wallfollow.Env(m)
+    with pytest.raises(ValueError, match="reset"):
+        env.command(0.5, 0.0)
+    lidar = env.lidar
+    assert lidar["num_beams"] == env.num_beams and lidar["range_min"] > 0 and env.control_period > 0
+    obs, info = env.reset_to(*spec["start"])
+    assert env.pose == pytest.approx(spec["start"]) and info["steps"] == 0
+    obs2, collided, info = env.command(0.5, 0.0)
+    x, y, yaw = env.pose
+    dx, dy = x - spec["start"][0], y - spec["start"][1]
+    assert not collided and info["steps"] == 1
+    assert math.hypot(dx, dy) == pytest.approx(0.5 * env.control_period, rel=1e-3)
+    # The same commands from the same pose: the same scans, bit for bit.
+    again, _ = env.reset_to(*spec["start"])
+    assert np.array_equal(again, obs) and np.array_equal(env.command(0.5, 0.0)[0], obs2)
+    # Driving into the wall ahead collides.
+    env.reset_to(spec["start"][0], spec["start"][1], spec["start"][2] - math.pi / 2)
+    hit = False
+    for _ in range(100):
+        _, hit, _ = env.command(0.5, 0.0)
+        if hit:
+            break
+    assert hit
+    with pytest.raises(ValueError, match="finite"):
+        env.command(float("nan"), 0.0)
+    with pytest.raises(ValueError, match="finite"):
+        env.reset_to(0.0, float("inf"), 0.0)
