@@ -5,6 +5,12 @@ WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev
 # Extra packages for scripts/test: a throw-away Slurm for the cluster test (tests "slurm.array").
 WALLFOLLOW_TEST_PACKAGES=(slurm-wlm munge python3-numpy python3-pytest python3-venv python3-dev
   pybind11-dev)
+# ROS 1 (Debian 12 ships it) for the ROS test (tests "ros1.sim"): a rosmaster, roslaunch, rospy,
+# the message packages the nodes use, and genpy with the definitions gazebo_msgs is generated from.
+WALLFOLLOW_ROS_PACKAGES=(python3-rospy python3-rosmaster python3-roslaunch python3-rostopic
+  python3-rosgraph python3-rosnode python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
+  python3-tf2-msgs python3-std-srvs python3-std-msgs python3-rosgraph-msgs python3-genpy
+  python3-genmsg ros-std-msgs ros-geometry-msgs)
 # Extra packages for scripts/fuzz (libFuzzer comes with clang's runtime).
 WALLFOLLOW_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 # Extra packages for scripts/check (formatting and static analysis).

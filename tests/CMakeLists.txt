@@ -93,4 +93,12 @@ add_test(NAME python.encoder
 set_tests_properties(python.encoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                                                ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
+# ROS 1 for real (tests/ros1_test.sh): a rosmaster on loopback, the simulator node and the table
+# node roslaunched on the six shipped courses (skipped only without ROS 1 or the bindings).
+add_test(NAME ros1.sim
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros1_test.sh $<TARGET_FILE_DIR:wallfollow-train>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(ros1.sim PROPERTIES LABELS ros SKIP_RETURN_CODE 77 TIMEOUT 300
+                                         ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
+
 add_subdirectory(fuzz)

@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(gazebo_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation geometry_msgs std_msgs)
+add_message_files(FILES ModelState.msg ModelStates.msg)
+add_service_files(FILES GetModelState.srv SetModelState.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime geometry_msgs std_msgs)

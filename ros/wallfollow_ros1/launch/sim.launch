@@ -1,0 +1,42 @@
+<!-- roslaunch wallfollow_ros1 sim.launch map:=/path/to/map.yaml [qtable:=/path/to/qtable.npy]
+     The wallfollow simulator behind Gazebo's topics and services, on sim time (/clock); with a
+     qtable, the table node drives it. See docs/ros.md. -->
+<launch>
+  <arg name="map"/>
+  <arg name="task" default=""/>
+  <arg name="preset" default="report"/>
+  <arg name="settings" default=""/>
+  <arg name="model_name" default="triton_lidar"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="lockstep" default="false"/>
+  <arg name="lockstep_timeout" default="1.0"/>
+  <arg name="max_sim_time" default="0"/>
+  <arg name="quit_when_done" default="false"/>
+  <arg name="result_file" default=""/>
+  <arg name="pose2d_topic" default="/triton_lidar/vel_cmd"/>
+  <arg name="pose2d_linear" default="y"/>
+  <arg name="pose2d_angular" default="theta"/>
+  <arg name="qtable" default=""/>
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="wallfollow_ros1" type="wallfollow_sim" name="wallfollow_sim" output="screen" required="true">
+    <param name="map" value="$(arg map)"/>
+    <param name="task" value="$(arg task)" if="$(eval arg('task') != '')"/>
+    <param name="preset" value="$(arg preset)"/>
+    <param name="settings" value="$(arg settings)"/>
+    <param name="model_name" value="$(arg model_name)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
+    <param name="max_sim_time" value="$(arg max_sim_time)"/>
+    <param name="quit_when_done" value="$(arg quit_when_done)"/>
+    <param name="result_file" value="$(arg result_file)"/>
+    <param name="pose2d_topic" value="$(arg pose2d_topic)"/>
+    <param name="pose2d_linear" value="$(arg pose2d_linear)"/>
+    <param name="pose2d_angular" value="$(arg pose2d_angular)"/>
+  </node>
+  <include file="$(find wallfollow_ros1)/launch/wallfollow.launch" if="$(eval arg('qtable') != '')">
+    <arg name="qtable" value="$(arg qtable)"/>
+    <arg name="scan_topic" value="/scan"/>
+    <arg name="cmd_vel_topic" value="/cmd_vel"/>
+  </include>
+</launch>

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# ROS 1 for real: a rosmaster on a free loopback port, then for each shipped course roslaunch
+# wallfollow_ros1 sim.launch (the simulator node, lock-step on sim time, and the table node). Checks
+# that the robot reaches the goal with 0 collisions and that the node's commands for the float32
+# LaserScans it received equal wallfollow-eval --log's, step for step. Prints each course's real-time
+# factor. Skipped (77) only when ROS 1 or the bindings are missing.
+# Usage: ros1_test.sh BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+py=/usr/bin/python3
+for tool in /usr/bin/rosmaster /usr/bin/roslaunch; do
+  [ -x "$tool" ] || { echo "SKIP: $tool missing (scripts/deps.sh WALLFOLLOW_ROS_PACKAGES)"; exit 77; }
+done
+"$py" -c "import rospy, sensor_msgs.msg, nav_msgs.msg, tf2_msgs.msg, std_srvs.srv, genpy" 2>/dev/null ||
+  { echo "SKIP: the ROS 1 Python packages are missing"; exit 77; }
+compgen -G "$bin/python/wallfollow/_core*.so" >/dev/null || { echo "SKIP: bindings not built"; exit 77; }
+
+tmp=$(mktemp -d)
+master=
+cleanup() {
+  [ -n "$master" ] && kill "$master" 2>/dev/null && wait "$master" 2>/dev/null
+  if [ -n "${WALLFOLLOW_KEEP:-}" ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
+}
+trap cleanup EXIT
+"$src/ros/gazebo_msgs/generate_py.sh" "$tmp/py"
+"$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
+
+port=$("$py" -c "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
+export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOME=$tmp/ros_home
+export ROS_PACKAGE_PATH=$src/ros PYTHONPATH=$bin/python:$tmp/py PATH=/usr/bin:$PATH
+rosmaster --core -p "$port" >"$tmp/master.log" 2>&1 &
+master=$!
+for _ in $(seq 100); do
+  "$py" -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" && break
+  sleep 0.1
+done
+
+fail=0
+for map in "$src"/maps/*.yaml; do
+  name=$(basename "$map" .yaml)
+  "$bin/wallfollow-eval" --qtable "$tmp/table/qtable.npy" --config "$tmp/table/config.yaml" \
+    --map "$map" --log "$tmp/$name.csv" >/dev/null
+  if ! timeout 120 roslaunch wallfollow_ros1 sim.launch map:="$map" qtable:="$tmp/table/qtable.npy" \
+      real_time_factor:=0 lockstep:=true lockstep_timeout:=5 quit_when_done:=true max_sim_time:=130 \
+      result_file:="$tmp/$name.json" >"$tmp/$name.launch.log" 2>&1; then
+    echo "FAIL $name: roslaunch failed"; tail -30 "$tmp/$name.launch.log"; fail=1; continue
+  fi
+  "$py" - "$tmp/$name.json" "$tmp/$name.csv" "$name" <<'EOF' || { tail -30 "$tmp/$name.launch.log"; fail=1; }
+import csv, json, sys
+result = json.load(open(sys.argv[1]))
+rows = [r for r in csv.DictReader(open(sys.argv[2])) if int(r["step"]) > 0]
+expected = [(float(r["v"]), float(r["w"])) for r in rows]
+got = [tuple(c) for c in result["commands"]]
+differ = [k + 1 for k, (a, b) in enumerate(zip(got, expected)) if a != b]
+ok = result["reached_goal"] and result["collisions"] == 0 and got == expected
+print(f"{'PASS' if ok else 'FAIL'} {sys.argv[3]}: {result['end']} at {result['sim_time_s']:.1f} s sim, "
+      f"{result['collisions']} collisions, {len(got)} commands ({len(expected)} in the eval log, "
+      f"{len(differ)} differ{', first at step %d' % differ[0] if differ else ''}), "
+      f"real-time factor {result['real_time_factor']:.1f}")
+sys.exit(0 if ok else 1)
+EOF
+done
+exit $fail
