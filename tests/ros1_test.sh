@@ -18,7 +18,7 @@ compgen -G "$bin/python/wallfollow/_core*.so" >/dev/null || { echo "SKIP: bindin
 tmp=$(mktemp -d)
 master=
 cleanup() {
-  [ -n "$master" ] && kill "$master" 2>/dev/null && wait "$master" 2>/dev/null
+  if [ -n "$master" ]; then kill "$master" 2>/dev/null || true; wait "$master" 2>/dev/null || true; fi
   if [ -n "${WALLFOLLOW_KEEP:-}" ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
