@@ -101,4 +101,11 @@ add_test(NAME ros1.sim
 set_tests_properties(ros1.sim PROPERTIES LABELS ros SKIP_RETURN_CODE 77 TIMEOUT 300
                                          ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
+# The ROS 2 package built by colcon (from PyPI, in a throw-away venv) and its node on a fake rclpy.
+add_test(NAME ros2.colcon
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros2_test.sh $<TARGET_FILE_DIR:wallfollow-train>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(ros2.colcon PROPERTIES LABELS ros SKIP_RETURN_CODE 77 TIMEOUT 300
+                                            ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
+
 add_subdirectory(fuzz)

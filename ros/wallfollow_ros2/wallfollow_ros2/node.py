@@ -1,62 +1,130 @@
 """ROS 2 node: a learned wallfollow table drives the robot from its LaserScan.
 
-Subscribes to `scan` (sensor_msgs/LaserScan), publishes `cmd_vel` (geometry_msgs/Twist) every
-`control_period` seconds. All the logic is wallfollow.robot.TableController (tested without ROS).
+Subscribes to `scan` (sensor_msgs/LaserScan, sensor-data QoS: best effort, as LiDAR drivers
+publish) and publishes the command for each scan on `cmd_vel` (geometry_msgs/Twist) as it arrives;
+a timer every `control_period` republishes it when scans come slower than that, and publishes a
+stop when the scan is stale or cannot be trusted. All the logic is
+wallfollow.robot.TableController (tested without ROS); this file only declares typed parameters,
+subscribes, publishes, and stops the robot before rclpy shuts down.
 """
 import rclpy
 from geometry_msgs.msg import Twist
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import LaserScan
 
-from wallfollow.robot import ControllerParams, TableController
+from wallfollow.robot import ControllerParams, ScanWatchdog, TableController
+
+_FLOATS = ("speed_scale", "safety_stop", "safety_half_angle", "control_period", "min_valid_fraction",
+           "scan_timeout")
+_STRINGS = ("qtable", "fallback", "scan_topic", "cmd_vel_topic")
 
 
 class WallFollowNode(Node):
     def __init__(self):
         super().__init__("wallfollow")
         d = ControllerParams()
-        for name, default in (("qtable", d.qtable), ("speed_scale", d.speed_scale),
-                              ("safety_stop", d.safety_stop), ("safety_half_angle", d.safety_half_angle),
-                              ("fallback", d.fallback), ("control_period", d.control_period),
-                              ("scan_topic", "scan"), ("cmd_vel_topic", "cmd_vel")):
-            self.declare_parameter(name, default)
-        p = lambda name: self.get_parameter(name).value  # noqa: E731
-        self.params = ControllerParams(qtable=p("qtable"), speed_scale=float(p("speed_scale")),
-                                       safety_stop=float(p("safety_stop")),
-                                       safety_half_angle=float(p("safety_half_angle")),
-                                       fallback=p("fallback"), control_period=float(p("control_period")))
+        defaults = {name: getattr(d, name) for name in _FLOATS + ("qtable", "fallback")}
+        defaults.update(scan_topic="scan", cmd_vel_topic="cmd_vel")
+        values = {}
+        for name, default in defaults.items():
+            # Dynamic typing: a launch file's `speed_scale: 1` (an integer) is a valid float.
+            self.declare_parameter(name, default, ParameterDescriptor(dynamic_typing=True))
+            values[name] = self._typed(name, self.get_parameter(name).value)
+        self.params = ControllerParams(**{k: v for k, v in values.items() if hasattr(d, k)})
         self.controller = TableController(self.params)
         warning = self.controller.startup_warning()
         if warning:
             self.get_logger().warn(warning)
-        self.pub = self.create_publisher(Twist, p("cmd_vel_topic"), 1)
-        self.create_subscription(LaserScan, p("scan_topic"), self.on_scan, 1)
-        self.cmd, self.stamp = (0.0, 0.0), None
-        self.create_timer(self.params.control_period, self.publish)
+        # On sim time the scans' stamps are the simulator's clock, ahead of ours when /clock lags.
+        self.watchdog = ScanWatchdog(self.params.control_period, self.params.scan_timeout,
+                                     same_clock=self._use_sim_time())
+        self.cmd, self.published = (0.0, 0.0), None
+        self.pub = self.create_publisher(Twist, values["cmd_vel_topic"], 10)
+        self.sub = self.create_subscription(LaserScan, values["scan_topic"], self.on_scan,
+                                            qos_profile_sensor_data)
+        self.timer = self.create_timer(self.params.control_period, self.tick)
+
+    def _use_sim_time(self):
+        try:
+            return bool(self.get_parameter("use_sim_time").value)
+        except Exception:  # noqa: BLE001 -- not declared (older rclpy): wall time
+            return False
+
+    def _typed(self, name, value):
+        if name in _FLOATS:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"parameter {name}: expected a number, got {value!r}")
+            return float(value)
+        if not isinstance(value, str):
+            raise ValueError(f"parameter {name}: expected a string, got {value!r}")
+        return value
 
     def now(self):
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def on_scan(self, msg):
-        self.cmd, self.stamp = self.controller.command(msg), self.now()
-
-    def publish(self):
+    def send(self, cmd, at=None):
         t = Twist()
-        # No scan for two periods: stop rather than drive blind.
-        if self.stamp is not None and self.now() - self.stamp < 2 * self.params.control_period:
-            t.linear.x, t.angular.z = self.cmd
+        t.linear.x, t.angular.z = cmd
         self.pub.publish(t)
+        self.published = self.now() if at is None else at
+
+    def on_scan(self, msg):
+        self.cmd = self.controller.command(msg)
+        dated = self.watchdog.on_scan(self.now(), msg)
+        reason = self.controller.stop_reason
+        if reason is not None and reason != "obstacle ahead":
+            self.get_logger().warn("stopping, the scan cannot be trusted: " + reason,
+                                   throttle_duration_sec=2.0)
+        self.send(self.cmd, dated)
+
+    def tick(self):
+        if self.watchdog.stamp is None:
+            return  # no scan yet: nothing to command
+        now = self.now()
+        if not self.watchdog.fresh(now):
+            self.get_logger().warn(f"no scan for {self.watchdog.timeout():.2f} s, stopping",
+                                   throttle_duration_sec=2.0)
+            self.cmd = (0.0, 0.0)
+            self.send(self.cmd)
+        elif self.published is None or now - self.published > 1.5 * self.params.control_period:
+            self.send(self.cmd)  # scans slower than the control period: keep the base fed
+
+    def stop(self):
+        """A zero Twist, while the context is still valid (never after rclpy shut down)."""
+        if rclpy.ok():
+            self.pub.publish(Twist())
 
 
-def main():
-    rclpy.init()
-    node = WallFollowNode()
+def _init():
+    """rclpy.init without rclpy's SIGINT handler where rclpy has that option (Humble and later), so
+    that Ctrl-C reaches us as KeyboardInterrupt before the context is shut down."""
     try:
+        from rclpy.signals import SignalHandlerOptions
+    except ImportError:
+        rclpy.init()
+        return
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+
+
+def main(args=None):
+    _init()
+    node = None
+    try:
+        node = WallFollowNode()
         rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    except Exception as e:  # noqa: BLE001 -- ExternalShutdownException and friends
+        if type(e).__name__ != "ExternalShutdownException":
+            raise
     finally:
-        node.pub.publish(Twist())
-        node.destroy_node()
-        rclpy.shutdown()
+        if node is not None:
+            node.stop()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
 
 
 if __name__ == "__main__":
