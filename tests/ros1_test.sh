@@ -56,7 +56,11 @@ ok = result["reached_goal"] and result["collisions"] == 0 and got == expected
 print(f"{'PASS' if ok else 'FAIL'} {sys.argv[3]}: {result['end']} at {result['sim_time_s']:.1f} s sim, "
       f"{result['collisions']} collisions, {len(got)} commands ({len(expected)} in the eval log, "
       f"{len(differ)} differ{', first at step %d' % differ[0] if differ else ''}), "
-      f"real-time factor {result['real_time_factor']:.1f}")
+      f"real-time factor {result['real_time_factor']:.1f}"
+      f"{'; steps not answered by exactly one command: %s' % result['lockstep_odd_steps'][:5] if result['lockstep_odd_steps'] else ''}")
+if differ:
+    k = differ[0] - 1
+    print("  applied:", got[max(0, k - 2):k + 4], "\n  eval log:", expected[max(0, k - 2):k + 4])
 sys.exit(0 if ok else 1)
 EOF
 done

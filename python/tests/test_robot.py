@@ -148,3 +148,5 @@ def test_a_scan_is_dated_by_its_stamp_when_the_clock_lags():
     assert w.fresh(17.2)
     far = ScanWatchdog(control_period=0.1)  # another machine's clock, minutes off: not used
     assert far.on_scan(200.0, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 200.0
+    sim = ScanWatchdog(control_period=0.1, same_clock=True)  # sim time: /clock 2 s behind the scans
+    assert sim.on_scan(15.0, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 17.0
