@@ -16,8 +16,9 @@ done
 compgen -G "$bin/python/wallfollow/_core*.so" >/dev/null || { echo "SKIP: bindings not built"; exit 77; }
 
 tmp=$(mktemp -d)
-master=
+master= launch=
 cleanup() {
+  if [ -n "$launch" ]; then kill -INT "$launch" 2>/dev/null || true; wait "$launch" 2>/dev/null || true; fi
   if [ -n "$master" ]; then kill "$master" 2>/dev/null || true; wait "$master" 2>/dev/null || true; fi
   if [ -n "${WALLFOLLOW_KEEP:-}" ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
 }
@@ -64,4 +65,20 @@ if differ:
 sys.exit(0 if ok else 1)
 EOF
 done
+# A course node written for Gazebo, unchanged: gazebo_msgs services, Pose2D commands, rospy.Rate on
+# sim time, resets (the sim paced at real time, as such nodes expect).
+roslaunch wallfollow_ros1 sim.launch map:="$src/maps/largemaze.yaml" >"$tmp/gazebo.launch.log" 2>&1 &
+launch=$!
+for _ in $(seq 100); do  # started once Gazebo (here: the sim) is up, on sim time
+  "$py" -c "import rosgraph, sys; m = rosgraph.Master('/t'); sys.exit(0 if m.hasParam('/use_sim_time') and m.getParam('/use_sim_time') else 1)" 2>/dev/null && break
+  sleep 0.1
+done
+if timeout 60 "$py" "$src/tests/ros/gazebo_course_node.py" >"$tmp/course_node.log" 2>&1; then
+  echo "PASS a course node written for Gazebo: $(grep -c 'course node: ok' "$tmp/course_node.log") checks"
+else
+  echo "FAIL a course node written for Gazebo:"; cat "$tmp/course_node.log"; tail -20 "$tmp/gazebo.launch.log"; fail=1
+fi
+kill -INT "$launch" 2>/dev/null || true
+wait "$launch" 2>/dev/null || true
+launch=
 exit $fail

@@ -150,3 +150,27 @@ def test_a_scan_is_dated_by_its_stamp_when_the_clock_lags():
     assert far.on_scan(200.0, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 200.0
     sim = ScanWatchdog(control_period=0.1, same_clock=True)  # sim time: /clock 2 s behind the scans
     assert sim.on_scan(15.0, SimpleNamespace(header=SimpleNamespace(stamp=stamp), scan_time=0.1)) == 17.0
+
+
+def test_a_serialised_sensor_msgs_laserscan_gives_the_trainers_state():
+    # Through genpy's serialisation, as a real driver's message arrives (skipped without ROS 1).
+    import io
+
+    msg_mod = pytest.importorskip("sensor_msgs.msg")
+    out = msg_mod.LaserScan()
+    out.angle_min, out.angle_increment = 0.0, math.pi / 180
+    out.angle_max, out.range_min, out.range_max = 359 * math.pi / 180, 0.2, 10.0
+    r = wall_right(0.75)
+    r[345] = 0.45  # only the front sector's first beam (-15 degrees) sees this
+    out.ranges = [float(v) for v in r]
+    buf = io.BytesIO()
+    out.serialize(buf)
+    got = msg_mod.LaserScan()
+    got.deserialize(buf.getvalue())
+    assert got.angle_increment != math.pi / 180 and got.angle_increment == float(np.float32(math.pi / 180))
+    q = np.zeros((81, 9))
+    q[:, 4] = 1.0
+    c = TableController(ControllerParams(safety_stop=0.0), q=q)
+    c.command(got)
+    assert c.last_state == StateEncoder().state(np.asarray(r, dtype=np.float32))
+    assert state_name(c.last_state).startswith("Close/")
