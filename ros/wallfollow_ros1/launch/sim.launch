@@ -6,6 +6,7 @@
   <arg name="task" default=""/>
   <arg name="preset" default="report"/>
   <arg name="settings" default=""/>
+  <arg name="robot" default=""/>
   <arg name="model_name" default="triton_lidar"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lockstep" default="false"/>
@@ -23,6 +24,7 @@
     <param name="task" value="$(arg task)" if="$(eval arg('task') != '')"/>
     <param name="preset" value="$(arg preset)"/>
     <param name="settings" value="$(arg settings)"/>
+    <param name="robot" value="$(arg robot)"/>
     <param name="model_name" value="$(arg model_name)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
