@@ -37,8 +37,9 @@ for _ in $(seq 100); do
 done
 
 fail=0
-for map in "$src"/maps/*.yaml; do
-  name=$(basename "$map" .yaml)
+# The six courses of the report's robot (maps/turtlebot3_world.yaml is for a smaller one).
+for name in i_turn inside_corner largemaze outside_corner straight u_turn; do
+  map=$src/maps/$name.yaml
   "$bin/wallfollow-eval" --qtable "$tmp/table/qtable.npy" --config "$tmp/table/config.yaml" \
     --map "$map" --log "$tmp/$name.csv" >/dev/null
   if ! timeout 120 roslaunch wallfollow_ros1 sim.launch map:="$map" qtable:="$tmp/table/qtable.npy" \

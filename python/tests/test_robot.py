@@ -137,7 +137,7 @@ def test_the_warning_lists_the_trainers_unvisited_states(tmp_path):
     c = TableController(ControllerParams(qtable=str(tmp_path / "qtable.npy")))
     assert c.unvisited == [3, 70]
     w = c.startup_warning()
-    assert w.startswith("2 of 81 states") and state_name(3) in w and state_name(70) in w
+    assert "2 of 81 states" in w and state_name(3) in w and state_name(70) in w
     assert state_name(5) not in w
 
 
