@@ -222,6 +222,9 @@ class TableController:
     def command(self, msg) -> Tuple[float, float]:
         """(v m/s, w rad/s) for one LaserScan-like message; (0, 0) for a scan that cannot be trusted
         (``stop_reason`` then says why) or with something close ahead."""
+        if len(msg.ranges) == 0:  # no layout to build an encoder for
+            self.stop_reason, self.last_state = "no beams", None
+            return 0.0, 0.0
         encoder = self._encoder_for(msg)
         self.stop_reason = untrusted_reason(msg, encoder, self.params.min_valid_fraction)
         if self.stop_reason is not None:
