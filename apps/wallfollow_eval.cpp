@@ -337,7 +337,7 @@ void PrintResults(const std::vector<wf::TaskResult>& results,
     std::printf("\n");
   }
   std::printf("passed %d/%zu\n", passed, results.size());
-  if (pd != nullptr) PrintSpeed(results, *pd);
+  if (pd != nullptr && results.size() > 1) PrintSpeed(results, *pd);
 }
 
 // Draws a figure; a renderer that cannot run is a warning, an output that cannot be written an

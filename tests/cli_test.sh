@@ -177,7 +177,7 @@ case $case_name in
     grep -q "straight" "$tmp/out" || fail "eval table"
     # A table's run is compared with the PD controller's on the same task.
     grep -q '"pd":' "$tmp/e.json" && grep -q '"mean_speed_mps"' "$tmp/e.json" || fail "eval json: pd"
-    grep -q "PD controller passed 1/1" "$tmp/out" || fail "eval: pd line" ;;
+    grep -q "PASS       0.500    19.2" "$tmp/out" || fail "eval: pd columns" ;;
   robot_profile)
     # A TurtleBot3 Burger trained with its profile follows the walls of the hexagon with pillars
     # that the report's bands cannot start in; its policy drives the evaluation.

@@ -29,6 +29,8 @@ class EnvSet {
   Env& at(size_t k) { return *envs_[k]; }
   // Draws an episode's world.
   size_t Draw(Rng& rng) const;
+  // Replaces the relative weight of every world (size() of them, not all zero).
+  void SetWeights(const std::vector<double>& weights);
 
  private:
   std::vector<std::unique_ptr<Env>> owned_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -52,6 +53,10 @@ class SuiteRunner {
   // Runs `controller` on every task of every map, in order; task k (counted over the whole
   // suite) uses DeriveSeed(seed, k) for its noise. Trajectories are not kept.
   std::vector<TaskResult> Run(const Controller& controller, std::uint64_t seed = 0);
+  // The same, stopping early once `more(results so far)` is false.
+  std::vector<TaskResult> Run(const Controller& controller, std::uint64_t seed,
+                              const std::function<bool(const std::vector<TaskResult>&)>& more);
+  size_t tasks() const;  // tasks in the suite
 
  private:
   const Suite& suite_;
@@ -68,7 +73,7 @@ class SuiteValidator : public Validator {
  public:
   // `suite` must outlive the validator.
   SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed);
-  ValidationScore Check(const QTable& q, int check) override;
+  ValidationScore Check(const QTable& q, int check, int needed) override;
 
  private:
   SuiteRunner runner_;

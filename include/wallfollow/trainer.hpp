@@ -42,6 +42,9 @@ struct TrainConfig {
   int convergence_window = 5;         // converged when this many last episodes exceed the threshold
   std::string suite;                  // generated training courses added to the maps ("": none)
   double map_weight = 0.2;            // share of episodes on the given maps when `suite` is set
+  // Failure-focused sampling: a world's weight is multiplied by (1 + focus * f), f the running
+  // mean (over its last episodes, rate 0.2) of its episodes that ended in a collision (0: off).
+  double focus = 0.0;
   UnvisitedFallback fallback = UnvisitedFallback::kNone;
   ValidationConfig validation;
   std::uint64_t seed = 1;  // fixes every random draw of the run
@@ -109,15 +112,18 @@ class HookList : public TrainHooks {
 struct ValidationScore {
   int passed = 0;
   int total = 0;
-  double quality = 0;  // tie-break, e.g. the mean fraction of steps in the Good band
+  double quality = 0;    // tie-break, e.g. the mean fraction of steps in the Good band
+  bool complete = true;  // false: stopped early, `passed` counts the courses run before
 };
 
 // Judges a table during training (the learning layer provides one over validation courses).
 class Validator {
  public:
   virtual ~Validator() = default;
-  // Runs check number `check` of `q`. Must depend only on (q, check).
-  virtual ValidationScore Check(const QTable& q, int check) = 0;
+  // Runs check number `check` of `q`. Must depend only on (q, check, needed). It may stop early,
+  // once fewer than `needed` courses can still pass (the score is then not `complete`): the
+  // trainer keeps only a table that passes at least as many as the best before.
+  virtual ValidationScore Check(const QTable& q, int check, int needed) = 0;
 };
 
 struct ValidationCheck {
@@ -164,6 +170,9 @@ EpisodeRecord RunEpisode(EnvSet& envs, Learner& learner, const TrainConfig& c, i
 // Trains until the stopping rule, max_episodes or max_total_steps (or *stop). Episode k draws
 // from Rng(DeriveSeed(seed, k)), so the result depends on the seed alone.
 TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& options = {});
+// The same, with the base weights of `worlds` (the list `envs` was made from) for train.focus.
+TrainResult Train(EnvSet& envs, const WorldList* worlds, const TrainConfig& c,
+                  const TrainOptions& options = {});
 TrainResult Train(Env& env, const TrainConfig& c, const TrainOptions& options = {});
 
 // Trains one learner with `batch` episodes at a time spread over `threads` threads. Each episode

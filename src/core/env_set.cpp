@@ -10,11 +10,18 @@ EnvSet::EnvSet(const WorldList& worlds, const EnvConfig& config) {
     owned_.push_back(std::make_unique<Env>(*index, config));
     envs_.push_back(owned_.back().get());
   }
+  SetWeights(worlds.weights.empty() ? std::vector<double>(envs_.size(), 1.0) : worlds.weights);
+}
+
+void EnvSet::SetWeights(const std::vector<double>& weights) {
+  assert(weights.size() == envs_.size());
+  cumulative_.clear();
   double total = 0;
-  for (size_t k = 0; k < envs_.size(); ++k) {
-    total += worlds.weights.empty() ? 1.0 : worlds.weights[k];
+  for (double w : weights) {
+    total += w;
     cumulative_.push_back(total);
   }
+  assert(total > 0);
   for (double& c : cumulative_) c /= total;
 }
 

@@ -42,6 +42,8 @@ std::vector<Row> TrainRows() {
        Ref<std::string>{&At<&Config::train, &TrainConfig::suite>}},
       {"train.map_weight", "share of episodes on the --map worlds when train.suite is set",
        Ref<double>{&At<&Config::train, &TrainConfig::map_weight>, R::kProbability}},
+      {"train.focus", "failure-focused sampling: weight x (1 + focus x collision rate), 0: off",
+       Ref<double>{&At<&Config::train, &TrainConfig::focus>, R::kNonNegative}},
       {"train.fallback", "none|nearest, for states never visited",
        Choice{[](const Config& c) { return std::string(FallbackName(c.train.fallback)); },
               [](Config& c, const std::string& v) { c.train.fallback = ParseFallback(v); },

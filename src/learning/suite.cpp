@@ -88,14 +88,27 @@ SuiteRunner::SuiteRunner(const Suite& suite, const EnvConfig& config) : suite_(s
 }
 
 std::vector<TaskResult> SuiteRunner::Run(const Controller& controller, std::uint64_t seed) {
+  return Run(controller, seed, nullptr);
+}
+
+std::vector<TaskResult> SuiteRunner::Run(
+    const Controller& controller, std::uint64_t seed,
+    const std::function<bool(const std::vector<TaskResult>&)>& more) {
   std::vector<TaskResult> out;
   std::uint64_t k = 0;
   for (size_t m = 0; m < suite_.size(); ++m) {
     for (const Task& t : suite_.map(m).tasks) {
+      if (more && !more(out)) return out;
       out.push_back(EvaluateTask(*envs_[m], controller, t, DeriveSeed(seed, k++), false));
     }
   }
   return out;
+}
+
+size_t SuiteRunner::tasks() const {
+  size_t n = 0;
+  for (size_t m = 0; m < suite_.size(); ++m) n += suite_.map(m).tasks.size();
+  return n;
 }
 
 std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& config,
@@ -106,16 +119,24 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
 SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed)
     : runner_(suite, config), actions_(config.actions), seed_(seed) {}
 
-ValidationScore SuiteValidator::Check(const QTable& q, int check) {
+ValidationScore SuiteValidator::Check(const QTable& q, int check, int needed) {
+  const int total = static_cast<int>(runner_.tasks());
+  int failed = 0;
+  // A table that can no longer pass `needed` courses would not be kept: stop its check there.
+  const auto more = [&](const std::vector<TaskResult>& so_far) {
+    if (!so_far.empty() && !so_far.back().success) ++failed;
+    return total - failed >= needed;
+  };
   const auto results =
       runner_.Run(GreedyController(q, actions_),
-                  DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check)));
+                  DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check)), more);
   ValidationScore s;
   for (const TaskResult& r : results) {
     s.passed += r.success ? 1 : 0;
     s.quality += r.good_fraction;
   }
-  s.total = static_cast<int>(results.size());
+  s.complete = static_cast<int>(results.size()) == total;
+  s.total = total;
   if (s.total > 0) s.quality /= s.total;
   return s;
 }
@@ -160,7 +181,7 @@ TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const Tr
   }
   if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);
   EnvSet envs(worlds.worlds, env);
-  return Train(envs, train, options);
+  return Train(envs, &worlds.worlds, train, options);
 }
 
 }  // namespace wallfollow

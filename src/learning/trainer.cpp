@@ -45,7 +45,8 @@ class Stopping {
   bool Validate(TrainResult& result, const Learner& learner, int k) {
     const QTable table = learner.Table(c_.learner.rule);
     const int check = static_cast<int>(result.checks.size());
-    const ValidationScore s = o_.validator->Check(table, check);
+    const ValidationScore s =
+        o_.validator->Check(table, check, result.kept_check < 0 ? 0 : best_score_.passed);
     result.checks.push_back({k, s});
     // Ties keep the later table: it has learned from more experience.
     if (result.kept_check < 0 || s.passed > best_score_.passed ||
@@ -92,6 +93,33 @@ void MarkInterrupted(TrainResult& result) {
   result.interrupted = true;
   result.stop_reason = "interrupted";
 }
+
+// Failure-focused world sampling (train.focus): each world's weight grows with the running rate
+// of its episodes that ended in a collision. Updated after each episode, in episode order.
+class WorldFocus {
+ public:
+  WorldFocus(const TrainConfig& c, const WorldList* worlds, size_t size) : focus_(c.focus) {
+    if (worlds != nullptr && !worlds->weights.empty()) base_ = worlds->weights;
+    if (base_.empty()) base_.assign(size, 1.0);
+    failure_.assign(size, 0.0);
+    weights_ = base_;
+  }
+  bool on() const { return focus_ > 0 && base_.size() > 1; }
+  void Record(const EpisodeRecord& rec) {
+    if (!on()) return;
+    constexpr double kRate = 0.2;  // weight of the newest episode in a world's failure rate
+    const auto w = static_cast<size_t>(rec.world);
+    failure_[w] += kRate * ((rec.outcome == Outcome::kCollision ? 1.0 : 0.0) - failure_[w]);
+    weights_[w] = base_[w] * (1.0 + focus_ * failure_[w]);
+  }
+  void Apply(EnvSet& envs) const {
+    if (on()) envs.SetWeights(weights_);
+  }
+
+ private:
+  double focus_;
+  std::vector<double> base_, failure_, weights_;
+};
 
 int BinDistance(int a, int b) {
   int d = 0;
@@ -232,10 +260,17 @@ EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int epi
 }
 
 TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
+  return Train(envs, nullptr, c, o);
+}
+
+TrainResult Train(EnvSet& envs, const WorldList* worlds, const TrainConfig& c,
+                  const TrainOptions& o) {
   TrainResult result;
   Learner learner = InitialLearner(c, o);
   Stopping stopping(c, o);
+  WorldFocus focus(c, worlds, envs.size());
   for (int k = 0; k < c.max_episodes; ++k) {
+    focus.Apply(envs);
     if (StopRequested(o)) {
       MarkInterrupted(result);
       break;
@@ -248,6 +283,7 @@ TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
     }
     result.episodes.push_back(rec);
     result.total_steps += result.episodes.back().steps;
+    focus.Record(rec);
     if (stopping.AfterEpisode(result, learner)) break;
   }
   stopping.Finish(result, learner);
@@ -271,8 +307,10 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
   TrainResult result;
   Learner learner = InitialLearner(c, o);
   Stopping stopping(c, o);
+  WorldFocus focus(c, &worlds, worlds.indices.size());
   bool done = false;
   for (int first = 0; first < c.max_episodes && !done; first += batch) {
+    for (auto& e : envs) focus.Apply(*e);
     if (StopRequested(o)) {
       MarkInterrupted(result);
       break;
@@ -309,6 +347,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
       }
       result.episodes.push_back(records[j]);
       result.total_steps += records[j].steps;
+      focus.Record(records[j]);
       done = stopping.AfterEpisode(result, learner);
     }
   }

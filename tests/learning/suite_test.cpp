@@ -191,5 +191,42 @@ TEST(Suite, EveryEpisodeDrawsItsWorldFromItsSeed) {
   EXPECT_LT(on_map, static_cast<int>(r.episodes.size()) / 2);
 }
 
+TEST(Suite, ValidationStopsOnceATableCannotReachTheBest) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  SuiteValidator validator(worlds->validation, c.env, 1);
+  QTable zeros;  // action 0 everywhere: slow right turns, which fail most courses
+  const ValidationScore full = validator.Check(zeros, 0, 0);
+  ASSERT_TRUE(full.complete);
+  ASSERT_LT(full.passed, full.total);
+  // Needing every course, it stops at the first failure; the count so far is a lower bound.
+  const ValidationScore cut = validator.Check(zeros, 0, full.total);
+  EXPECT_FALSE(cut.complete);
+  EXPECT_EQ(cut.total, full.total);
+  EXPECT_LE(cut.passed, full.passed);
+  // Needing what it reaches, it runs to the end.
+  EXPECT_TRUE(validator.Check(zeros, 0, full.passed).complete);
+}
+
+TEST(Suite, FailureFocusDrawsFailingWorldsMoreOftenAndStaysDeterministic) {
+  Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const TrainResult plain = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  c.train.focus = 50;
+  const TrainResult focused = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  EXPECT_EQ(focused.q.values, TrainOn(*worlds, c.env, c.train, 1, 1, {}).q.values);
+  EXPECT_EQ(TrainOn(*worlds, c.env, c.train, 3, 1, {}).q.values,
+            TrainOn(*worlds, c.env, c.train, 3, 2, {}).q.values);
+  const auto collision_share = [](const TrainResult& r) {
+    int n = 0;
+    for (const auto& e : r.episodes) n += e.outcome == Outcome::kCollision ? 1 : 0;
+    return static_cast<double>(n) / static_cast<double>(r.episodes.size());
+  };
+  // Drawing the worlds where episodes collide more often, more episodes collide.
+  EXPECT_GT(collision_share(focused), collision_share(plain));
+}
+
 }  // namespace
 }  // namespace wallfollow
