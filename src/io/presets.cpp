@@ -15,8 +15,9 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   if (name != "default") {
     throw InputError(where, "expected a preset name (report or default), got '" + name + "'");
   }
-  // The default recipe (README "Training recipes"): the report's state, action and reward
-  // definitions, trained on generated courses with validation-based selection.
+  // The default recipe (docs/training.md): the report's state and action definitions and its
+  // reward plus a progress term, trained on generated courses with validation-based selection
+  // (docs/learning-study.md measures each choice).
   Config c;
   c.train.suite = "gen:90:100000";
   c.train.map_weight = 0.2;
@@ -28,7 +29,8 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   c.train.fallback = UnvisitedFallback::kNearest;
   c.train.validation.every = 50;
   c.train.validation.patience = 3;
-  c.train.validation.suite = "gen:18:200000";
+  c.train.validation.suite = "gen:36:200000";
+  c.env.reward.progress = 100;
   c.env.spawn = SpawnMode::kStarts;
   c.env.start_jitter = 0.15;
   c.env.start_jitter_yaw = 0.3;
