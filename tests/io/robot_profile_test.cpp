@@ -37,7 +37,7 @@ TEST(RobotProfile, TurtleBotSetsItsBodySensorSpeedsAndBands) {
   const Config d = Resolved("default", "");
   EXPECT_DOUBLE_EQ(c.env.start_jitter, 0.4 * d.env.start_jitter);
   EXPECT_EQ(c.train.suite, "gen:90:100000:0.4");
-  EXPECT_EQ(c.train.validation.suite, "gen:18:200000:0.4");
+  EXPECT_EQ(c.train.validation.suite, "gen:36:200000:0.4");
   EXPECT_EQ(MatchingRobot(c), "turtlebot3_burger");
 }
 
