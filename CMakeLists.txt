@@ -103,7 +103,9 @@ wallfollow_library(learning
   src/learning/qtable.cpp
   src/learning/stats.cpp
   src/learning/suite.cpp
+  src/learning/start_suggest.cpp
   src/learning/trainer.cpp
+  src/learning/world_tally.cpp
 )
 target_link_libraries(wallfollow_learning PUBLIC wallfollow_core
                                           PRIVATE nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -57,15 +58,62 @@ inline std::string RejectedOption(char** argv, int opt_index) {
   return opt_index > 0 ? argv[opt_index - 1] : "?";
 }
 
+// The edit distance of two short strings (insertions, deletions, substitutions).
+inline size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean --seed?)" for an option close to one of `names` (within two edits, or a prefix
+// of one), else "".
+inline std::string DidYouMean(const std::string& option, const std::vector<std::string>& names) {
+  std::string name = option.rfind("--", 0) == 0 ? option.substr(2) : option;
+  name = name.substr(0, name.find('='));
+  std::string best;
+  size_t best_distance = 3;
+  for (const std::string& n : names) {
+    const size_t d = n.rfind(name, 0) == 0 && !name.empty() ? 1 : EditDistance(name, n);
+    if (d < best_distance) {
+      best = n;
+      best_distance = d;
+    }
+  }
+  return best.empty() ? "" : " (did you mean --" + best + "?)";
+}
+
 // Handles what every program's option loop shares: --help (opt 'h') and --version (opt 'V')
-// print and return; anything else getopt_long rejected throws an InputError naming the option.
-inline void CommonOption(int opt, const char* program, const char* usage, char** argv) {
+// print and return; anything else getopt_long rejected throws an InputError naming the option,
+// with the nearest of `names` if one is close.
+inline void CommonOption(int opt, const char* program, const char* usage, char** argv,
+                         const std::vector<std::string>& names = {}) {
   if (opt == 'h') {
     std::fputs(usage, stdout);
   } else if (opt == 'V') {
     std::printf("%s %s\n", program, WALLFOLLOW_VERSION);
   } else {
-    throw InputError(RejectedOption(argv, optind), "unknown option or missing value (see --help)");
+    const std::string rejected = RejectedOption(argv, optind);
+    throw InputError(rejected,
+                     "unknown option or missing value (see --help)" + DidYouMean(rejected, names));
+  }
+}
+
+// Warns about yaws a person probably typed in degrees: beyond +-2 pi radians.
+inline void WarnDegrees(const char* program, const std::string& where, double yaw) {
+  if (std::abs(yaw) > 2 * 3.14159265358979323846) {
+    std::fprintf(stderr,
+                 "%s: warning: %s: yaw %g is beyond +-2 pi; yaws are radians (degrees typed? %g "
+                 "degrees is %.4f rad)\n",
+                 program, where.c_str(), yaw, yaw, yaw * 3.14159265358979323846 / 180);
   }
 }
 
@@ -114,12 +162,21 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   opterr = 0;
   optind = 1;
   int opt;
+  std::vector<std::string> names = {"help", "version"};
+  for (const Flag& f : flags) names.emplace_back(f.name);
   while ((opt = getopt_long(argc, argv, "", options.data(), nullptr)) != -1) {
     if (opt >= kFirst) {
-      flags[static_cast<size_t>(opt - kFirst)].apply(optarg != nullptr ? optarg : "");
+      const Flag& flag = flags[static_cast<size_t>(opt - kFirst)];
+      const std::string value = optarg != nullptr ? optarg : "";
+      // "--map --out DIR": getopt_long would take "--out" as the map.
+      if (flag.takes_value && value.rfind("--", 0) == 0 && value.size() > 2) {
+        throw InputError(std::string("--") + flag.name,
+                         "expected a value, got the option '" + value + "'");
+      }
+      flag.apply(value);
       continue;
     }
-    CommonOption(opt, program, usage, argv);
+    CommonOption(opt, program, usage, argv, names);
     return std::nullopt;
   }
   std::vector<std::string> positional;

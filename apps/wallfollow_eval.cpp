@@ -13,6 +13,7 @@
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/task_check.hpp>
+#include <wallfollow/text.hpp>
 #include <wallfollow/wall_index.hpp>
 
 #include "cli.hpp"
@@ -221,9 +222,9 @@ void CheckClearance(const std::string& where, const std::string& what, double cl
       }
     }
     throw wf::InputError(where, what + " at least " +
-                                    wf::FormatDouble(config.env.collision_distance) +
+                                    wf::FormatRounded(config.env.collision_distance) +
                                     " m (env.collision_distance) from every wall, but it is " +
-                                    wf::FormatDouble(clearance) + " m from one" + hint);
+                                    wf::FormatRounded(clearance) + " m from one" + hint);
   }
 }
 

@@ -78,7 +78,8 @@ int Run(int argc, char** argv) {
         building = static_cast<double>(wf::cli::ParseInteger("--building", optarg, 10, 500));
         break;
       default:
-        wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv);
+        wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv,
+                              {"out", "suite", "family", "building", "help", "version"});
         return 0;
     }
   }

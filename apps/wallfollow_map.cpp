@@ -1,10 +1,16 @@
 // wallfollow-map: a map's facts and a preview with metre axes, for picking start and goal poses.
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <wallfollow/env.hpp>
+#include <wallfollow/evaluate.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/start_suggest.hpp>
+#include <wallfollow/text.hpp>
 #include <wallfollow/wall_index.hpp>
 
 #include "cli.hpp"
@@ -14,13 +20,19 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr const char* kUsage = R"(Usage: wallfollow-map F [--out map.png]
+constexpr const char* kUsage = R"(Usage: wallfollow-map F [--out map.png] [--suggest N]
 Loads a map (wallfollow YAML or ROS map_server YAML) and prints its facts: size, walls, the
 surfaces the LiDAR casts, free area, start poses and tasks with their clearance from the walls,
-and the import time. With --out it draws the map with metre axes, the starts and the tasks.
+and the import time. With --out it draws the map for placing starts: cropped to the known area,
+1 m grid lines, walls, free and unknown space apart, the starts and the tasks.
 
 Options:
-  --out F      write the preview PNG to F
+  --out F         write the preview PNG to F
+  --suggest N     print N start poses spread over the map, each --distance from a straight wall
+                  on the robot's right and heading along it, as YAML starts: and tasks: (each
+                  goal is where the PD wall follower got to in 20 s) to paste into the map;
+                  --out draws them
+  --distance D    meters from the wall for --suggest [0.75, the middle of the Good band]
   --help, --version
 )";
 
@@ -56,10 +68,109 @@ void PrintPoses(const wf::Map& map) {
   }
 }
 
+// The unknown cells of a ROS map_server map, for the preview, read again from its YAML's
+// top-level keys and its image; empty (no unknown shading) for a wallfollow map or a YAML file
+// written in another style.
+wf::UnknownCells ReadUnknownCells(const std::string& path, const wf::Map& map) {
+  wf::UnknownCells u;
+  if (map.import.width == 0) return u;
+  std::ifstream in(path);
+  std::string line, image;
+  wf::RosMapInfo info;
+  std::vector<double> origin;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos || line.empty() || line[0] == ' ') continue;
+    const std::string key = wf::Trim(line.substr(0, colon));
+    std::string value = wf::Trim(line.substr(colon + 1));
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'')) {
+      value = value.substr(1, value.size() - 2);
+    }
+    const double number = std::strtod(value.c_str(), nullptr);
+    if (key == "image") image = value;
+    if (key == "negate") info.negate = number != 0;
+    if (key == "occupied_thresh") info.occupied_thresh = number;
+    if (key == "free_thresh") info.free_thresh = number;
+    if (key == "mode") info.mode = value;
+    if (key == "unknown") info.unknown_is_wall = value != "free";
+    if (key == "origin") {
+      for (const std::string& v : wf::Split(value.substr(1, value.find(']') - 1), ',')) {
+        origin.push_back(std::strtod(v.c_str(), nullptr));
+      }
+    }
+  }
+  if (image.empty() || origin.size() != 3) return u;
+  const auto file = std::filesystem::path(path).parent_path() / image;
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> gray;
+  wf::ReadGrayImage(file.string(), width, height, gray);
+  info.unknown_is_wall = true;
+  const wf::OccupancyImage as_wall = wf::ClassifyOccupancy(info, width, height, gray);
+  info.unknown_is_wall = false;
+  const wf::OccupancyImage as_free = wf::ClassifyOccupancy(info, width, height, gray);
+  u.width = width;
+  u.height = height;
+  u.resolution = map.import.resolution;
+  u.origin = {origin[0], origin[1], origin[2]};
+  u.unknown.resize(as_wall.cells.size());
+  for (size_t k = 0; k < u.unknown.size(); ++k) {
+    u.unknown[k] = as_wall.cells[k] != 0 && as_free.cells[k] == 0 ? 1 : 0;
+  }
+  return u;
+}
+
+// --suggest: YAML lines to paste into the map file.
+std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, double distance) {
+  const auto found = wf::SuggestStarts(index, wf::EnvConfig{}, count, distance);
+  std::vector<wf::Pose> poses;
+  std::printf(
+      "# %zu start%s %s m from a wall on the right, heading along it (wallfollow-map "
+      "--suggest %d); paste into %s\nstarts:\n",
+      found.size(), found.size() == 1 ? "" : "s", wf::FormatRounded(distance).c_str(), count,
+      index.map().source.c_str());
+  const auto pose = [](const wf::Pose& p) {
+    return "[" + wf::FormatRounded(p.x) + ", " + wf::FormatRounded(p.y) + ", " +
+           wf::FormatRounded(p.yaw) + "]";
+  };
+  for (size_t k = 0; k < found.size(); ++k) {
+    std::printf("  - %-28s # suggestion %zu, %s m from the wall\n", pose(found[k].start).c_str(), k,
+                wf::FormatRounded(found[k].clearance).c_str());
+    poses.push_back(found[k].start);
+  }
+  std::printf("tasks:   # goal: where the PD wall follower got to in 20 s from the start\n");
+  for (size_t k = 0; k < found.size(); ++k) {
+    const auto& s = found[k];
+    if (!s.has_task) continue;
+    std::printf("  - {name: suggested_%zu, start: %s, goal: [%s, %s, %s], time_limit: %s}\n", k,
+                pose(s.start).c_str(), wf::FormatRounded(s.goal.center.x).c_str(),
+                wf::FormatRounded(s.goal.center.y).c_str(),
+                wf::FormatRounded(s.goal.radius).c_str(), wf::FormatRounded(s.time_limit).c_str());
+  }
+  if (found.size() < static_cast<size_t>(count)) {
+    std::fprintf(stderr,
+                 "wallfollow-map: found %zu of %d starts: no more straight walls with %s m "
+                 "of free space beside them\n",
+                 found.size(), count, wf::FormatRounded(distance).c_str());
+  }
+  return poses;
+}
+
 int Run(int argc, char** argv) {
   std::string out;
+  long long suggest = 0;
+  double distance = wf::kTargetWallDistance;
   const std::vector<wf::cli::Flag> flags = {
       {"out", true, [&](const std::string& v) { out = v; }},
+      {"suggest", true,
+       [&](const std::string& v) { suggest = wf::cli::ParseInteger("--suggest", v, 1, 1000); }},
+      {"distance", true,
+       [&](const std::string& v) {
+         distance = wf::cli::ParseNumbers("--distance", v, 1, "a distance in meters")[0];
+         if (!(distance >= 0.35 && distance <= 5)) {
+           throw wf::InputError("--distance", "0.35 to 5 meters, got '" + v + "'");
+         }
+       }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-map", kUsage, flags);
   if (!positional) return 0;
@@ -87,8 +198,12 @@ int Run(int argc, char** argv) {
                 index.visible_set_build_s());
   }
   PrintPoses(map);
+  const std::vector<wf::Pose> suggested =
+      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance)
+                  : std::vector<wf::Pose>{};
   if (!out.empty()) {
-    wf::WriteMapFigure(out, map);
+    const wf::UnknownCells unknown = ReadUnknownCells(path, map);
+    wf::WriteMapFigure(out, map, unknown.width > 0 ? &unknown : nullptr, suggested);
     std::printf("wrote %s\n", out.c_str());
   }
   return 0;

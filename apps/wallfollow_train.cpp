@@ -14,6 +14,7 @@
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/suite.hpp>
+#include <wallfollow/world_tally.hpp>
 
 #include "cli.hpp"
 
@@ -36,15 +37,16 @@ runs.csv, curve.csv and sweep.json.
 
 Options:
   --preset NAME         the recipe to start from: default (README "Training recipes") or report
-                        (the report's experiment, bit for bit) [default]
+                        (the report's experiment, bit for bit) [default]; the defaults shown
+                        here are those of the preset given before --help [{PRESET}]
   --robot NAME          robot profile: triton (the report's) or turtlebot3_burger (its radius,
                         LDS-01 LiDAR, speeds, bands, and generated courses scaled to it) [triton]
   --map F               map to train on (wallfollow YAML or ROS map_server YAML); repeat for
                         several, each episode draws one [the robot's: maps/largemaze.yaml]
   --config F            YAML configuration (sections train, env, world, lidar, perception, reward, actions)
-  --seed N              master seed; a sweep's runs use N, N+1, ... [1]
-  --max-episodes N      cap on episodes per learner [3000]
-  --spawn MODE          origin | starts | random [random]
+  --seed N              master seed; a sweep's runs use N, N+1, ... [{SEED}]
+  --max-episodes N      cap on episodes per learner [{MAX_EPISODES}]{BUDGET}
+  --spawn MODE          origin | starts | random [{SPAWN}]
   --init-qtable F       start from this Q-table (.csv or .npy) instead of zeros
   --out DIR             output folder [results/train]
   --set KEY=VALUE       override one configuration field (repeatable), e.g. --set train.alpha=0.3
@@ -56,6 +58,8 @@ Options:
   --grid KEY=V1,V2,...  sweep a field over values (repeatable; combinations x runs)
   --shard I/N           run only the runs with index % N == I (0-based), for cluster arrays
   --merge               combine the shard folders given as arguments into --out
+  --validate-on-map     add the tasks of the --map files to the validation courses (the table
+                        is then chosen partly on them; by default it is only scored on them)
   --eval                evaluate each learner's greedy policy on the robot's shipped courses
   --eval-maps F,F,...   maps to evaluate on instead of the shipped courses (implies --eval)
   --eval-suite SPEC     also evaluate on a suite: gen:N[:SEED] or a folder of maps (implies --eval)
@@ -74,14 +78,16 @@ struct Options {
   std::vector<std::string> map_paths, grid, positional, eval_noisy;
   std::string out_dir = "results/train", init_path, eval_maps, eval_suite;
   bool quiet = false, progress = false, eval = false, merge = false, figures = true;
-  bool list_keys = false, resume = false;
+  bool list_keys = false, resume = false, validate_on_map = false;
+  bool implicit_map = false;  // no --map: training on maps/largemaze.yaml
   long long runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
 // A progress line on a terminal, redrawn in place at most five times a second: episode k / max,
-// epsilon, last and best return, the streak toward the convergence window (or the last
-// validation check), steps/s and an estimate of the time left.
+// epsilon, last and best return, what stops the run (the streak toward the convergence window,
+// or, with validation, the last check and the kept table), steps/s and an estimate of the time
+// left.
 class Progress : public wf::TrainHooks {
  public:
   explicit Progress(const wf::TrainConfig& c) : c_(c), t0_(Clock::now()) {}
@@ -101,10 +107,16 @@ class Progress : public wf::TrainHooks {
       left = std::min(left, static_cast<double>(rest) / rate);
     }
     std::fprintf(stderr,
-                 "\repisodes %d/%d  eps %.4f  return %.0f (best %.0f)  streak %d/%d  %.0f steps/s  "
+                 "\repisodes %d/%d  eps %.4f  return %.0f (best %.0f)  %s  %.0f steps/s  "
                  "ETA %.0f s   ",
-                 r.episode + 1, c_.max_episodes, r.epsilon, r.episode_return, best_, streak_,
-                 c_.convergence_window, rate, std::max(0.0, left));
+                 r.episode + 1, c_.max_episodes, r.epsilon, r.episode_return, best_,
+                 Stopping().c_str(), rate, std::max(0.0, left));
+  }
+  void OnValidation(const wf::ValidationCheck& check, bool kept) override {
+    last_ = {};  // show the new check at once
+    ++checks_;
+    check_ = check;
+    if (kept) kept_ = check;
   }
 
  private:
@@ -113,14 +125,47 @@ class Progress : public wf::TrainHooks {
   std::uint64_t steps_ = 0;
   double best_ = -1e300;
   int streak_ = 0;
+  int checks_ = 0;
+  wf::ValidationCheck check_, kept_;
+
+  // What the stopping rule looks at: the streak, or the validation checks.
+  std::string Stopping() const {
+    if (c_.validation.every <= 0) {
+      return "streak " + std::to_string(streak_) + "/" + std::to_string(c_.convergence_window);
+    }
+    if (checks_ == 0)
+      return "validation: first check after episode " + std::to_string(c_.validation.every - 1);
+    return "check " + std::to_string(checks_) + ": " + std::to_string(check_.score.passed) + "/" +
+           std::to_string(check_.score.total) + " passed, kept " +
+           std::to_string(kept_.score.passed) + "/" + std::to_string(kept_.score.total) +
+           " (episode " + std::to_string(kept_.episode) + ")";
+  }
 };
 
-void SweepProgress(const wf::SweepResult& r) {
-  const double rate = r.wall_time_s > 0 ? static_cast<double>(r.total_steps) / r.wall_time_s : 0;
-  const double eta = r.wall_time_s / static_cast<double>(r.records.size()) *
-                     static_cast<double>(r.planned - r.records.size());
-  std::fprintf(stderr, "\rruns %zu/%zu  converged %d  %.0f steps/s  ETA %.0f s   ",
-               r.records.size(), r.planned, r.converged, rate, eta);
+// What a sweep's runs achieved so far: with --eval, how many tables pass every task of the first
+// evaluation set (the shipped courses); and how many runs met the stopping rule early (the
+// convergence rule, or validation passing validate.patience checks in a row).
+std::string SweepOutcome(const wf::SweepResult& r, const wf::TrainConfig& c, bool eval) {
+  std::string s;
+  if (eval && !r.records.empty() && !r.records.front().eval_detail.empty()) {
+    const std::string& set = r.records.front().eval_detail.front().set;
+    int passing = 0;
+    size_t tasks = 0;
+    for (const auto& rec : r.records) {
+      bool all = true;
+      tasks = 0;
+      for (const auto& t : rec.eval_detail) {
+        if (t.set != set) continue;
+        ++tasks;
+        all = all && t.success;
+      }
+      passing += all ? 1 : 0;
+    }
+    s = std::to_string(passing) + " pass all " + std::to_string(tasks) + " " +
+        (set.empty() ? "courses" : set) + ", ";
+  }
+  if (c.validation.every > 0) return s + std::to_string(r.converged) + " validated early";
+  return s + std::to_string(r.converged) + " converged";
 }
 
 // Renders figures; a renderer failure is a warning, never a lost training result.
@@ -153,6 +198,42 @@ void ParseShard(Options& o, const std::string& s) {
   if (slash == std::string::npos) throw wf::InputError("--shard", "expected I/N, got '" + s + "'");
   o.shard_count = wf::cli::ParseInteger("--shard", s.substr(slash + 1), 1, 1000000);
   o.shard_index = wf::cli::ParseInteger("--shard", s.substr(0, slash), 0, o.shard_count - 1);
+}
+
+// The preset named on the command line ("default" if none or an unknown one: ResolveConfig
+// reports that later).
+std::string PresetOf(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    std::string name;
+    if (a == "--preset" && k + 1 < argc) name = argv[k + 1];
+    if (a.rfind("--preset=", 0) == 0) name = a.substr(9);
+    for (const auto& p : wf::PresetNames()) {
+      if (p == name) return name;
+    }
+  }
+  return "default";
+}
+
+// kUsage with the defaults of the preset given on the command line.
+std::string Usage(int argc, char** argv) {
+  wf::ConfigSources sources;
+  sources.preset = PresetOf(argc, argv);
+  const wf::Config c = wf::ResolveConfig(sources);
+  std::string budget;
+  if (c.train.max_total_steps > 0) {
+    budget = "; the step budget\n                        train.max_total_steps " +
+             std::to_string(c.train.max_total_steps) + " usually ends a run first";
+  }
+  std::string u = kUsage;
+  const std::pair<std::string, std::string> fields[] = {
+      {"{PRESET}", sources.preset},
+      {"{SEED}", std::to_string(c.train.seed)},
+      {"{MAX_EPISODES}", std::to_string(c.train.max_episodes)},
+      {"{BUDGET}", budget},
+      {"{SPAWN}", wf::SpawnModeName(c.env.spawn)}};
+  for (const auto& [key, value] : fields) u.replace(u.find(key), key.size(), value);
+  return u;
 }
 
 std::optional<Options> ParseOptions(int argc, char** argv) {
@@ -209,8 +290,10 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"quiet", false, [&](V) { o.quiet = true; }},
       {"progress", false, [&](V) { o.progress = true; }},
       {"list-keys", false, [&](V) { o.list_keys = true; }},
+      {"validate-on-map", false, [&](V) { o.validate_on_map = true; }},
   };
-  const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-train", kUsage, flags);
+  const std::string usage = Usage(argc, argv);
+  const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-train", usage.c_str(), flags);
   if (!positional) return std::nullopt;
   o.positional = *positional;
   return o;
@@ -252,12 +335,13 @@ wf::EvaluationSets LoadEvaluation(const Options& o, const wf::Config& config) {
 }
 
 void WriteRunFigures(const std::string& dir, const wf::Config& config, const wf::Map& map,
-                     const wf::TrainResult& result, wf::FigureRecorder& recorder) {
+                     const wf::TrainResult& result, wf::FigureRecorder& recorder,
+                     const std::vector<wf::WorldTally>& tallies) {
   const std::filesystem::path out(dir);
   recorder.Finish(result.episodes.back().episode, result.q);
   TryFigure("reward.png", [&] {
     wf::WriteRewardFigure((out / "reward.png").string(), result.episodes,
-                          config.train.return_threshold, result.converged_episode);
+                          config.train.return_threshold, result.converged_episode, tallies);
   });
   TryFigure("qtable_evolution.png", [&] {
     wf::WriteQTableEvolutionFigure((out / "qtable_evolution.png").string(), recorder.snapshots(),
@@ -284,8 +368,16 @@ std::string Ending(const wf::TrainResult& r) {
   return s;
 }
 
+// Said once the inputs are known to be good, just before training starts.
+void WarnImplicitMap(const Options& o) {
+  if (!o.implicit_map || o.quiet) return;
+  std::fprintf(stderr, "wallfollow-train: no --map given: training on %s, the robot's course world\n",
+               o.map_paths.front().c_str());
+}
+
 int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,
                 const wf::EvaluationSets& eval, const wf::QTable* initial, bool show) {
+  WarnImplicitMap(o);
   const wf::Map& map = worlds.maps.map(0);
   Progress progress(config.train);
   wf::FigureRecorder recorder(map);
@@ -308,7 +400,9 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
     return 130;
   }
   const auto results = o.eval ? eval.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
-  wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr);
+  std::vector<wf::WorldTally> tallies = wf::TallyWorlds(worlds, result.episodes);
+  wf::ScoreMapTasks(tallies, worlds, config.env, result.q);
+  wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr, tallies);
   // Files of an earlier run that this one did not write again would mix two runs: removed once
   // the new ones are in place, never before.
   std::vector<const char*> stale;
@@ -316,7 +410,7 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   if (!o.figures) stale.insert(stale.end(), {"reward.png", "qtable_evolution.png", "heatmap.png"});
   for (const char* f : stale) std::filesystem::remove(std::filesystem::path(o.out_dir) / f);
   if (o.figures && !result.episodes.empty()) {
-    WriteRunFigures(o.out_dir, config, map, result, recorder);
+    WriteRunFigures(o.out_dir, config, map, result, recorder, tallies);
   }
   int passed = 0;
   for (const auto& t : results) passed += t.success ? 1 : 0;
@@ -325,6 +419,7 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
               wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0);
   if (o.eval) std::printf("; eval passed %d/%zu", passed, results.size());
   std::printf("; wrote %s/\n", o.out_dir.c_str());
+  for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
   return result.interrupted ? 130 : 0;
 }
 
@@ -334,6 +429,7 @@ int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& 
   for (auto& s : wf::PlanSweep(config, o.grid, static_cast<int>(o.runs))) {
     if (s.run % o.shard_count == o.shard_index) specs.push_back(std::move(s));
   }
+  WarnImplicitMap(o);
   wf::SweepSetup setup;
   setup.worlds = &worlds;
   setup.eval = o.eval ? &eval : nullptr;
@@ -343,18 +439,28 @@ int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& 
   setup.out_dir = o.out_dir;
   setup.resume = o.resume;
   setup.stop = &g_stop;
-  if (show) setup.on_run = SweepProgress;
+  if (show) {
+    setup.on_run = [&](const wf::SweepResult& p) {
+      const double rate =
+          p.wall_time_s > 0 ? static_cast<double>(p.total_steps) / p.wall_time_s : 0;
+      const double eta = p.wall_time_s / static_cast<double>(p.records.size()) *
+                         static_cast<double>(p.planned - p.records.size());
+      std::fprintf(stderr, "\rruns %zu/%zu  %s  %.0f steps/s  ETA %.0f s   ", p.records.size(),
+                   p.planned, SweepOutcome(p, config.train, o.eval).c_str(), rate, eta);
+    };
+  }
   const wf::SweepResult r = wf::RunSweep(specs, setup);
   if (show) std::fputc('\n', stderr);
   if (!r.records.empty() && o.figures) {
     WriteCurveFigures(o.out_dir, r.records, config.train.return_threshold);
   }
   std::printf(
-      "%zu/%zu runs finished, %d converged (%lld steps, %.3f s, %.0f steps/s, %d threads); wrote "
+      "%zu/%zu runs finished, %s (%lld steps, %.3f s, %.0f steps/s, %d threads); wrote "
       "%s/\n",
-      r.records.size(), specs.size(), r.converged, static_cast<long long>(r.total_steps),
-      r.wall_time_s, r.wall_time_s > 0 ? static_cast<double>(r.total_steps) / r.wall_time_s : 0.0,
-      o.threads, o.out_dir.c_str());
+      r.records.size(), specs.size(), SweepOutcome(r, config.train, o.eval).c_str(),
+      static_cast<long long>(r.total_steps), r.wall_time_s,
+      r.wall_time_s > 0 ? static_cast<double>(r.total_steps) / r.wall_time_s : 0.0, o.threads,
+      o.out_dir.c_str());
   return g_stop.load() ? 130 : 0;
 }
 
@@ -362,6 +468,32 @@ void ListKeys() {
   for (const auto& f : wf::ConfigFields()) {
     std::printf("%-28s %-22s %s\n", f.key.c_str(), f.default_value.c_str(), f.units.c_str());
   }
+}
+
+// Yaws beyond +-2 pi in a map's starts and tasks were probably typed in degrees.
+void WarnDegrees(const wf::Map& map) {
+  for (size_t k = 0; k < map.starts.size(); ++k) {
+    wf::cli::WarnDegrees("wallfollow-train", map.source + ": starts[" + std::to_string(k) + "]",
+                         map.starts[k].yaw);
+  }
+  for (const wf::Task& t : map.tasks) {
+    wf::cli::WarnDegrees("wallfollow-train", map.source + ": task " + t.name, t.start.yaw);
+  }
+}
+
+// --validate-on-map: the tasks of every --map join the validation courses.
+void ValidateOnMaps(wf::TrainingWorlds& worlds, const wf::Config& config) {
+  if (config.train.validation.every <= 0) {
+    throw wf::InputError("--validate-on-map",
+                         "validation on (validate.every > 0, as in the default preset)");
+  }
+  bool any = false;
+  for (size_t k = 0; k < worlds.maps.size(); ++k) {
+    if (worlds.maps.map(k).tasks.empty()) continue;
+    worlds.validation.Add(worlds.maps.map(k), config.index);
+    any = true;
+  }
+  if (!any) throw wf::InputError("--validate-on-map", "a --map with tasks:");
 }
 
 int Run(int argc, char** argv) {
@@ -380,12 +512,15 @@ int Run(int argc, char** argv) {
                          "goes with --runs N");
   }
   const wf::Config config = wf::ResolveConfig(o.config);
-  if (o.map_paths.empty()) {
+  const bool implicit_map = o.map_paths.empty();
+  if (implicit_map) {
     o.map_paths.push_back(
         "maps/" + wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot).map + ".yaml");
   }
   for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
   const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
+  for (size_t k = 0; k < worlds->maps.size(); ++k) WarnDegrees(worlds->maps.map(k));
+  if (o.validate_on_map) ValidateOnMaps(*worlds, config);
   for (size_t k = 0; k < worlds->maps.size() && !o.quiet; ++k) {
     const std::string line = wf::ImportLine(worlds->maps.map(k));
     if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
@@ -405,6 +540,7 @@ int Run(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));
+  o.implicit_map = implicit_map;
   const wf::QTable* initial = o.init_path.empty() ? nullptr : &table;
   return o.runs > 0 ? Sweep(o, config, *worlds, eval, initial, show)
                     : TrainSingle(o, config, *worlds, eval, initial, show);

@@ -14,6 +14,7 @@ set(WALLFOLLOW_UNIT_TESTS
   learning/stats
   learning/suite
   learning/trainer
+  learning/world_tally
   io/config
   io/policy
   io/robot_profile
@@ -50,7 +51,7 @@ endforeach()
 set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_set_key
     malformed_map start_in_wall bad_qtable no_partial_output ros_map eval_custom_task
     sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt figures
-    figures_without_osmesa default_recipe gen_suite map_preview resume_after_kill output_folders
+    figures_without_osmesa default_recipe gen_suite map_preview flag_typos map_suggest per_world resume_after_kill output_folders
     robot_profile policy_file hostile_paths hostile_outputs)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}

@@ -157,6 +157,47 @@ case $case_name in
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"
     [ "$(head -c 8 "$tmp/m.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || fail "preview is not a PNG"
     expect_exit 2 "$bin/wallfollow-map"; one_line_error "one map file" ;;
+  flag_typos)
+    # A near miss gets a suggestion; a value that is an option is not taken as the value.
+    expect_exit 2 "$train" --seeds 3; one_line_error "did you mean --seed?"
+    expect_exit 2 "$eval" --qtabel x.npy; one_line_error "did you mean --qtable?"
+    expect_exit 2 "$train" --map --out "$tmp/x"; one_line_error "got the option '--out'"
+    [ ! -e "$tmp/x" ] || fail "--out was created"
+    # Defaults in --help are the preset's.
+    expect_exit 0 "$train_default" --preset report --help; grep -q "cap on episodes per learner \[3000\]" "$tmp/out" || fail "report help"
+    expect_exit 0 "$train_default" --help; grep -q "cap on episodes per learner \[6000\]" "$tmp/out" || fail "default help: $(grep max-episodes "$tmp/out")"
+    # A yaw in degrees is accepted with a warning; a forgotten --map says what it trains on.
+    sed 's/\[0.0, -3.25, 0.0\]/[0.0, -3.25, 90]/' "$src/maps/largemaze.yaml" >"$tmp/deg.yaml"
+    expect_exit 0 "$train" --map "$tmp/deg.yaml" --max-episodes 2 --out "$tmp/d" --no-figures
+    grep -q "yaw 90 is beyond +-2 pi" "$tmp/err" || fail "no degree warning: $(cat "$tmp/err")"
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/n" --no-figures
+    grep -q "no --map given: training on maps/largemaze.yaml" "$tmp/err" || fail "no implicit-map warning" ;;
+  map_suggest)
+    expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 3 --out "$tmp/m.png"
+    [ "$(grep -c "# suggestion" "$tmp/out")" -eq 3 ] || fail "three suggestions: $(cat "$tmp/out")"
+    # The printed block is valid map YAML: pasted into the map, it loads and every start is free.
+    sed -n '/^starts:/,$p' "$tmp/out" | grep -v '^wrote' >"$tmp/s.yaml"
+    { sed '/^starts:/,$d' "$src/maps/largemaze.yaml"; cat "$tmp/s.yaml"; } >"$tmp/mine.yaml"
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/mine.yaml"
+    [ "$(grep -c "^start [0-9]" "$tmp/out")" -eq 3 ] || fail "pasted starts: $(cat "$tmp/out")"
+    grep -q "too close" "$tmp/out" && fail "a suggested start is too close to a wall"
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 0; one_line_error "--suggest" ;;
+  per_world)
+    # With --map and generated courses, the end line and summary.json say how each world went.
+    small=(--set train.suite=gen:3:100000 --set validate.suite=gen:3:200000 --set train.max_total_steps=20000)
+    expect_exit 0 "$train_default" --map "$src/maps/largemaze.yaml" "${small[@]}" --out "$tmp/w" --no-figures --validate-on-map
+    grep -q "^  largemaze: [0-9]* episodes, [0-9]*% collided" "$tmp/out" || fail "map line: $(cat "$tmp/out")"
+    grep -q "the kept table passes [01]/1 of its tasks" "$tmp/out" || fail "map tasks: $(cat "$tmp/out")"
+    grep -q "^  generated courses: [0-9]* episodes" "$tmp/out" || fail "generated line: $(cat "$tmp/out")"
+    grep -q "/4 validation courses" "$tmp/out" || fail "the map's task did not join validation: $(cat "$tmp/out")"
+    python3 - "$tmp/w/summary.json" <<'PY' || fail "summary worlds"
+import json, sys
+w = json.load(open(sys.argv[1]))["worlds"]
+assert [x["kind"] for x in w] == ["map", "generated"], w
+assert w[0]["tasks"]["total"] == 1 and w[1]["courses"] == 3, w
+assert sum(x["episodes"] for x in w) == json.load(open(sys.argv[1]))["episodes"], w
+PY
+    expect_exit 2 "$train" --validate-on-map --out "$tmp/v"; one_line_error "validate.every" ;;
   version)
     expect_exit 0 "$train" --version; grep -q "wallfollow-train [0-9]" "$tmp/out" || fail "version"
     expect_exit 0 "$eval" --version ;;

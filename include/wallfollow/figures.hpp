@@ -11,6 +11,7 @@
 #include <wallfollow/spaces.hpp>
 #include <wallfollow/stats.hpp>
 #include <wallfollow/trainer.hpp>
+#include <wallfollow/world_tally.hpp>
 
 namespace wallfollow {
 
@@ -88,9 +89,12 @@ constexpr int kTrajectoryLeft = 70, kTrajectoryTop = 60, kTrajectoryPlot = 600;
 // Each writer renders off-screen (OSMesa) and writes a PNG atomically. They throw
 // std::runtime_error if rendering is impossible (no OSMesa context); callers warn and go on.
 
-// Fig. 4: return per episode, its moving average, the threshold and the converged episode.
+// Fig. 4: return per episode, its moving average, the threshold and the converged episode. With
+// two or more `worlds` (a --map and the generated courses), one colour per world: its episodes'
+// returns and their moving average, and a legend with its episodes and collisions.
 void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>& episodes,
-                       double threshold, int converged_episode);
+                       double threshold, int converged_episode,
+                       const std::vector<WorldTally>& worlds = {});
 // Fig. 5: the greedy action of each state (rows) at each snapshot (columns).
 void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnapshot>& snapshots,
                                 const ActionSet& actions);
@@ -143,8 +147,22 @@ void WriteEvalAnimation(const std::string& path, const Map& map, const Task& tas
                         const TaskResult& result, const std::vector<AnimationFrame>& frames,
                         double seconds_per_frame);
 
-// A map with metre axes, its start poses and its tasks (start, goal and name), for picking poses.
-void WriteMapFigure(const std::string& path, const Map& map);
+// The unknown cells of an occupancy-grid map, for its preview: row 0 is the top of the image.
+struct UnknownCells {
+  int width = 0, height = 0;          // cells
+  double resolution = 0;              // meters per cell
+  Pose origin;                        // the lower-left cell's corner (map_server's origin)
+  bool unknown_is_wall = true;        // how the import treated them
+  std::vector<std::uint8_t> unknown;  // row-major, 1 = unknown
+};
+
+// A map for picking poses: cropped to the known area (the cells that are not `unknown`, or the
+// map's bounds) with every start and task, metre grid lines (1 m up to 100 m across), walls, free
+// space and unknown cells in three colours, the starts (numbered s0, s1, ...), the tasks (start,
+// goal and name) and `suggested` starts (numbered 0, 1, ...), markers at a visible size, and a
+// legend.
+void WriteMapFigure(const std::string& path, const Map& map, const UnknownCells* unknown = nullptr,
+                    const std::vector<Pose>& suggested = {});
 // A sweep's mean return per episode with its 95 % confidence band.
 void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& curve,
                       double threshold);

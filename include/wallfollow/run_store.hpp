@@ -10,6 +10,7 @@
 #include <wallfollow/stats.hpp>
 #include <wallfollow/sweep.hpp>
 #include <wallfollow/trainer.hpp>
+#include <wallfollow/world_tally.hpp>
 
 namespace wallfollow {
 
@@ -43,11 +44,13 @@ std::string RunFolderName(int run);
 void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& records,
                          double wall_time_s, int threads);
 
-// Writes a run's folder: qtable.csv, qtable.npy, episodes.csv, config.yaml, summary.json and, if
-// there are evaluation results, eval.json; plus run.json (the RunRecord) when `spec` is given.
+// Writes a run's folder: qtable.csv, qtable.npy, episodes.csv, config.yaml, summary.json (with
+// `worlds`, how training went per world, when given) and, if there are evaluation results,
+// eval.json; plus run.json (the RunRecord) when `spec` is given.
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
-                    const std::vector<TaskResult>& eval, const RunSpec* spec);
+                    const std::vector<TaskResult>& eval, const RunSpec* spec,
+                    const std::vector<WorldTally>& worlds = {});
 
 // The map a run folder was trained on (summary.json's "map", the path as given). Throws
 // InputError.

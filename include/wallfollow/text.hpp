@@ -17,4 +17,9 @@ std::vector<std::string> Split(const std::string& s, char sep);
 // number, got '...'").
 double ParseFinite(const std::string& text, const std::string& where, const std::string& key);
 
+// `v` for a message a person reads: at most three decimals, no trailing zeros ("0.15" for
+// 0.14999999999999858, "3" for 3.0, "1e-05" for values below 0.001). Data files use the exact
+// FormatDouble instead.
+std::string FormatRounded(double v);
+
 }  // namespace wallfollow

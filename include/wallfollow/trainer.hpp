@@ -74,6 +74,8 @@ struct Transition {
   float x = 0, y = 0;  // meters
 };
 
+struct ValidationCheck;
+
 // Optional observers of a training run, called from the training thread.
 class TrainHooks {
  public:
@@ -84,6 +86,9 @@ class TrainHooks {
   virtual void OnStep(const Pose& /*pose*/, int /*state*/) {}
   // After every episode, with the table as it is then.
   virtual void OnEpisode(const EpisodeRecord& /*record*/, const QTable& /*q*/) {}
+  // After every validation check (which follows that episode's OnEpisode), with whether its table
+  // is now the kept one.
+  virtual void OnValidation(const ValidationCheck& /*check*/, bool /*kept*/) {}
 };
 
 // Calls every hook in order (e.g. progress and figures together).
@@ -101,6 +106,9 @@ class HookList : public TrainHooks {
   }
   void OnEpisode(const EpisodeRecord& record, const QTable& q) override {
     for (TrainHooks* h : hooks_) h->OnEpisode(record, q);
+  }
+  void OnValidation(const ValidationCheck& check, bool kept) override {
+    for (TrainHooks* h : hooks_) h->OnValidation(check, kept);
   }
 
  private:

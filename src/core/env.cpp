@@ -3,6 +3,7 @@
 #include <cmath>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 namespace {
@@ -52,7 +53,7 @@ Pose Env::RandomFreePose(Rng& rng) const {
     if (clearance >= config_.spawn_clearance) return {p.x, p.y, yaw};
   }
   throw InputError(m.source, "a map with free space at least " +
-                                 std::to_string(config_.spawn_clearance) +
+                                 FormatRounded(config_.spawn_clearance) +
                                  " m from every wall for random spawns");
 }
 

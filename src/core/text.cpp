@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <wallfollow/error.hpp>
@@ -28,6 +29,19 @@ double ParseFinite(const std::string& text, const std::string& where, const std:
     throw InputError(where, key + ": expected a finite number, got '" + text + "'");
   }
   return v;
+}
+
+std::string FormatRounded(double v) {
+  char buf[48];
+  if (v != 0 && std::abs(v) < 1e-3) {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::string s = buf;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s == "-0" ? "0" : s;
 }
 
 }  // namespace wallfollow

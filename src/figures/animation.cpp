@@ -30,46 +30,74 @@ void AnimationRecorder::operator()(const Env& env, const Command& command, const
   frames_.push_back(std::move(f));
 }
 
+namespace {
+
+constexpr float kLeft = 60, kTop = 50, kPlot = 420;  // pixels
+constexpr int kHoldCs = 300;  // hundredths of a second the outcome frame stays
+
+// One frame: the walls, the goal, the beams, the path so far and the robot; `status` and `detail`
+// below the plot.
+void DrawFrame(Canvas& c, const MapPlot& plot, const Map& map, const Task& task,
+               const AnimationFrame& f, const std::vector<Point>& path, const std::string& title,
+               const std::string& status, const std::string& detail) {
+  const WorldView& v = plot.view;
+  c.Clear(kWhite);
+  plot.Grid(c, kGrid);
+  DrawWalls(c, map, v, kWall);
+  DrawGoal(c, v, task.goal);
+  for (const Vec2& hit : f.hits) {
+    c.Lines({v(f.pose.x, f.pose.y), v(hit.x, hit.y)}, 1.0f, {250, 160, 160});
+  }
+  c.Lines(path, 3.0f, {31, 119, 180});
+  std::vector<Point> body;
+  constexpr double kRadius = 0.1;  // meters, the robot's base
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2 * std::numbers::pi * i / 24;
+    body.push_back(v(f.pose.x + kRadius * std::cos(a), f.pose.y + kRadius * std::sin(a)));
+  }
+  c.Polygon(body, {44, 160, 44});
+  c.Lines({v(f.pose.x, f.pose.y),
+           v(f.pose.x + 0.25 * std::cos(f.pose.yaw), f.pose.y + 0.25 * std::sin(f.pose.yaw))},
+          2.5f, kBlack);
+  plot.Finish(c);
+  Title(c, title);
+  c.Text(kLeft, kTop + kPlot + 42, status, kSmallFont, kBlack);
+  c.Text(kLeft, kTop + kPlot + 60, detail, kSmallFont, kBlack);
+}
+
+}  // namespace
+
 void WriteEvalAnimation(const std::string& path, const Map& map, const Task& task,
                         const TaskResult& result, const std::vector<AnimationFrame>& frames,
                         double seconds_per_frame) {
-  constexpr float kLeft = 60, kTop = 50, kPlot = 420;
   const PixelFrame frame = TrajectoryFrame(task, result);
   const MapPlot plot(frame.lower_world, frame.upper_world, kLeft, kTop, kPlot, kPlot);
-  const WorldView& v = plot.view;
   std::vector<RgbImage> images;
   std::vector<Point> path_so_far;
   auto c =
       render::MakeCanvas(static_cast<int>(kLeft + kPlot + 90), static_cast<int>(kTop + kPlot + 80));
+  char command[64];
   for (const AnimationFrame& f : frames) {
-    c->Clear(kWhite);
-    plot.Grid(*c, kGrid);
-    DrawWalls(*c, map, v, kWall);
-    DrawGoal(*c, v, task.goal);
-    for (const Vec2& hit : f.hits) {
-      c->Lines({v(f.pose.x, f.pose.y), v(hit.x, hit.y)}, 1.0f, {250, 160, 160});
-    }
-    path_so_far.push_back(v(f.pose.x, f.pose.y));
-    c->Lines(path_so_far, 3.0f, {31, 119, 180});
-    std::vector<Point> body;
-    constexpr double kRadius = 0.1;  // meters, the robot's base
-    for (int i = 0; i < 24; ++i) {
-      const double a = 2 * std::numbers::pi * i / 24;
-      body.push_back(v(f.pose.x + kRadius * std::cos(a), f.pose.y + kRadius * std::sin(a)));
-    }
-    c->Polygon(body, {44, 160, 44});
-    c->Lines({v(f.pose.x, f.pose.y),
-              v(f.pose.x + 0.25 * std::cos(f.pose.yaw), f.pose.y + 0.25 * std::sin(f.pose.yaw))},
-             2.5f, kBlack);
-    plot.Finish(*c);
-    Title(*c, task.name + "  t = " + Format(std::round(f.time_s * 10) / 10) + " s");
-    char label[96];
-    std::snprintf(label, sizeof label, "state %s   v %.2f m/s  w %+.2f rad/s",
-                  StateName(f.state).c_str(), f.command.v, f.command.w);
-    c->Text(kLeft, kTop + kPlot + 50, label, kSmallFont, kBlack);
+    path_so_far.push_back(plot.view(f.pose.x, f.pose.y));
+    std::snprintf(command, sizeof command, "v %.2f m/s  w %+.2f rad/s", f.command.v, f.command.w);
+    DrawFrame(*c, plot, map, task, f, path_so_far,
+              task.name + "  t = " + Format(std::round(f.time_s * 10) / 10) + " s",
+              "state " + StateName(f.state), command);
     images.push_back(c->Read());
   }
-  render::WriteGif(path, images, static_cast<int>(std::lround(seconds_per_frame * 100)));
+  if (!frames.empty()) {
+    // The outcome, held: where the run ended and how.
+    const std::string outcome = result.success    ? "reached the goal"
+                                : result.collided ? "collided"
+                                                  : "timed out";
+    const std::string when = " after " + Format(std::round(result.sim_time_s * 10) / 10) + " s";
+    DrawFrame(*c, plot, map, task, frames.back(), path_so_far, task.name + ": " + outcome + when,
+              outcome + when + ", " + Format(std::round(result.distance_m * 10) / 10) + " m",
+              "mean distance error " +
+                  Format(std::round(result.mean_abs_distance_error_m * 1000) / 1000) + " m");
+    images.push_back(c->Read());
+  }
+  render::WriteGif(path, images, static_cast<int>(std::lround(seconds_per_frame * 100)), kHoldCs);
 }
 
 }  // namespace wallfollow

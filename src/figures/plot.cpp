@@ -66,12 +66,36 @@ WorldView::WorldView(Vec2 lo, Vec2 hi, float left, float top, float width, float
   oy = top + static_cast<float>((height + h * scale) / 2);
 }
 
+std::vector<double> MapPlot::TicksX() const {
+  if (step <= 0) return Ticks(WorldX(left), WorldX(right), 8);
+  std::vector<double> out;
+  for (double t = std::ceil(WorldX(left) / step) * step; t <= WorldX(right); t += step) {
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<double> MapPlot::TicksY() const {
+  if (step <= 0) return Ticks(WorldY(bottom), WorldY(top), 8);
+  std::vector<double> out;
+  for (double t = std::ceil(WorldY(bottom) / step) * step; t <= WorldY(top); t += step) {
+    out.push_back(t);
+  }
+  return out;
+}
+
+bool MapPlot::Labelled(double t) const {
+  if (step <= 0) return true;
+  const auto every = static_cast<long>(std::ceil(40.0 / (step * view.scale)));
+  return std::lround(t / step) % std::max(1L, every) == 0;
+}
+
 void MapPlot::Grid(Canvas& c, Rgb color) const {
-  for (double t : Ticks(WorldX(left), WorldX(right), 8)) {
+  for (double t : TicksX()) {
     const float x = view(t, 0).x;
     c.Lines({{x, top}, {x, bottom}}, 1, color);
   }
-  for (double t : Ticks(WorldY(bottom), WorldY(top), 8)) {
+  for (double t : TicksY()) {
     const float y = view(0, t).y;
     c.Lines({{left, y}, {right, y}}, 1, color);
   }
@@ -84,16 +108,20 @@ void MapPlot::Finish(Canvas& c) const {
   c.Rect(0, top, left, bottom, kWhite);
   c.Rect(right, top, w, bottom, kWhite);
   c.Lines({{left, top}, {left, bottom}, {right, bottom}, {right, top}, {left, top}}, 1.5f, kAxis);
-  for (double t : Ticks(WorldX(left), WorldX(right), 8)) {
+  for (double t : TicksX()) {
     const float x = view(t, 0).x;
+    const bool label = Labelled(t);
+    c.Lines({{x, bottom}, {x, bottom + (label ? 5.0f : 3.0f)}}, 1, kAxis);
+    if (!label) continue;
     const std::string s = Format(t);
-    c.Lines({{x, bottom}, {x, bottom + 5}}, 1, kAxis);
     c.Text(x - render::TextWidth(s, kSmallFont) / 2, bottom + 9, s, kSmallFont, kAxis);
   }
-  for (double t : Ticks(WorldY(bottom), WorldY(top), 8)) {
+  for (double t : TicksY()) {
     const float y = view(0, t).y;
+    const bool label = Labelled(t);
+    c.Lines({{left - (label ? 5.0f : 3.0f), y}, {left, y}}, 1, kAxis);
+    if (!label) continue;
     const std::string s = Format(t);
-    c.Lines({{left - 5, y}, {left, y}}, 1, kAxis);
     c.Text(left - 9 - render::TextWidth(s, kSmallFont), y - 5, s, kSmallFont, kAxis);
   }
   c.Text((left + right) / 2 - render::TextWidth("x (m)", kSmallFont) / 2, bottom + 26, "x (m)",
@@ -146,34 +174,44 @@ void ThresholdLine(Canvas& c, const Axes& ax, double threshold) {
 
 void Legend(Canvas& c, const Axes& ax, const std::vector<LegendItem>& items) {
   float x = ax.left;
-  const float y = ax.bottom + 62;
+  float y = ax.bottom + 62;
   for (const LegendItem& it : items) {
+    const float width = 38 + render::TextWidth(it.label, kSmallFont);
+    if (x > ax.left && x + width > static_cast<float>(c.width()) - 10) {  // a new row
+      x = ax.left;
+      y += 20;
+    }
     if (it.box) {
       c.Rect(x, y - 6, x + 30, y + 6, it.color);
     } else {
       c.Lines({{x, y}, {x + 30, y}}, 2.5f, it.color);
     }
     c.Text(x + 38, y - 5, it.label, kSmallFont, kAxis);
-    x += 38 + render::TextWidth(it.label, kSmallFont) + 28;
+    x += width + 28;
   }
 }
 
-void DrawGoal(Canvas& c, const WorldView& v, const Circle& goal) {
+void DrawGoal(Canvas& c, const WorldView& v, const Circle& goal, float min_px) {
+  const double r = std::max(goal.radius, min_px / v.scale);
   std::vector<Point> ring;
   for (int i = 0; i <= 64; ++i) {
     const double a = 2 * std::numbers::pi * i / 64;
-    ring.push_back(
-        v(goal.center.x + goal.radius * std::cos(a), goal.center.y + goal.radius * std::sin(a)));
+    ring.push_back(v(goal.center.x + r * std::cos(a), goal.center.y + r * std::sin(a)));
   }
   c.Lines(ring, 2.5f, {31, 119, 180});
+  if (min_px > 0) {
+    const Point p = v(goal.center.x, goal.center.y);
+    c.Lines({{p.x - 4, p.y}, {p.x + 4, p.y}}, 1.5f, {31, 119, 180});
+    c.Lines({{p.x, p.y - 4}, {p.x, p.y + 4}}, 1.5f, {31, 119, 180});
+  }
 }
 
-void DrawStart(Canvas& c, const WorldView& v, const Pose& s) {
-  const double r = 0.25, yaw = s.yaw;
+void DrawStart(Canvas& c, const WorldView& v, const Pose& s, float min_px, Rgb color) {
+  const double r = std::max(0.25, min_px / v.scale), yaw = s.yaw;
   c.Polygon({v(s.x + r * std::cos(yaw), s.y + r * std::sin(yaw)),
              v(s.x + r * 0.6 * std::cos(yaw + 2.4), s.y + r * 0.6 * std::sin(yaw + 2.4)),
              v(s.x + r * 0.6 * std::cos(yaw - 2.4), s.y + r * 0.6 * std::sin(yaw - 2.4))},
-            {44, 160, 44});
+            color);
 }
 
 }  // namespace wallfollow::plot

@@ -88,12 +88,17 @@ struct WorldView {
 struct MapPlot {
   float left, top, right, bottom;  // pixels
   WorldView view;
+  double step = 0;  // meters between grid lines; 0: about eight "nice" ticks across
 
   MapPlot(Vec2 lo, Vec2 hi, float l, float t, float w, float h)
       : left(l), top(t), right(l + w), bottom(t + h), view(lo, hi, l, t, w, h) {}
   double WorldX(float px) const { return view.lower.x + (px - view.ox) / view.scale; }
   double WorldY(float py) const { return view.lower.y + (view.oy - py) / view.scale; }
 
+  // Grid lines at `step` (or nice) metres; with a step, labels at multiples that stay 40 px apart.
+  std::vector<double> TicksX() const;
+  std::vector<double> TicksY() const;
+  bool Labelled(double t) const;
   void Grid(Canvas& c, Rgb color) const;
   // Paints the margins white, then draws the frame and the metre tick labels.
   void Finish(Canvas& c) const;
@@ -116,12 +121,14 @@ struct LegendItem {
   Rgb color;
   bool box;  // a filled box (a band) rather than a line
 };
-// One row of items below the x-axis label, outside the plot area.
+// Rows of items below the x-axis label, outside the plot area (a new row when one is full).
 void Legend(Canvas& c, const Axes& ax, const std::vector<LegendItem>& items);
 
-// A goal circle, outlined.
-void DrawGoal(Canvas& c, const WorldView& v, const Circle& goal);
-// A start pose: a triangle pointing along the heading.
-void DrawStart(Canvas& c, const WorldView& v, const Pose& s);
+// A goal circle, outlined, at least `min_px` pixels in radius, with a cross at its centre if
+// `min_px` > 0.
+void DrawGoal(Canvas& c, const WorldView& v, const Circle& goal, float min_px = 0);
+// A start pose: a triangle pointing along the heading, 0.25 m long but at least `min_px` pixels.
+void DrawStart(Canvas& c, const WorldView& v, const Pose& s, float min_px = 0,
+               Rgb color = {44, 160, 44});
 
 }  // namespace wallfollow::plot

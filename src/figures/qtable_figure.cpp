@@ -81,6 +81,15 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
   const float uy = kTop + 24 + kNumActions * 22;
   c->Rect(lx, uy, lx + 18, uy + 16, {240, 240, 240});
   c->Text(lx + 26, uy + 2, "not visited yet", 1.3f, kAxis);
+  // How to read the colours and the row labels.
+  const char* kKey[] = {"colour: the turn w", "  blue right, green straight,",
+                        "  orange left",      "shade: the speed v",
+                        "  darker is faster", "",
+                        "rows: sector bins",  "  C Close, G Good, F Far",
+                        "orientation:",       "  left/algn/right biased"};
+  for (size_t k = 0; k < std::size(kKey); ++k) {
+    c->Text(lx, uy + 44 + static_cast<float>(k) * 18, kKey[k], 1.3f, kAxis);
+  }
   Save(*c, path);
 }
 

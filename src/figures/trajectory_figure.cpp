@@ -79,9 +79,11 @@ void WriteTrajectoryFigure(const std::string& path, const Map& map, const Task& 
   c->Text(bx + 30, ly + 4, "start", kSmallFont, kAxis);
   c->Lines({{bx, ly + 40}, {bx + 22, ly + 40}}, 2.5f, {31, 119, 180});
   c->Text(bx + 30, ly + 34, "goal", kSmallFont, kAxis);
-  c->Lines({{bx + 4, ly + 60}, {bx + 18, ly + 74}}, 3.0f, {214, 39, 40});
-  c->Lines({{bx + 4, ly + 74}, {bx + 18, ly + 60}}, 3.0f, {214, 39, 40});
-  c->Text(bx + 30, ly + 62, "collision", kSmallFont, kAxis);
+  if (result.collided) {  // the legend lists only what is drawn
+    c->Lines({{bx + 4, ly + 60}, {bx + 18, ly + 74}}, 3.0f, {214, 39, 40});
+    c->Lines({{bx + 4, ly + 74}, {bx + 18, ly + 60}}, 3.0f, {214, 39, 40});
+    c->Text(bx + 30, ly + 62, "collision", kSmallFont, kAxis);
+  }
   Save(*c, path);
 }
 

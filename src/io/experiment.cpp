@@ -226,7 +226,8 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
                                                   : std::vector<TaskResult>{};
 
-          WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec);
+          WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec,
+                         TallyWorlds(*setup.worlds, result.episodes));
           // Read back what was written, so a sweep and a --merge of its shards summarise
           // identical data.
           const RunRecord written = ReadRunRecord(dir);

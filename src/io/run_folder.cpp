@@ -32,7 +32,8 @@ std::string EpisodesCsv(const TrainResult& r) {
 
 void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
                    const TrainResult& result, double wall_time_s,
-                   const std::vector<TaskResult>& eval, const RunSpec* spec);
+                   const std::vector<TaskResult>& eval, const RunSpec* spec,
+                   const std::vector<WorldTally>& worlds);
 
 }  // namespace
 
@@ -44,7 +45,8 @@ std::string RunFolderName(int run) {
 
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
-                    const std::vector<TaskResult>& eval, const RunSpec* spec) {
+                    const std::vector<TaskResult>& eval, const RunSpec* spec,
+                    const std::vector<WorldTally>& worlds) {
   // Everything is written into a staging folder first and moved in at the end (run.json last), so
   // a failure half way (a full disk) leaves neither partial nor mixed files in `dir`.
   const std::filesystem::path out(dir);
@@ -53,7 +55,7 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
   std::filesystem::remove_all(stage);
   CreateFolder(stage.string());
   try {
-    WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec);
+    WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec, worlds);
     for (const char* f : {"qtable.csv", "qtable.npy", kPolicyFileName, "episodes.csv",
                           "config.yaml", "eval.json", "summary.json", "run.json"}) {
       if (std::filesystem::exists(stage / f)) std::filesystem::rename(stage / f, out / f);
@@ -71,9 +73,29 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
 
 namespace {
 
+// summary.json's "worlds": episodes, collisions and returns per --map and for the generated
+// courses, and how the kept table does on each map's tasks.
+nlohmann::json WorldsJson(const std::vector<WorldTally>& worlds) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const WorldTally& t : worlds) {
+    nlohmann::json w = {{"name", t.name},
+                        {"kind", t.generated ? "generated" : "map"},
+                        {"episodes", t.episodes},
+                        {"collisions", t.collisions},
+                        {"second_half_episodes", t.late_episodes},
+                        {"second_half_collisions", t.late_collisions},
+                        {"mean_return", t.mean_return}};
+    if (t.generated) w["courses"] = t.end_world - t.first_world;
+    if (t.tasks_total > 0) w["tasks"] = {{"passed", t.tasks_passed}, {"total", t.tasks_total}};
+    out.push_back(w);
+  }
+  return out;
+}
+
 void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
                    const TrainResult& result, double wall_time_s,
-                   const std::vector<TaskResult>& eval, const RunSpec* spec) {
+                   const std::vector<TaskResult>& eval, const RunSpec* spec,
+                   const std::vector<WorldTally>& worlds) {
   SaveQTable(result.q, config.env.actions, (out / "qtable.csv").string());
   SaveQTable(result.q, config.env.actions, (out / "qtable.npy").string());
   WriteFileAtomic((out / kPolicyFileName).string(), PolicyToJson(MakePolicy(result.q, config)));
@@ -125,6 +147,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
   } else {
     summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
   }
+  if (!worlds.empty()) summary["worlds"] = WorldsJson(worlds);
   WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
   if (spec != nullptr) {
     nlohmann::json settings = nlohmann::json::array();

@@ -55,6 +55,8 @@ class Stopping {
       best_score_ = s;
       result.kept_check = check;
     }
+    if (o_.hooks != nullptr)
+      o_.hooks->OnValidation(result.checks.back(), result.kept_check == check);
     passing_ = s.passed == s.total ? passing_ + 1 : 0;
     return passing_ >= c_.validation.patience && Stop(result, "validated", true, k);
   }

@@ -51,7 +51,8 @@ void Check(int status, GifFileType* gif, const std::string& path) {
 
 }  // namespace
 
-void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int delay_cs) {
+void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int delay_cs,
+              int last_delay_cs) {
   if (frames.empty()) return;
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   int error = 0;
@@ -72,7 +73,10 @@ void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int 
     Check(EGifPutExtensionTrailer(gif), gif, path);
     std::vector<GifByteType> row(static_cast<size_t>(w));
     for (const RgbImage& f : frames) {
-      GraphicsControlBlock gcb{DISPOSE_DO_NOT, false, delay_cs, NO_TRANSPARENT_COLOR};
+      const bool last = &f == &frames.back();
+      GraphicsControlBlock gcb{DISPOSE_DO_NOT, false,
+                               last && last_delay_cs > 0 ? last_delay_cs : delay_cs,
+                               NO_TRANSPARENT_COLOR};
       GifByteType ext[4];
       const size_t n = EGifGCBToExtension(&gcb, ext);
       Check(EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(n), ext), gif, path);

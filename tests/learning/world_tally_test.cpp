@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <wallfollow/config.hpp>
+#include <wallfollow/map_loader.hpp>
+#include <wallfollow/start_suggest.hpp>
+#include <wallfollow/wall_index.hpp>
+#include <wallfollow/world_tally.hpp>
+
+#include "test_util.hpp"
+
+namespace wallfollow {
+namespace {
+
+EpisodeRecord Episode(int world, Outcome outcome, double ret) {
+  EpisodeRecord e;
+  e.world = world;
+  e.outcome = outcome;
+  e.episode_return = ret;
+  return e;
+}
+
+TEST(WorldTally, CountsEpisodesCollisionsAndReturnsPerMapAndForTheGeneratedCourses) {
+  Config c;
+  ApplyPreset(c, "default");
+  c.train.suite = "gen:3:100000";
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  // Worlds 1..3 are the generated courses; the second half starts at episode 3.
+  const std::vector<EpisodeRecord> episodes = {
+      Episode(0, Outcome::kCollision, -100), Episode(2, Outcome::kTruncated, 50),
+      Episode(0, Outcome::kThreshold, 300),  Episode(0, Outcome::kCollision, -200),
+      Episode(3, Outcome::kCollision, -50),  Episode(1, Outcome::kMaxSteps, 100)};
+  const auto t = TallyWorlds(*worlds, episodes);
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].name, "largemaze");
+  EXPECT_FALSE(t[0].generated);
+  EXPECT_EQ(t[0].episodes, 3);
+  EXPECT_EQ(t[0].collisions, 2);
+  EXPECT_EQ(t[0].late_episodes, 1);
+  EXPECT_EQ(t[0].late_collisions, 1);
+  EXPECT_DOUBLE_EQ(t[0].mean_return, 0.0);
+  EXPECT_TRUE(t[1].generated);
+  EXPECT_EQ(t[1].end_world - t[1].first_world, 3);
+  EXPECT_EQ(t[1].episodes, 3);
+  EXPECT_EQ(t[1].collisions, 1);
+  EXPECT_DOUBLE_EQ(t[1].mean_return, 100.0 / 3);
+  const auto lines = DescribeWorlds(t);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0],
+            "largemaze: 3 episodes, 67% collided (100% in the second half), mean return 0");
+}
+
+TEST(WorldTally, ScoresTheKeptTableOnEachMapsTasks) {
+  Config c;
+  ApplyPreset(c, "default");
+  c.train.suite = "";
+  const auto worlds = PrepareTraining({testing::SourcePath("maps/u_turn.yaml")}, c.train, c.index);
+  auto t = TallyWorlds(*worlds, {});
+  ScoreMapTasks(t, *worlds, c.env, QTable{});  // an all-zero table always picks action 0
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].tasks_total, 1);
+  EXPECT_EQ(t[0].tasks_passed, 0);
+}
+
+TEST(StartSuggest, StartsHaveTheWallOnTheRightAtTheDistanceAndHeadAlongIt) {
+  const Map map = ParseMap(R"(
+walls:
+  - points: [[-5, -5], [5, -5], [5, 5], [-5, 5], [-5, -5]]
+)",
+                           "box");
+  const WallIndex index(map);
+  const auto found = SuggestStarts(index, EnvConfig{}, 6, 0.75);
+  ASSERT_EQ(found.size(), 6u);
+  for (const SuggestedStart& s : found) {
+    EXPECT_NEAR(s.clearance, 0.75, 0.05);
+    // 0.75 m to the right of the heading is the wall; to the left the nearest wall is farther.
+    const double rx = std::sin(s.start.yaw), ry = -std::cos(s.start.yaw);
+    EXPECT_LT(ClearanceBruteForce(map, {s.start.x + 0.75 * rx, s.start.y + 0.75 * ry}), 0.1);
+    EXPECT_GT(ClearanceBruteForce(map, {s.start.x - 0.75 * rx, s.start.y - 0.75 * ry}), 0.8);
+    // Ahead the wall goes on at the same distance.
+    const Vec2 ahead{s.start.x + std::cos(s.start.yaw), s.start.y + std::sin(s.start.yaw)};
+    EXPECT_NEAR(index.Clearance(ahead), 0.75, 0.2);
+    EXPECT_TRUE(s.has_task);  // the PD controller follows a square room without trouble
+  }
+  for (size_t a = 0; a < found.size(); ++a) {
+    for (size_t b = a + 1; b < found.size(); ++b) {
+      EXPECT_GT(
+          std::hypot(found[a].start.x - found[b].start.x, found[a].start.y - found[b].start.y),
+          1.0);
+    }
+  }
+  const auto again = SuggestStarts(index, EnvConfig{}, 6, 0.75);
+  EXPECT_DOUBLE_EQ(again[3].start.x, found[3].start.x);
+}
+
+}  // namespace
+}  // namespace wallfollow
