@@ -159,7 +159,7 @@ std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, do
 int Run(int argc, char** argv) {
   std::string out;
   long long suggest = 0;
-  double distance = wf::kTargetWallDistance;
+  double distance = wf::TargetWallDistance(wf::PerceptionConfig{});
   const std::vector<wf::cli::Flag> flags = {
       {"out", true, [&](const std::string& v) { out = v; }},
       {"suggest", true,

@@ -371,7 +371,8 @@ std::string Ending(const wf::TrainResult& r) {
 // Said once the inputs are known to be good, just before training starts.
 void WarnImplicitMap(const Options& o) {
   if (!o.implicit_map || o.quiet) return;
-  std::fprintf(stderr, "wallfollow-train: no --map given: training on %s, the robot's course world\n",
+  std::fprintf(stderr,
+               "wallfollow-train: no --map given: training on %s, the robot's course world\n",
                o.map_paths.front().c_str());
 }
 
