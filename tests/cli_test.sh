@@ -171,7 +171,7 @@ case $case_name in
     expect_exit 0 "$train" --map "$tmp/deg.yaml" --max-episodes 2 --out "$tmp/d" --no-figures
     grep -q "yaw 90 is beyond +-2 pi" "$tmp/err" || fail "no degree warning: $(cat "$tmp/err")"
     expect_exit 0 "$train" --max-episodes 2 --out "$tmp/n" --no-figures
-    grep -q "no --map given: training on maps/largemaze.yaml" "$tmp/err" || fail "no implicit-map warning" ;;
+    grep -q "no --map given: training on .*maps/largemaze.yaml" "$tmp/err" || fail "no implicit-map warning" ;;
   map_suggest)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 3 --out "$tmp/m.png"
     [ "$(grep -c "# suggestion" "$tmp/out")" -eq 3 ] || fail "three suggestions: $(cat "$tmp/out")"

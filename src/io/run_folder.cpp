@@ -92,6 +92,31 @@ nlohmann::json WorldsJson(const std::vector<WorldTally>& worlds) {
   return out;
 }
 
+// summary.json's "validation" (every check) and "kept_table" (which table was kept, and why).
+void AddValidation(nlohmann::json& summary, const TrainResult& result) {
+  if (!result.checks.empty()) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const auto& c : result.checks) {
+      checks.push_back({{"episode", c.episode},
+                        {"passed", c.score.passed},
+                        {"total", c.score.total},
+                        {"good_fraction", c.score.quality}});
+    }
+    const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
+    summary["validation"] = checks;
+    summary["kept_table"] = {
+        {"check", result.kept_check},
+        {"episode", kept.episode},
+        {"passed", kept.score.passed},
+        {"total", kept.score.total},
+        {"why",
+         "the validation check with the most courses passed (ties: higher mean Good "
+         "fraction, then the later check)"}};
+  } else {
+    summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
+  }
+}
+
 void WriteRunFiles(const std::filesystem::path& out, const Config& config, const Map& map,
                    const TrainResult& result, double wall_time_s,
                    const std::vector<TaskResult>& eval, const RunSpec* spec,
@@ -125,28 +150,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
   for (int st : result.unvisited) unvisited.push_back(StateName(st));
   summary["unvisited_states"] = unvisited;
   summary["fallback"] = FallbackName(config.train.fallback);
-  if (!result.checks.empty()) {
-    nlohmann::json checks = nlohmann::json::array();
-    for (const auto& c : result.checks) {
-      checks.push_back({{"episode", c.episode},
-                        {"passed", c.score.passed},
-                        {"total", c.score.total},
-                        {"complete", c.score.complete},
-                        {"good_fraction", c.score.quality}});
-    }
-    const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
-    summary["validation"] = checks;
-    summary["kept_table"] = {
-        {"check", result.kept_check},
-        {"episode", kept.episode},
-        {"passed", kept.score.passed},
-        {"total", kept.score.total},
-        {"why",
-         "the validation check with the most courses passed (ties: higher mean Good "
-         "fraction, then the later check)"}};
-  } else {
-    summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
-  }
+  AddValidation(summary, result);
   if (!worlds.empty()) summary["worlds"] = WorldsJson(worlds);
   WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
   if (spec != nullptr) {
