@@ -100,6 +100,7 @@ void AddValidation(nlohmann::json& summary, const TrainResult& result) {
       checks.push_back({{"episode", c.episode},
                         {"passed", c.score.passed},
                         {"total", c.score.total},
+                        {"complete", c.score.complete},
                         {"good_fraction", c.score.quality}});
     }
     const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
