@@ -62,10 +62,19 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
   const wf::WallIndex index(s.map, config.index);
   nlohmann::json out;
   out["index_build_s"] = Seconds(t0);
+  // Start-up: reading and importing the file, then the index (its tree, grids and sets).
+  out["load_s"] = s.load_s;
+  out["startup_s"] = s.load_s + out["index_build_s"].get<double>();
   out["index_mb"] = static_cast<double>(index.MemoryBytes()) / (1024.0 * 1024.0);
   // Surfaces as the map draws them, and as the caster casts them (hidden joints dropped,
   // collinear pieces merged).
   out["map_segments"] = static_cast<int>(s.map.surfaces.size());
+  if (s.map.import.width > 0) {
+    out["grid_width"] = s.map.import.width;
+    out["grid_height"] = s.map.import.height;
+    out["grid_resolution"] = s.map.import.resolution;
+    out["traced_segments"] = s.map.import.traced_surfaces;
+  }
   out["segments"] = static_cast<int>(index.edges().size());
   out["circles"] = static_cast<int>(s.map.circles.size());
   out["tree_nodes"] = static_cast<int>(index.nodes().size());
@@ -84,6 +93,10 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
   out["threads"] = o.threads;
   out["thread_speedup"] = wf::bench::Highest(all) / wf::bench::Highest(one);
   if (s.name == "largemaze") wf::bench::BenchTraining(index, config, o, out);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  // The process's peak so far: this scene and every one before it.
+  out["peak_rss_mb_so_far"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   return out;
 }
 
@@ -138,11 +151,19 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
 void AddRatios(nlohmann::json& result) {
   if (!result.contains("scenes") || !result["scenes"].contains("largemaze")) return;
   const nlohmann::json base = result["scenes"]["largemaze"];
-  std::fprintf(stderr, "\n%-24s %12s %12s %9s %9s %7s %7s %12s\n", "vs largemaze", "scan ratio",
-               "steps ratio", "build_s", "index_mb", "items", "hit", "ideal ratio");
+  std::fprintf(stderr, "\n%-24s %12s %12s %12s %9s %9s %7s %7s %12s\n", "vs largemaze",
+               "scan ratio", "wall ratio", "steps ratio", "start_s", "index_mb", "items", "hit",
+               "ideal ratio");
   for (auto& [name, r] : result["scenes"].items()) {
     const double scan = base["lidar_us_per_scan"].get<double>();
     r["scan_ratio_to_largemaze"] = r["lidar_us_per_scan"].get<double>() / scan;
+    // Scans along walls (as training casts them) against largemaze's scans along walls.
+    const bool walls =
+        r.contains("wall_lidar_us_per_scan") && base.contains("wall_lidar_us_per_scan");
+    if (walls) {
+      r["wall_scan_ratio_to_largemaze"] =
+          r["wall_lidar_us_per_scan"].get<double>() / base["wall_lidar_us_per_scan"].get<double>();
+    }
     r["steps_ratio_to_largemaze"] =
         r["env_steps_per_s_1thread"].get<double>() / base["env_steps_per_s_1thread"].get<double>();
     // The scan from only the items it hits, against largemaze's real scan.
@@ -153,9 +174,10 @@ void AddRatios(nlohmann::json& result) {
       std::snprintf(ratio.data(), ratio.size(), "%.2f",
                     r["ideal_scan_ratio_to_largemaze"].get<double>());
     }
-    std::fprintf(stderr, "%-24s %12.2f %12.2f %9.3f %9.1f %7.1f %7s %12s\n", name.c_str(),
+    std::fprintf(stderr, "%-24s %12.2f %12.2f %12.2f %9.3f %9.1f %7.1f %7s %12s\n", name.c_str(),
                  r["scan_ratio_to_largemaze"].get<double>(),
-                 r["steps_ratio_to_largemaze"].get<double>(), r["index_build_s"].get<double>(),
+                 walls ? r["wall_scan_ratio_to_largemaze"].get<double>() : 0.0,
+                 r["steps_ratio_to_largemaze"].get<double>(), r["startup_s"].get<double>(),
                  r["index_mb"].get<double>(), r["items_per_scan"].get<double>(), hit.data(),
                  ratio.data());
   }
@@ -206,7 +228,9 @@ int Run(int argc, char** argv) {
                                 : wf::GenerateBenchScene(name)});
   }
   for (const std::string& path : o.maps) {
-    scenes.push_back({path, wf::LoadMap(path)});
+    const auto t0 = Clock::now();
+    wf::Map map = wf::LoadMap(path);
+    scenes.push_back({path, std::move(map), Seconds(t0)});
     const std::string line = wf::ImportLine(scenes.back().map);
     if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
   }

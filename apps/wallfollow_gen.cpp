@@ -1,5 +1,7 @@
 // wallfollow-gen: writes generated courses as ordinary map files, one task each.
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
@@ -25,6 +27,8 @@ Options:
                        zigzag, curve, doorway, slam_grid), N courses of it
   --building M         instead, one SLAM-like building of M x M meters (10 to 500) at 5 cm (the bench's
                        slam60 scene is --building 60): building.yaml and building.pgm, no task
+  --resolution R       the building's meters per cell (0.01 to 0.2) [0.05]
+  --rotate DEG         the building drawn turned by DEG degrees (-90 to 90), walls as staircases [0]
   --help, --version
 The same spec given to wallfollow-eval --suite or train.suite generates the same courses.
 )";
@@ -39,25 +43,36 @@ int FamilyIndex(const std::string& name) {
                            name + "'");
 }
 
+// A number in [lo, hi] given to `flag`.
+double InRange(const char* flag, const std::string& text, double lo, double hi) {
+  const double v = wf::cli::ParseNumbers(flag, text, 1, "a number")[0];
+  if (v < lo || v > hi) {
+    throw wf::InputError(flag, "expected a number in [" + wf::FormatDouble(lo) + ", " +
+                                   wf::FormatDouble(hi) + "], got '" + text + "'");
+  }
+  return v;
+}
+
 // A SLAM-like building as a map_server map (the seed of the bench's slam60 scene).
-int WriteBuilding(const std::string& dir, double meters) {
-  constexpr double kResolution = 0.05;
-  const int cells = static_cast<int>(std::lround(meters / kResolution));
+int WriteBuilding(const std::string& dir, double meters, double resolution, double degrees) {
+  const int cells = static_cast<int>(std::lround(meters / resolution));
   wf::CreateFolder(dir);
-  wf::WriteSlamBuilding(dir, "building", cells, 60);
+  wf::WriteSlamBuilding(dir, "building", cells, 60, resolution, degrees * std::numbers::pi / 180);
   std::printf("wrote %s/building.yaml and building.pgm (%d x %d cells, %g m x %g m)\n", dir.c_str(),
-              cells, cells, cells * kResolution, cells * kResolution);
+              cells, cells, cells * resolution, cells * resolution);
   return 0;
 }
 
 int Run(int argc, char** argv) {
   std::string out_dir, spec = "gen:9:900000";
   int family = -1;
-  double building = 0;
+  double building = 0, resolution = 0.05, degrees = 0;
   const option options[] = {{"out", required_argument, nullptr, 'o'},
                             {"suite", required_argument, nullptr, 's'},
                             {"family", required_argument, nullptr, 'f'},
                             {"building", required_argument, nullptr, 'b'},
+                            {"resolution", required_argument, nullptr, 'r'},
+                            {"rotate", required_argument, nullptr, 'R'},
                             {"help", no_argument, nullptr, 'h'},
                             {"version", no_argument, nullptr, 'V'},
                             {nullptr, 0, nullptr, 0}};
@@ -77,6 +92,12 @@ int Run(int argc, char** argv) {
       case 'b':
         building = static_cast<double>(wf::cli::ParseInteger("--building", optarg, 10, 500));
         break;
+      case 'r':
+        resolution = InRange("--resolution", optarg, 0.01, 0.2);
+        break;
+      case 'R':
+        degrees = InRange("--rotate", optarg, -90, 90);
+        break;
       default:
         wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv,
                               {"out", "suite", "family", "building", "help", "version"});
@@ -85,7 +106,7 @@ int Run(int argc, char** argv) {
   }
   if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
-  if (building > 0) return WriteBuilding(out_dir, building);
+  if (building > 0) return WriteBuilding(out_dir, building, resolution, degrees);
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
   if (gen->scale != 1.0) {

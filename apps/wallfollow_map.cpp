@@ -1,4 +1,5 @@
 // wallfollow-map: a map's facts and a preview with metre axes, for picking start and goal poses.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -36,17 +37,24 @@ Options:
   --help, --version
 )";
 
-constexpr double kAreaCell = 0.05;  // meters, the free-area sampling step
+constexpr double kAreaCell = 0.05;       // meters, the free-area sampling step
+constexpr double kMaxAreaSamples = 4e6;  // samples: coarser steps on maps wider than 100 m
 
-// Square meters of free space: cells whose centre is outside every solid.
+// Square meters of free space: cells whose centre is outside every solid, on a grid of at most
+// kMaxAreaSamples cells (bounded in time whatever the map's extent).
 double FreeArea(const wf::Map& map, const wf::WallIndex& index) {
+  const double w = map.upper.x - map.lower.x, h = map.upper.y - map.lower.y;
+  const double step = std::max(kAreaCell, std::sqrt(w * h / kMaxAreaSamples));
   std::int64_t free = 0;
-  for (double y = map.lower.y + kAreaCell / 2; y < map.upper.y; y += kAreaCell) {
-    for (double x = map.lower.x + kAreaCell / 2; x < map.upper.x; x += kAreaCell) {
-      free += index.Clearance({x, y}) > 0 ? 1 : 0;
+  // The cells whose centre lies inside the bounds.
+  const auto cols = static_cast<std::int64_t>(std::ceil(w / step - 0.5));
+  const auto rows = static_cast<std::int64_t>(std::ceil(h / step - 0.5));
+  for (std::int64_t j = 0; j < rows; ++j) {
+    for (std::int64_t i = 0; i < cols; ++i) {
+      free += index.Clearance({map.lower.x + (i + 0.5) * step, map.lower.y + (j + 0.5) * step}) > 0;
     }
   }
-  return static_cast<double>(free) * kAreaCell * kAreaCell;
+  return static_cast<double>(free) * step * step;
 }
 
 void PrintPoses(const wf::Map& map) {

@@ -198,6 +198,18 @@ assert w[0]["tasks"]["total"] == 1 and w[1]["courses"] == 3, w
 assert sum(x["episodes"] for x in w) == json.load(open(sys.argv[1]))["episodes"], w
 PY
     expect_exit 2 "$train" --validate-on-map --out "$tmp/v"; one_line_error "validate.every" ;;
+  map_bounded)
+    # Every start-up step is bounded on any valid map: a wall 9.9 km away, a resolution typed as 5
+    # (a 2 km map, with a warning), and an image that is a FIFO (refused, never opened).
+    printf 'walls:\n  - points: [[0, 0], [5, 0]]\n  - points: [[9900, 9900], [9901, 9900]]\n' >"$tmp/far.yaml"
+    expect_exit 0 timeout 60 "$bin/wallfollow-map" "$tmp/far.yaml"
+    { printf 'P2\n400 400\n255\n'; for _ in $(seq 400); do printf '254 %.0s' $(seq 400); echo; done; } >"$tmp/big.pgm"
+    printf 'image: big.pgm\nresolution: 5\norigin: [0, 0, 0]\n' >"$tmp/typo.yaml"
+    expect_exit 0 timeout 60 "$bin/wallfollow-map" "$tmp/typo.yaml"
+    grep -q "warning: 5 m per cell" "$tmp/out" || fail "no resolution warning: $(cat "$tmp/out")"
+    mkfifo "$tmp/fifo.pgm"
+    printf 'image: fifo.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n' >"$tmp/fifo.yaml"
+    expect_exit 2 timeout 20 "$bin/wallfollow-map" "$tmp/fifo.yaml"; one_line_error "regular file" ;;
   version)
     expect_exit 0 "$train" --version; grep -q "wallfollow-train [0-9]" "$tmp/out" || fail "version"
     expect_exit 0 "$eval" --version ;;

@@ -36,6 +36,7 @@ inline double Highest(const std::vector<double>& rates) {
 struct Scene {
   std::string name;
   Map map;
+  double load_s = 0;  // seconds: reading and importing the map file (0 for generated scenes)
 };
 
 struct Options {
@@ -60,6 +61,11 @@ void BenchTraining(const WallIndex& index, const Config& config, const Options& 
 
 // Random poses at least 0.3 m from every solid of `map`, from a fixed seed.
 std::vector<Pose> RandomPoses(const Map& map, int n);
+
+// Poses as training visits them, from a fixed seed: 0.5 to 1.0 m from a random point of a
+// surface the LiDAR casts (drawn by length), heading along it with the wall on the right (within
+// 0.3 rad), at least 0.3 m from every solid.
+std::vector<Pose> WallPoses(const WallIndex& index, int n);
 
 // The census of a scan's candidates (the cell's visible set, or on a map without sets every
 // item). Per pose, the items (numbered as WallIndex::items()) that give some beam its return,

@@ -58,6 +58,7 @@ struct ImportInfo {
   double simplify = 0;      // meters, boundary simplification tolerance (0: exact)
   int traced_surfaces = 0;  // boundary surfaces before simplification
   double seconds = 0;       // wall time of decoding and importing
+  std::string warning;      // why the map looks wrong (an implausible resolution), or empty
 };
 
 // The immutable model of a world, whatever file format it came from. Built once by a loader and

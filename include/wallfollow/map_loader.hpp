@@ -37,7 +37,9 @@ struct RosMapInfo {
   std::string mode = "trinary";       // trinary, scale or raw
   bool unknown_is_wall = true;        // wallfollow extension `unknown: wall|free`
   int despeckle = kDefaultDespeckle;  // cells; wallfollow extension `despeckle: N` (0: off)
-  double simplify = 0.0;  // meters, at most resolution / 2; wallfollow extension `simplify: T`
+  // Meters, at most one cell; wallfollow extension `simplify: T`. LoadMap and ParseRosMap use one
+  // cell unless the file gives it: every surface then lies within one cell of the occupied cells.
+  double simplify = 0.0;
 };
 
 // How an occupancy grid becomes geometry.
@@ -51,8 +53,10 @@ struct ImportOptions {
 Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,
                 const std::vector<std::uint8_t>& gray);
 
-// Decodes a PGM (P2/P5) or PNG image to 8-bit gray, row 0 at the top.
-// Throws InputError if the file is neither or is damaged.
+// Decodes a map image as map_server reads it to one 8-bit level per cell, row 0 at the top: PGM
+// (P2/P5), PPM (P3/P6) or PNG (gray, RGB, palette, with or without alpha); a colour pixel's level
+// is the mean of its R, G and B, as map_server averages them, and alpha is left out. Throws
+// InputError if the file is none of these, is damaged, or is not a regular file.
 void ReadGrayImage(const std::string& path, int& width, int& height,
                    std::vector<std::uint8_t>& gray);
 

@@ -22,13 +22,15 @@ Map GenerateBenchScene(const std::string& name);
 // A SLAM-like occupancy image of a building, `width` x `height` cells of `resolution` meters, in
 // map_server gray values (254 free, 0 occupied, 205 unknown), row 0 at the top. Rows of rooms
 // with doorways along corridors, furniture (some turned), pillars, a slanted wall, unknown
-// patches, speckle of one to three cells and rough wall faces. Deterministic in `seed`.
+// patches, speckle of one to three cells and rough wall faces. Deterministic in `seed`. With
+// `rotation` (radians) the building is drawn turned by that angle about the image centre, as SLAM
+// draws a building mapped at an angle to its walls: every wall a staircase of cells.
 std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
-                                            std::uint64_t seed);
+                                            std::uint64_t seed, double rotation = 0.0);
 
-// Writes GenerateSlamImage(cells, cells, 0.05, seed) as map_server files DIR/NAME.pgm and
-// DIR/NAME.yaml (created or replaced atomically); returns the YAML's path.
+// Writes GenerateSlamImage(cells, cells, resolution, seed, rotation) as map_server files
+// DIR/NAME.pgm and DIR/NAME.yaml (created or replaced atomically); returns the YAML's path.
 std::string WriteSlamBuilding(const std::string& dir, const std::string& name, int cells,
-                              std::uint64_t seed);
+                              std::uint64_t seed, double resolution = 0.05, double rotation = 0.0);
 
 }  // namespace wallfollow

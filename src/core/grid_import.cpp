@@ -93,7 +93,7 @@ std::string ImportLine(const Map& map) {
                                      .c_str()
                                : "",
                 i.seconds);
-  return line;
+  return i.warning.empty() ? line : std::string(line) + "; warning: " + i.warning;
 }
 
 }  // namespace wallfollow

@@ -161,11 +161,13 @@ namespace {
 Map LoadMapFile(const std::string& path) {
   const std::string text = ReadFile(path);
   // An image given where its map_server YAML belongs.
-  const bool pgm = text.size() > 3 && text[0] == 'P' && (text[1] == '2' || text[1] == '5') &&
+  const bool pgm = text.size() > 3 && text[0] == 'P' &&
+                   std::string("2356").find(text[1]) != std::string::npos &&
                    std::isspace(static_cast<unsigned char>(text[2]));
   const bool png = text.rfind("\x89PNG", 0) == 0;
   if (pgm || png) {
-    throw InputError(path, std::string("a map YAML file, but this is a ") + (pgm ? "PGM" : "PNG") +
+    throw InputError(path, std::string("a map YAML file, but this is a ") +
+                               (pgm ? "PGM/PPM" : "PNG") +
                                " image; give the map_server YAML that names it (image:, "
                                "resolution:, origin:)");
   }

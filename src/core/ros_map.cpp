@@ -2,6 +2,7 @@
 // beside the YAML file into geometry.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 
+#include "grid_boundary.hpp"
 #include "map_yaml_reader.hpp"
 #include "yaml_util.hpp"
 
@@ -52,11 +54,13 @@ RosMapInfo ParseRosInfo(const YAML::Node& root, const MapReader& r) {
     }
     info.despeckle = static_cast<int>(d);
   }
+  // Surfaces within one cell of the occupied cells unless the file says otherwise.
+  info.simplify = info.resolution;
   if (root["simplify"]) {
     info.simplify = r.Number(root["simplify"], "simplify");
-    if (info.simplify < 0 || info.simplify > 0.5 * info.resolution) {
+    if (info.simplify < 0 || info.simplify > info.resolution) {
       r.Fail(root["simplify"], "simplify",
-             "a tolerance from 0 to half a cell (" + FormatDouble(0.5 * info.resolution) + " m)");
+             "a tolerance from 0 to one cell (" + FormatDouble(info.resolution) + " m)");
     }
   }
   return info;
@@ -98,6 +102,22 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
 
 namespace {
 
+constexpr double kPlausibleResolutionMin = 0.005;  // meters per cell
+constexpr double kPlausibleResolutionMax = 0.5;    // meters per cell
+constexpr double kPlausibleExtent = 1000.0;        // meters, the longer side of the image
+
+// Why a map's resolution looks like a typing error (5 for 0.05, say), or "".
+std::string ResolutionWarning(double resolution, int width, int height) {
+  const double extent = std::max(width, height) * resolution;
+  if (resolution < kPlausibleResolutionMin || resolution > kPlausibleResolutionMax ||
+      extent > kPlausibleExtent) {
+    return FormatDouble(resolution) + " m per cell makes the map " + FormatDouble(extent) +
+           " m wide; SLAM maps have " + FormatDouble(kPlausibleResolutionMin) + " to " +
+           FormatDouble(kPlausibleResolutionMax) + " m per cell (is the resolution right?)";
+  }
+  return "";
+}
+
 Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo& info, int width,
                    int height, const std::vector<std::uint8_t>& gray, const std::string& path) {
   const double extent = std::max(std::abs(info.origin.x), std::abs(info.origin.y)) +
@@ -114,9 +134,18 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
   map.source = path;
   map.name =
       root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+  map.import.warning = ResolutionWarning(info.resolution, width, height);
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
   ParsePoses(root, r, map);
   ComputeBounds(map);
+  // The map is the image: its corners bound it, wherever its walls are.
+  for (const int i : {0, width}) {
+    for (const int j : {0, height}) {
+      const Vec2 c = CellCorner(info.origin, info.resolution, i, j);
+      map.lower = {std::min(map.lower.x, c.x), std::min(map.lower.y, c.y)};
+      map.upper = {std::max(map.upper.x, c.x), std::max(map.upper.y, c.y)};
+    }
+  }
   CheckParsedTasks(root, r, map);
   return map;
 }

@@ -115,7 +115,14 @@ Map RosGrid() {
 // A y-up gray canvas in map_server values, drawn in meters.
 class Canvas {
  public:
-  Canvas(int w, int h, double res, std::uint8_t fill) : w_(w), h_(h), res_(res), px_(w * h, fill) {}
+  // Shapes are drawn turned by `rotation` (radians) about the canvas centre.
+  Canvas(int w, int h, double res, std::uint8_t fill, double rotation = 0.0)
+      : w_(w),
+        h_(h),
+        res_(res),
+        cos_(std::cos(rotation)),
+        sin_(std::sin(rotation)),
+        px_(w * h, fill) {}
   int width() const { return w_; }
   int height() const { return h_; }
   std::uint8_t& at(int x, int y) { return px_[static_cast<size_t>(y) * w_ + x]; }
@@ -125,18 +132,21 @@ class Canvas {
     const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
     const double hx = 0.5 * (x1 - x0), hy = 0.5 * (y1 - y0), r = std::hypot(hx, hy);
     const double c = std::cos(angle), s = std::sin(angle);
-    for (int y = Cell(cy - r); y <= Cell(cy + r); ++y) {
-      for (int x = Cell(cx - r); x <= Cell(cx + r); ++x) {
+    const Turned o = Turn(cx, cy);
+    for (int y = Cell(o.y - r); y <= Cell(o.y + r); ++y) {
+      for (int x = Cell(o.x - r); x <= Cell(o.x + r); ++x) {
         if (!inside(x, y)) continue;
-        const double dx = (x + 0.5) * res_ - cx, dy = (y + 0.5) * res_ - cy;
+        const Turned q = Unturn((x + 0.5) * res_, (y + 0.5) * res_);
+        const double dx = q.x - cx, dy = q.y - cy;
         if (std::abs(c * dx + s * dy) < hx && std::abs(-s * dx + c * dy) < hy) at(x, y) = v;
       }
     }
   }
   void Disc(double cx, double cy, double radius, std::uint8_t v) {
-    for (int y = Cell(cy - radius); y <= Cell(cy + radius); ++y) {
-      for (int x = Cell(cx - radius); x <= Cell(cx + radius); ++x) {
-        if (inside(x, y) && std::hypot((x + 0.5) * res_ - cx, (y + 0.5) * res_ - cy) < radius) {
+    const Turned o = Turn(cx, cy);
+    for (int y = Cell(o.y - radius); y <= Cell(o.y + radius); ++y) {
+      for (int x = Cell(o.x - radius); x <= Cell(o.x + radius); ++x) {
+        if (inside(x, y) && std::hypot((x + 0.5) * res_ - o.x, (y + 0.5) * res_ - o.y) < radius) {
           at(x, y) = v;
         }
       }
@@ -154,9 +164,23 @@ class Canvas {
   }
 
  private:
+  struct Turned {
+    double x, y;  // meters
+  };
+  // A drawing point on the canvas (turned about the centre), and back.
+  Turned Turn(double x, double y) const {
+    if (sin_ == 0.0 && cos_ == 1.0) return {x, y};  // exactly as drawn, bit for bit
+    const double mx = 0.5 * w_ * res_, my = 0.5 * h_ * res_, dx = x - mx, dy = y - my;
+    return {mx + cos_ * dx - sin_ * dy, my + sin_ * dx + cos_ * dy};
+  }
+  Turned Unturn(double x, double y) const {
+    if (sin_ == 0.0 && cos_ == 1.0) return {x, y};
+    const double mx = 0.5 * w_ * res_, my = 0.5 * h_ * res_, dx = x - mx, dy = y - my;
+    return {mx + cos_ * dx + sin_ * dy, my - sin_ * dx + cos_ * dy};
+  }
   int Cell(double m) const { return static_cast<int>(std::floor(m / res_)); }
   int w_, h_;
-  double res_;
+  double res_, cos_, sin_;
   std::vector<std::uint8_t> px_;
 };
 
@@ -201,9 +225,9 @@ void DrawRooms(Canvas& img, Rng& rng, double x0, double x1, double y0, double y1
 }  // namespace
 
 std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed, double rotation) {
   Rng rng(seed);
-  Canvas img(width, height, resolution, kUnknown);
+  Canvas img(width, height, resolution, kUnknown, rotation);
   const double W = width * resolution, H = height * resolution;
   constexpr double kMargin = 1.5, kOuter = 0.25, kCorridor = 2.4, kBlock = 13.0;
   // The building: free inside, an outer wall, unexplored (unknown) outside.
@@ -266,14 +290,15 @@ Map SlamGrid() {
 }  // namespace
 
 std::string WriteSlamBuilding(const std::string& dir, const std::string& name, int cells,
-                              std::uint64_t seed) {
-  const std::vector<std::uint8_t> gray = GenerateSlamImage(cells, cells, 0.05, seed);
+                              std::uint64_t seed, double resolution, double rotation) {
+  const std::vector<std::uint8_t> gray =
+      GenerateSlamImage(cells, cells, resolution, seed, rotation);
   std::string pgm = "P5\n" + std::to_string(cells) + " " + std::to_string(cells) + "\n255\n";
   pgm.append(gray.begin(), gray.end());
   WriteFileAtomic(dir + "/" + name + ".pgm", pgm);
   const std::string yaml = dir + "/" + name + ".yaml";
-  WriteFileAtomic(yaml, "image: " + name +
-                            ".pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+  WriteFileAtomic(yaml, "image: " + name + ".pgm\nresolution: " + FormatDouble(resolution) +
+                            "\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
                             "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   return yaml;
 }

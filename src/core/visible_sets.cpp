@@ -50,6 +50,8 @@ constexpr std::size_t kMaxWork = std::size_t{300} << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Cells per side of a block, whose set is the pool its cells' sets are built from.
 constexpr int kBlockCells = 4;
+// EstimateWork past which the sets are not built (a 60 m building at 5 cm: 6.3 million).
+constexpr double kMaxEstimate = 12e6;
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
@@ -454,6 +456,46 @@ class CellBuilder {
   double block_[kBins / kBlock] = {};
 };
 
+// The candidates the build would weigh, summed over the cells: for each block of kBlockCells x
+// kBlockCells cells, the surfaces and circles whose midpoint lies within `range` of the block (a
+// square, counted from a summed-area table over the cells), times its cells. Linear in the cells
+// and items, so that a map on which the build would run out of budget is known before it starts.
+double EstimateWork(const std::vector<WallIndex::Edge>& edges, const std::vector<Circle>& circles,
+                    Vec2 origin, double cell, int cols, int rows, double range) {
+  const auto index = [&](int i, int j) { return static_cast<std::size_t>(j) * (cols + 1) + i; };
+  const auto at = [&](double x, double y) {
+    const int i = std::clamp(static_cast<int>((x - origin.x) / cell), 0, cols - 1);
+    const int j = std::clamp(static_cast<int>((y - origin.y) / cell), 0, rows - 1);
+    return index(i + 1, j + 1);
+  };
+  std::vector<double> sum(static_cast<std::size_t>(cols + 1) * (rows + 1), 0.0);
+  for (const WallIndex::Edge& g : edges) sum[at(g.a.x + 0.5 * g.e.x, g.a.y + 0.5 * g.e.y)] += 1;
+  for (const Circle& c : circles) sum[at(c.center.x, c.center.y)] += 1;
+  for (int j = 1; j <= rows; ++j) {
+    for (int i = 1; i <= cols; ++i) {
+      sum[index(i, j)] += sum[index(i - 1, j)] + sum[index(i, j - 1)] - sum[index(i - 1, j - 1)];
+    }
+  }
+  const int reach = static_cast<int>(std::ceil(range / cell));
+  double total = 0;
+  for (int j = 0; j < rows; j += kBlockCells) {
+    for (int i = 0; i < cols; i += kBlockCells) {
+      const int i0 = std::max(i - reach, 0), i1 = std::min(i + kBlockCells + reach, cols);
+      const int j0 = std::max(j - reach, 0), j1 = std::min(j + kBlockCells + reach, rows);
+      total += kBlockCells * kBlockCells *
+               (sum[index(i1, j1)] - sum[index(i0, j1)] - sum[index(i1, j0)] + sum[index(i0, j0)]);
+    }
+  }
+  return total;
+}
+
+// Meters, the side of a visible-set cell: the configured one, or about kAutoVisibleSetCells cells.
+double SetCell(const WallIndexConfig& config, double width, double height) {
+  return config.visible_set_cell > 0 ? config.visible_set_cell
+                                     : std::clamp(std::sqrt(width * height / kAutoVisibleSetCells),
+                                                  kMinAutoVisibleSetCell, kMaxAutoVisibleSetCell);
+}
+
 }  // namespace
 
 void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
@@ -461,14 +503,14 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
   const double width = map_.upper.x - map_.lower.x, height = map_.upper.y - map_.lower.y;
-  const double cell = config.visible_set_cell > 0
-                          ? config.visible_set_cell
-                          : std::clamp(std::sqrt(width * height / kAutoVisibleSetCells),
-                                       kMinAutoVisibleSetCell, kMaxAutoVisibleSetCell);
-  const double cols = std::ceil(width / cell);
-  const double rows = std::ceil(height / cell);
-  // Too big a grid, or too sparse a map for sets to pay: the tree serves every scan.
-  if (!(cols * rows <= kMaxCells) || cols * rows > std::max(kMinCellCap, kCellsPerItem * items)) {
+  const double cell = SetCell(config, width, height);
+  const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
+  // Too big a grid, too sparse a map for sets to pay, or, decided up front, a build that would run
+  // out of budget (measured: every map whose build gave up estimated 20 million or more, every
+  // map that built 7 million or less): the tree serves every scan.
+  if (!(cols * rows <= kMaxCells) || cols * rows > std::max(kMinCellCap, kCellsPerItem * items) ||
+      EstimateWork(edges_, map_.circles, map_.lower, cell, static_cast<int>(cols),
+                   static_cast<int>(rows), config.visible_set_range) > kMaxEstimate) {
     return;
   }
   set_cell_ = cell;

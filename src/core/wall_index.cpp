@@ -16,31 +16,65 @@ struct Aabb {
   double x0, y0, x1, y1;
 };
 
-// Fills a CSR cell table from per-item boxes: every item lands in each cell its box overlaps.
-void BuildCsr(const std::vector<Aabb>& boxes, const std::vector<std::int32_t>& ids, Vec2 origin,
-              double cell, int cols, int rows, std::vector<std::int32_t>& start,
+// The region an item is listed for in a cell table: the points within `radius` of the segment
+// a -> b (a capsule; a circle when a == b).
+struct Footprint {
+  Vec2 a, b;      // meters
+  double radius;  // meters
+};
+
+// The footprint of a box grown by `margin`: every point within `margin` of the box lies within
+// half_width + margin of its long axis.
+Footprint BoxFootprint(const Box& b, double margin) {
+  const double hx = b.half_length * std::cos(b.angle), hy = b.half_length * std::sin(b.angle);
+  return {{b.center.x - hx, b.center.y - hy},
+          {b.center.x + hx, b.center.y + hy},
+          b.half_width + margin};
+}
+
+// Fills a CSR cell table: every item lands in each cell its footprint may overlap. A footprint is
+// walked along its axis a cell at a time, so that a long thin wall at an angle lands in the cells
+// along it, not in every cell of its bounding box (a 28 m diagonal wall: 60 cells, not 400).
+void BuildCsr(const std::vector<Footprint>& prints, const std::vector<std::int32_t>& ids,
+              Vec2 origin, double cell, int cols, int rows, std::vector<std::int32_t>& start,
               std::vector<std::int32_t>& items) {
-  auto range = [&](const Aabb& b, int& i0, int& i1, int& j0, int& j1) {
-    i0 = std::clamp(static_cast<int>(std::floor((b.x0 - origin.x) / cell)), 0, cols - 1);
-    i1 = std::clamp(static_cast<int>(std::floor((b.x1 - origin.x) / cell)), 0, cols - 1);
-    j0 = std::clamp(static_cast<int>(std::floor((b.y0 - origin.y) / cell)), 0, rows - 1);
-    j1 = std::clamp(static_cast<int>(std::floor((b.y1 - origin.y) / cell)), 0, rows - 1);
+  std::vector<std::int32_t> last(static_cast<size_t>(cols) * rows, -1);
+  // Calls visit(k) once for each cell k that footprint n may overlap.
+  const auto cells = [&](size_t n, auto&& visit) {
+    const Footprint& f = prints[n];
+    const double len = std::hypot(f.b.x - f.a.x, f.b.y - f.a.y);
+    const int steps = static_cast<int>(std::ceil(len / cell));
+    // Every point of the capsule lies within radius + half a step of a sample.
+    const double reach = f.radius + 0.5 * (steps > 0 ? len / steps : 0.0);
+    for (int s = 0; s <= steps; ++s) {
+      const double u = steps > 0 ? static_cast<double>(s) / steps : 0.0;
+      const double x = f.a.x + u * (f.b.x - f.a.x), y = f.a.y + u * (f.b.y - f.a.y);
+      const int i0 =
+          std::clamp(static_cast<int>(std::floor((x - reach - origin.x) / cell)), 0, cols - 1);
+      const int i1 =
+          std::clamp(static_cast<int>(std::floor((x + reach - origin.x) / cell)), 0, cols - 1);
+      const int j0 =
+          std::clamp(static_cast<int>(std::floor((y - reach - origin.y) / cell)), 0, rows - 1);
+      const int j1 =
+          std::clamp(static_cast<int>(std::floor((y + reach - origin.y) / cell)), 0, rows - 1);
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          const int k = j * cols + i;
+          if (last[k] == static_cast<std::int32_t>(n)) continue;
+          last[k] = static_cast<std::int32_t>(n);
+          visit(k);
+        }
+      }
+    }
   };
   std::vector<std::int32_t> count(static_cast<size_t>(cols) * rows + 1, 0);
-  for (const Aabb& b : boxes) {
-    int i0, i1, j0, j1;
-    range(b, i0, i1, j0, j1);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) ++count[j * cols + i + 1];
-  }
+  for (size_t n = 0; n < prints.size(); ++n) cells(n, [&](int k) { ++count[k + 1]; });
   for (size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
   start = count;
   items.assign(count.back() + 1, 0);  // one spare so CellBegin of an empty last cell is valid
-  for (size_t n = 0; n < boxes.size(); ++n) {
-    int i0, i1, j0, j1;
-    range(boxes[n], i0, i1, j0, j1);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) items[count[j * cols + i]++] = ids[n];
+  std::fill(last.begin(), last.end(), -1);
+  for (size_t n = 0; n < prints.size(); ++n) {
+    cells(n, [&](int k) { items[count[k]++] = ids[n]; });
   }
 }
 
@@ -126,16 +160,14 @@ std::vector<Surface> VisibleSurfaces(const Map& map) {
   const double cell = std::max({1.0, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
   const int cols = std::max(1, static_cast<int>(std::ceil(width / cell)));
   const int rows = std::max(1, static_cast<int>(std::ceil(height / cell)));
-  std::vector<Aabb> aabbs;
+  std::vector<Footprint> prints;
   std::vector<std::int32_t> ids;
   for (size_t n = 0; n < map.boxes.size(); ++n) {
-    const Box& b = map.boxes[n];
-    const double r = std::hypot(b.half_length, b.half_width);
-    aabbs.push_back({b.center.x - r, b.center.y - r, b.center.x + r, b.center.y + r});
+    prints.push_back(BoxFootprint(map.boxes[n], 0.0));
     ids.push_back(static_cast<std::int32_t>(n));
   }
   std::vector<std::int32_t> start, items;
-  BuildCsr(aabbs, ids, origin, cell, cols, rows, start, items);
+  BuildCsr(prints, ids, origin, cell, cols, rows, start, items);
   std::vector<Surface> kept;
   for (const Surface& s : map.surfaces) {
     const Vec2 mid{0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y)};
@@ -239,21 +271,18 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   solid_origin_ = origin;
   solid_cols_ = std::max(1, static_cast<int>(std::ceil(width / solid_cell_)));
   solid_rows_ = std::max(1, static_cast<int>(std::ceil(height / solid_cell_)));
-  boxes.clear();
+  std::vector<Footprint> prints;
   ids.clear();
   for (size_t n = 0; n < map.boxes.size(); ++n) {
-    const Box& b = map.boxes[n];
-    const double r = std::hypot(b.half_length, b.half_width) + margin_;
-    boxes.push_back({b.center.x - r, b.center.y - r, b.center.x + r, b.center.y + r});
+    prints.push_back(BoxFootprint(map.boxes[n], margin_));
     ids.push_back(static_cast<std::int32_t>(n));
   }
   for (size_t n = 0; n < map.circles.size(); ++n) {
     const Circle& c = map.circles[n];
-    const double r = c.radius + margin_;
-    boxes.push_back({c.center.x - r, c.center.y - r, c.center.x + r, c.center.y + r});
+    prints.push_back({c.center, c.center, c.radius + margin_});
     ids.push_back(~static_cast<std::int32_t>(n));
   }
-  BuildCsr(boxes, ids, solid_origin_, solid_cell_, solid_cols_, solid_rows_, solid_start_,
+  BuildCsr(prints, ids, solid_origin_, solid_cell_, solid_cols_, solid_rows_, solid_start_,
            solid_items_);
   BuildVisibleSets(config);
 }

@@ -362,7 +362,8 @@ GeneratedCourse Render(int family, std::uint64_t seed, std::uint64_t draft_seed)
            " (a ROS map_server map).\nname: " + c.name + "\nimage: " + c.image +
            "\nresolution: " + Num(kResolution) + "\norigin: [" + Num(origin.x) + ", " +
            Num(origin.y) + ", 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n" +
-           PosesYaml(c.name, d);
+           // Exact cell edges, as when the suites were measured: their courses stay the same.
+           "simplify: 0\n" + PosesYaml(c.name, d);
   return c;
 }
 

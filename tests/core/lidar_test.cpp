@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -400,14 +401,66 @@ TEST(VisibleSets, AreSkippedWhereTheyCannotPay) {
   EXPECT_EQ(index.visible_set_build_s(), 0.0);
 }
 
-TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) { CompareWithBox2D(SlamLikeMap(), 60, 10.0); }
+TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) {
+  CompareWithBox2D(SlamLikeMap("simplify: 0\n"), 60, 10.0);
+}
+
+// The default import keeps the LiDAR's surfaces within one cell of the occupied cells (Box2D's
+// boxes): every return of ours lies within a cell of a solid's boundary, every return of Box2D's
+// within a cell of our surfaces, and a beam returns in both casts or in neither, apart from
+// beams that pass within a cell of a corner or through a gap of a few cells, which the one-cell
+// tolerance may narrow or widen (0.2 % of the beams here).
+TEST(Lidar, AgreesWithBox2DWithinOneCellOnTheDefaultImport) {
+  const Map m = SlamLikeMap();
+  ASSERT_EQ(m.import.simplify, 0.05);
+  const WallIndex index(m);
+  const LidarConfig cfg;
+  const World world(m, WorldConfig{});
+  Lidar lidar(index, cfg);
+  std::vector<float> ours(cfg.num_beams), theirs(cfg.num_beams);
+  double worst_ours = 0, worst_theirs = 0;
+  long long compared = 0, one_sided = 0;
+  for (const Pose& p : FreePoses(m, index, 40, 0.3, 13)) {
+    lidar.Scan(p, ours);
+    Box2DScan(world, p, cfg, theirs);
+    for (int i = 0; i < cfg.num_beams; ++i) {
+      const double a = p.yaw + cfg.angle_min + i * cfg.angle_increment;
+      const auto at = [&](float r) { return Vec2{p.x + r * std::cos(a), p.y + r * std::sin(a)}; };
+      if (std::isfinite(ours[i])) {
+        worst_ours = std::max(worst_ours, std::abs(ClearanceBruteForce(m, at(ours[i]))));
+      }
+      if (std::isfinite(theirs[i])) {
+        double nearest = 1e9;
+        const Vec2 q = at(theirs[i]);
+        for (const WallIndex::Edge& g : index.edges()) {
+          const double len2 = g.e.x * g.e.x + g.e.y * g.e.y;
+          const double u =
+              std::clamp(((q.x - g.a.x) * g.e.x + (q.y - g.a.y) * g.e.y) / len2, 0.0, 1.0);
+          nearest = std::min(nearest, std::hypot(q.x - g.a.x - u * g.e.x, q.y - g.a.y - u * g.e.y));
+        }
+        worst_theirs = std::max(worst_theirs, nearest);
+      }
+      // A return near the end of the range may fall beyond it in the other cast.
+      const float r = std::isfinite(ours[i]) ? ours[i] : theirs[i];
+      one_sided += std::isfinite(ours[i]) != std::isfinite(theirs[i]) &&
+                   r < static_cast<float>(cfg.range_max) - 0.5f;
+      ++compared;
+    }
+  }
+  EXPECT_LE(worst_ours, 0.05 + 1e-4);
+  EXPECT_LE(worst_theirs, 0.05 + 1e-4);
+  EXPECT_LE(one_sided, compared / 200);
+}
 
 TEST(Lidar, AgreesWithADoublePrecisionCastOnA60mBuilding) {
   // Box2D keeps world coordinates in float32: 60 m from the origin its own error near grazing
   // exceeds 1e-4 m, so away from grazing (5 degrees) and against an exact cast instead. This map
   // is cast in single precision (float surfaces relative to its centre): a float's rounding on a
   // long wall, a few 1e-6 m across it, grows to 5-8e-5 m along a beam 1 degree from grazing.
-  const Map m = GenerateBenchScene("slam60");
+  // The bench's slam60 image, imported with exact cell edges (Box2D casts on the cells).
+  const Map m =
+      ParseRosMap("image: b.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nsimplify: 0\n",
+                  "b.yaml", 1200, 1200, GenerateSlamImage(1200, 1200, 0.05, 60));
   const WallIndex index(m);
   ASSERT_FALSE(index.float_edges().empty());
   const Agreement a =

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +7,7 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/image.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/rng.hpp>
 
 #include "test_util.hpp"
 
@@ -203,7 +205,8 @@ TEST(RosMap, RejectsAnImageThatIsNeitherPgmNorPng) {
     LoadMap(dir / "bad.yaml");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("a PGM (P2/P5) or PNG image"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("a PGM (P2/P5), PPM (P3/P6) or PNG image"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -315,6 +318,35 @@ TEST(RosMap, DespeckleRemovesSpeckleAndHolesButKeepsObjects) {
   EXPECT_EQ(Rows(off)[1], ".#.");
 }
 
+double DistanceToSurface(const Surface& s, Vec2 p) {
+  const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len2 = ex * ex + ey * ey;
+  const double u =
+      len2 > 0 ? std::clamp(((p.x - s.a.x) * ex + (p.y - s.a.y) * ey) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - s.a.x - u * ex, p.y - s.a.y - u * ey);
+}
+
+// The tolerance of a simplified boundary, both ways: every corner of the exact cell edges lies
+// within `tolerance` of some simplified surface, and every point of a simplified surface lies
+// within `tolerance` of the boundary of the occupied cells (the exact edges).
+void ExpectWithinOf(const Map& simple, const Map& exact, double tolerance) {
+  double worst_exact = 0, worst_simple = 0;
+  for (const Surface& t : exact.surfaces) {
+    double nearest = 1e9;
+    for (const Surface& s : simple.surfaces) nearest = std::min(nearest, DistanceToSurface(s, t.a));
+    worst_exact = std::max(worst_exact, nearest);
+  }
+  for (const Surface& s : simple.surfaces) {
+    for (int k = 0; k <= 10; ++k) {
+      const Vec2 p{s.a.x + k / 10.0 * (s.b.x - s.a.x), s.a.y + k / 10.0 * (s.b.y - s.a.y)};
+      double nearest = 1e9;
+      for (const Surface& t : exact.surfaces) nearest = std::min(nearest, DistanceToSurface(t, p));
+      worst_simple = std::max(worst_simple, nearest);
+    }
+  }
+  EXPECT_LE(worst_exact, tolerance + 1e-9);
+  EXPECT_LE(worst_simple, tolerance + 1e-9);
+}
+
 // A ROS map of the grid drawn by `rows` (see Grid), with extra YAML lines.
 Map RosMapOf(const std::vector<std::string>& rows, const std::string& extra) {
   std::vector<std::uint8_t> gray;
@@ -344,9 +376,10 @@ TEST(RosMap, DespeckleAndSimplifyAreMapKeys) {
   };
   fails("despeckle: -1\n", "despeckle");
   fails("despeckle: 2.5\n", "whole number");
-  fails("simplify: 0.03\n", "half a cell");
+  fails("simplify: 0.06\n", "one cell");
   fails("simplify: nope\n", "simplify");
   EXPECT_EQ(RosMapOf(rows, "simplify: 0.025\n").import.simplify, 0.025);
+  EXPECT_EQ(RosMapOf(rows, "").import.simplify, 0.05);  // one cell by default
 }
 
 TEST(RosMap, SimplifyTurnsAStaircaseIntoFewSurfaces) {
@@ -357,23 +390,40 @@ TEST(RosMap, SimplifyTurnsAStaircaseIntoFewSurfaces) {
     for (int i = j; i < j + 6; ++i) r[i] = '#';
     rows.push_back(r);
   }
-  const Map exact = RosMapOf(rows, "");
-  const Map simple = RosMapOf(rows, "simplify: 0.025\n");
+  const Map exact = RosMapOf(rows, "simplify: 0\n");
   EXPECT_GT(exact.surfaces.size(), 150u);
-  EXPECT_LT(simple.surfaces.size(), 20u);
-  EXPECT_EQ(simple.import.traced_surfaces, static_cast<int>(exact.surfaces.size()));
-  // The simplified boundary keeps the solids' geometry within the tolerance: every traced corner
-  // lies within 0.025 m of some simplified surface, and the solids are the same boxes.
-  for (const Surface& t : exact.surfaces) {
-    double nearest = 1e9;
-    for (const Surface& s : simple.surfaces) {
-      const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len2 = ex * ex + ey * ey;
-      const double u = std::clamp(((t.a.x - s.a.x) * ex + (t.a.y - s.a.y) * ey) / len2, 0.0, 1.0);
-      nearest = std::min(nearest, std::hypot(t.a.x - s.a.x - u * ex, t.a.y - s.a.y - u * ey));
-    }
-    EXPECT_LE(nearest, 0.025 + 1e-9);
+  for (const char* tolerance : {"0.025", "0.05"}) {
+    const Map simple = RosMapOf(rows, std::string("simplify: ") + tolerance + "\n");
+    EXPECT_LT(simple.surfaces.size(), 20u);
+    EXPECT_EQ(simple.import.traced_surfaces, static_cast<int>(exact.surfaces.size()));
+    ExpectWithinOf(simple, exact, std::stod(tolerance));
+    EXPECT_EQ(simple.boxes.size(), exact.boxes.size());
   }
-  EXPECT_EQ(simple.boxes.size(), exact.boxes.size());
+  // By default: within one cell, as few surfaces.
+  EXPECT_LT(RosMapOf(rows, "").surfaces.size(), 20u);
+  ExpectWithinOf(RosMapOf(rows, ""), exact, 0.05);
+}
+
+// A noisy room drawn at an angle to the grid (staircase walls, speckle, bumps, an unknown blob)
+// imports to few surfaces, every one within one cell of the occupied cells.
+TEST(RosMap, DefaultImportKeepsEverySurfaceWithinOneCellOfTheOccupiedCells) {
+  std::vector<std::string> rows(120, std::string(120, '.'));
+  Rng rng(4);
+  for (int j = 0; j < 120; ++j) {
+    for (int i = 0; i < 120; ++i) {
+      // A square room rotated by 0.3 rad, its walls 3 cells thick, a pillar, noise.
+      const double u = std::cos(0.3) * (i - 60) + std::sin(0.3) * (j - 60);
+      const double v = -std::sin(0.3) * (i - 60) + std::cos(0.3) * (j - 60);
+      const double m = std::max(std::abs(u), std::abs(v));
+      const bool wall = m > 40 && m < 43;
+      const bool pillar = std::hypot(u - 15, v + 10) < 4;
+      const bool outside = m >= 43;
+      if (wall || pillar || outside || rng.Uniform() < 0.01) rows[j][i] = '#';
+    }
+  }
+  const Map exact = RosMapOf(rows, "simplify: 0\n"), simple = RosMapOf(rows, "");
+  EXPECT_LT(simple.surfaces.size() * 3, exact.surfaces.size());
+  ExpectWithinOf(simple, exact, 0.05);
 }
 
 TEST(RosMap, ImportLineSaysWhatHappened) {
@@ -384,6 +434,88 @@ TEST(RosMap, ImportLineSaysWhatHappened) {
   EXPECT_NE(line.find("removed 1 speckle"), std::string::npos) << line;
   EXPECT_NE(line.find(std::to_string(m.surfaces.size()) + " surfaces"), std::string::npos) << line;
   EXPECT_EQ(ImportLine(ParseMap("walls:\n  - points: [[0, 0], [1, 0]]\n", "w")), "");
+}
+
+}  // namespace
+}  // namespace wallfollow
+
+namespace wallfollow {
+namespace {
+
+// Every image map_server reads decodes to the same levels: PGM P2/P5, PPM P3/P6, PNG grey, grey
+// with alpha, RGB, RGBA and palette; a colour pixel's level is the mean of R, G and B.
+TEST(RosMap, ReadsEveryImageMapServerReads) {
+  testing::TempDir dir;
+  // Three pixels: black, unknown grey and a colour whose channel mean is 200.
+  const std::vector<std::uint8_t> rgb = {0, 0, 0, 205, 205, 205, 150, 200, 250};
+  const std::vector<std::uint8_t> expected = {0, 205, 200};
+  std::ofstream(dir / "p3.ppm") << "P3\n# a comment\n3 1\n255\n0 0 0 205 205 205 150 200 250\n";
+  std::ofstream(dir / "p6.ppm", std::ios::binary) << "P6\n3 1\n255\n"
+                                                  << std::string(rgb.begin(), rgb.end());
+  std::ofstream(dir / "p2.pgm") << "P2\n3 1\n255\n0 205 200\n";
+  std::ofstream(dir / "p5.pgm", std::ios::binary) << "P5\n3 1\n255\n"
+                                                  << std::string("\x00\xcd\xc8", 3);
+  // 16-bit samples scale to 8 bits.
+  std::ofstream(dir / "p5x16.pgm", std::ios::binary) << "P5\n3 1\n65535\n"
+                                                     << std::string("\x00\x00\xcd\xcd\xc8\xc8", 6);
+  RgbImage colour(3, 1);
+  colour.rgb = rgb;
+  WritePng(dir / "rgb.png", colour);
+  const auto write = [&](const std::string& name, png_uint_32 format, const void* pixels,
+                         const void* colormap, int entries) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = 3;
+    image.height = 1;
+    image.format = format;
+    image.colormap_entries = static_cast<png_uint_32>(entries);
+    ASSERT_TRUE(png_image_write_to_file(&image, (dir / name).c_str(), 0, pixels, 0, colormap))
+        << name;
+  };
+  const std::vector<std::uint8_t> rgba = {0, 0, 0, 255, 205, 205, 205, 0, 150, 200, 250, 128};
+  write("rgba.png", PNG_FORMAT_RGBA, rgba.data(), nullptr, 0);
+  const std::vector<std::uint8_t> index = {0, 1, 2};
+  write("palette.png", PNG_FORMAT_RGB_COLORMAP, index.data(), rgb.data(), 3);
+  const std::vector<std::uint8_t> ga = {0, 255, 205, 0, 200, 255};
+  write("ga.png", PNG_FORMAT_GA, ga.data(), nullptr, 0);
+  for (const char* name : {"p2.pgm", "p5.pgm", "p5x16.pgm", "p3.ppm", "p6.ppm", "rgb.png",
+                           "rgba.png", "palette.png", "ga.png"}) {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> gray;
+    ReadGrayImage(dir / name, w, h, gray);
+    EXPECT_EQ(w, 3) << name;
+    EXPECT_EQ(h, 1) << name;
+    EXPECT_EQ(gray, expected) << name;
+  }
+  // A truncated binary PPM names what is missing.
+  std::ofstream(dir / "short.ppm", std::ios::binary) << "P6\n3 1\n255\n" << std::string(5, 'x');
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> gray;
+  EXPECT_THROW(ReadGrayImage(dir / "short.ppm", w, h, gray), InputError);
+}
+
+// The map is the image: a start beside a lone wall, inside the image but far from the wall's
+// bounds, is inside the map.
+TEST(RosMap, BoundsAreTheImageExtent) {
+  std::vector<std::string> rows(40, std::string(60, '.'));
+  for (int i = 25; i < 30; ++i) rows[20][i] = '#';
+  const Map m = RosMapOf(rows, "unknown: free\nstarts:\n  - [0.3, 0.2, 0]\n");
+  EXPECT_DOUBLE_EQ(m.lower.x, 0.0);
+  EXPECT_DOUBLE_EQ(m.lower.y, 0.0);
+  EXPECT_DOUBLE_EQ(m.upper.x, 3.0);
+  EXPECT_DOUBLE_EQ(m.upper.y, 2.0);
+}
+
+TEST(RosMap, WarnsOfAnImplausibleResolution) {
+  const std::vector<std::uint8_t> gray(100 * 100, 254);
+  const auto load = [&](const std::string& resolution) {
+    return ParseRosMap("image: m.pgm\nresolution: " + resolution + "\norigin: [0, 0, 0]\n",
+                       "m.yaml", 100, 100, gray);
+  };
+  EXPECT_EQ(load("0.05").import.warning, "");
+  const Map typo = load("5");
+  EXPECT_NE(typo.import.warning.find("5 m per cell"), std::string::npos) << typo.import.warning;
+  EXPECT_NE(ImportLine(typo).find("warning: "), std::string::npos) << ImportLine(typo);
 }
 
 }  // namespace
