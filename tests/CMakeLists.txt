@@ -110,4 +110,14 @@ add_test(NAME ros2.colcon
 set_tests_properties(ros2.colcon PROPERTIES LABELS ros SKIP_RETURN_CODE 77 TIMEOUT 300
                                             ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
+# pip install . at the root in a throw-away venv (pyenv's Python when there is one), and the Python
+# tests against the installed package; skipped (77) when pip cannot reach its index. Not under the
+# sanitizers: the extension would need them in the interpreter.
+if(NOT WALLFOLLOW_SANITIZE)
+  add_test(NAME python.pip_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pip_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS pip)
+endif()
+
 add_subdirectory(fuzz)
