@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/error.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow::cli {
 
@@ -56,22 +57,6 @@ inline std::vector<double> ParseNumbers(const char* flag, const std::string& tex
 // The option that getopt_long rejected, for the error line.
 inline std::string RejectedOption(char** argv, int opt_index) {
   return opt_index > 0 ? argv[opt_index - 1] : "?";
-}
-
-// The edit distance of two short strings (insertions, deletions, substitutions).
-inline size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 // " (did you mean --seed?)" for an option close to one of `names` (within two edits, or a prefix

@@ -51,7 +51,9 @@ double FreeArea(const wf::Map& map, const wf::WallIndex& index) {
   const auto rows = static_cast<std::int64_t>(std::ceil(h / step - 0.5));
   for (std::int64_t j = 0; j < rows; ++j) {
     for (std::int64_t i = 0; i < cols; ++i) {
-      free += index.Clearance({map.lower.x + (i + 0.5) * step, map.lower.y + (j + 0.5) * step}) > 0;
+      const double x = map.lower.x + (static_cast<double>(i) + 0.5) * step;
+      const double y = map.lower.y + (static_cast<double>(j) + 0.5) * step;
+      free += index.Clearance({x, y}) > 0;
     }
   }
   return static_cast<double>(free) * step * step;

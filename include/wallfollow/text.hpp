@@ -22,4 +22,8 @@ double ParseFinite(const std::string& text, const std::string& where, const std:
 // FormatDouble instead.
 std::string FormatRounded(double v);
 
+// The Levenshtein distance of two short strings (insertions, deletions, substitutions), for the
+// did-you-mean hints of flags and configuration keys.
+size_t EditDistance(const std::string& a, const std::string& b);
+
 }  // namespace wallfollow

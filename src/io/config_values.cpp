@@ -112,22 +112,6 @@ void SetField(Config& config, const Row& row, const std::string& value, const st
 
 namespace {
 
-// Levenshtein distance, for suggesting the key a typo meant.
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // ", did you mean 'train.alpha'?" for a key within a few edits of a known one, else "".
 std::string ClosestKeyHint(const std::string& key) {
   const schema::Row* best = nullptr;
