@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <wallfollow/error.hpp>
 
 namespace wallfollow::testing {
 
@@ -25,6 +27,16 @@ class TempDir {
 
 inline std::string SourcePath(const std::string& rel) {
   return (std::filesystem::path(WALLFOLLOW_SOURCE_DIR) / rel).string();
+}
+
+// What `fn` threw as an InputError, or "" when it threw nothing.
+inline std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace wallfollow::testing

@@ -3,17 +3,12 @@
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
 
+#include "test_util.hpp"
+
 namespace wallfollow {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(Config, DefaultsAreTableTwo) {
   const Config c;

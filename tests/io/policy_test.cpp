@@ -5,17 +5,12 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/policy.hpp>
 
+#include "test_util.hpp"
+
 namespace wallfollow {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 QTable Numbered() {
   QTable q;
