@@ -127,9 +127,9 @@ wallfollow_library(io
 target_link_libraries(wallfollow_io PUBLIC wallfollow_learning
                                     PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
-wallfollow_library(figures
+# The plotting code (every file that draws), apart from the recorders and the render back end.
+set(WALLFOLLOW_PLOT_SOURCES
   src/figures/plot.cpp
-  src/figures/recorder.cpp
   src/figures/reward_figure.cpp
   src/figures/curve_figure.cpp
   src/figures/qtable_figure.cpp
@@ -137,6 +137,10 @@ wallfollow_library(figures
   src/figures/trajectory_figure.cpp
   src/figures/animation.cpp
   src/figures/map_figure.cpp
+)
+wallfollow_library(figures
+  ${WALLFOLLOW_PLOT_SOURCES}
+  src/figures/recorder.cpp
   src/figures/render/gif.cpp
   src/figures/render/osmesa_canvas.cpp
 )
@@ -145,16 +149,7 @@ wallfollow_library(figures
 target_include_directories(wallfollow_figures PRIVATE ${STB_INCLUDE_DIR} ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(wallfollow_figures PUBLIC wallfollow_learning PRIVATE GIF::GIF ${CMAKE_DL_LIBS})
 # Plotting mixes int pixel counts and float coordinates everywhere; the conversions are intended.
-set_source_files_properties(
-  src/figures/plot.cpp
-  src/figures/reward_figure.cpp
-  src/figures/curve_figure.cpp
-  src/figures/qtable_figure.cpp
-  src/figures/heatmap_figure.cpp
-  src/figures/trajectory_figure.cpp
-  src/figures/animation.cpp
-  src/figures/map_figure.cpp
-  PROPERTIES COMPILE_OPTIONS -Wno-conversion)
+set_source_files_properties(${WALLFOLLOW_PLOT_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 
 # The shipped maps, beside the programs in the build tree as in an installed prefix
 # (<bin>/share/wallfollow/maps and <prefix>/share/wallfollow/maps); programs look there.
