@@ -8,6 +8,7 @@ set(WALLFOLLOW_UNIT_TESTS
   core/map_loader
   core/perception
   core/reward
+  core/text
   learning/e2e
   learning/learner
   learning/qtable

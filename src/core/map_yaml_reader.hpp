@@ -14,6 +14,7 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 
@@ -33,11 +34,9 @@ class MapReader {
   double Number(const YAML::Node& node, const std::string& field) const {
     if (!node.IsDefined()) Fail(node, field, "a number (missing)");
     if (!node.IsScalar()) Fail(node, field, "a number");
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
-      Fail(node, field, "a finite number, got '" + node.Scalar() + "'");
-    }
-    return value;
+    const std::optional<double> value = ParseDecimal(node.Scalar());
+    if (!value) Fail(node, field, "a finite number, got '" + node.Scalar() + "'");
+    return *value;
   }
 
   double Positive(const YAML::Node& node, const std::string& field) const {
@@ -91,8 +90,8 @@ class MapReader {
     if (!node.IsScalar()) Fail(node, field, "true/false or 0/1");
     bool b = false;
     if (YAML::convert<bool>::decode(node, b)) return b;
-    int i = 0;
-    if (YAML::convert<int>::decode(node, i) && (i == 0 || i == 1)) return i == 1;
+    const std::optional<std::int64_t> i = ParseInteger(node.Scalar(), 0, 1);
+    if (i) return *i == 1;
     Fail(node, field, "true/false or 0/1, got '" + node.Scalar() + "'");
   }
 

@@ -1,4 +1,7 @@
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,13 +26,76 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return out;
 }
 
+namespace {
+
+// The length of the run of decimal digits at s[pos].
+size_t Digits(const std::string& s, size_t pos) {
+  size_t k = pos;
+  while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k])) != 0) ++k;
+  return k - pos;
+}
+
+// `t` (trimmed) is [+-]digits, with a fraction and exponent if `real`.
+bool IsDecimal(const std::string& t, bool real) {
+  size_t pos = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+  const size_t whole = Digits(t, pos);
+  pos += whole;
+  if (!real) return whole > 0 && pos == t.size();
+  size_t fraction = 0;
+  if (pos < t.size() && t[pos] == '.') {
+    fraction = Digits(t, pos + 1);
+    pos += 1 + fraction;
+  }
+  if (whole + fraction == 0) return false;
+  if (pos < t.size() && (t[pos] == 'e' || t[pos] == 'E')) {
+    ++pos;
+    if (pos < t.size() && (t[pos] == '+' || t[pos] == '-')) ++pos;
+    const size_t exponent = Digits(t, pos);
+    if (exponent == 0) return false;
+    pos += exponent;
+  }
+  return pos == t.size();
+}
+
+}  // namespace
+
+std::optional<double> ParseDecimal(const std::string& text) {
+  const std::string t = Trim(text);
+  if (!IsDecimal(t, true)) return std::nullopt;
+  errno = 0;
+  const double v = std::strtod(t.c_str(), nullptr);
+  // ERANGE: beyond a double (1e999) or below its normal range (1e-400 would read as 0).
+  if (errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<std::int64_t> ParseInteger(const std::string& text, std::int64_t lo,
+                                         std::int64_t hi) {
+  const std::string t = Trim(text);
+  if (!IsDecimal(t, false)) return std::nullopt;
+  const char* first = t.data() + (t[0] == '+' ? 1 : 0);
+  std::int64_t v = 0;
+  const auto r = std::from_chars(first, t.data() + t.size(), v);
+  if (r.ec != std::errc() || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+std::optional<std::uint64_t> ParseUnsigned(const std::string& text) {
+  const std::string t = Trim(text);
+  if (!IsDecimal(t, false) || t[0] == '-') return std::nullopt;
+  const char* first = t.data() + (t[0] == '+' ? 1 : 0);
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(first, t.data() + t.size(), v);
+  if (r.ec != std::errc()) return std::nullopt;
+  return v;
+}
+
 double ParseFinite(const std::string& text, const std::string& where, const std::string& key) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
+  const std::optional<double> v = ParseDecimal(text);
+  if (!v) {
     throw InputError(where, key + ": expected a finite number, got '" + text + "'");
   }
-  return v;
+  return *v;
 }
 
 std::string FormatRounded(double v) {

@@ -66,6 +66,23 @@ class YamlShapeCheck : public YAML::EventHandler {
   std::vector<Frame> frames_;
 };
 
+// The 1-based line of the second "---" document marker of `text` (or of the first, if the file
+// starts without one), for the error line; 0 if none is found.
+inline int LineOfSecondDocument(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0, markers = 0, content = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.rfind("---", 0) == 0) {
+      if (++markers == 2 || content > 0) return n;
+    } else if (!line.empty() && line[0] != '#') {
+      ++content;
+    }
+  }
+  return 0;
+}
+
 // Parses YAML text; a syntax error, a duplicate key or an alias is an InputError naming `source`
 // and the line.
 inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
@@ -74,6 +91,12 @@ inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
     YAML::Parser parser(in);
     YamlShapeCheck check(source);
     parser.HandleNextDocument(check);
+    // A second document ("---" and more) would be dropped silently by YAML::Load.
+    YamlShapeCheck rest(source);
+    if (parser.HandleNextDocument(rest)) {
+      throw InputError(source, LineOfSecondDocument(text),
+                       "one YAML document, but the file holds another after it ('---')");
+    }
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line + 1, "malformed YAML (" + e.msg + ")");

@@ -36,23 +36,17 @@ struct Setter {
     r.get(config) = v;
   }
   void operator()(const Ref<int>& r) const {
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(value.c_str(), &end, 10);
-    if (value.empty() || *end != '\0' || errno != 0 || v < -1000000000L || v > 1000000000L) {
-      throw InputError(where, key + ": expected an integer, got '" + value + "'");
-    }
-    CheckRange(static_cast<double>(v), r.range, where, key);
-    r.get(config) = static_cast<int>(v);
+    const std::optional<std::int64_t> v = ParseInteger(value, -1000000000, 1000000000);
+    if (!v) throw InputError(where, key + ": expected an integer, got '" + value + "'");
+    CheckRange(static_cast<double>(*v), r.range, where, key);
+    r.get(config) = static_cast<int>(*v);
   }
   void operator()(const Ref<std::uint64_t>& r) const {
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
-    if (value.empty() || *end != '\0' || value[0] == '-' || errno != 0) {
+    const std::optional<std::uint64_t> v = ParseUnsigned(value);
+    if (!v) {
       throw InputError(where, key + ": expected a non-negative integer, got '" + value + "'");
     }
-    r.get(config) = v;
+    r.get(config) = *v;
   }
   void operator()(const Ref<Triple>& r) const {
     std::string list = value;

@@ -271,12 +271,9 @@ RunRecord ReadRunRecord(const std::string& dir) {
   while (std::getline(lines, line)) {
     if (++line_no == 1 || line.empty()) continue;
     const auto cells = Split(line, ',');
-    char* end = nullptr;
-    const double v = cells.size() > 2 ? std::strtod(cells[2].c_str(), &end) : NAN;
-    if (cells.size() < 3 || *end != '\0' || !std::isfinite(v)) {
-      throw InputError(episodes, line_no, "a numeric return in column 3");
-    }
-    r.returns.push_back(v);
+    const std::optional<double> v = cells.size() > 2 ? ParseDecimal(cells[2]) : std::nullopt;
+    if (!v) throw InputError(episodes, line_no, "a numeric return in column 3");
+    r.returns.push_back(*v);
   }
   if (static_cast<int>(r.returns.size()) != r.episodes) {
     throw InputError(episodes,

@@ -134,14 +134,13 @@ QTable ParseQTableCsv(const std::string& raw, const std::string& source, const A
     }
     for (int a = 0; a < kNumActions; ++a) {
       const std::string cell = Trim(cells[1 + a]);
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
+      const std::optional<double> v = ParseDecimal(cell);
+      if (!v) {
         throw InputError(
             source, line_no,
             "a finite number in column " + std::to_string(a + 2) + ", found '" + cell + "'");
       }
-      q.at(row, a) = v;
+      q.at(row, a) = *v;
     }
     ++row;
   }

@@ -25,19 +25,18 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
   };
   if (parts.empty() || parts.size() > 3) throw bad();
   GenSpec g;
-  char* end = nullptr;
-  const long long n = std::strtoll(parts[0].c_str(), &end, 10);
-  if (parts[0].empty() || *end != '\0' || n < 1 || n > kMaxGenerated) throw bad();
-  g.count = static_cast<int>(n);
+  const std::optional<std::int64_t> n = ParseInteger(parts[0], 1, kMaxGenerated);
+  if (!n) throw bad();
+  g.count = static_cast<int>(*n);
   if (parts.size() >= 2) {
-    const unsigned long long s = std::strtoull(parts[1].c_str(), &end, 10);
-    if (parts[1].empty() || *end != '\0' || parts[1][0] == '-') throw bad();
-    g.first_seed = s;
+    const std::optional<std::uint64_t> s = ParseUnsigned(parts[1]);
+    if (!s) throw bad();
+    g.first_seed = *s;
   }
   if (parts.size() == 3) {
-    const double scale = std::strtod(parts[2].c_str(), &end);
-    if (parts[2].empty() || *end != '\0' || !(scale >= 0.01 && scale <= 100)) throw bad();
-    g.scale = scale;
+    const std::optional<double> scale = ParseDecimal(parts[2]);
+    if (!scale || !(*scale >= 0.01 && *scale <= 100)) throw bad();
+    g.scale = *scale;
   }
   return g;
 }

@@ -93,6 +93,14 @@ TEST(MapLoader, NonNumericCoordinateNamesFieldAndLine) {
   EXPECT_EQ(e, "m.yaml:2: walls[0].points[1][0]: expected a finite number, got 'abc'");
 }
 
+TEST(MapLoader, ASecondYamlDocumentOrAHexNumberIsRefused) {
+  // YAML::Load would read the first document and drop the rest silently.
+  EXPECT_EQ(ErrorOf("walls:\n  - points: [[0, 0], [4, 0]]\n---\nwalls: []\n"),
+            "m.yaml:3: one YAML document, but the file holds another after it ('---')");
+  EXPECT_EQ(ErrorOf("walls:\n  - points: [[0, 0], [0x10, 0]]\n"),
+            "m.yaml:2: walls[0].points[1][0]: expected a finite number, got '0x10'");
+}
+
 TEST(MapLoader, RejectsNanAndNegativeThickness) {
   EXPECT_NE(ErrorOf("walls:\n  - points: [[0, .nan], [1, 1]]\n").find("finite"), std::string::npos);
   EXPECT_NE(ErrorOf("wall_thickness: -1\nwalls: []\n").find("positive"), std::string::npos);
