@@ -26,14 +26,12 @@ constexpr int kExitInputError = 2;  // bad input
 
 inline long long ParseInteger(const char* flag, const std::string& text, long long lo,
                               long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
+  const std::optional<std::int64_t> v = wallfollow::ParseInteger(text, lo, hi);
+  if (!v) {
     throw InputError(flag, "expected an integer in [" + std::to_string(lo) + ", " +
                                std::to_string(hi) + "], got '" + text + "'");
   }
-  return v;
+  return *v;
 }
 
 inline std::vector<double> ParseNumbers(const char* flag, const std::string& text, size_t n,
@@ -42,12 +40,9 @@ inline std::vector<double> ParseNumbers(const char* flag, const std::string& tex
   std::istringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
-      throw InputError(flag, std::string("expected ") + shape + ", got '" + text + "'");
-    }
-    out.push_back(v);
+    const std::optional<double> v = ParseDecimal(item);
+    if (!v) throw InputError(flag, std::string("expected ") + shape + ", got '" + text + "'");
+    out.push_back(*v);
   }
   if (out.size() != n)
     throw InputError(flag, std::string("expected ") + shape + ", got '" + text + "'");
@@ -122,16 +117,19 @@ inline std::string ResolveMapPath(const std::string& path) {
   return path;
 }
 
-// One command-line flag: its long name, whether it takes a value, and what it does with it.
+// One command-line flag: its long name, whether it takes a value, what it does with it, and
+// whether it may be given more than once (--set, --map of wallfollow-train).
 struct Flag {
   const char* name;
   bool takes_value;
   std::function<void(const std::string&)> apply;
+  bool repeatable = false;
 };
 
 // Parses argv by `flags` with getopt_long (plus --help and --version, which print and make it
-// return std::nullopt). Returns the positional arguments. Throws InputError on an unknown flag or
-// a missing value.
+// return std::nullopt). Returns the positional arguments. Throws InputError on an unknown flag, a
+// missing or empty value, or a flag with a value given twice that is not repeatable (which of
+// two seeds did the user mean?).
 inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
                                                           const char* program, const char* usage,
                                                           const std::vector<Flag>& flags) {
@@ -149,14 +147,25 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   int opt;
   std::vector<std::string> names = {"help", "version"};
   for (const Flag& f : flags) names.emplace_back(f.name);
+  std::vector<std::string> given;
   while ((opt = getopt_long(argc, argv, "", options.data(), nullptr)) != -1) {
     if (opt >= kFirst) {
       const Flag& flag = flags[static_cast<size_t>(opt - kFirst)];
       const std::string value = optarg != nullptr ? optarg : "";
+      const std::string name = std::string("--") + flag.name;
       // "--map --out DIR": getopt_long would take "--out" as the map.
       if (flag.takes_value && value.rfind("--", 0) == 0 && value.size() > 2) {
-        throw InputError(std::string("--") + flag.name,
-                         "expected a value, got the option '" + value + "'");
+        throw InputError(name, "expected a value, got the option '" + value + "'");
+      }
+      if (flag.takes_value && Trim(value).empty()) {
+        throw InputError(name, "expected a value, got an empty one ('" + value + "')");
+      }
+      if (flag.takes_value && !flag.repeatable) {
+        if (std::find(given.begin(), given.end(), name) != given.end()) {
+          throw InputError(name,
+                           "given twice (once is what it takes; the second was '" + value + "')");
+        }
+        given.push_back(name);
       }
       flag.apply(value);
       continue;

@@ -105,7 +105,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   using V = const std::string&;
   const std::vector<wf::cli::Flag> flags = {
       {"scene", true, [&](V v) { o.scene = v; }},
-      {"map", true, [&](V v) { o.maps.push_back(v); }},
+      {"map", true, [&](V v) { o.maps.push_back(v); }, true},
       {"quick", false, [&](V) { o.quick = true; }},
       {"no-import", false, [&](V) { o.import = false; }},
       {"repeats", true,

@@ -104,7 +104,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          wf::FindRobot(v);
          o.robot = v;
        }},
-      {"set", true, [&](V v) { o.sets.push_back(v); }},
+      {"set", true, [&](V v) { o.sets.push_back(v); }, true},
       {"seed", true,
        [&](V v) {
          o.seed = static_cast<std::uint64_t>(wf::cli::ParseInteger("--seed", v, 0, INT64_MAX));

@@ -246,7 +246,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
     };
   };
   const std::vector<wf::cli::Flag> flags = {
-      {"map", true, [&](V v) { o.map_paths.push_back(v); }},
+      {"map", true, [&](V v) { o.map_paths.push_back(v); }, true},
       {"preset", true, [&](V v) { o.config.preset = v; }},
       {"robot", true,
        [&](V v) {
@@ -262,7 +262,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
              static_cast<int>(wf::cli::ParseInteger("--max-episodes", v, 1, 100000000));
        }},
       {"spawn", true, [&](V v) { o.config.spawn = v; }},
-      {"set", true, [&](V v) { o.config.sets.push_back(v); }},
+      {"set", true, [&](V v) { o.config.sets.push_back(v); }, true},
       {"init-qtable", true, [&](V v) { o.init_path = v; }},
       {"out", true, [&](V v) { o.out_dir = v; }},
       {"resume", true,
@@ -275,7 +275,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
        [&](V v) { o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024)); }},
       {"batch-episodes", true,
        [&](V v) { o.batch = wf::cli::ParseInteger("--batch-episodes", v, 1, 4096); }},
-      {"grid", true, [&](V v) { o.grid.push_back(v); }},
+      {"grid", true, [&](V v) { o.grid.push_back(v); }, true},
       {"shard", true, [&](V v) { ParseShard(o, v); }},
       {"merge", false, [&](V) { o.merge = true; }},
       {"eval", false, [&](V) { o.eval = true; }},
@@ -285,7 +285,8 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
        [&](V v) {
          o.eval_noisy.push_back(v);
          o.eval = true;
-       }},
+       },
+       true},
       {"no-figures", false, [&](V) { o.figures = false; }},
       {"quiet", false, [&](V) { o.quiet = true; }},
       {"progress", false, [&](V) { o.progress = true; }},

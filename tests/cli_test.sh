@@ -299,6 +299,14 @@ PY
   bad_seed)
     expect_exit 2 "$train" --seed -4 --out "$tmp/x"; one_line_error "seed"
     expect_exit 2 "$train" --max-episodes lots --out "$tmp/x"; one_line_error "max-episodes"
+    # One number parser everywhere (no hex, no wrap-around); a flag twice or empty is refused.
+    expect_exit 2 "$train" --seed 0x10 --out "$tmp/x"; one_line_error "--seed: expected an integer"
+    expect_exit 2 "$train" --set "train.seed= -5" --out "$tmp/x"; one_line_error "non-negative integer"
+    expect_exit 2 "$train" --seed 1 --seed 2 --out "$tmp/x"; one_line_error "--seed: given twice"
+    expect_exit 2 "$train" --set train.alpha=0.1 --set train.alpha=0.2 --out "$tmp/x"
+    one_line_error "train.alpha: each key once"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/straight.yaml" --json ''
+    one_line_error "--json: expected a value"
     [ ! -e "$tmp/x" ] || fail "output folder created on bad input" ;;
   unknown_set_key)
     expect_exit 2 "$train" --set train.alfa=1 --out "$tmp/x"; one_line_error "unknown key 'train.alfa'"
@@ -307,6 +315,8 @@ PY
   malformed_map)
     printf 'walls:\n  - points: [[0, 0], [1, 1]\n' >"$tmp/bad.yaml"
     expect_exit 2 "$train" --map "$tmp/bad.yaml" --out "$tmp/x"; one_line_error "bad.yaml:"
+    printf 'walls:\n  - points: [[0, 0], [4, 0]]\n---\nwalls: []\n' >"$tmp/two.yaml"
+    expect_exit 2 "$train" --map "$tmp/two.yaml" --out "$tmp/x"; one_line_error "two.yaml:3: one YAML document"
     expect_exit 2 "$train" --map "$tmp/none.yaml" --out "$tmp/x"; one_line_error "none.yaml" ;;
   start_in_wall)
     printf 'walls:\n  - points: [[0, 0], [4, 0]]\nstarts:\n  - [1, 0, 0]\n' >"$tmp/m.yaml"
@@ -319,7 +329,7 @@ PY
     expect_exit 2 "$eval" --controller pd --map "$src/maps/largemaze.yaml" --start 0,-3.25,1e300 --goal 3,2,0.4
     one_line_error "a start of finite numbers within"
     expect_exit 2 "$eval" --controller pd --map "$src/maps/largemaze.yaml" --start "" --goal 3,2,0.4
-    one_line_error "--start: expected X,Y,YAW, got ''"
+    one_line_error "--start: expected a value, got an empty one ('')"
     expect_exit 2 "$eval" --controller pd --map "$src/maps/straight.yaml" --start 1,0.75,0 --goal 1.2,0.75,0.5
     one_line_error "a goal circle that does not contain the start"
     # Task names name figure files and CSV columns: '/', ',' and duplicates are refused at load.

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/robot_profile.hpp>
+#include <wallfollow/text.hpp>
 
 // The named recipes a configuration starts from, and the order its sources apply in.
 namespace wallfollow {
@@ -45,7 +47,16 @@ Config ResolveConfig(const ConfigSources& sources) {
   if (sources.seed) config.train.seed = *sources.seed;
   if (sources.max_episodes) config.train.max_episodes = *sources.max_episodes;
   if (!sources.spawn.empty()) SetConfigValue(config, "env.spawn", sources.spawn, "--spawn");
-  for (const auto& s : sources.sets) ApplySetting(config, s);
+  // A key set twice (--set, Python settings) is refused: which value did the user mean?
+  std::vector<std::string> keys;
+  for (const auto& s : sources.sets) {
+    const std::string key = Trim(s.substr(0, s.find('=')));
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) {
+      throw InputError("--set", key + ": each key once, but it is given again ('" + s + "')");
+    }
+    keys.push_back(key);
+    ApplySetting(config, s);
+  }
   ValidateConfig(config);
   return config;
 }

@@ -35,6 +35,23 @@ TEST(Config, SetParsesEveryKind) {
   EXPECT_EQ(c.train.seed, 12345678901ull);
 }
 
+TEST(Config, AKeySetTwiceOrAValueInAnotherNotationIsRefused) {
+  ConfigSources s;
+  s.sets = {"train.alpha=0.1", "train.alpha =0.2"};
+  EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }),
+            "--set: train.alpha: each key once, but it is given again ('train.alpha =0.2')");
+  Config c;
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.alpha=0x0.8p0"); }).find("finite number"),
+            std::string::npos);
+  // " -5" would wrap to 2^64 - 5 as a seed.
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.seed= -5"); }).find("non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.max_episodes=1e3"); }).find("an integer"),
+            std::string::npos);
+  ApplySetting(c, "train.alpha= 0.3 ");
+  EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
+}
+
 TEST(Config, RejectsUnknownKeysAndNonsenseValues) {
   Config c;
   EXPECT_EQ(
