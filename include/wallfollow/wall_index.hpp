@@ -106,10 +106,20 @@ class WallIndex {
   // below `clearance_margin`; otherwise some value >= the margin.
   double Clearance(Vec2 p) const;
   double clearance_margin() const { return margin_; }  // meters
+  // True when Clearance(p) is known to be below `clearance` (meters) from a bound stored per
+  // cell of the clearance grid, without computing it; false says nothing. A cheap first test
+  // for rejection sampling on maps with little free space.
+  bool ClearanceBelow(Vec2 p, double clearance) const;
 
  private:
   // Builds the visible sets (src/core/visible_sets.cpp).
   void BuildVisibleSets(const WallIndexConfig& config);
+  // Keeps in each clearance cell only the solids that can be nearest to one of its points, and
+  // records an upper bound on the clearance of its points (solid_upper_).
+  void PruneClearanceLists();
+  // The signed distance from `p` to solid `id` (a box >= 0, a circle ~index), meters.
+  double SolidDistance(std::int32_t id, Vec2 p) const;
+  int SolidCell(Vec2 p) const;  // the clearance cell holding p, or -1 off the grid
 
   const Map& map_;
   std::vector<Edge> edges_;
@@ -129,6 +139,7 @@ class WallIndex {
   Vec2 solid_origin_;
   int solid_cols_ = 1, solid_rows_ = 1;
   std::vector<std::int32_t> solid_start_, solid_items_;
+  std::vector<float> solid_upper_;  // meters, per cell; +infinity: at least the margin
   // The visible sets: a grid of cells, each with a CSR list of items and a lower bound on the
   // clearance of its points (meters; -infinity where the cell lies inside a solid).
   double set_cell_ = 0.5, set_range_ = 0.0, set_build_s_ = 0.0;

@@ -45,6 +45,9 @@ Pose Env::RandomFreePose(Rng& rng) const {
   for (int k = 0; k < kMaxSpawnTries; ++k) {
     const Vec2 p{rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    // Most tries of a map with little free space land near walls: their cell's bound rejects
+    // them without a distance (the same decision, so the same draws and poses).
+    if (index_.ClearanceBelow(p, config_.spawn_clearance)) continue;
     // The index is exact below its margin, which decides ">= spawn_clearance" exactly when the
     // clearance asked for is within the margin.
     const double clearance = config_.spawn_clearance <= index_.clearance_margin()

@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <tuple>
 #include <wallfollow/wall_index.hpp>
 
@@ -9,6 +11,11 @@ namespace {
 
 constexpr double kSurfacesPerCell = 4.0;  // target occupancy of an automatic grid
 constexpr int kMaxCellsPerAxis = 512;
+// Side of a clearance-grid cell: small enough that a cell near a wall lists only the few solids
+// that can be nearest to one of its points (a 2 cm map's room: tens, not a thousand).
+constexpr double kClearanceCell = 0.25;          // meters
+constexpr int kMaxClearanceCellsPerAxis = 1024;  // cells
+constexpr double kClearanceSlack = 1e-9;         // meters, rounding of the pruning bounds
 constexpr double kOnSurface = 1e-9;       // meters: "in or on" a box
 constexpr double kMergeTolerance = 1e-9;  // radians and meters: "the same line"
 
@@ -265,9 +272,11 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
     box_frames_.push_back({b.center.x, b.center.y, std::cos(b.angle), std::sin(b.angle),
                            b.half_length, b.half_width});
   }
-  // Clearance grid: each solid is listed in every cell within `margin` of it.
+  // Clearance grid: each solid is listed in every cell within `margin` of it, then each cell's
+  // list is pruned to the solids that can be nearest to one of its points.
   margin_ = config.clearance_margin;
-  solid_cell_ = std::max({2.0 * margin_, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
+  solid_cell_ = std::max({kClearanceCell, width / kMaxClearanceCellsPerAxis,
+                          height / kMaxClearanceCellsPerAxis});
   solid_origin_ = origin;
   solid_cols_ = std::max(1, static_cast<int>(std::ceil(width / solid_cell_)));
   solid_rows_ = std::max(1, static_cast<int>(std::ceil(height / solid_cell_)));
@@ -284,6 +293,7 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   }
   BuildCsr(prints, ids, solid_origin_, solid_cell_, solid_cols_, solid_rows_, solid_start_,
            solid_items_);
+  PruneClearanceLists();
   BuildVisibleSets(config);
 }
 
@@ -300,36 +310,94 @@ std::size_t WallIndex::MemoryBytes() const {
          nodes_.size() * sizeof(Node) +
          (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
              sizeof(std::int32_t) +
+         solid_upper_.size() * sizeof(float) +
          set_items_.size() * sizeof(std::int32_t) + set_clearance_.size() * sizeof(float) +
          box_frames_.size() * sizeof(BoxFrame);
 }
 
-double WallIndex::Clearance(Vec2 p) const {
+double WallIndex::SolidDistance(std::int32_t id, Vec2 p) const {
+  if (id >= 0) {
+    // DistanceToBox with the rotation precomputed.
+    const BoxFrame& b = box_frames_[id];
+    const double dx = p.x - b.cx, dy = p.y - b.cy;
+    const double qu = std::abs(b.cos * dx + b.sin * dy) - b.half_length;
+    const double qw = std::abs(-b.sin * dx + b.cos * dy) - b.half_width;
+    const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
+    return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
+  }
+  const Circle& c = map_.circles[~id];
+  return std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius;
+}
+
+void WallIndex::PruneClearanceLists() {
+  // A solid's signed distance is convex and 1-Lipschitz in the point, so over a cell it is at
+  // most its largest value at the four corners and at least its value at the centre less half
+  // the diagonal. The nearest solid of any point of the cell is within the smallest of those
+  // upper bounds (`reach`), so a solid whose lower bound exceeds it never decides a clearance.
+  const double half = 0.5 * solid_cell_, half_diagonal = half * std::numbers::sqrt2;
+  solid_upper_.assign(solid_start_.size() - 1, std::numeric_limits<float>::infinity());
+  std::int32_t out = 0;
+  for (int j = 0; j < solid_rows_; ++j) {
+    for (int i = 0; i < solid_cols_; ++i) {
+      const int k = j * solid_cols_ + i;
+      const Vec2 o{solid_origin_.x + (i + 0.5) * solid_cell_,
+                   solid_origin_.y + (j + 0.5) * solid_cell_};
+      const std::int32_t first = solid_start_[k], last = solid_start_[k + 1];
+      double reach = margin_;
+      for (std::int32_t n = first; n < last; ++n) {
+        double upper = -std::numeric_limits<double>::infinity();
+        for (const double sx : {-half, half}) {
+          for (const double sy : {-half, half}) {
+            upper = std::max(upper, SolidDistance(solid_items_[n], {o.x + sx, o.y + sy}));
+          }
+        }
+        reach = std::min(reach, upper);
+      }
+      solid_start_[k] = out;
+      for (std::int32_t n = first; n < last; ++n) {
+        const std::int32_t id = solid_items_[n];
+        if (SolidDistance(id, o) - half_diagonal <= reach + kClearanceSlack) {
+          solid_items_[out++] = id;
+        }
+      }
+      // Rounded up, so that "every point of the cell is nearer a solid than this" holds.
+      if (reach < margin_) {
+        solid_upper_[k] = std::nextafter(static_cast<float>(reach + kClearanceSlack),
+                                         std::numeric_limits<float>::infinity());
+      }
+    }
+  }
+  solid_start_.back() = out;
+  solid_items_.resize(out + 1);  // one spare, as BuildCsr leaves it
+  solid_items_.shrink_to_fit();
+}
+
+int WallIndex::SolidCell(Vec2 p) const {
   const double fx = (p.x - solid_origin_.x) / solid_cell_;
   const double fy = (p.y - solid_origin_.y) / solid_cell_;
-  if (fx < 0 || fy < 0 || fx >= solid_cols_ || fy >= solid_rows_) {
+  if (fx < 0 || fy < 0 || fx >= solid_cols_ || fy >= solid_rows_) return -1;
+  return static_cast<int>(fy) * solid_cols_ + static_cast<int>(fx);
+}
+
+bool WallIndex::ClearanceBelow(Vec2 p, double clearance) const {
+  const int k = SolidCell(p);
+  return k >= 0 && solid_upper_[k] < clearance;
+}
+
+double WallIndex::Clearance(Vec2 p) const {
+  const int k = SolidCell(p);
+  if (k < 0) {
     // Outside the grid: nothing is within the margin unless the point is near its edge.
+    const double fx = (p.x - solid_origin_.x) / solid_cell_;
+    const double fy = (p.y - solid_origin_.y) / solid_cell_;
     const double dx = std::max({-fx, fx - solid_cols_, 0.0}) * solid_cell_;
     const double dy = std::max({-fy, fy - solid_rows_, 0.0}) * solid_cell_;
     if (std::hypot(dx, dy) >= margin_) return margin_;
     return ClearanceBruteForce(map_, p);
   }
-  const int k = static_cast<int>(fy) * solid_cols_ + static_cast<int>(fx);
   double best = margin_;
   for (std::int32_t n = solid_start_[k]; n < solid_start_[k + 1]; ++n) {
-    const std::int32_t id = solid_items_[n];
-    if (id >= 0) {
-      // DistanceToBox with the rotation precomputed.
-      const BoxFrame& b = box_frames_[id];
-      const double dx = p.x - b.cx, dy = p.y - b.cy;
-      const double qu = std::abs(b.cos * dx + b.sin * dy) - b.half_length;
-      const double qw = std::abs(-b.sin * dx + b.cos * dy) - b.half_width;
-      const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
-      best = std::min(best, std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0));
-    } else {
-      const Circle& c = map_.circles[~id];
-      best = std::min(best, std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius);
-    }
+    best = std::min(best, SolidDistance(solid_items_[n], p));
   }
   return best;
 }
