@@ -6,10 +6,11 @@
 
 namespace wallfollow {
 
-// The automatic visible-set cell (WallIndexConfig::visible_set_cell = 0): a 60 m x 60 m building
-// gets 0.5 m cells, maps of 30 m x 30 m and less 0.25 m ones, maps over 240 m x 240 m 2 m ones.
-// Smaller cells see fewer items (a faster scan) but take longer to build.
-constexpr double kAutoVisibleSetCells = 14400;   // cells
+// The automatic visible-set cell (WallIndexConfig::visible_set_cell = 0): the smallest of
+// kMinAutoVisibleSetCell, then sqrt(2) times larger up to kMaxAutoVisibleSetCell, whose grid's
+// estimated build fits a budget (a 60 m x 60 m building of 5 cm cells gets 0.5 m, maps of
+// 30 m x 30 m and less 0.25 m, a 100 m building 1.4 m). Smaller cells see fewer items (a faster
+// scan) but take longer to build.
 constexpr double kMinAutoVisibleSetCell = 0.25;  // meters
 constexpr double kMaxAutoVisibleSetCell = 2.0;   // meters
 
@@ -25,8 +26,8 @@ struct WallIndexConfig {
   // Potentially visible sets (see WallIndex::VisibleFrom), built for maps of at least
   // `visible_sets_from` surfaces and circles; 0 turns them off.
   int visible_sets_from = 65;  // surfaces and circles
-  // Meters, side of a cell of the visible-set grid; 0: from the map's area, about
-  // kAutoVisibleSetCells cells of kMinAutoVisibleSetCell to kMaxAutoVisibleSetCell.
+  // Meters, side of a cell of the visible-set grid; 0: automatic, the smallest cell from
+  // kMinAutoVisibleSetCell to kMaxAutoVisibleSetCell whose build fits the budget.
   double visible_set_cell = 0.0;
   double visible_set_range = 10.0;  // meters, the longest LiDAR range the sets serve
   int build_threads = 0;            // threads for building the sets; 0: all cores

@@ -50,8 +50,11 @@ constexpr std::size_t kMaxWork = std::size_t{300} << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Cells per side of a block, whose set is the pool its cells' sets are built from.
 constexpr int kBlockCells = 4;
-// EstimateWork past which the sets are not built (a 60 m building at 5 cm: 6.3 million).
-constexpr double kMaxEstimate = 12e6;
+// EstimateWork that a grid of visible sets may cost (a 60 m building at 5 cm: 6.3 million at
+// 0.5 m cells, built in 0.85 s on one core of the development machine). The automatic cell is the
+// smallest of a ladder whose estimate fits; a map on which none does gets no sets.
+constexpr double kMaxEstimate = 8e6;
+constexpr double kCellLadderStep = std::numbers::sqrt2;  // each rung's cell over the previous
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
@@ -489,11 +492,35 @@ double EstimateWork(const std::vector<WallIndex::Edge>& edges, const std::vector
   return total;
 }
 
-// Meters, the side of a visible-set cell: the configured one, or about kAutoVisibleSetCells cells.
-double SetCell(const WallIndexConfig& config, double width, double height) {
-  return config.visible_set_cell > 0 ? config.visible_set_cell
-                                     : std::clamp(std::sqrt(width * height / kAutoVisibleSetCells),
-                                                  kMinAutoVisibleSetCell, kMaxAutoVisibleSetCell);
+// Whether a grid of `cell`-meter cells over the map is worth building: not too many cells, not
+// too sparse a map for sets to pay, and an estimated build within budget.
+bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circle>& circles,
+              Vec2 origin, double width, double height, double cell, double range) {
+  const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
+  const double items = static_cast<double>(edges.size() + circles.size());
+  return cols * rows <= kMaxCells && cols * rows <= std::max(kMinCellCap, kCellsPerItem * items) &&
+         EstimateWork(edges, circles, origin, cell, static_cast<int>(cols), static_cast<int>(rows),
+                      range) <= kMaxEstimate;
+}
+
+// Meters, the side of a visible-set cell: the configured one, or the smallest automatic cell
+// (kMinAutoVisibleSetCell, then kCellLadderStep times larger up to kMaxAutoVisibleSetCell) whose
+// grid fits (CellFits); 0 when none does. Decided up front, so that no map starts a build that
+// runs out of budget: the sets of a big map get larger cells (their scans cast more), a sparse
+// one smaller.
+double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Edge>& edges,
+                  const std::vector<Circle>& circles, Vec2 origin, double width, double height) {
+  const double range = config.visible_set_range;
+  if (config.visible_set_cell > 0) {
+    return CellFits(edges, circles, origin, width, height, config.visible_set_cell, range)
+               ? config.visible_set_cell
+               : 0.0;
+  }
+  for (double cell = kMinAutoVisibleSetCell; cell <= kMaxAutoVisibleSetCell * (1 + 1e-9);
+       cell *= kCellLadderStep) {
+    if (CellFits(edges, circles, origin, width, height, cell, range)) return cell;
+  }
+  return 0.0;
 }
 
 }  // namespace
@@ -503,16 +530,10 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
   const double width = map_.upper.x - map_.lower.x, height = map_.upper.y - map_.lower.y;
-  const double cell = SetCell(config, width, height);
+  const double cell = ChooseCell(config, edges_, map_.circles, map_.lower, width, height);
+  // No grid fits: the tree serves every scan.
+  if (cell <= 0) return;
   const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
-  // Too big a grid, too sparse a map for sets to pay, or, decided up front, a build that would run
-  // out of budget (measured: every map whose build gave up estimated 20 million or more, every
-  // map that built 7 million or less): the tree serves every scan.
-  if (!(cols * rows <= kMaxCells) || cols * rows > std::max(kMinCellCap, kCellsPerItem * items) ||
-      EstimateWork(edges_, map_.circles, map_.lower, cell, static_cast<int>(cols),
-                   static_cast<int>(rows), config.visible_set_range) > kMaxEstimate) {
-    return;
-  }
   set_cell_ = cell;
   set_range_ = config.visible_set_range;
   set_origin_ = map_.lower;
