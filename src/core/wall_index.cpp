@@ -16,8 +16,8 @@ constexpr int kMaxCellsPerAxis = 512;
 constexpr double kClearanceCell = 0.25;          // meters
 constexpr int kMaxClearanceCellsPerAxis = 1024;  // cells
 constexpr double kClearanceSlack = 1e-9;         // meters, rounding of the pruning bounds
-constexpr double kOnSurface = 1e-9;       // meters: "in or on" a box
-constexpr double kMergeTolerance = 1e-9;  // radians and meters: "the same line"
+constexpr double kOnSurface = 1e-9;              // meters: "in or on" a box
+constexpr double kMergeTolerance = 1e-9;         // radians and meters: "the same line"
 
 struct Aabb {
   double x0, y0, x1, y1;
@@ -275,8 +275,8 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   // Clearance grid: each solid is listed in every cell within `margin` of it, then each cell's
   // list is pruned to the solids that can be nearest to one of its points.
   margin_ = config.clearance_margin;
-  solid_cell_ = std::max({kClearanceCell, width / kMaxClearanceCellsPerAxis,
-                          height / kMaxClearanceCellsPerAxis});
+  solid_cell_ = std::max(
+      {kClearanceCell, width / kMaxClearanceCellsPerAxis, height / kMaxClearanceCellsPerAxis});
   solid_origin_ = origin;
   solid_cols_ = std::max(1, static_cast<int>(std::ceil(width / solid_cell_)));
   solid_rows_ = std::max(1, static_cast<int>(std::ceil(height / solid_cell_)));
@@ -310,9 +310,8 @@ std::size_t WallIndex::MemoryBytes() const {
          nodes_.size() * sizeof(Node) +
          (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
              sizeof(std::int32_t) +
-         solid_upper_.size() * sizeof(float) +
-         set_items_.size() * sizeof(std::int32_t) + set_clearance_.size() * sizeof(float) +
-         box_frames_.size() * sizeof(BoxFrame);
+         solid_upper_.size() * sizeof(float) + set_items_.size() * sizeof(std::int32_t) +
+         set_clearance_.size() * sizeof(float) + box_frames_.size() * sizeof(BoxFrame);
 }
 
 double WallIndex::SolidDistance(std::int32_t id, Vec2 p) const {
