@@ -9,6 +9,7 @@ set(WALLFOLLOW_UNIT_TESTS
   core/perception
   core/reward
   core/text
+  core/wall_index
   learning/e2e
   learning/learner
   learning/qtable
