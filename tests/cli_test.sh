@@ -404,7 +404,12 @@ PY
     expect_exit 0 "$train" --batch-episodes 4 --threads 1 --out "$tmp/b1" --quiet
     expect_exit 0 "$train" --batch-episodes 4 --threads 2 --out "$tmp/b2" --quiet
     cmp -s "$tmp/b1/qtable.npy" "$tmp/b2/qtable.npy" || fail "batch result depends on threads"
-    cmp -s "$tmp/b1/episodes.csv" "$tmp/b2/episodes.csv" || fail "batch episodes depend on threads" ;;
+    cmp -s "$tmp/b1/episodes.csv" "$tmp/b2/episodes.csv" || fail "batch episodes depend on threads"
+    # The largest batch on the most threads keeps to the step budget and the machine's threads
+    # (it held 8 GB and ran for minutes): the hang guard only catches a regression.
+    expect_exit 0 timeout 60 "$train" --batch-episodes 4096 --threads 1024 \
+      --set train.max_total_steps=3000 --out "$tmp/big" --quiet --no-figures
+    grep -q "step budget" "$tmp/out" || fail "not stopped at the step budget: $(cat "$tmp/out")" ;;
   sweep_interrupt)
     "$train" --runs 2000 --threads 2 --out "$tmp/i" --quiet >"$tmp/out" 2>"$tmp/err" &
     pid=$!

@@ -13,11 +13,17 @@ namespace wallfollow {
 
 // The one way wallfollow runs work on several threads.
 
+// The threads worth starting for `requested`: at most twice the machine's hardware threads (at
+// least 1 and 4), since more cannot run sooner and each may hold its own copy of the worlds. The
+// trainers' results never depend on the thread count, so this only bounds time and memory.
+int UsableThreads(int requested);
+
 // Runs fn(t) for t in [0, threads), the first on the calling thread, and joins them all.
 void OnThreads(int threads, const std::function<void(int)>& fn);
 
 // Runs fn(k) for every k in [0, n) over `threads` threads, handing out indices in order
-// (dynamic scheduling). Stops handing out indices once *stop is set (stop may be nullptr).
+// (dynamic scheduling), on at most UsableThreads(threads). Stops handing out indices once *stop
+// is set (stop may be nullptr).
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn,
                  const std::atomic<bool>* stop = nullptr);
 

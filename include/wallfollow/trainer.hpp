@@ -152,6 +152,8 @@ struct TrainResult {
   bool converged = false;      // the stopping rule was met (convergence or validation)
   int converged_episode = -1;  // the episode whose end met it
   std::int64_t total_steps = 0;
+  // Control steps simulated: total_steps and those of batch episodes that were discarded.
+  std::int64_t simulated_steps = 0;
   bool interrupted = false;  // stopped by the stop flag
   std::string stop_reason;   // converged, validated, max_episodes, max_total_steps, interrupted
   std::array<std::int64_t, kNumStates> visits{};  // updates per state
@@ -187,8 +189,11 @@ TrainResult Train(Env& env, const TrainConfig& c, const TrainOptions& options = 
 // of a batch learns online on its own copy of the learner taken at the start of the batch; when
 // the batch ends its transitions are applied to the master in episode order, and the stopping
 // rules are checked after each episode in that order (later episodes are discarded). batch = 1
-// is exactly Train(). The result depends on (seed, batch), never on threads. Hooks and the
-// validator are called on the calling thread, in episode order.
+// is exactly Train(). The result depends on (seed, batch), never on threads (of which at most
+// UsableThreads(threads) run). Under max_total_steps an episode of a batch stops as soon as the
+// episodes before it are known to reach the budget (it could not be applied), so a large batch
+// runs about the budget's steps, not batch x max_steps. Hooks and the validator are called on the
+// calling thread, in episode order.
 TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, const TrainConfig& c,
                          int batch, int threads, const TrainOptions& options = {});
 

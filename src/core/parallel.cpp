@@ -5,6 +5,11 @@
 
 namespace wallfollow {
 
+int UsableThreads(int requested) {
+  const int machine = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min(requested, std::max(4, 2 * machine)));
+}
+
 void OnThreads(int threads, const std::function<void(int)>& fn) {
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(fn, t);
@@ -15,7 +20,7 @@ void OnThreads(int threads, const std::function<void(int)>& fn) {
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn,
                  const std::atomic<bool>* stop) {
   std::atomic<size_t> next{0};
-  const int used = static_cast<int>(std::max<size_t>(1, std::min<size_t>(n, threads)));
+  const int used = static_cast<int>(std::max<size_t>(1, std::min<size_t>(n, UsableThreads(threads))));
   OnThreads(used, [&](int) {
     for (size_t k = next++; k < n; k = next++) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return;

@@ -2,6 +2,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <wallfollow/error.hpp>
 #include <wallfollow/parallel.hpp>
 #include <wallfollow/trainer.hpp>
@@ -192,9 +193,31 @@ std::vector<int> ApplyFallback(QTable& q, const std::array<std::int64_t, kNumSta
   return unvisited;
 }
 
-EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
-                         TrainHooks* hooks, std::vector<Transition>* record,
-                         const std::atomic<bool>* stop) {
+namespace {
+
+// The step budget inside a batch: the steps each episode has run so far, published every 1024
+// steps. Episode j is applied only if the episodes before it ran fewer than `remaining` steps in
+// all (the run stops after the one that reaches the budget), so once their published counts
+// (lower bounds of their final ones) reach `remaining`, j is surely discarded and stops at once.
+// Which episodes are applied never depends on the timing, so the result does not either.
+class BatchBudget {
+ public:
+  BatchBudget(int batch, std::uint64_t remaining) : steps_(batch), remaining_(remaining) {}
+  void Publish(int slot, int steps) { steps_[slot].store(steps, std::memory_order_relaxed); }
+  bool Discarded(int slot) const {
+    std::uint64_t before = 0;
+    for (int i = 0; i < slot; ++i) before += steps_[i].load(std::memory_order_relaxed);
+    return before >= remaining_;
+  }
+
+ private:
+  std::vector<std::atomic<int>> steps_;
+  std::uint64_t remaining_;
+};
+
+EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
+                           TrainHooks* hooks, std::vector<Transition>* record,
+                           const std::atomic<bool>* stop, BatchBudget* budget, int slot) {
   const LearningRule rule = c.learner.rule;
   const bool sarsa = rule == LearningRule::kSarsa;
   EpisodeRecord rec;
@@ -252,13 +275,31 @@ EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int epi
       rec.outcome = Outcome::kMaxSteps;
       break;
     }
-    // A stop request ends even a very long episode promptly; the caller drops it.
-    if ((rec.steps & 1023) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed)) {
+    if ((rec.steps & 1023) != 0) continue;
+    // A stop request ends even a very long episode promptly; the caller drops it. So does the
+    // step budget an episode of a batch will surely not be applied under.
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
       rec.outcome = Outcome::kInterrupted;
       break;
     }
+    if (budget != nullptr) {
+      budget->Publish(slot, rec.steps);
+      if (budget->Discarded(slot)) {
+        rec.outcome = Outcome::kInterrupted;
+        break;
+      }
+    }
   }
+  if (budget != nullptr) budget->Publish(slot, rec.steps);
   return rec;
+}
+
+}  // namespace
+
+EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
+                         TrainHooks* hooks, std::vector<Transition>* record,
+                         const std::atomic<bool>* stop) {
+  return RunEpisodeIn(envs, l, c, episode, rng, hooks, record, stop, nullptr, 0);
 }
 
 TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
@@ -285,6 +326,7 @@ TrainResult Train(EnvSet& envs, const WorldList* worlds, const TrainConfig& c,
     }
     result.episodes.push_back(rec);
     result.total_steps += result.episodes.back().steps;
+    result.simulated_steps += rec.steps;
     focus.Record(rec);
     if (stopping.AfterEpisode(result, learner)) break;
   }
@@ -300,7 +342,7 @@ TrainResult Train(Env& env, const TrainConfig& c, const TrainOptions& o) {
 TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, const TrainConfig& c,
                          int batch, int threads, const TrainOptions& o) {
   assert(batch >= 1 && threads >= 1);
-  threads = std::min(threads, batch);
+  threads = std::min(UsableThreads(threads), batch);
   std::vector<std::unique_ptr<EnvSet>> envs;
   for (int t = 0; t < threads; ++t) envs.push_back(std::make_unique<EnvSet>(worlds, env_config));
   std::vector<Learner> copies(batch);
@@ -318,16 +360,26 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
       break;
     }
     const int count = std::min(batch, c.max_episodes - first);
+    std::optional<BatchBudget> budget;
+    if (c.max_total_steps > 0) {
+      budget.emplace(count, c.max_total_steps - static_cast<std::uint64_t>(result.total_steps));
+    }
+    BatchBudget* const b = budget ? &*budget : nullptr;
     std::atomic<int> next{0};
     OnThreads(threads, [&](int t) {
       for (int j = next++; j < count; j = next++) {
-        copies[j] = learner;
         logs[j].clear();
+        if (b != nullptr && b->Discarded(j)) continue;  // never applied: not even started
+        copies[j] = learner;
         Rng rng(
             DeriveSeed(c.seed, static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(j)));
-        records[j] = RunEpisode(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j], o.stop);
+        records[j] =
+            RunEpisodeIn(*envs[t], copies[j], c, first + j, rng, nullptr, &logs[j], o.stop, b, j);
       }
     });
+    for (int j = 0; j < count; ++j) {
+      result.simulated_steps += static_cast<std::int64_t>(logs[j].size());
+    }
     if (StopRequested(o)) {  // the batch was cut short: none of it is applied
       MarkInterrupted(result);
       break;

@@ -172,5 +172,25 @@ TEST(Trainer, BatchResultDoesNotDependOnThreads) {
   EXPECT_NE(one.q.values, serial.q.values);
 }
 
+TEST(Trainer, ABatchRunsAboutTheStepBudgetNotBatchTimesMaxSteps) {
+  LargeMaze m;
+  TrainConfig c;
+  c.seed = 4;
+  c.epsilon0 = 0;  // greedy on a zero table: long episodes that rarely collide
+  c.max_steps = 100000;
+  c.max_total_steps = 5000;
+  const WorldList worlds{{&m.index}, {}};
+  const TrainResult one = TrainBatched(worlds, EnvConfig{}, c, 64, 1, {});
+  const TrainResult four = TrainBatched(worlds, EnvConfig{}, c, 64, 4, {});
+  // The same episodes are applied whatever the threads did.
+  EXPECT_EQ(one.q.values, four.q.values);
+  EXPECT_EQ(one.total_steps, four.total_steps);
+  EXPECT_EQ(one.stop_reason, "max_total_steps");
+  // Once the first episodes reach the budget, the later ones stop: far fewer than the 64 x
+  // 100,000 steps the batch could hold.
+  EXPECT_LE(one.simulated_steps, one.total_steps + 1024);
+  EXPECT_LT(four.simulated_steps, 16 * c.max_steps);
+}
+
 }  // namespace
 }  // namespace wallfollow
