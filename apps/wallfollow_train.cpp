@@ -401,28 +401,46 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
                  "wallfollow-train: interrupted before the first episode; nothing written\n");
     return 130;
   }
-  const auto results = o.eval ? eval.Evaluate(config, result.q) : std::vector<wf::TaskResult>{};
+  // An interrupted run never replaces a complete one: its files go beside it, in interrupted/.
+  const std::filesystem::path out =
+      result.interrupted && wf::HoldsCompleteRun(o.out_dir)
+          ? std::filesystem::path(o.out_dir) / "interrupted"
+          : std::filesystem::path(o.out_dir);
+  // Ctrl-C skips the evaluation of a cut-short table and ends one in progress after its task;
+  // an incomplete evaluation is not written.
+  std::vector<wf::TaskResult> results;
+  if (o.eval && !result.interrupted) results = eval.Evaluate(config, result.q, &g_stop);
+  const bool eval_cut = o.eval && !result.interrupted && g_stop.load();
+  if (eval_cut) results.clear();
   std::vector<wf::WorldTally> tallies = wf::TallyWorlds(worlds, result.episodes);
   wf::ScoreMapTasks(tallies, worlds, config.env, result.q);
-  wf::WriteRunFolder(o.out_dir, config, map, result, wall, results, nullptr, tallies);
+  wf::WriteRunFolder(out.string(), config, map, result, wall, results, nullptr, tallies);
   // Files of an earlier run that this one did not write again would mix two runs: removed once
   // the new ones are in place, never before.
   std::vector<const char*> stale;
-  if (!o.eval) stale.push_back("eval.json");
+  if (results.empty()) stale.push_back("eval.json");
   if (!o.figures) stale.insert(stale.end(), {"reward.png", "qtable_evolution.png", "heatmap.png"});
-  for (const char* f : stale) std::filesystem::remove(std::filesystem::path(o.out_dir) / f);
+  for (const char* f : stale) std::filesystem::remove(out / f);
+  if (!result.interrupted) std::filesystem::remove_all(out / "interrupted");
   if (o.figures && !result.episodes.empty()) {
-    WriteRunFigures(o.out_dir, config, map, result, recorder, tallies);
+    WriteRunFigures(out.string(), config, map, result, recorder, tallies);
   }
   int passed = 0;
   for (const auto& t : results) passed += t.success ? 1 : 0;
   std::printf("%s (%lld steps, %.3f s, %.0f steps/s)", Ending(result).c_str(),
               static_cast<long long>(result.total_steps), wall,
               wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0);
-  if (o.eval) std::printf("; eval passed %d/%zu", passed, results.size());
-  std::printf("; wrote %s/\n", o.out_dir.c_str());
+  if (!results.empty()) std::printf("; eval passed %d/%zu", passed, results.size());
+  std::printf("; wrote %s/\n", out.string().c_str());
   for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
-  return result.interrupted ? 130 : 0;
+  if (eval_cut) {
+    std::fprintf(stderr, "wallfollow-train: interrupted during the evaluation; the trained "
+                         "table is written, eval.json is not\n");
+  } else if (out != std::filesystem::path(o.out_dir)) {
+    std::fprintf(stderr, "wallfollow-train: interrupted; %s holds a complete earlier run, kept; "
+                         "this run's files are in %s/\n", o.out_dir.c_str(), out.string().c_str());
+  }
+  return result.interrupted || g_stop.load() ? 130 : 0;
 }
 
 int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,

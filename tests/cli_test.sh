@@ -410,6 +410,33 @@ PY
     expect_exit 0 timeout 60 "$train" --batch-episodes 4096 --threads 1024 \
       --set train.max_total_steps=3000 --out "$tmp/big" --quiet --no-figures
     grep -q "step budget" "$tmp/out" || fail "not stopped at the step budget: $(cat "$tmp/out")" ;;
+  interrupts)
+    # Ctrl-C during --eval after training: acted on at the next task, exit 130, the table kept and
+    # no eval.json (an incomplete evaluation is not written). The progress line's newline says
+    # training is over.
+    "$train" --map "$src/maps/largemaze.yaml" --out "$tmp/ev" --no-figures --progress \
+      --eval-suite gen:800 >"$tmp/out" 2>"$tmp/err" &
+    pid=$!
+    for _ in $(seq 600); do [ "$(wc -l <"$tmp/err")" -ge 1 ] && break; sleep 0.1; done
+    kill -INT "$pid"; t0=$(date +%s%N); wait "$pid"; rc=$?
+    [ "$rc" -eq 130 ] || fail "exit $rc after SIGINT during --eval (wanted 130): $(cat "$tmp/err")"
+    [ $(( ($(date +%s%N) - t0) / 1000000 )) -lt 10000 ] || fail "SIGINT during --eval acted on late"
+    [ -s "$tmp/ev/qtable.npy" ] && [ ! -e "$tmp/ev/eval.json" ] || fail "table not kept or eval.json written"
+    grep -q "interrupted during the evaluation" "$tmp/err" || fail "no message: $(cat "$tmp/err")"
+    # Ctrl-C after some episodes never replaces a complete earlier run: it goes to interrupted/.
+    expect_exit 0 "$train" --out "$tmp/c" --quiet --no-figures
+    cp "$tmp/c/qtable.npy" "$tmp/before.npy"
+    "$train" --out "$tmp/c" --quiet --no-figures --max-episodes 100000000 \
+      --set train.return_threshold=1e9 >"$tmp/out" 2>"$tmp/err" &
+    pid=$!
+    sleep 2; kill -INT "$pid"; wait "$pid"; rc=$?
+    [ "$rc" -eq 130 ] || fail "exit $rc after SIGINT (wanted 130): $(cat "$tmp/err")"
+    cmp -s "$tmp/c/qtable.npy" "$tmp/before.npy" || fail "the complete earlier table was replaced"
+    grep -q '"interrupted": true' "$tmp/c/interrupted/summary.json" || fail "no interrupted/ run"
+    one_line_error "holds a complete earlier run"
+    # A complete run replaces both, the partial one last.
+    expect_exit 0 "$train" --out "$tmp/c" --quiet --no-figures --seed 2
+    [ ! -e "$tmp/c/interrupted" ] || fail "stale interrupted/ kept" ;;
   sweep_interrupt)
     "$train" --runs 2000 --threads 2 --out "$tmp/i" --quiet >"$tmp/out" 2>"$tmp/err" &
     pid=$!

@@ -29,8 +29,10 @@ struct EvaluationSets {
   // settings against `config`. Throws InputError.
   static EvaluationSets Load(const std::string& courses, const std::string& suite,
                              const std::vector<std::string>& noisy, const Config& config);
-  // Every task of every set, greedy policy of `q`, noise seeded by config.train.seed.
-  std::vector<TaskResult> Evaluate(const Config& config, const QTable& q) const;
+  // Every task of every set, greedy policy of `q`, noise seeded by config.train.seed. Once *stop
+  // is set (stop may be nullptr) no further task starts: the results are then incomplete.
+  std::vector<TaskResult> Evaluate(const Config& config, const QTable& q,
+                                   const std::atomic<bool>* stop = nullptr) const;
 };
 
 // A sweep as it stands: the runs finished so far.

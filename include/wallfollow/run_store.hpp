@@ -52,6 +52,10 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
                     const std::vector<TaskResult>& eval, const RunSpec* spec,
                     const std::vector<WorldTally>& worlds = {});
 
+// Whether `dir` holds the files of a single run that was not interrupted (its summary.json says
+// so): a result an interrupted run must not replace. False for anything unreadable.
+bool HoldsCompleteRun(const std::string& dir);
+
 // The map a run folder was trained on (summary.json's "map", the path as given). Throws
 // InputError.
 std::string RunMapSource(const std::string& dir);

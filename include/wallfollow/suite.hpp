@@ -60,7 +60,8 @@ class SuiteRunner {
 
  private:
   const Suite& suite_;
-  std::vector<std::unique_ptr<Env>> envs_;
+  EnvConfig config_;
+  std::vector<std::unique_ptr<Env>> envs_;  // one per map, made on first use
 };
 
 // SuiteRunner(suite, config).Run(controller, seed).

@@ -37,11 +37,16 @@ EvaluationSets EvaluationSets::Load(const std::string& courses, const std::strin
   return e;
 }
 
-std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTable& q) const {
+std::vector<TaskResult> EvaluationSets::Evaluate(const Config& config, const QTable& q,
+                                                 const std::atomic<bool>* stop) const {
   std::vector<TaskResult> out;
   const Controller greedy = GreedyController(q, config.env.actions);
+  const auto more = [stop](const std::vector<TaskResult>&) {
+    return stop == nullptr || !stop->load(std::memory_order_relaxed);
+  };
   const auto add = [&](const Suite& set, const EnvConfig& env, const char* name) {
-    for (auto& r : EvaluateSuite(set, env, greedy, config.train.seed)) {
+    if (!more(out)) return;
+    for (auto& r : SuiteRunner(set, env).Run(greedy, config.train.seed, more)) {
       r.set = name;
       out.push_back(std::move(r));
     }
@@ -223,8 +228,10 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
               TrainOn(*setup.worlds, spec.config.env, spec.config.train, setup.batch, 1, options);
           if (result.interrupted) return;  // unfinished runs leave nothing behind
           const double wall = SecondsSince(r0);
-          const auto eval = setup.eval != nullptr ? setup.eval->Evaluate(spec.config, result.q)
-                                                  : std::vector<TaskResult>{};
+          const auto eval = setup.eval != nullptr
+                                ? setup.eval->Evaluate(spec.config, result.q, setup.stop)
+                                : std::vector<TaskResult>{};
+          if (stopped()) return;  // an evaluation cut short: the run is unfinished
 
           WriteRunFolder(dir, spec.config, setup.worlds->maps.map(0), result, wall, eval, &spec,
                          TallyWorlds(*setup.worlds, result.episodes));

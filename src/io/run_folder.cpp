@@ -182,6 +182,19 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
 
 }  // namespace
 
+bool HoldsCompleteRun(const std::string& dir) {
+  const std::filesystem::path path = std::filesystem::path(dir) / "summary.json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(path.string()));
+    const auto it = j.find("interrupted");
+    return it != j.end() && it->is_boolean() && !it->get<bool>();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 std::string RunMapSource(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / "summary.json").string();
   try {

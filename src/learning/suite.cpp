@@ -80,11 +80,8 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
   return s;
 }
 
-SuiteRunner::SuiteRunner(const Suite& suite, const EnvConfig& config) : suite_(suite) {
-  for (size_t m = 0; m < suite.size(); ++m) {
-    envs_.push_back(std::make_unique<Env>(suite.index(m), config));
-  }
-}
+SuiteRunner::SuiteRunner(const Suite& suite, const EnvConfig& config)
+    : suite_(suite), config_(config), envs_(suite.size()) {}
 
 std::vector<TaskResult> SuiteRunner::Run(const Controller& controller, std::uint64_t seed) {
   return Run(controller, seed, nullptr);
@@ -98,6 +95,8 @@ std::vector<TaskResult> SuiteRunner::Run(
   for (size_t m = 0; m < suite_.size(); ++m) {
     for (const Task& t : suite_.map(m).tasks) {
       if (more && !more(out)) return out;
+      // Made when first needed, so that a stop request does not wait for every map's.
+      if (!envs_[m]) envs_[m] = std::make_unique<Env>(suite_.index(m), config_);
       out.push_back(EvaluateTask(*envs_[m], controller, t, DeriveSeed(seed, k++), false));
     }
   }
