@@ -221,6 +221,13 @@ endif()
 if(WALLFOLLOW_BUILD_PYTHON AND Python_FOUND AND pybind11_FOUND)
   pybind11_add_module(wallfollow_python python/src/bindings.cpp)
   target_link_libraries(wallfollow_python PRIVATE wallfollow_io)
+  if(WALLFOLLOW_SANITIZE)
+    # The bindings instrumented too; Python itself is not, so the tests preload the runtimes
+    # (tests/python_test.sh).
+    target_compile_options(wallfollow_python PRIVATE -fsanitize=address,undefined
+                                                     -fno-omit-frame-pointer)
+    target_link_options(wallfollow_python PRIVATE -fsanitize=address,undefined)
+  endif()
   set_target_properties(wallfollow_python PROPERTIES OUTPUT_NAME _core
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/wallfollow)
   foreach(file __init__.py encoder.py gym.py policy.py robot.py)

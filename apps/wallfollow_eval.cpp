@@ -1,7 +1,10 @@
 // wallfollow-eval: runs a Q-table's greedy policy (or the PD reference) on a map's tasks or a
 // suite.
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <new>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/env.hpp>
@@ -51,7 +54,8 @@ Options:
                      fitted wall angle, state, command, reward and the ranges of every beam (the
                      reference vectors of the Python encoder)
   --animate          with --out, also eval_<task>.gif: the run animated, with the robot, its
-                     LiDAR beams, its state and its command
+                     LiDAR beams, its state and its command (every second step, at most
+                     1,000 frames)
   --help, --version
 Settings of the table's policy that --robot, --config or --set contradict are refused.
 Exit status: 0 when it ran (whatever the outcome), 2 bad input.
@@ -348,6 +352,8 @@ void TryFigure(const std::string& path, const std::function<void()>& draw) {
     draw();
   } catch (const wf::OutputError&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(), e.what());
   }
@@ -418,7 +424,12 @@ int Run(int argc, char** argv) {
   const wf::WallIndex index(map, config.index);
   wf::Env env(index, config.env);
   std::vector<wf::TaskResult> results;
-  std::vector<wf::AnimationRecorder> animations(tasks.size());
+  // Each run's frames are budgeted up front, from the longest it can run.
+  std::vector<wf::AnimationRecorder> animations;
+  for (const wf::Task& t : tasks) {
+    animations.emplace_back(
+        static_cast<std::int64_t>(std::ceil(t.time_limit / config.env.world.control_period)));
+  }
   StepLog log(config.env.lidar.num_beams);
   for (size_t k = 0; k < tasks.size(); ++k) {
     log.task = tasks[k].name;
@@ -446,7 +457,7 @@ int Run(int argc, char** argv) {
           (std::filesystem::path(o.out_dir) / ("eval_" + tasks[k].name + ".gif")).string();
       TryFigure(path, [&] {
         wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
-                               2 * config.env.world.control_period);
+                               animations[k].every_steps() * config.env.world.control_period);
       });
     }
   }

@@ -1,4 +1,5 @@
 // wallfollow-train: trains wall-following Q-tables, one learner or a sweep of many.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -178,9 +179,26 @@ void TryFigure(const char* what, const std::function<void()>& draw) {
 }
 
 // curve.png for a sweep of one combination; curve-<k>.png per combination of a grid.
+// Removes the learning-curve figures (curve.png, curve-K.png) in `dir` not named in `keep`: an
+// earlier sweep or merge's, for combinations these records do not have.
+void RemoveOtherCurveFigures(const std::string& dir, const std::vector<std::string>& keep) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool curve = name == "curve.png" ||
+                       (name.rfind("curve-", 0) == 0 && name.size() > 10 &&
+                        name.substr(name.size() - 4) == ".png" &&
+                        name.find_first_not_of("0123456789", 6) == name.size() - 4);
+    if (curve && std::find(keep.begin(), keep.end(), name) == keep.end()) stale.push_back(e.path());
+  }
+  for (const auto& p : stale) std::filesystem::remove(p, ec);
+}
+
 void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>& records,
                        double threshold) {
   const auto groups = wf::GroupByCombo(records);
+  std::vector<std::string> written;
   for (size_t k = 0; k < groups.size(); ++k) {
     const auto& group = groups[k];
     if (group.empty()) continue;
@@ -190,7 +208,9 @@ void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>&
       wf::WriteCurveFigure((std::filesystem::path(dir) / name).string(),
                            wf::LearningCurve(wf::Series(group)), threshold);
     });
+    written.push_back(name);
   }
+  RemoveOtherCurveFigures(dir, written);
 }
 
 void ParseShard(Options& o, const std::string& s) {
@@ -315,6 +335,8 @@ int Merge(const Options& o) {
       if (std::filesystem::exists(cfg)) wf::LoadConfigFile(first, cfg.string());
     }
     WriteCurveFigures(o.out_dir, records, first.train.return_threshold);
+  } else {
+    RemoveOtherCurveFigures(o.out_dir, {});
   }
   std::printf("merged %zu runs from %zu folders; wrote %s/\n", records.size(), o.positional.size(),
               o.out_dir.c_str());

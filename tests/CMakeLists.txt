@@ -55,7 +55,7 @@ set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_s
     sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt figures
     figures_without_osmesa default_recipe gen_suite map_preview flag_typos map_suggest per_world
     map_bounded resume_after_kill output_folders robot_profile policy_file hostile_paths
-    hostile_outputs interrupts)
+    hostile_outputs interrupts unreadable_inputs)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>
@@ -94,8 +94,19 @@ set_tests_properties(slurm.array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIM
 add_test(NAME python.encoder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh $<TARGET_FILE_DIR:wallfollow-train>
                  ${PROJECT_SOURCE_DIR})
+# Under the sanitizers the bindings are instrumented but the interpreter is not: pytest runs with
+# the compiler's ASan and UBSan runtimes preloaded (LeakSanitizer off: Python keeps its objects
+# alive at exit), and a UBSan finding fails the test.
+set(WALLFOLLOW_PYTHON_TEST_ENV ${WALLFOLLOW_TEST_ENV})
+if(WALLFOLLOW_SANITIZE)
+  foreach(runtime asan ubsan)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                    OUTPUT_VARIABLE lib_${runtime} OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endforeach()
+  list(APPEND WALLFOLLOW_PYTHON_TEST_ENV "WALLFOLLOW_PYTEST_PRELOAD=${lib_asan}:${lib_ubsan}")
+endif()
 set_tests_properties(python.encoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
-                                               ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
+                                               ENVIRONMENT "${WALLFOLLOW_PYTHON_TEST_ENV}")
 
 # ROS 1 for real (tests/ros1_test.sh): a rosmaster on loopback, the simulator node and the table
 # node roslaunched on the six shipped courses (skipped only without ROS 1 or the bindings).

@@ -399,7 +399,18 @@ PY
     expect_exit 0 "$train" --merge --out "$tmp/merged" "$tmp/shard0" "$tmp/shard1"
     same_sweep "$tmp/whole" "$tmp/merged"
     expect_exit 2 "$train" --merge --out "$tmp/m2" "$tmp/shard0" "$tmp/shard0"; one_line_error "two shard folders"
-    expect_exit 2 "$train" --shard 2/2 --runs 3 --out "$tmp/x"; one_line_error "shard" ;;
+    expect_exit 2 "$train" --shard 2/2 --runs 3 --out "$tmp/x"; one_line_error "shard"
+    # Shards trained with other batch sizes are other algorithms: refused, and resuming with
+    # another batch size too.
+    expect_exit 0 "$train" --runs 2 --shard 1/2 --batch-episodes 4 --out "$tmp/b4" --quiet --no-figures
+    expect_exit 2 "$train" --merge --out "$tmp/m3" "$tmp/shard0" "$tmp/b4"; one_line_error "batch-episodes 4 against 1"
+    expect_exit 2 "$train" --runs 2 --shard 1/2 --resume "$tmp/b4" --quiet --no-figures; one_line_error "batch-episodes 4, not 1"
+    # A merge into a folder with an earlier merge's per-combination figures leaves none of them.
+    expect_exit 0 "$train" --runs 4 --grid train.alpha=0.1,0.2 --out "$tmp/g" --quiet
+    expect_exit 0 "$train" --merge --out "$tmp/gm" "$tmp/g"
+    [ -s "$tmp/gm/curve-1.png" ] || fail "no per-combination figure"
+    expect_exit 0 "$train" --merge --out "$tmp/gm" "$tmp/shard0" "$tmp/shard1"
+    [ -s "$tmp/gm/curve.png" ] && [ ! -e "$tmp/gm/curve-0.png" ] && [ ! -e "$tmp/gm/curve-1.png" ] || fail "stale per-combination figures: $(ls "$tmp/gm")" ;;
   batch_threads)
     expect_exit 0 "$train" --batch-episodes 4 --threads 1 --out "$tmp/b1" --quiet
     expect_exit 0 "$train" --batch-episodes 4 --threads 2 --out "$tmp/b2" --quiet
@@ -410,6 +421,26 @@ PY
     expect_exit 0 timeout 60 "$train" --batch-episodes 4096 --threads 1024 \
       --set train.max_total_steps=3000 --out "$tmp/big" --quiet --no-figures
     grep -q "step budget" "$tmp/out" || fail "not stopped at the step budget: $(cat "$tmp/out")" ;;
+  unreadable_inputs)
+    # A suite folder, or a map in it, the program may not read: one line naming it, exit 2. The
+    # tests run as root, whom permissions do not stop, so the programs then run as nobody.
+    as_user=()
+    if [ "$(id -u)" -eq 0 ]; then
+      command -v setpriv >/dev/null || fail "setpriv (util-linux) missing"
+      as_user=(setpriv --reuid=nobody --regid=nogroup --clear-groups)
+      chmod 755 "$tmp"
+    fi
+    mkdir "$tmp/suite"; cp "$src/maps/u_turn.yaml" "$tmp/suite/"
+    chmod 311 "$tmp/suite"
+    expect_exit 2 "${as_user[@]}" "$eval" --controller pd --suite "$tmp/suite"
+    one_line_error "$tmp/suite: Permission denied"
+    expect_exit 2 "${as_user[@]}" "$train" --eval-suite "$tmp/suite" --out "$tmp/o"
+    one_line_error "$tmp/suite: Permission denied"
+    chmod 755 "$tmp/suite"; chmod 000 "$tmp/suite/u_turn.yaml"
+    expect_exit 2 "${as_user[@]}" "$eval" --controller pd --suite "$tmp/suite"
+    one_line_error "u_turn.yaml: a readable file"
+    expect_exit 2 "${as_user[@]}" "$train" --map "$tmp/suite/u_turn.yaml" --out "$tmp/o"
+    one_line_error "u_turn.yaml: a readable file" ;;
   interrupts)
     # Ctrl-C during --eval after training: acted on at the next task, exit 130, the table kept and
     # no eval.json (an incomplete evaluation is not written). The progress line's newline says
@@ -457,6 +488,11 @@ PY
     [ -s "$tmp/e/eval_u_turn.png" ] || fail "eval figure"
     expect_exit 0 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/a" --animate
     [ "$(head -c 6 "$tmp/a/eval_u_turn.gif")" = "GIF89a" ] || fail "no animated GIF"
+    # An animation that cannot be written is a failure (exit 1) in one line, and leaves no file.
+    mkdir -p "$tmp/a2/eval_u_turn.gif/busy"
+    expect_exit 1 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/a2" --animate
+    one_line_error "eval_u_turn.gif"
+    [ -z "$(find "$tmp/a2" -name '*.tmp.*')" ] || fail "half-written animation left"
     expect_exit 2 "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --animate; one_line_error "goes with --out"
     expect_exit 0 "$train" --runs 3 --out "$tmp/s" --quiet
     [ -s "$tmp/s/curve.png" ] && [ ! -e "$tmp/s/run-000/heatmap.png" ] || fail "sweep figures"

@@ -50,6 +50,15 @@ if "$python" -m venv --system-site-packages "$tmp/venv" >/dev/null 2>&1 &&
   python=$tmp/venv/bin/python
 fi
 cd "$pkg"
+# In the sanitizer build the bindings need the ASan and UBSan runtimes loaded before Python
+# (WALLFOLLOW_PYTEST_PRELOAD, set by CMake); any finding aborts the interpreter, failing the test.
+preload=()
+if [ -n "${WALLFOLLOW_PYTEST_PRELOAD:-}" ]; then
+  compgen -G "$pkg/wallfollow/_core*.so" >/dev/null || { echo "FAIL: sanitizer build without the bindings"; exit 1; }
+  preload=(env "LD_PRELOAD=$WALLFOLLOW_PYTEST_PRELOAD"
+    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+    "UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1")
+fi
 PYTHONPATH=$pkg WALLFOLLOW_LOGS="$tmp/logs" WALLFOLLOW_BIN="$bin" WALLFOLLOW_TB_LOGS="$tmp/tb-logs" \
   WALLFOLLOW_RUN="$tmp/table" WALLFOLLOW_TB_RUN="$tmp/tb" \
-  "$python" -m pytest -q -p no:cacheprovider -rs "$src/python/tests"
+  "${preload[@]}" "$python" -m pytest -q -p no:cacheprovider -rs "$src/python/tests"

@@ -126,14 +126,16 @@ struct AnimationFrame {
   double time_s = 0;  // simulated seconds
 };
 
-// Records the frames of an evaluation (pass it as EvaluateTask's observer): every
-// `every_steps`-th step, with every `beam_stride`-th LiDAR beam.
+// Records the frames of an evaluation (pass it as EvaluateTask's observer): every second step,
+// or fewer when the run may be long, so that a run of up to `max_steps` steps records at most
+// kMaxAnimationFrames; with every `beam_stride`-th LiDAR beam.
+constexpr int kMaxAnimationFrames = 1000;
 class AnimationRecorder {
  public:
-  explicit AnimationRecorder(int every_steps = 2, int beam_stride = 6)
-      : every_(every_steps), stride_(beam_stride) {}
+  explicit AnimationRecorder(std::int64_t max_steps, int beam_stride = 6);
   void operator()(const Env& env, const Command& command, const StepResult* step);
   const std::vector<AnimationFrame>& frames() const { return frames_; }
+  int every_steps() const { return every_; }  // steps per recorded frame
 
  private:
   int every_, stride_, steps_ = 0;
@@ -142,7 +144,8 @@ class AnimationRecorder {
 
 // An animated GIF of an evaluation run: the walls around the path in metres, the path so far, the
 // robot with its LiDAR beams, and a label with the time, the state and the command. One frame per
-// recorded step, played in real time.
+// recorded step, played in real time, each written as it is drawn (one image in memory). Throws
+// OutputError if the file cannot be written, leaving none.
 void WriteEvalAnimation(const std::string& path, const Map& map, const Task& task,
                         const TaskResult& result, const std::vector<AnimationFrame>& frames,
                         double seconds_per_frame);

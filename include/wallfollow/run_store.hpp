@@ -23,6 +23,7 @@ struct RunRecord : ReturnSeries {
   int combo = 0;
   std::vector<std::pair<std::string, std::string>> settings;
   std::uint64_t seed = 0;
+  int batch_episodes = 0;  // --batch-episodes it was trained with (0: not recorded)
   int episodes = 0;
   std::int64_t total_steps = 0;
   double wall_time_s = 0;

@@ -203,3 +203,39 @@ def test_float32_messages_give_the_logged_states():
         assert o.state == int(cpp["state"]), f"{path} step {cpp['step']}: python {o} vs C++ {cpp}"
         scans += 1
     assert scans >= 10000
+
+
+def test_random_hostile_layouts_are_refused_in_one_line_or_encode_every_scan():
+    # A seeded fuzz of the encoder's layout and perception parsing (the Python side of what
+    # tests/fuzz covers in C++): every combination either raises ValueError naming its field, or
+    # gives an encoder whose states of any scan (NaN, inf, 0, negative ranges) are 0..80.
+    rng = np.random.default_rng(25)
+    numbers = [0.0, -0.0, 1e-300, 1e-6, 1e-5, 0.5, 1.0, -1.0, math.pi, 2 * math.pi, 7.0, 1e300,
+               math.inf, -math.inf, math.nan, True, "1", None, np.float32(0.1), 3]
+    beams = [0, 1, 2, 5, 360, 100001, -1, 3.5, True, math.nan, "360", None, np.int64(90)]
+    fields = [f.name for f in PerceptionConfig.__dataclass_fields__.values()]
+
+    def pick(pool):
+        return pool[int(rng.integers(len(pool)))]
+
+    accepted = 0
+    for _ in range(400):
+        kw = dict(num_beams=360, angle_min=-math.pi, angle_increment=math.pi / 180, range_min=0.1)
+        perception = {}
+        for _ in range(int(rng.integers(1, 4))):
+            if rng.random() < 0.5:
+                key = ["num_beams", "angle_min", "angle_increment", "range_min"][int(rng.integers(4))]
+                kw[key] = pick(beams if key == "num_beams" else numbers)
+            else:
+                perception[fields[int(rng.integers(len(fields)))]] = pick(numbers + [-180.0, 180.0, 90.0])
+        try:
+            enc = StateEncoder(config=PerceptionConfig(**perception), **kw)
+        except ValueError as e:
+            assert "\n" not in str(e)
+            assert any(str(e).startswith(k) for k in list(kw) + ["perception."]), str(e)
+            continue
+        accepted += 1
+        scan = rng.choice(np.array([0.0, -1.0, 0.3, 0.7, 2.0, 50.0, np.inf, np.nan], dtype=np.float32),
+                          size=enc.num_beams)
+        assert 0 <= enc.state(scan) < 81
+    assert 40 <= accepted <= 360  # both branches exercised

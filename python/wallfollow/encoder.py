@@ -120,10 +120,10 @@ def _solve_ldlt(sxx: float, sx: float, n: float, sxy: float, sy: float) -> float
 
 
 def _finite(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}") from None
+    # A number, not text or a bool that float() would also take: the encoder computes with it as is.
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}")
+    v = float(value)
     if not math.isfinite(v):
         raise ValueError(f"{name}: expected a finite number, got {value!r}")
     return v
@@ -140,8 +140,8 @@ def _check_layout(num_beams, angle_min, angle_increment, range_min, c: Perceptio
     inc = _finite("angle_increment", angle_increment)
     if not 1e-5 <= abs(inc) <= 2 * math.pi:
         raise ValueError(f"angle_increment: expected 1e-5 to 2 pi radians in magnitude, got {angle_increment!r}")
-    if _finite("range_min", range_min) < 0:
-        raise ValueError(f"range_min: expected a non-negative value, got {range_min!r}")
+    if not 0 <= _finite("range_min", range_min) < 1000:
+        raise ValueError(f"range_min: expected 0 to 1000 meters (the longest LiDAR range), got {range_min!r}")
     for name in ("front", "front_right", "right", "fit"):
         lo = _finite(f"perception.{name}_from", getattr(c, f"{name}_from"))
         hi = _finite(f"perception.{name}_to", getattr(c, f"{name}_to"))

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -12,9 +13,15 @@ namespace wallfollow {
 
 using namespace plot;
 
+AnimationRecorder::AnimationRecorder(std::int64_t max_steps, int beam_stride)
+    : every_(static_cast<int>(std::max<std::int64_t>(
+          2, (std::max<std::int64_t>(max_steps, 1) + kMaxAnimationFrames - 1) /
+                 kMaxAnimationFrames))),
+      stride_(beam_stride) {}
+
 void AnimationRecorder::operator()(const Env& env, const Command& command, const StepResult* step) {
   if (step == nullptr) return;  // the reset; frames start with the first step
-  if (steps_++ % every_ != 0) return;
+  if (steps_++ % every_ != 0 || frames_.size() >= kMaxAnimationFrames) return;
   AnimationFrame f;
   f.pose = env.pose();
   f.state = env.observation().state();
@@ -72,10 +79,12 @@ void WriteEvalAnimation(const std::string& path, const Map& map, const Task& tas
                         double seconds_per_frame) {
   const PixelFrame frame = TrajectoryFrame(task, result);
   const MapPlot plot(frame.lower_world, frame.upper_world, kLeft, kTop, kPlot, kPlot);
-  std::vector<RgbImage> images;
   std::vector<Point> path_so_far;
   auto c =
       render::MakeCanvas(static_cast<int>(kLeft + kPlot + 90), static_cast<int>(kTop + kPlot + 80));
+  if (frames.empty()) return;
+  render::GifWriter gif(path, c->width(), c->height());
+  const int delay_cs = static_cast<int>(std::lround(seconds_per_frame * 100));
   char command[64];
   for (const AnimationFrame& f : frames) {
     path_so_far.push_back(plot.view(f.pose.x, f.pose.y));
@@ -83,9 +92,9 @@ void WriteEvalAnimation(const std::string& path, const Map& map, const Task& tas
     DrawFrame(*c, plot, map, task, f, path_so_far,
               task.name + "  t = " + Format(std::round(f.time_s * 10) / 10) + " s",
               "state " + StateName(f.state), command);
-    images.push_back(c->Read());
+    gif.Add(c->Read(), delay_cs);
   }
-  if (!frames.empty()) {
+  {
     // The outcome, held: where the run ended and how.
     const std::string outcome = result.success    ? "reached the goal"
                                 : result.collided ? "collided"
@@ -95,9 +104,9 @@ void WriteEvalAnimation(const std::string& path, const Map& map, const Task& tas
               outcome + when + ", " + Format(std::round(result.distance_m * 10) / 10) + " m",
               "mean distance error " +
                   Format(std::round(result.mean_abs_distance_error_m * 1000) / 1000) + " m");
-    images.push_back(c->Read());
+    gif.Add(c->Read(), kHoldCs);
   }
-  render::WriteGif(path, images, static_cast<int>(std::lround(seconds_per_frame * 100)), kHoldCs);
+  gif.Commit();
 }
 
 }  // namespace wallfollow

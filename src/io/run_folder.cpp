@@ -142,6 +142,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
       {"spawn", SpawnModeName(config.env.spawn)},
       {"interrupted", result.interrupted},
       {"stop_reason", result.stop_reason},
+      {"batch_episodes", result.batch_episodes},
       {"version", WALLFOLLOW_VERSION},
   };
   int truncated = 0;
@@ -168,6 +169,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
                                 {"combo", spec->combo},
                                 {"settings", settings},
                                 {"seed", config.train.seed},
+                                {"batch_episodes", result.batch_episodes},
                                 {"converged", result.converged},
                                 {"converged_episode", result.converged_episode},
                                 {"episodes", result.episodes.size()},
@@ -230,6 +232,10 @@ void ReadRunCounts(const nlohmann::json& j, const std::string& path, RunRecord& 
     throw InputError(path, "seed: a non-negative integer, found " + seed.dump());
   }
   r.seed = seed.get<std::uint64_t>();
+  // Records written before the batch size was recorded say nothing: 0.
+  if (j.contains("batch_episodes")) {
+    r.batch_episodes = Integer(j, "batch_episodes", 1, 4096, path).get<int>();
+  }
   r.converged = j.at("converged").get<bool>();
   r.episodes = Integer(j, "episodes", 0, 1e9, path).get<int>();
   r.converged_episode = Integer(j, "converged_episode", -1, r.episodes - 1.0, path).get<int>();

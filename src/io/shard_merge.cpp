@@ -6,6 +6,13 @@
 
 // Merging shards: the finished runs of several folders, checked to come from one sweep.
 namespace wallfollow {
+namespace {
+
+std::string BatchName(const RunRecord& r) {
+  return r.batch_episodes > 0 ? std::to_string(r.batch_episodes) : "(not recorded)";
+}
+
+}  // namespace
 
 std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("--merge", "at least one shard folder");
@@ -44,6 +51,12 @@ std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
       throw InputError(folders[k], "a run of the same sweep as " + folders[0] +
                                        ", but it was trained on " + RunMapSource(folders[k]) +
                                        " against " + RunMapSource(folders[0]));
+    }
+    if (records[k].batch_episodes != records[0].batch_episodes) {
+      throw InputError(folders[k], "a run of the same sweep as " + folders[0] +
+                                       ", but it was trained with --batch-episodes " +
+                                       BatchName(records[k]) + " against " +
+                                       BatchName(records[0]));
     }
     if (records[k].eval.empty() != records[0].eval.empty()) {
       throw InputError(folders[k], "a run of the same sweep as " + folders[0] + ", but one has " +

@@ -349,6 +349,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
   std::vector<std::vector<Transition>> logs(batch);
   std::vector<EpisodeRecord> records(batch);
   TrainResult result;
+  result.batch_episodes = batch;
   Learner learner = InitialLearner(c, o);
   Stopping stopping(c, o);
   WorldFocus focus(c, &worlds, worlds.indices.size());

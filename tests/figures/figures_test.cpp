@@ -2,10 +2,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <wallfollow/env.hpp>
+#include <wallfollow/evaluate.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/image.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/wall_index.hpp>
 
 #include "test_util.hpp"
 
@@ -294,6 +298,44 @@ TEST_F(Figures, UnwritablePathIsAnError) {
     FAIL() << "wrote into a missing folder";
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("no/such/dir/r.png"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Figures, ALongRunsAnimationKeepsToTheFrameBudgetAndLeavesNoFileWhenItCannotWrite) {
+  // A robot turning on the spot in a box never ends: a 1,000 s run, 10,000 steps.
+  const Map map = ParseMap(R"(
+walls:
+  - {points: [[-2, -2], [2, -2], [2, 2], [-2, 2], [-2, -2]], thickness: 0.1}
+tasks:
+  - {name: spin, start: [0, 0, 0], goal: [1.5, 1.5, 0.2], time_limit: 1000}
+)",
+                           "box");
+  const WallIndex index(map);
+  Env env(index, EnvConfig{});
+  const Task& task = map.tasks[0];
+  const std::int64_t max_steps = 10000;
+  AnimationRecorder recorder(max_steps);
+  EXPECT_EQ(recorder.every_steps(), 10);
+  const TaskResult result = EvaluateTask(
+      env, [](const Observation&) { return Command{0.0, 1.0}; }, task, 0, true,
+      [&](const Env& e, const Command& c, const StepResult* s) { recorder(e, c, s); });
+  ASSERT_EQ(result.steps, max_steps);
+  EXPECT_EQ(recorder.frames().size(), static_cast<size_t>(kMaxAnimationFrames));
+  // Drawing is what takes time: a few of the frames show the writing.
+  const std::vector<AnimationFrame> some(recorder.frames().begin(), recorder.frames().begin() + 8);
+  const double per_frame = recorder.every_steps() * env.config().world.control_period;
+  WriteEvalAnimation(dir_ / "a.gif", map, task, result, some, per_frame);
+  EXPECT_GT(std::filesystem::file_size(dir_ / "a.gif"), 1000u);
+  // A path that cannot be written is an OutputError naming it, with no file left behind.
+  std::filesystem::create_directories(dir_.path() / "b.gif" / "busy");
+  try {
+    WriteEvalAnimation(dir_ / "b.gif", map, task, result, some, per_frame);
+    FAIL() << "replaced a folder";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.gif"), std::string::npos) << e.what();
+  }
+  for (const auto& f : std::filesystem::directory_iterator(dir_.path())) {
+    EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
   }
 }
 

@@ -1,7 +1,7 @@
 # Fuzz targets, one per parser. In the ordinary build each is a replay program run by ctest over
 # its seed corpus and every crash kept in regressions/ (fuzz.replay.*); with -DWALLFOLLOW_FUZZ=ON
 # and clang they are libFuzzer programs (scripts/fuzz).
-set(WALLFOLLOW_FUZZ_TARGETS map ros_map config qtable run_record specs)
+set(WALLFOLLOW_FUZZ_TARGETS map ros_map config qtable run_record specs policy)
 foreach(name IN LISTS WALLFOLLOW_FUZZ_TARGETS)
   if(WALLFOLLOW_FUZZ)
     add_executable(fuzz_${name} fuzz_${name}.cpp)

@@ -1,8 +1,10 @@
 // Fuzz target: the specs users type and Python passes, line by line. "grid K=V,..." lines are
 // --grid flags planned into a sweep; "task X Y YAW GX GY R" lines are custom tasks checked against
 // a small map and, when accepted, placed in the world (Box2D must never see a value it asserts
-// on); any other line is a --set assignment or a Python settings entry, resolved as the bindings
-// resolve them (ResolveConfig over a preset).
+// on); "robot NAME" picks a robot profile; any other line is a --set assignment or a Python
+// settings entry, resolved as the bindings resolve them (ResolveConfig over a preset), and a
+// configuration that resolves drives an environment as wallfollow.Env does: reset to a free pose
+// and to a random start, a step of every action and one command.
 #include <algorithm>
 #include <cstdint>
 #include <sstream>
@@ -61,6 +63,22 @@ void FuzzGrid(const std::vector<std::string>& flags) {
   }
 }
 
+// What the bindings do with settings that resolve: an environment on a map, reset and stepped.
+// A pose or spawn the settings' robot does not fit is an InputError, as in Python.
+void FuzzEnv(const wallfollow::Config& config) {
+  using namespace wallfollow;
+  const WallIndex index(SmallMap(), config.index);
+  Env env(index, config.env);
+  try {
+    env.ResetTo({0, 0, 0});
+    for (int a = 0; a < kNumActions; ++a) env.Step(a);
+    Rng rng(1);
+    env.Reset(rng);
+    env.StepCommand(config.env.actions.v(0), -config.env.actions.w(0));
+  } catch (const InputError&) {
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
@@ -76,14 +94,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
       grid.push_back(line.substr(5));
     } else if (line.rfind("task ", 0) == 0) {
       FuzzTask(line);
+    } else if (line.rfind("robot ", 0) == 0) {
+      sources.robot = line.substr(6);
     } else {
       sources.sets.push_back(line);
     }
   }
   FuzzGrid(grid);
+  Config config;
   try {
-    (void)ConfigToYaml(ResolveConfig(sources));
+    config = ResolveConfig(sources);
   } catch (const InputError&) {
+    return 0;
   }
+  (void)ConfigToYaml(config);
+  FuzzEnv(config);
   return 0;
 }

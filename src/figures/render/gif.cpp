@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -51,63 +52,84 @@ void Check(int status, GifFileType* gif, const std::string& path) {
 
 }  // namespace
 
-void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int delay_cs,
-              int last_delay_cs) {
-  if (frames.empty()) return;
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+GifWriter::GifWriter(const std::string& path, int width, int height)
+    : path_(path),
+      tmp_(path + ".tmp." + std::to_string(::getpid())),
+      width_(width),
+      height_(height),
+      row_(static_cast<size_t>(width)) {
   int error = 0;
-  GifFileType* gif = EGifOpenFileName(tmp.c_str(), false, &error);
-  if (gif == nullptr) {
-    throw OutputError(path, GifErrorString(error));
-  }
-  ColorMapObject* palette = Palette();
-  const int w = frames[0].width, h = frames[0].height;
+  GifFileType* gif = EGifOpenFileName(tmp_.c_str(), false, &error);
+  if (gif == nullptr) throw OutputError(path, GifErrorString(error));
+  gif_ = gif;
+  palette_ = Palette();
   try {
     EGifSetGifVersion(gif, true);
-    Check(EGifPutScreenDesc(gif, w, h, 8, 0, palette), gif, path);
+    Check(EGifPutScreenDesc(gif, width, height, 8, 0, static_cast<ColorMapObject*>(palette_)),
+          gif, path);
     // Loop forever (the Netscape application extension).
     Check(EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE), gif, path);
     Check(EGifPutExtensionBlock(gif, 11, "NETSCAPE2.0"), gif, path);
     const GifByteType loop[3] = {1, 0, 0};
     Check(EGifPutExtensionBlock(gif, 3, loop), gif, path);
     Check(EGifPutExtensionTrailer(gif), gif, path);
-    std::vector<GifByteType> row(static_cast<size_t>(w));
-    for (const RgbImage& f : frames) {
-      const bool last = &f == &frames.back();
-      GraphicsControlBlock gcb{DISPOSE_DO_NOT, false,
-                               last && last_delay_cs > 0 ? last_delay_cs : delay_cs,
-                               NO_TRANSPARENT_COLOR};
-      GifByteType ext[4];
-      const size_t n = EGifGCBToExtension(&gcb, ext);
-      Check(EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(n), ext), gif, path);
-      Check(EGifPutImageDesc(gif, 0, 0, w, h, false, nullptr), gif, path);
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) row[x] = Index(f.at(x, y));
-        Check(EGifPutLine(gif, row.data(), w), gif, path);
-      }
-    }
   } catch (...) {
-    EGifCloseFile(gif, &error);
-    GifFreeMapObject(palette);
-    std::remove(tmp.c_str());
+    Discard();
     throw;
   }
-  GifFreeMapObject(palette);
-  if (EGifCloseFile(gif, &error) != GIF_OK) {
-    std::remove(tmp.c_str());
-    throw OutputError(path, GifErrorString(error));
+}
+
+GifWriter::~GifWriter() { Discard(); }
+
+void GifWriter::Discard() {
+  if (gif_ != nullptr) {
+    int error = 0;
+    EGifCloseFile(static_cast<GifFileType*>(gif_), &error);
+    gif_ = nullptr;
+    std::remove(tmp_.c_str());
+  }
+  if (palette_ != nullptr) GifFreeMapObject(static_cast<ColorMapObject*>(palette_));
+  palette_ = nullptr;
+}
+
+void GifWriter::Add(const RgbImage& f, int delay_cs) {
+  auto* gif = static_cast<GifFileType*>(gif_);
+  assert(gif != nullptr && f.width == width_ && f.height == height_);
+  try {
+    GraphicsControlBlock gcb{DISPOSE_DO_NOT, false, delay_cs, NO_TRANSPARENT_COLOR};
+    GifByteType ext[4];
+    const size_t n = EGifGCBToExtension(&gcb, ext);
+    Check(EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(n), ext), gif, path_);
+    Check(EGifPutImageDesc(gif, 0, 0, width_, height_, false, nullptr), gif, path_);
+    for (int y = 0; y < height_; ++y) {
+      for (int x = 0; x < width_; ++x) row_[x] = Index(f.at(x, y));
+      Check(EGifPutLine(gif, row_.data(), width_), gif, path_);
+    }
+  } catch (...) {
+    Discard();
+    throw;
+  }
+}
+
+void GifWriter::Commit() {
+  int error = 0;
+  const int status = EGifCloseFile(static_cast<GifFileType*>(gif_), &error);
+  gif_ = nullptr;
+  if (status != GIF_OK) {
+    std::remove(tmp_.c_str());
+    throw OutputError(path_, GifErrorString(error));
   }
   // giflib creates the file readable by its owner only; a figure is for everyone.
   std::error_code ec;
   std::filesystem::permissions(
-      tmp,
+      tmp_,
       std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
           std::filesystem::perms::group_read | std::filesystem::perms::others_read,
       ec);
-  std::filesystem::rename(tmp, path, ec);
+  std::filesystem::rename(tmp_, path_, ec);
   if (ec) {
-    std::remove(tmp.c_str());
-    throw OutputError(path, ec.message());
+    std::remove(tmp_.c_str());
+    throw OutputError(path_, ec.message());
   }
 }
 

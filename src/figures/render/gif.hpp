@@ -1,17 +1,34 @@
 // Animated GIF output for the figures (giflib). Private to src/.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 #include <wallfollow/image.hpp>
 
 namespace wallfollow::render {
 
-// Writes `frames` (all the same size) as a looping GIF, `delay_cs` hundredths of a second each
-// (the last one `last_delay_cs` if that is positive, to hold it), through a temporary file and a
-// rename. Colours are mapped to a fixed 256-colour palette. Throws OutputError if the file cannot
-// be written.
-void WriteGif(const std::string& path, const std::vector<RgbImage>& frames, int delay_cs,
-              int last_delay_cs = 0);
+// A looping GIF written one frame at a time (so a long animation holds one image, not all of
+// them), into a temporary file beside `path` that Commit() renames; without Commit() the
+// temporary file is removed. Colours are mapped to a fixed 256-colour palette. Throws
+// OutputError if the file cannot be written.
+class GifWriter {
+ public:
+  GifWriter(const std::string& path, int width, int height);
+  ~GifWriter();
+  GifWriter(const GifWriter&) = delete;
+  GifWriter& operator=(const GifWriter&) = delete;
+  // Appends `frame` (width x height), shown `delay_cs` hundredths of a second.
+  void Add(const RgbImage& frame, int delay_cs);
+  void Commit();
+
+ private:
+  void Discard();
+  std::string path_, tmp_;
+  int width_, height_;
+  void* gif_ = nullptr;      // GifFileType*, open until Commit() or Discard()
+  void* palette_ = nullptr;  // ColorMapObject*
+  std::vector<std::uint8_t> row_;
+};
 
 }  // namespace wallfollow::render
