@@ -186,10 +186,10 @@ void RemoveOtherCurveFigures(const std::string& dir, const std::vector<std::stri
   std::vector<std::filesystem::path> stale;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    const bool curve = name == "curve.png" ||
-                       (name.rfind("curve-", 0) == 0 && name.size() > 10 &&
-                        name.substr(name.size() - 4) == ".png" &&
-                        name.find_first_not_of("0123456789", 6) == name.size() - 4);
+    const bool curve =
+        name == "curve.png" || (name.rfind("curve-", 0) == 0 && name.size() > 10 &&
+                                name.substr(name.size() - 4) == ".png" &&
+                                name.find_first_not_of("0123456789", 6) == name.size() - 4);
     if (curve && std::find(keep.begin(), keep.end(), name) == keep.end()) stale.push_back(e.path());
   }
   for (const auto& p : stale) std::filesystem::remove(p, ec);
@@ -424,10 +424,9 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
     return 130;
   }
   // An interrupted run never replaces a complete one: its files go beside it, in interrupted/.
-  const std::filesystem::path out =
-      result.interrupted && wf::HoldsCompleteRun(o.out_dir)
-          ? std::filesystem::path(o.out_dir) / "interrupted"
-          : std::filesystem::path(o.out_dir);
+  const std::filesystem::path out = result.interrupted && wf::HoldsCompleteRun(o.out_dir)
+                                        ? std::filesystem::path(o.out_dir) / "interrupted"
+                                        : std::filesystem::path(o.out_dir);
   // Ctrl-C skips the evaluation of a cut-short table and ends one in progress after its task;
   // an incomplete evaluation is not written.
   std::vector<wf::TaskResult> results;
@@ -456,11 +455,14 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   std::printf("; wrote %s/\n", out.string().c_str());
   for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
   if (eval_cut) {
-    std::fprintf(stderr, "wallfollow-train: interrupted during the evaluation; the trained "
-                         "table is written, eval.json is not\n");
+    std::fprintf(stderr,
+                 "wallfollow-train: interrupted during the evaluation; the trained "
+                 "table is written, eval.json is not\n");
   } else if (out != std::filesystem::path(o.out_dir)) {
-    std::fprintf(stderr, "wallfollow-train: interrupted; %s holds a complete earlier run, kept; "
-                         "this run's files are in %s/\n", o.out_dir.c_str(), out.string().c_str());
+    std::fprintf(stderr,
+                 "wallfollow-train: interrupted; %s holds a complete earlier run, kept; "
+                 "this run's files are in %s/\n",
+                 o.out_dir.c_str(), out.string().c_str());
   }
   return result.interrupted || g_stop.load() ? 130 : 0;
 }

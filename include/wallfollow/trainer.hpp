@@ -154,7 +154,7 @@ struct TrainResult {
   std::int64_t total_steps = 0;
   // Control steps simulated: total_steps and those of batch episodes that were discarded.
   std::int64_t simulated_steps = 0;
-  int batch_episodes = 1;  // episodes per batch it was trained with (1: Algorithm 1 as is)
+  int batch_episodes = 1;    // episodes per batch it was trained with (1: Algorithm 1 as is)
   bool interrupted = false;  // stopped by the stop flag
   std::string stop_reason;   // converged, validated, max_episodes, max_total_steps, interrupted
   std::array<std::int64_t, kNumStates> visits{};  // updates per state

@@ -20,7 +20,8 @@ void OnThreads(int threads, const std::function<void(int)>& fn) {
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn,
                  const std::atomic<bool>* stop) {
   std::atomic<size_t> next{0};
-  const int used = static_cast<int>(std::max<size_t>(1, std::min<size_t>(n, UsableThreads(threads))));
+  const int used =
+      static_cast<int>(std::max<size_t>(1, std::min<size_t>(n, UsableThreads(threads))));
   OnThreads(used, [&](int) {
     for (size_t k = next++; k < n; k = next++) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return;

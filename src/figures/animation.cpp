@@ -15,8 +15,8 @@ using namespace plot;
 
 AnimationRecorder::AnimationRecorder(std::int64_t max_steps, int beam_stride)
     : every_(static_cast<int>(std::max<std::int64_t>(
-          2, (std::max<std::int64_t>(max_steps, 1) + kMaxAnimationFrames - 1) /
-                 kMaxAnimationFrames))),
+          2,
+          (std::max<std::int64_t>(max_steps, 1) + kMaxAnimationFrames - 1) / kMaxAnimationFrames))),
       stride_(beam_stride) {}
 
 void AnimationRecorder::operator()(const Env& env, const Command& command, const StepResult* step) {

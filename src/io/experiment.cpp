@@ -140,11 +140,12 @@ std::optional<RunRecord> FinishedRun(const std::string& dir, const RunSpec& spec
                               RunMapSource(dir) + ", not " + map_source);
   }
   if (r.batch_episodes != batch) {
-    throw InputError(dir, "a finished run of this sweep to resume, but it was trained with "
-                          "--batch-episodes " +
-                              (r.batch_episodes > 0 ? std::to_string(r.batch_episodes)
-                                                    : std::string("(not recorded)")) +
-                              ", not " + std::to_string(batch));
+    throw InputError(dir,
+                     "a finished run of this sweep to resume, but it was trained with "
+                     "--batch-episodes " +
+                         (r.batch_episodes > 0 ? std::to_string(r.batch_episodes)
+                                               : std::string("(not recorded)")) +
+                         ", not " + std::to_string(batch));
   }
   Config expected_config = spec.config;
   expected_config.train.seed = 0;
@@ -221,7 +222,8 @@ SweepResult RunSweep(const std::vector<RunSpec>& specs, const SweepSetup& setup)
           const std::string dir =
               (std::filesystem::path(setup.out_dir) / RunFolderName(spec.run)).string();
           if (setup.resume) {
-            if (const auto done = FinishedRun(dir, spec, setup.worlds->maps.map(0).source, setup.batch)) {
+            if (const auto done =
+                    FinishedRun(dir, spec, setup.worlds->maps.map(0).source, setup.batch)) {
               std::lock_guard<std::mutex> lock(mutex);
               finished(slot, *done);
               return;

@@ -55,8 +55,7 @@ std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
     if (records[k].batch_episodes != records[0].batch_episodes) {
       throw InputError(folders[k], "a run of the same sweep as " + folders[0] +
                                        ", but it was trained with --batch-episodes " +
-                                       BatchName(records[k]) + " against " +
-                                       BatchName(records[0]));
+                                       BatchName(records[k]) + " against " + BatchName(records[0]));
     }
     if (records[k].eval.empty() != records[0].eval.empty()) {
       throw InputError(folders[k], "a run of the same sweep as " + folders[0] + ", but one has " +

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <wallfollow/env.hpp>
-#include <wallfollow/evaluate.hpp>
 #include <wallfollow/error.hpp>
+#include <wallfollow/evaluate.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/image.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -317,7 +317,11 @@ tasks:
   AnimationRecorder recorder(max_steps);
   EXPECT_EQ(recorder.every_steps(), 10);
   const TaskResult result = EvaluateTask(
-      env, [](const Observation&) { return Command{0.0, 1.0}; }, task, 0, true,
+      env,
+      [](const Observation&) {
+        return Command{0.0, 1.0};
+      },
+      task, 0, true,
       [&](const Env& e, const Command& c, const StepResult* s) { recorder(e, c, s); });
   ASSERT_EQ(result.steps, max_steps);
   EXPECT_EQ(recorder.frames().size(), static_cast<size_t>(kMaxAnimationFrames));

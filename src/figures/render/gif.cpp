@@ -65,8 +65,8 @@ GifWriter::GifWriter(const std::string& path, int width, int height)
   palette_ = Palette();
   try {
     EGifSetGifVersion(gif, true);
-    Check(EGifPutScreenDesc(gif, width, height, 8, 0, static_cast<ColorMapObject*>(palette_)),
-          gif, path);
+    Check(EGifPutScreenDesc(gif, width, height, 8, 0, static_cast<ColorMapObject*>(palette_)), gif,
+          path);
     // Loop forever (the Netscape application extension).
     Check(EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE), gif, path);
     Check(EGifPutExtensionBlock(gif, 11, "NETSCAPE2.0"), gif, path);
