@@ -6,6 +6,7 @@ import os
 import sys
 
 out = sys.argv[1]
+RULE_NAME = "hand-written rule table (scripts/rule_table.py, not learned)"
 
 
 def load(path):
@@ -30,22 +31,35 @@ def runs_of(d):
     return sorted(glob.glob(os.path.join(d, "run-*")))
 
 
-def row(d):
-    runs = runs_of(d)
+def recipe_runs(d):
+    """Each run of a recipe as (its tasks grouped by set, its summary)."""
+    out = []
+    for r in runs_of(d):
+        sets = {}
+        for t in load(os.path.join(r, "eval.json"))["tasks"]:
+            sets.setdefault(t.get("set", ""), []).append(t)
+        out.append((sets, load(os.path.join(r, "summary.json"))))
+    return out
+
+
+def rule_runs(d):
+    """The rule table as one run without training (scripts/study's rule/ folder)."""
+    sets = {name: load(os.path.join(d, f"{f}.json"))["tasks"]
+            for name, f in (("courses", "courses"), ("courses_noisy", "noisy"), ("suite", "heldout"))}
+    return [(sets, None)]
+
+
+def row(runs):
     n = len(runs)
     six = six_clean = noisy = gen_all = real_all = held_all = 0
     gen_pass = gen_total = real_pass = real_total = 0
     families = {}
     speed = pd_speed = 0.0
     time = steps_per_s = 0.0
-    for r in runs:
-        tasks = load(os.path.join(r, "eval.json"))["tasks"]
-        summary = load(os.path.join(r, "summary.json"))
-        time += summary["wall_time_s"]
-        steps_per_s += summary["steps_per_s"]
-        sets = {}
-        for t in tasks:
-            sets.setdefault(t.get("set", ""), []).append(t)
+    for sets, summary in runs:
+        if summary is not None:
+            time += summary["wall_time_s"]
+            steps_per_s += summary["steps_per_s"]
         courses = sets.get("courses", [])
         six += all(t["success"] for t in courses)
         six_clean += all(t["success"] for t in courses) and not any(t["collided"] for t in courses)
@@ -75,6 +89,7 @@ def row(d):
                 speed += t["mean_speed_mps"]
                 pd_speed += ref["distance_m"] / ref["sim_time_s"]
     worst = min(families.items(), key=lambda kv: (kv[1][0] / kv[1][1], kv[0])) if families else None
+    trained = any(summary is not None for _, summary in runs)
     return {
         "n": n, "six": six, "six_clean": six_clean, "noisy": noisy, "gen_all": gen_all,
         "real_all": real_all, "held_all": held_all,
@@ -82,8 +97,16 @@ def row(d):
         "real_rate": real_pass / real_total if real_total else 0.0,
         "worst": f"{worst[0]} {worst[1][0] / worst[1][1]:.2f}" if worst else "-",
         "speed": speed / pd_speed if pd_speed else 0.0,
-        "time": time / n if n else 0.0, "steps_per_s": steps_per_s / n if n else 0.0,
+        "time": f"{time / n:.2f}" if trained else "-",
+        "steps_per_s": f"{steps_per_s / n:.0f}" if trained else "-",
     }
+
+
+def print_row(name, r):
+    n = r["n"]
+    print(f"| {name} | {r['six_clean']}/{n} | {r['noisy']}/{n} | {r['held_all']}/{n} | "
+          f"{r['gen_all']}/{n} / {r['gen_rate']:.3f} / {r['worst']} | {r['real_all']}/{n} / "
+          f"{r['real_rate']:.3f} | {r['speed']:.2f} | {r['time']} | {r['steps_per_s']} |")
 
 
 dirs = sorted(glob.glob(os.path.join(out, "recipe-*")), key=lambda p: int(p.rsplit("-", 1)[1]))
@@ -101,12 +124,10 @@ print("|---|---|---|---|---|---|---|---|---|")
 for d in dirs:
     if not os.path.exists(os.path.join(d, "sweep.json")):
         continue
-    name = open(os.path.join(d, "recipe.txt")).read().strip()
-    r = row(d)
-    n = r["n"]
-    print(f"| {name} | {r['six_clean']}/{n} | {r['noisy']}/{n} | {r['held_all']}/{n} | "
-          f"{r['gen_all']}/{n} / {r['gen_rate']:.3f} / {r['worst']} | {r['real_all']}/{n} / "
-          f"{r['real_rate']:.3f} | {r['speed']:.2f} | {r['time']:.2f} | {r['steps_per_s']:.0f} |")
+    print_row(open(os.path.join(d, "recipe.txt")).read().strip(), row(recipe_runs(d)))
+rule_dir = os.path.join(out, "rule")
+if os.path.exists(os.path.join(rule_dir, "heldout.json")):
+    print_row(RULE_NAME, row(rule_runs(rule_dir)))
 
 robust_names = open(os.path.join(out, "robust.txt")).read().split("\n")
 robust_names = [x for x in robust_names if x]
@@ -125,6 +146,12 @@ for d in dirs:
             ok += os.path.exists(p) and load(p)["passed"] == load(p)["total"]
         cells.append(f"{ok}/{len(runs)}")
     rows.append(f"| {name} | " + " | ".join(cells) + " |")
+if os.path.exists(os.path.join(rule_dir, "robust-0.json")):
+    cells = []
+    for k in range(len(robust_names)):
+        p = os.path.join(rule_dir, f"robust-{k}.json")
+        cells.append(f"{int(os.path.exists(p) and load(p)['passed'] == load(p)['total'])}/1")
+    rows.append(f"| {RULE_NAME} | " + " | ".join(cells) + " |")
 if rows:
     print()
     print("| seeds passing all six shipped courses with | " + " | ".join(robust_names) + " |")
