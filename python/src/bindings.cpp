@@ -16,11 +16,13 @@
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/policy.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
+#include <wallfollow/task_check.hpp>
 #include <wallfollow/vec_env.hpp>
 #include <wallfollow/wall_index.hpp>
 
@@ -33,6 +35,9 @@ namespace {
 // threads=3000) would exhaust memory or the process's threads instead of failing.
 constexpr int kMaxVecEnvs = 65536;
 constexpr int kMaxThreads = 256;
+// The largest command Env.command takes: the bound the configuration puts on actions.linear and
+// actions.angular (m/s, rad/s). Beyond it Box2D's float32 velocities overflow (1e300 crashed).
+constexpr double kMaxCommand = 10;
 
 // A loaded map and its index, shared by the environments made on it.
 struct MapHandle {
@@ -110,8 +115,14 @@ class PyEnv {
   // Places the robot at a pose (a new episode, as wallfollow-eval starts a task); `noise_seed`
   // seeds the range noise. For simulators that place the robot themselves.
   py::tuple ResetTo(double x, double y, double yaw, std::uint64_t noise_seed) {
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw)) {
-      throw py::value_error("Env.reset_to: a finite pose");
+    if (!wf::PoseRepresentable({x, y, yaw})) {
+      throw py::value_error("Env.reset_to: a pose of finite numbers within +-" +
+                            wf::FormatDouble(wf::kMaxPoseValue) + " (meters, radians)");
+    }
+    // As every task's start (wallfollow/task_check.hpp): never inside a wall.
+    if (wf::ClearanceBruteForce(map_->map(), {x, y}) <= 0.0) {
+      throw py::value_error("Env.reset_to: a pose in free space, but (" + wf::FormatDouble(x) +
+                            ", " + wf::FormatDouble(y) + ") is inside a wall");
     }
     const int state = env_.ResetTo({x, y, yaw}, noise_seed).state();
     started_ = true;
@@ -121,8 +132,11 @@ class PyEnv {
   // Applies a command (v m/s, w rad/s) for one control period: (obs, collided, info).
   py::tuple Command(double v, double w) {
     if (!started_) throw py::value_error("Env.command: call reset() or reset_to() first");
-    if (!std::isfinite(v) || !std::isfinite(w)) {
-      throw py::value_error("Env.command: finite v and w");
+    if (!(std::abs(v) <= kMaxCommand) || !(std::abs(w) <= kMaxCommand)) {
+      throw py::value_error(
+          "Env.command: |v| <= 10 m/s and |w| <= 10 rad/s (the bounds of "
+          "actions.linear and actions.angular), got v " +
+          wf::FormatDouble(v) + ", w " + wf::FormatDouble(w));
     }
     const wf::StepResult r = env_.StepCommand(v, w);
     const int state = r.observation->state();
@@ -349,6 +363,10 @@ py::list Evaluate(const py::array_t<double, py::array::c_style | py::array::forc
   const wf::Config config = MakeConfig(preset, settings, robot);
   const wf::QTable q = TableFrom(qtable);
   const wf::Map m = wf::LoadMap(map);
+  // As wallfollow-eval: no tasks is not "passed 0 of 0".
+  if (m.tasks.empty()) {
+    throw wf::InputError(map, "a map with at least one task (tasks:) to evaluate on");
+  }
   const wf::WallIndex index(m, config.index);
   wf::Env env(index, config.env);
   py::list out;

@@ -187,6 +187,10 @@ def test_evaluate_refuses_a_table_the_cli_would_refuse(tmp_path):
     q[5, 2] = np.inf
     with pytest.raises(ValueError, match="state 5, action 2"):
         wallfollow.evaluate(q, UTURN)
+    # No tasks is not "passed 0 of 0", as in wallfollow-eval.
+    (tmp_path / "walls.yaml").write_text("walls:\n  - points: [[0, 0], [4, 0]]\n")
+    with pytest.raises(ValueError, match="at least one task"):
+        wallfollow.evaluate(np.zeros((81, 9)), str(tmp_path / "walls.yaml"))
 
 
 def test_train_stops_promptly_on_ctrl_c():
@@ -214,7 +218,7 @@ def test_load_qtable_is_the_cpp_loader(tmp_path):
         wallfollow.load_qtable(str(tmp_path / "q.npy"))
 
 
-def test_env_places_the_robot_and_takes_any_command():
+def test_env_places_the_robot_in_free_space_and_takes_commands_within_the_action_bounds():
     m = wallfollow.load_map(UTURN)
     spec = m.task_specs[0]
     assert spec["name"] == m.tasks[0] and len(spec["start"]) == 3 and len(spec["goal"]) == 3
@@ -241,7 +245,14 @@ def test_env_places_the_robot_and_takes_any_command():
         if hit:
             break
     assert hit
-    with pytest.raises(ValueError, match="finite"):
-        env.command(float("nan"), 0.0)
+    # Box2D's float32 velocities overflowed on 1e300 (a segfault); NaN compares false.
+    for v, w in ((float("nan"), 0.0), (1e300, 0.0), (-1e30, 1e30), (0.5, 10.5)):
+        with pytest.raises(ValueError, match="10 m/s"):
+            env.command(v, w)
     with pytest.raises(ValueError, match="finite"):
         env.reset_to(0.0, float("inf"), 0.0)
+    with pytest.raises(ValueError, match="finite"):
+        env.reset_to(1e300, 0.0, 0.0)
+    x0, y0 = m.bounds[0], m.bounds[1]  # a corner of the walls' bounding box: inside a wall
+    with pytest.raises(ValueError, match="inside a wall"):
+        env.reset_to(x0 + 0.01, y0 + 0.01, 0.0)

@@ -59,12 +59,20 @@ def test_a_table_that_does_not_fit_its_settings_is_refused():
          r"actions\[0\]: expected 'v0.05_w-0.785'"),
         (lambda j: j["settings"].pop("lidar.range_min"), "settings.lidar.range_min: missing"),
         (lambda j: j.update({"format": "other"}), "a wallfollow policy"),
+        (lambda j: j["settings"].update({"lidar.num_beams": 1e300}),
+         "settings.lidar.num_beams: expected an integer from 1 to 100000"),
     ]
     for edit, message in cases:
         j = json.loads(json.dumps(good))
         edit(j)
         with pytest.raises(ValueError, match=message):
             parse_policy(json.dumps(j), "p.json")
+    # As the C++ loader: a key twice (json would keep the last) and deep nesting are refused.
+    text = json.dumps(good)
+    with pytest.raises(ValueError, match="'robot' is given again"):
+        parse_policy(text.replace('"robot":', '"robot": "x", "robot":', 1), "p.json")
+    with pytest.raises(ValueError, match="nested too deeply"):
+        parse_policy("[" * 100000 + "]" * 100000, "p.json")
 
 
 def scan(ranges, range_min):

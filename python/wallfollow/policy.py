@@ -115,15 +115,36 @@ def _check_settings(settings: object, source: str) -> Dict[str, object]:
             ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
         if not ok:
             raise _fail(source, f"settings.{key}: expected {'three numbers' if isinstance(default, list) else 'a number'}, found {v!r}")
+    # Counts are whole numbers in the C++ loader's range (1e300 beams would pass as "a number").
+    for key, hi in _COUNTS.items():
+        v = settings[key]
+        if v != int(v) or not 1 <= v <= hi:
+            raise _fail(source, f"settings.{key}: expected an integer from 1 to {hi}, found {v!r}")
     return dict(settings)
+
+
+# The policy settings that count something, with their upper bounds (as the C++ configuration).
+_COUNTS = {"lidar.num_beams": 100000, "perception.fit_min_points": 100000}
+
+
+def _unique_keys(pairs):
+    """A JSON object's pairs as a dict; a key given twice is refused (json keeps the last)."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"each key once in an object, but '{key}' is given again")
+        out[key] = value
+    return out
 
 
 def parse_policy(text: str, source: str = "policy.json") -> Policy:
     """A Policy from the text of policy.json; raises ValueError naming the field on bad input."""
     try:
-        root = json.loads(text)
-    except json.JSONDecodeError as e:
+        root = json.loads(text, object_pairs_hook=_unique_keys)
+    except ValueError as e:  # json.JSONDecodeError, or a key given twice
         raise _fail(source, f"a JSON policy file ({e})") from None
+    except RecursionError:
+        raise _fail(source, "a JSON policy file (nested too deeply)") from None
     if not isinstance(root, dict) or root.get("format") != POLICY_FORMAT:
         raise _fail(source, f'a wallfollow policy: an object with "format": "{POLICY_FORMAT}"')
     if root.get("version") != POLICY_VERSION:
