@@ -6,6 +6,8 @@
 #include <wallfollow/policy.hpp>
 #include <wallfollow/robot_profile.hpp>
 
+#include "json_util.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -157,12 +159,7 @@ std::string PolicyToJson(const Policy& policy) {
 }
 
 Policy ParsePolicyJson(const std::string& text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(source, std::string("a JSON policy file (") + e.what() + ")");
-  }
+  const Json root = ParseJsonUniqueKeys<Json>(text, source, "a JSON policy file");
   if (!root.is_object() || !root.contains("format") || root["format"] != kPolicyFormat) {
     throw InputError(source, std::string("a wallfollow policy: an object with \"format\": \"") +
                                  kPolicyFormat + "\"");

@@ -11,6 +11,8 @@
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/text.hpp>
 
+#include "json_util.hpp"
+
 // A run folder: the files one training run leaves behind, written together and read back.
 namespace wallfollow {
 namespace {
@@ -200,7 +202,10 @@ bool HoldsCompleteRun(const std::string& dir) {
 std::string RunMapSource(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / "summary.json").string();
   try {
-    return nlohmann::json::parse(ReadFile(path)).at("map").get<std::string>();
+    return ParseJsonUniqueKeys<nlohmann::json>(ReadFile(path), path,
+                                               "a JSON file written by wallfollow-train")
+        .at("map")
+        .get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path,
                      std::string("a run summary written by wallfollow-train (") + e.what() + ")");
@@ -251,7 +256,8 @@ void ReadRunCounts(const nlohmann::json& j, const std::string& path, RunRecord& 
 
 void ReadRunJson(const std::string& path, RunRecord& r) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(ReadFile(path));
+    const nlohmann::json j = ParseJsonUniqueKeys<nlohmann::json>(
+        ReadFile(path), path, "a JSON file written by wallfollow-train");
     ReadRunCounts(j, path, r);
     for (const auto& kv : j.at("settings"))
       r.settings.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());

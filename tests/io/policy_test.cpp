@@ -89,6 +89,9 @@ TEST(Policy, AShapeThatDoesNotFitTheSettingsIsRefused) {
 TEST(Policy, MalformedFilesNameTheField) {
   EXPECT_NE(ErrorOf([] { ParsePolicyJson("{", "p.json"); }).find("p.json: a JSON policy file"),
             std::string::npos);
+  // nlohmann would keep the last of two keys silently.
+  EXPECT_EQ(ErrorOf([] { ParsePolicyJson("{\"format\": 1, \"format\": 2}", "p.json"); }),
+            "p.json: each key once in a JSON object, but 'format' is given again");
   EXPECT_NE(ErrorOf([] {
               ParsePolicyJson("{\"format\": \"x\"}", "p.json");
             }).find("\"format\": \"wallfollow-policy\""),

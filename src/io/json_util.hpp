@@ -1,0 +1,43 @@
+// Reading the JSON files wallfollow writes (policy.json, run.json, summary.json) strictly.
+// Private to src/io.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+#include <wallfollow/error.hpp>
+
+namespace wallfollow {
+
+// Parses `text` as JSON, refusing a key given twice in one object (nlohmann keeps the last one
+// silently, so a tampered or hand-merged file would drop a block). Throws InputError naming
+// `source` on a syntax error (expecting `what`, e.g. "a JSON policy file") or a duplicate key.
+template <class JsonT>
+JsonT ParseJsonUniqueKeys(const std::string& text, const std::string& source,
+                          const std::string& what) {
+  std::vector<std::set<std::string>> objects;
+  std::string duplicate;
+  const auto check = [&](int, typename JsonT::parse_event_t event, JsonT& parsed) {
+    if (event == JsonT::parse_event_t::object_start) objects.emplace_back();
+    if (event == JsonT::parse_event_t::object_end && !objects.empty()) objects.pop_back();
+    if (event == JsonT::parse_event_t::key && !objects.empty() &&
+        !objects.back().insert(parsed.template get<std::string>()).second && duplicate.empty()) {
+      duplicate = parsed.template get<std::string>();
+    }
+    return true;
+  };
+  JsonT root;
+  try {
+    root = JsonT::parse(text, check);
+  } catch (const typename JsonT::parse_error& e) {
+    throw InputError(source, what + " (" + e.what() + ")");
+  }
+  if (!duplicate.empty()) {
+    throw InputError(source,
+                     "each key once in a JSON object, but '" + duplicate + "' is given again");
+  }
+  return root;
+}
+
+}  // namespace wallfollow
