@@ -117,7 +117,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
        [&](V v) { o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024)); }},
       {"steps", true,
        [&](V v) {
-         o.steps = wf::cli::ParseInteger("--steps", v, 1, INT64_MAX / 2);
+         o.steps = wf::cli::ParseInteger("--steps", v, 1, 1000000000);
          o.steps_set = true;
        }},
       {"poses", true,

@@ -25,6 +25,10 @@ RosMapInfo ParseRosInfo(const YAML::Node& root, const MapReader& r) {
   info.image = r.String(root["image"], "image");
   info.resolution = r.Positive(root["resolution"], "resolution");
   if (info.resolution > 100) r.Fail(root["resolution"], "resolution", "at most 100 m per cell");
+  // Below a millimetre per cell the walls are smaller than Box2D resolves (1e-300 was taken).
+  if (info.resolution < 1e-3) {
+    r.Fail(root["resolution"], "resolution", "at least 0.001 m per cell");
+  }
   info.origin = r.PoseOf(root["origin"], "origin");
   if (root["negate"]) info.negate = r.Bool(root["negate"], "negate");
   if (root["occupied_thresh"])

@@ -19,7 +19,18 @@ void ValidateRanges(const Config& c) {
                                      " (" + why + "), got " + FormatDouble(v));
     }
   };
+  // Positive but vanishing values (1e-300) would read as 0 in Box2D's float32: a step of no time,
+  // a robot of no size.
+  const auto at_least = [](const char* key, double v, double min, const char* why) {
+    if (!(v >= min)) {
+      throw InputError("config", std::string(key) + ": expected at least " + FormatDouble(min) +
+                                     " (" + why + "), got " + FormatDouble(v));
+    }
+  };
   const EnvConfig& e = c.env;
+  at_least("world.robot_radius", e.world.robot_radius, 1e-3, "meters");
+  at_least("world.control_period", e.world.control_period, 1e-4, "seconds");
+  at_least("lidar.range_max", e.lidar.range_max, 1e-3, "meters");
   at_most("world.robot_radius", e.world.robot_radius, 10, "meters");
   at_most("world.robot_density", e.world.robot_density, 1e6, "kg/m^2");
   at_most("world.control_period", e.world.control_period, 10, "seconds");

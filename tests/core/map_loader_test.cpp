@@ -255,9 +255,11 @@ TEST(RosMap, StartsAndTasksAreCheckedAgainstTheGrid) {
   }
 }
 
-TEST(RosMap, RejectsMissingResolution) {
+TEST(RosMap, RejectsAMissingOrVanishingResolution) {
   testing::TempDir dir;
   std::ofstream(dir / "m.yaml") << "image: x.pgm\norigin: [0, 0, 0]\n";
+  EXPECT_THROW(LoadMap(dir / "m.yaml"), InputError);
+  std::ofstream(dir / "m.yaml") << "image: x.pgm\nresolution: 1e-300\norigin: [0, 0, 0]\n";
   EXPECT_THROW(LoadMap(dir / "m.yaml"), InputError);
 }
 

@@ -129,7 +129,9 @@ TEST(Config, ValidateRefusesWhatTheSimulatorCannotRepresent) {
   for (const char* bad :
        {"world.robot_density=1e300", "actions.angular=1e300,0,-1e300", "env.collision_distance=2",
         "perception.right_to=-110", "perception.front_to=200", "lidar.range_max=1e9",
-        "lidar.angle_increment=1e-300", "index.visible_set_cell=0.01"}) {
+        "lidar.angle_increment=1e-300", "index.visible_set_cell=0.01",
+        // Positive, but nothing in float32: a step of no time, a robot of no size.
+        "world.control_period=1e-300", "world.robot_radius=1e-9", "lidar.range_max=1e-300"}) {
     Config c;
     ApplySetting(c, bad);
     EXPECT_THROW(ValidateConfig(c), InputError) << bad;
