@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -178,6 +179,43 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   return positional;
 }
 
+// Whether two paths name the same file: the same inode when both exist (a symlink, "./x" and
+// "x"), else the same absolute path.
+inline bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(a, b, ec) && !ec) return true;
+  const auto ca = std::filesystem::weakly_canonical(a, ec);
+  if (ec) return false;
+  const auto cb = std::filesystem::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
+// Refuses an output that would overwrite an input or another output (--json onto the --qtable
+// destroyed the table). `outputs` are (flag, path) pairs; empty paths are skipped.
+inline void RefuseOverwritingInputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                                    const std::vector<std::string>& inputs) {
+  for (size_t k = 0; k < outputs.size(); ++k) {
+    const auto& [flag, out] = outputs[k];
+    std::error_code ec;
+    // A device (/dev/null, /dev/stdout) is written in place and may take several outputs.
+    const auto status = std::filesystem::status(out, ec);
+    if (out.empty() ||
+        (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))) {
+      continue;
+    }
+    for (const std::string& in : inputs) {
+      if (!in.empty() && SameFile(out, in)) {
+        throw InputError(flag, "a file other than the input " + in + " (it would be overwritten)");
+      }
+    }
+    for (size_t j = 0; j < k; ++j) {
+      if (!outputs[j].second.empty() && SameFile(out, outputs[j].second)) {
+        throw InputError(flag, "a file other than the one " + outputs[j].first + " writes");
+      }
+    }
+  }
+}
+
 // A path for an error line: very long ones are shortened in the middle.
 inline std::string ShortPath(const std::string& path) {
   constexpr size_t kMax = 160;
@@ -225,8 +263,23 @@ inline int RunGuarded(const char* program, int (*run)(int, char**), int argc, ch
   }
 }
 
+// The program's name for the interrupt line (a signal handler may only read it).
+inline char interrupted_line[128] = "interrupted\n";
+
+// Ctrl-C and SIGTERM end a program as documented, exit 130 with one line, also where it has no
+// graceful stop of its own (wallfollow-train installs one once its outputs exist). Every output
+// is written by a rename, so a file is the old one or the new one.
+extern "C" inline void ExitInterrupted(int) {
+  const ssize_t ignored = ::write(STDERR_FILENO, interrupted_line, std::strlen(interrupted_line));
+  (void)ignored;
+  ::_exit(130);
+}
+
 // Runs a program's body: bad input is one line on stderr and exit 2, anything else exit 1.
 inline int Main(const char* program, int (*run)(int, char**), int argc, char** argv) {
+  std::snprintf(interrupted_line, sizeof interrupted_line, "%s: interrupted\n", program);
+  std::signal(SIGINT, ExitInterrupted);
+  std::signal(SIGTERM, ExitInterrupted);
   return FlushStdout(program, [&] { return RunGuarded(program, run, argc, argv); }());
 }
 

@@ -148,6 +148,13 @@ void CheckOptions(const Options& o) {
   if (o.time_limit_given && o.start_text.empty()) {
     throw wf::InputError("--time-limit", "goes with --start/--goal");
   }
+  std::vector<std::string> inputs = {o.qtable_path, o.config_path, o.map_path};
+  if (!o.qtable_path.empty()) {
+    const auto dir = std::filesystem::path(o.qtable_path).parent_path();
+    inputs.push_back((dir / "config.yaml").string());
+    inputs.push_back((dir / wf::kPolicyFileName).string());
+  }
+  wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}, {"--log", o.log_path}}, inputs);
 }
 
 bool EndsWith(const std::string& s, const std::string& end) {

@@ -67,44 +67,49 @@ int Run(int argc, char** argv) {
   std::string out_dir, spec = "gen:9:900000";
   int family = -1;
   double building = 0, resolution = 0.05, degrees = 0;
-  const option options[] = {{"out", required_argument, nullptr, 'o'},
-                            {"suite", required_argument, nullptr, 's'},
-                            {"family", required_argument, nullptr, 'f'},
-                            {"building", required_argument, nullptr, 'b'},
-                            {"resolution", required_argument, nullptr, 'r'},
-                            {"rotate", required_argument, nullptr, 'R'},
-                            {"help", no_argument, nullptr, 'h'},
-                            {"version", no_argument, nullptr, 'V'},
-                            {nullptr, 0, nullptr, 0}};
-  opterr = 0;
-  int opt;
-  while ((opt = getopt_long(argc, argv, "", options, nullptr)) != -1) {
-    switch (opt) {
-      case 'o':
-        out_dir = optarg;
-        break;
-      case 's':
-        spec = optarg;
-        break;
-      case 'f':
-        family = FamilyIndex(optarg);
-        break;
-      case 'b':
-        building = static_cast<double>(wf::cli::ParseInteger("--building", optarg, 10, 500));
-        break;
-      case 'r':
-        resolution = InRange("--resolution", optarg, 0.01, 0.2);
-        break;
-      case 'R':
-        degrees = InRange("--rotate", optarg, -90, 90);
-        break;
-      default:
-        wf::cli::CommonOption(opt, "wallfollow-gen", kUsage, argv,
-                              {"out", "suite", "family", "building", "help", "version"});
-        return 0;
-    }
+  bool suite_given = false, family_given = false;
+  std::string shape_flag;  // --resolution or --rotate, which only a building takes
+  using V = const std::string&;
+  const std::vector<wf::cli::Flag> flags = {
+      {"out", true, [&](V v) { out_dir = v; }},
+      {"suite", true,
+       [&](V v) {
+         spec = v;
+         suite_given = true;
+       }},
+      {"family", true,
+       [&](V v) {
+         family = FamilyIndex(v);
+         family_given = true;
+       }},
+      {"building", true,
+       [&](V v) {
+         building = static_cast<double>(wf::cli::ParseInteger("--building", v, 10, 500));
+       }},
+      {"resolution", true,
+       [&](V v) {
+         resolution = InRange("--resolution", v, 0.01, 0.2);
+         shape_flag = "--resolution";
+       }},
+      {"rotate", true,
+       [&](V v) {
+         degrees = InRange("--rotate", v, -90, 90);
+         shape_flag = "--rotate";
+       }},
+  };
+  const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-gen", kUsage, flags);
+  if (!positional) return 0;
+  if (!positional->empty()) {
+    throw wf::InputError(positional->front(), "unexpected argument (see --help)");
   }
-  if (optind < argc) throw wf::InputError(argv[optind], "unexpected argument (see --help)");
+  // Flags of the other mode would be ignored.
+  if (building > 0 && (suite_given || family_given)) {
+    throw wf::InputError(suite_given ? "--suite" : "--family",
+                         "not with --building (one building, no courses)");
+  }
+  if (building == 0 && !shape_flag.empty()) {
+    throw wf::InputError(shape_flag, "goes with --building M");
+  }
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
   if (building > 0) return WriteBuilding(out_dir, building, resolution, degrees);
   const auto gen = wf::ParseGenSpec(spec, "--suite");

@@ -78,6 +78,22 @@ void PrintPoses(const wf::Map& map) {
   }
 }
 
+// The image a ROS map_server YAML file names (image: at the top level), beside the file; "" if
+// none is named.
+std::string ImageOf(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("image:", 0) != 0) continue;
+    std::string value = wf::Trim(line.substr(6, line.find('#') - 6));
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'')) {
+      value = value.substr(1, value.size() - 2);
+    }
+    return (std::filesystem::path(path).parent_path() / value).string();
+  }
+  return "";
+}
+
 // The unknown cells of a ROS map_server map, for the preview, read again from its YAML's
 // top-level keys and its image; empty (no unknown shading) for a wallfollow map or a YAML file
 // written in another style.
@@ -170,6 +186,7 @@ int Run(int argc, char** argv) {
   std::string out;
   long long suggest = 0;
   double distance = wf::TargetWallDistance(wf::PerceptionConfig{});
+  bool distance_given = false;
   const std::vector<wf::cli::Flag> flags = {
       {"out", true, [&](const std::string& v) { out = v; }},
       {"suggest", true,
@@ -180,12 +197,16 @@ int Run(int argc, char** argv) {
          if (!(distance >= 0.35 && distance <= 5)) {
            throw wf::InputError("--distance", "0.35 to 5 meters, got '" + v + "'");
          }
+         distance_given = true;
        }},
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-map", kUsage, flags);
   if (!positional) return 0;
   if (positional->size() != 1) throw wf::InputError("wallfollow-map", "one map file (see --help)");
   const std::string path = wf::cli::ResolveMapPath(positional->front());
+  if (distance_given && suggest == 0) throw wf::InputError("--distance", "goes with --suggest N");
+  // The preview must not replace the map or its image.
+  wf::cli::RefuseOverwritingInputs({{"--out", out}}, {path, ImageOf(path)});
   const auto t0 = Clock::now();
   const wf::Map map = wf::LoadMap(path);
   const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -79,7 +79,7 @@ struct Options {
   std::vector<std::string> map_paths, grid, positional, eval_noisy;
   std::string out_dir = "results/train", init_path, eval_maps, eval_suite;
   bool quiet = false, progress = false, eval = false, merge = false, figures = true;
-  bool list_keys = false, resume = false, validate_on_map = false;
+  bool list_keys = false, resume = false, validate_on_map = false, out_given = false;
   bool implicit_map = false;  // no --map: training on maps/largemaze.yaml
   long long runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -169,10 +169,13 @@ std::string SweepOutcome(const wf::SweepResult& r, const wf::TrainConfig& c, boo
   return s + std::to_string(r.converged) + " converged";
 }
 
-// Renders figures; a renderer failure is a warning, never a lost training result.
+// Renders figures; a renderer failure is a warning, never a lost training result. A figure that
+// cannot be written (a full disk) is an error, exit 1, as in wallfollow-eval.
 void TryFigure(const char* what, const std::function<void()>& draw) {
   try {
     draw();
+  } catch (const wf::OutputError&) {
+    throw;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wallfollow-train: warning: %s not written (%s)\n", what, e.what());
   }
@@ -284,9 +287,16 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"spawn", true, [&](V v) { o.config.spawn = v; }},
       {"set", true, [&](V v) { o.config.sets.push_back(v); }, true},
       {"init-qtable", true, [&](V v) { o.init_path = v; }},
-      {"out", true, [&](V v) { o.out_dir = v; }},
+      {"out", true,
+       [&](V v) {
+         if (o.resume) throw wf::InputError("--out", "either --out or --resume DIR, not both");
+         o.out_dir = v;
+         o.out_given = true;
+       }},
       {"resume", true,
        [&](V v) {
+         if (o.out_given)
+           throw wf::InputError("--resume", "either --out or --resume DIR, not both");
          o.out_dir = v;
          o.resume = true;
        }},
@@ -545,7 +555,18 @@ int Run(int argc, char** argv) {
   if (!parsed) return 0;
   Options o = *parsed;
   if (o.list_keys) return ListKeys(), 0;
-  if (o.merge) return Merge(o);
+  if (o.merge) {
+    // Merging trains nothing: a training flag would be ignored, so it is refused.
+    if (o.runs > 0 || !o.grid.empty() || !o.map_paths.empty() || !o.config.sets.empty() ||
+        o.config.seed || o.config.max_episodes || !o.config.file.empty() || o.eval || o.resume ||
+        o.shard_count > 1 || !o.init_path.empty() || o.batch > 1) {
+      throw wf::InputError("--merge",
+                           "only --out, --no-figures and the shard folders (training "
+                           "flags such as --runs, --grid, --set, --eval are the "
+                           "shards' own)");
+    }
+    return Merge(o);
+  }
   if (!o.positional.empty()) {
     throw wf::InputError(o.positional[0], "unexpected argument (see --help)");
   }

@@ -98,6 +98,13 @@ case $case_name in
     expect_exit 0 "$eval" --controller pd --map "$src/maps/straight.yaml" --json "$tmp/link.json"
     [ -L "$tmp/link.json" ] || fail "symlink replaced by a file"
     grep -q '"passed"' "$tmp/target.json" || fail "symlink target not written"
+    # An output onto an input (the table, the map) is refused before anything is written.
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/q" --quiet --no-figures
+    expect_exit 2 "$eval" --qtable "$tmp/q/qtable.npy" --map "$src/maps/straight.yaml" --json "$tmp/q/./qtable.npy"
+    one_line_error "--json: a file other than the input"
+    cmp -s <(head -c 6 "$tmp/q/qtable.npy") <(printf '\223NUMPY') || fail "the table was overwritten"
+    cp "$src/maps/straight.yaml" "$tmp/m.yaml"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/m.yaml" --out "$tmp/m.yaml"; one_line_error "--out: a file other than"
     # A full stdout is a failure, not a success.
     if [ -w /dev/full ]; then
       "$train" --help >/dev/full 2>"$tmp/err"; [ $? -eq 1 ] || fail "--help > /dev/full exit 0"
@@ -295,7 +302,15 @@ PY
   bad_flag)
     expect_exit 2 "$train" --frobnicate; one_line_error "frobnicate"
     expect_exit 2 "$eval" --qtable; one_line_error "wallfollow-eval"
-    expect_exit 2 "$train" stray-argument; one_line_error "unexpected argument" ;;
+    expect_exit 2 "$train" stray-argument; one_line_error "unexpected argument"
+    # A flag the mode would ignore, or a map given twice, is refused.
+    expect_exit 2 "$train" --merge --runs 5 --out "$tmp/m" "$tmp"; one_line_error "--merge: only --out"
+    expect_exit 2 "$train" --runs 2 --resume "$tmp/r" --out "$tmp/o"; one_line_error "either --out or --resume"
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/straight.yaml" --distance 0.5
+    one_line_error "--distance: goes with --suggest"
+    expect_exit 2 "$gen" --out "$tmp/g" --rotate 10; one_line_error "--rotate: goes with --building"
+    expect_exit 2 "$eval" --controller pd --suite "$src/maps/straight.yaml,$src/maps/./straight.yaml"
+    one_line_error "each map once" ;;
   bad_seed)
     expect_exit 2 "$train" --seed -4 --out "$tmp/x"; one_line_error "seed"
     expect_exit 2 "$train" --max-episodes lots --out "$tmp/x"; one_line_error "max-episodes"
@@ -311,7 +326,8 @@ PY
   unknown_set_key)
     expect_exit 2 "$train" --set train.alfa=1 --out "$tmp/x"; one_line_error "unknown key 'train.alfa'"
     expect_exit 2 "$train" --set lidar.range_max=nan --out "$tmp/x"; one_line_error "finite number"
-    expect_exit 2 "$train" --set train.gamma=-0.5 --out "$tmp/x"; one_line_error "train.gamma" ;;
+    expect_exit 2 "$train" --set train.gamma=-0.5 --out "$tmp/x"; one_line_error "train.gamma"
+    expect_exit 2 "$train" --set world.control_period=1e-300 --out "$tmp/x"; one_line_error "world.control_period: expected at least" ;;
   malformed_map)
     printf 'walls:\n  - points: [[0, 0], [1, 1]\n' >"$tmp/bad.yaml"
     expect_exit 2 "$train" --map "$tmp/bad.yaml" --out "$tmp/x"; one_line_error "bad.yaml:"
@@ -477,7 +493,14 @@ PY
     [ "$finished" -ge 1 ] && [ "$finished" -lt 2000 ] || fail "$finished runs finished"
     [ "$(($(wc -l <"$tmp/i/runs.csv") - 1))" -eq "$finished" ] || fail "runs.csv does not cover the finished runs"
     [ -z "$(find "$tmp/i" -name '*.tmp.*')" ] || fail "half-written files left"
-    for d in "$tmp"/i/run-*; do [ -f "$d/run.json" ] || fail "unfinished run folder $d"; done ;;
+    for d in "$tmp"/i/run-*; do [ -f "$d/run.json" ] || fail "unfinished run folder $d"; done
+    # Every program ends on SIGTERM (and Ctrl-C) with 130 and one line, its outputs untouched.
+    "$eval" --controller pd --suite gen:2000 --json "$tmp/e.json" >/dev/null 2>"$tmp/err" &
+    pid=$!
+    sleep 1; kill -TERM "$pid"; wait "$pid"; rc=$?
+    [ "$rc" -eq 130 ] || fail "eval: exit $rc after SIGTERM (wanted 130)"
+    one_line_error "wallfollow-eval: interrupted"
+    [ ! -e "$tmp/e.json" ] || fail "eval wrote its JSON although interrupted" ;;
   figures)
     env -u DISPLAY "$train" --out "$tmp/f" --quiet >/dev/null 2>"$tmp/err" || fail "train: $(cat "$tmp/err")"
     for f in reward.png qtable_evolution.png heatmap.png; do

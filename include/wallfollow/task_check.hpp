@@ -17,7 +17,7 @@ constexpr double kMaxPoseValue = 1e4;
 // Whether every field of `pose` is finite and within +-kMaxPoseValue.
 bool PoseRepresentable(const Pose& pose);
 
-// A task name: 1 to 64 characters of letters, digits, '_', '-', '.' and ' ' (no '/', ',', or
+// A task name: 1 to 64 characters of ASCII letters, digits, '_', '-', '.' and ' ' (no '/', ',', or
 // control characters: it names a figure file and a CSV column). Throws InputError naming `where`.
 void CheckTaskName(const std::string& name, const std::string& where);
 

@@ -31,7 +31,7 @@ void CheckTaskName(const std::string& name, const std::string& where) {
   }
   if (!ok) {
     throw InputError(where,
-                     "a task name of 1 to 64 letters, digits, '_', '-', '.' or spaces (it "
+                     "a task name of 1 to 64 ASCII letters, digits, '_', '-', '.' or spaces (it "
                      "names a figure file and a CSV column), got '" +
                          name + "'");
   }

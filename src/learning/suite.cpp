@@ -46,6 +46,24 @@ void Suite::Add(Map map, const WallIndexConfig& index) {
   indices_.push_back(std::make_unique<WallIndex>(*maps_.back(), index));
 }
 
+namespace {
+
+// A map given twice (a, ./a, a symlink to it) would count its tasks twice, or double its share of
+// training episodes, without a word.
+void RefuseRepeatedFiles(const std::vector<std::string>& paths, const std::string& where) {
+  for (size_t k = 0; k < paths.size(); ++k) {
+    for (size_t j = 0; j < k; ++j) {
+      std::error_code ec;
+      if (paths[k] == paths[j] || (std::filesystem::equivalent(paths[k], paths[j], ec) && !ec)) {
+        throw InputError(
+            where, "each map once, but " + paths[k] + " is given again (as " + paths[j] + ")");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index) {
   Suite s;
   if (const auto gen = ParseGenSpec(spec, where)) {
@@ -76,6 +94,7 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     if (paths.empty())
       throw InputError(where, "gen:N[:SEED[:SCALE]], a folder of maps or map files");
   }
+  RefuseRepeatedFiles(paths, where);
   for (const std::string& p : paths) s.Add(LoadMap(p), index);
   return s;
 }
@@ -143,6 +162,7 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
                                                 const TrainConfig& train,
                                                 const WallIndexConfig& index) {
   auto w = std::make_unique<TrainingWorlds>();
+  RefuseRepeatedFiles(map_paths, "--map");
   for (const std::string& p : map_paths) w->maps.Add(LoadMap(p), index);
   if (!train.suite.empty()) {
     w->generated = Suite::Load(train.suite, "train.suite", index);
