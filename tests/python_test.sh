@@ -14,8 +14,12 @@ trap 'rm -rf "$tmp"' EXIT
 "$bin/wallfollow-train" --preset report --robot turtlebot3_burger --seed 3 --out "$tmp/tb" \
   --no-figures --quiet >/dev/null
 # The report's robot on its courses; the TurtleBot3's world (too tight for it) below.
+# The sanitizer build (WALLFOLLOW_PYTEST_PRELOAD, below) logs the shipped courses only: its pass is
+# for the bindings, and each instrumented run is slow.
+courses=("$tmp"/courses/*.yaml)
+[ -n "${WALLFOLLOW_PYTEST_PRELOAD:-}" ] && courses=()
 maps=()
-for m in "$src"/maps/*.yaml "$tmp"/courses/*.yaml; do
+for m in "$src"/maps/*.yaml "${courses[@]}"; do
   [ "$(basename "$m")" = turtlebot3_world.yaml ] || maps+=("$m")
 done
 mkdir -p "$tmp/logs"
@@ -55,7 +59,7 @@ cd "$pkg"
 preload=()
 if [ -n "${WALLFOLLOW_PYTEST_PRELOAD:-}" ]; then
   compgen -G "$pkg/wallfollow/_core*.so" >/dev/null || { echo "FAIL: sanitizer build without the bindings"; exit 1; }
-  preload=(env "LD_PRELOAD=$WALLFOLLOW_PYTEST_PRELOAD"
+  preload=(env "LD_PRELOAD=$WALLFOLLOW_PYTEST_PRELOAD" WALLFOLLOW_SCAN_STRIDE=4
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
     "UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1")
 fi

@@ -180,6 +180,54 @@ def test_vecenv_from_many_python_threads_is_serialised_not_corrupted():
     assert np.array_equal(a, b)
 
 
+def test_threaded_stress_every_binding_at_once_gives_the_serial_results():
+    # Python threads using the bindings together, as a careless program would: one VecEnv shared
+    # by all, VecEnvs made and dropped (their worker pools started and joined), private Envs,
+    # train() (which releases the GIL) and evaluate(). Under the sanitizer build (.ci/run) this is
+    # the race and lifetime check of the bindings; everywhere it checks that each result equals
+    # the same call made alone.
+    import threading
+
+    m = wallfollow.load_map(MAZE)
+    shared = wallfollow.VecEnv(6, m, threads=3, settings={"train.max_steps": 30})
+    shared.reset(seed=1)
+    settings = {"train.max_episodes": 4}
+    alone_train = wallfollow.train([UTURN], preset="report", seed=7, settings=settings)["qtable"]
+    alone_eval = [t["steps"] for t in wallfollow.evaluate(alone_train, UTURN)]
+    env = wallfollow.Env(m, seed=2)
+    env.reset()
+    alone_env = [env.step(k % 9)[1] for k in range(50)]
+    errors = []
+
+    def worker(k):
+        rng = np.random.default_rng(k)
+        try:
+            for i in range(4):
+                shared.step(rng.integers(0, 9, size=6))
+                own = wallfollow.VecEnv(4, m, threads=2, settings={"train.max_steps": 20})
+                own.reset(seed=k)
+                for _ in range(5):
+                    own.step(rng.integers(0, 9, size=4))
+                del own
+                if (k + i) % 2 == 0:
+                    q = wallfollow.train([UTURN], preset="report", seed=7, settings=settings)["qtable"]
+                    assert np.array_equal(q, alone_train)
+                    assert [t["steps"] for t in wallfollow.evaluate(q, UTURN)] == alone_eval
+                else:
+                    e = wallfollow.Env(m, seed=2)
+                    e.reset()
+                    assert [e.step(j % 9)[1] for j in range(50)] == alone_env
+        except Exception as e:  # noqa: BLE001 - collected for the assertion below
+            errors.append(e)
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+
+
 def test_evaluate_refuses_a_table_the_cli_would_refuse(tmp_path):
     with pytest.raises(ValueError, match="finite"):
         wallfollow.evaluate(np.full((81, 9), np.nan), UTURN)

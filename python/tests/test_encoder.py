@@ -25,6 +25,9 @@ from wallfollow import (
 from wallfollow.encoder import _load_qtable_python
 
 LOGS = os.environ.get("WALLFOLLOW_LOGS", "")
+# Every STRIDE-th logged scan (tests/python_test.sh sets 4 in the sanitizer build, whose pass is
+# for the C++ bindings; the Release pass compares every scan).
+STRIDE = int(os.environ.get("WALLFOLLOW_SCAN_STRIDE", "1"))
 
 
 def rows():
@@ -33,8 +36,9 @@ def rows():
             reader = csv.reader(f)
             header = next(reader)
             first = header.index("r0")
-            for row in reader:
-                yield path, header, first, row
+            for k, row in enumerate(reader):
+                if k % STRIDE == 0:
+                    yield path, header, first, row
 
 
 @pytest.mark.skipif(not LOGS, reason="WALLFOLLOW_LOGS not set (run tests/python_test.sh)")
@@ -57,7 +61,7 @@ def test_states_and_minima_agree_exactly_on_every_logged_scan():
         mismatched += 0 if same else 1
         phi_error = max(phi_error, abs(o.phi - float(cpp["phi"])))
         assert same, f"{path} step {cpp['step']}: python {o} vs C++ {cpp}"
-    assert scans >= 10000, f"only {scans} scans in {LOGS}"
+    assert scans >= 10000 // STRIDE, f"only {scans} scans in {LOGS}"
     assert mismatched == 0
     assert phi_error == 0.0, f"phi differs by up to {phi_error}"
 
@@ -202,7 +206,7 @@ def test_float32_messages_give_the_logged_states():
         o = encoder.perceive(ranges)
         assert o.state == int(cpp["state"]), f"{path} step {cpp['step']}: python {o} vs C++ {cpp}"
         scans += 1
-    assert scans >= 10000
+    assert scans >= 10000 // STRIDE
 
 
 def test_random_hostile_layouts_are_refused_in_one_line_or_encode_every_scan():
