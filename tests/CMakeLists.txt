@@ -115,6 +115,13 @@ add_test(NAME ros1.sim
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(ros1.sim PROPERTIES LABELS ros SKIP_RETURN_CODE 77 TIMEOUT 300
                                          ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
+# The same for a TurtleBot3 Burger policy in its world: its own label (ros_turtlebot3), as it adds
+# 10-20 s (ctest -LE ros_turtlebot3 leaves it out).
+add_test(NAME ros1.turtlebot3
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros1_test.sh $<TARGET_FILE_DIR:wallfollow-train>
+                 ${PROJECT_SOURCE_DIR} turtlebot3)
+set_tests_properties(ros1.turtlebot3 PROPERTIES LABELS "ros;ros_turtlebot3" SKIP_RETURN_CODE 77
+                                                TIMEOUT 300 ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 
 # The ROS 2 package built by colcon (from PyPI, in a throw-away venv) and its node on a fake rclpy.
 add_test(NAME ros2.colcon

@@ -4,9 +4,11 @@
 # that the robot reaches the goal with 0 collisions and that the node's commands for the float32
 # LaserScans it received equal wallfollow-eval --log's, step for step. Prints each course's real-time
 # factor. Skipped (77) only when ROS 1 or the bindings are missing.
-# Usage: ros1_test.sh BIN_DIR SOURCE_DIR
+# Usage: ros1_test.sh BIN_DIR SOURCE_DIR [PART]; PART "report" (default): the launch file's
+# defaults, the six courses of the report's robot and a course node written for Gazebo;
+# "turtlebot3": a TurtleBot3 Burger policy in maps/turtlebot3_world.yaml (ctest ros1.turtlebot3).
 set -euo pipefail
-bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) part=${3:-report}
 py=/usr/bin/python3
 for tool in /usr/bin/rosmaster /usr/bin/roslaunch; do
   [ -x "$tool" ] || { echo "SKIP: $tool missing (scripts/deps.sh WALLFOLLOW_ROS_PACKAGES)"; exit 77; }
@@ -24,7 +26,6 @@ cleanup() {
 }
 trap cleanup EXIT
 "$src/ros/gazebo_msgs/generate_py.sh" "$tmp/py"
-"$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
 
 port=$("$py" -c "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
 export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOME=$tmp/ros_home
@@ -37,15 +38,16 @@ for _ in $(seq 100); do
 done
 
 fail=0
-# The six courses of the report's robot (maps/turtlebot3_world.yaml is for a smaller one).
-for name in i_turn inside_corner largemaze outside_corner straight u_turn; do
-  map=$src/maps/$name.yaml
-  "$bin/wallfollow-eval" --qtable "$tmp/table/qtable.npy" --config "$tmp/table/config.yaml" \
+# course NAME TABLE_DIR [sim.launch args]: the table node drives the sim on maps/NAME.yaml; its
+# commands must be wallfollow-eval's for the same table and settings.
+course() {
+  local name=$1 table=$2 map=$src/maps/$1.yaml
+  "$bin/wallfollow-eval" --qtable "$table/qtable.npy" --config "$table/config.yaml" \
     --map "$map" --log "$tmp/$name.csv" >/dev/null
-  if ! timeout 120 roslaunch wallfollow_ros1 sim.launch map:="$map" qtable:="$tmp/table/qtable.npy" \
-      real_time_factor:=0 lockstep:=true lockstep_timeout:=5 quit_when_done:=true max_sim_time:=130 \
-      result_file:="$tmp/$name.json" >"$tmp/$name.launch.log" 2>&1; then
-    echo "FAIL $name: roslaunch failed"; tail -30 "$tmp/$name.launch.log"; fail=1; continue
+  if ! timeout 120 roslaunch wallfollow_ros1 sim.launch map:="$map" qtable:="$table/qtable.npy" \
+      real_time_factor:=0 lockstep:=true lockstep_timeout:=5 quit_when_done:=true max_sim_time:=140 \
+      result_file:="$tmp/$name.json" "${@:3}" >"$tmp/$name.launch.log" 2>&1; then
+    echo "FAIL $name: roslaunch failed"; tail -30 "$tmp/$name.launch.log"; fail=1; return
   fi
   "$py" - "$tmp/$name.json" "$tmp/$name.csv" "$name" <<'EOF' || { tail -30 "$tmp/$name.launch.log"; fail=1; }
 import csv, json, sys
@@ -65,6 +67,26 @@ if differ:
     print("  applied:", got[max(0, k - 2):k + 4], "\n  eval log:", expected[max(0, k - 2):k + 4])
 sys.exit(0 if ok else 1)
 EOF
+}
+if [ "$part" = turtlebot3 ]; then
+  # A TurtleBot3 Burger in its world: 0.12 m collision distance, and so the node's safety stop.
+  "$bin/wallfollow-train" --robot turtlebot3_burger --seed 1 --out "$tmp/tb3" --no-figures --quiet >/dev/null
+  course turtlebot3_world "$tmp/tb3" preset:=default robot:=turtlebot3_burger
+  exit $fail
+fi
+# The launch file leaves safety_stop and control_period to the policy unless they are given.
+params=$(roslaunch --dump-params wallfollow_ros1 wallfollow.launch qtable:=/q.npy)
+given=$(roslaunch --dump-params wallfollow_ros1 wallfollow.launch qtable:=/q.npy safety_stop:=0.4)
+if grep -q "safety_stop\|control_period" <<<"$params" || ! grep -q "safety_stop: 0.4" <<<"$given"; then
+  echo "FAIL wallfollow.launch: safety_stop or control_period set by default, or not passed when given:"
+  echo "$params"; echo "$given"; fail=1
+else
+  echo "PASS wallfollow.launch leaves safety_stop and control_period to the policy"
+fi
+# The six courses of the report's robot.
+"$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
+for name in i_turn inside_corner largemaze outside_corner straight u_turn; do
+  course "$name" "$tmp/table"
 done
 # A course node written for Gazebo, unchanged: gazebo_msgs services, Pose2D commands, rospy.Rate on
 # sim time, resets (the sim paced at real time, as such nodes expect).

@@ -48,6 +48,37 @@ def test_safety_stop_when_something_is_close_ahead():
     assert c.command(scan(r)) != (0.0, 0.0)
 
 
+# The TurtleBot3 Burger's settings (src/io/robot_profile.cpp) as its policy.json carries them.
+TB3 = {"world.robot_radius": 0.105, "env.collision_distance": 0.12, "lidar.range_min": 0.12,
+       "lidar.range_max": 3.5, "perception.close_below": 0.2, "perception.far_above": 0.4,
+       "perception.fit_max_range": 1.2, "actions.linear": [0.05, 0.13, 0.22]}
+
+
+def test_the_safety_stop_and_control_period_come_from_the_policy(tmp_path):
+    from wallfollow.policy import policy_from_table
+    r = wall_right(0.3)  # Good for the Burger's 0.2-0.4 m band
+    r[0] = 0.2  # straight ahead, nearer than the Triton's 0.3 m, not the Burger's 0.12 m
+    q = np.zeros((81, 9))
+    q[:, 7] = 1.0  # full speed ahead everywhere
+    tb3 = TableController(ControllerParams(), policy=policy_from_table(q, TB3, "turtlebot3_burger"))
+    assert tb3.params.safety_stop == 0.12 and tb3.params.control_period == 0.1
+    assert tb3.command(scan(r, range_min=0.12)) == pytest.approx((0.22, 0.0))
+    r[0] = 0.11
+    assert tb3.command(scan(r, range_min=0.1)) == (0.0, 0.0) and tb3.stop_reason == "obstacle ahead"
+    # Explicit parameters override the policy's values.
+    told = TableController(ControllerParams(safety_stop=0.25, control_period=0.05),
+                           policy=policy_from_table(q, dict(TB3, **{"world.control_period": 0.2})))
+    assert told.params.safety_stop == 0.25 and told.params.control_period == 0.05
+    r[0] = 0.2
+    assert told.command(scan(r, range_min=0.12)) == (0.0, 0.0)
+    # The Triton's (a bare table: the report's robot) stops at its collision distance, 0.3 m.
+    triton = TableController(ControllerParams(), q=q)
+    assert triton.params.safety_stop == 0.3
+    assert triton.command(scan(r)) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="safety_stop"):
+        TableController(ControllerParams(safety_stop=-1.0), q=q)
+
+
 def test_unvisited_states_use_the_fallback_and_are_warned_about():
     visited = StateEncoder().state(wall_right(0.75))
     q = table_for(visited, 8)

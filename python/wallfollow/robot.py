@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import List, Optional, Tuple
 
 import numpy as np
@@ -35,10 +35,12 @@ class ControllerParams:
 
     qtable: str = "qtable.npy"  # [~qtable] path of policy.json, or of qtable.npy / qtable.csv
     speed_scale: float = 1.0  # [~speed_scale] multiplies v and w (e.g. 0.5 for a first run)
-    safety_stop: float = 0.25  # [~safety_stop] m; a front return nearer than this stops the robot
+    safety_stop: Optional[float] = None  # [~safety_stop] m; a front return nearer than this stops
+    # the robot; None: the policy's env.collision_distance (what training counts as a collision)
     safety_half_angle: float = 30.0  # [~safety_half_angle] degrees either side of straight ahead
     fallback: str = "nearest"  # [~fallback] for never-visited states: nearest, stop or table
-    control_period: float = 0.1  # [~control_period] s between published commands
+    control_period: Optional[float] = None  # [~control_period] s between published commands;
+    # None: the policy's world.control_period
     min_valid_fraction: float = 0.5  # [~min_valid_fraction] of each sector's beams that must read
     # a return (>= range_min) or +inf (nothing in range); fewer (NaN, 0, below range_min) stop the robot
     scan_timeout: float = 0.0  # [~scan_timeout] s without a scan before stopping; 0: from the scan rate
@@ -174,6 +176,16 @@ class TableController:
             raise ValueError(f"perception: {perception} contradicts the settings the table was trained "
                              f"with ({policy.source or 'the policy'}: {policy.perception})")
         self.policy = policy
+        # Unset parameters come from the policy: its collision distance stops the robot (0.3 m on
+        # the Triton, 0.12 m on a TurtleBot3 Burger), its control period paces the commands.
+        self.params = params = replace(
+            params,
+            safety_stop=policy.collision_distance if params.safety_stop is None else float(params.safety_stop),
+            control_period=policy.control_period if params.control_period is None else float(params.control_period))
+        if not params.safety_stop >= 0:
+            raise ValueError(f"safety_stop: expected a non-negative distance in meters, got {params.safety_stop!r}")
+        if not params.control_period > 0:
+            raise ValueError(f"control_period: expected a positive time in seconds, got {params.control_period!r}")
         self.q = policy.q
         if self.q.shape != (NUM_STATES, NUM_ACTIONS):
             raise ValueError(f"expected a (81, 9) table, found {self.q.shape}")

@@ -51,6 +51,19 @@ def test_integers_for_float_parameters_are_accepted(table):
         ros2_node.WallFollowNode()
 
 
+def test_safety_stop_and_control_period_come_from_the_policy_unless_given(table):
+    rclpy.OVERRIDES.update(qtable=table)
+    n = ros2_node.WallFollowNode()  # a bare table: the report's robot
+    assert n.params.safety_stop == 0.3 and n.params.control_period == 0.1
+    (period, _), = n.timers
+    assert period == 0.1
+    rclpy.OVERRIDES.update(safety_stop="", control_period="")  # empty, as from a launch file
+    assert ros2_node.WallFollowNode().params.safety_stop == 0.3
+    rclpy.OVERRIDES.update(safety_stop=0.2, control_period=0.05)
+    n = ros2_node.WallFollowNode()
+    assert n.params.safety_stop == 0.2 and n.params.control_period == 0.05
+
+
 def test_scans_are_subscribed_best_effort_and_answered_at_once(table):
     rclpy.OVERRIDES.update(qtable=table, speed_scale=0.5)
     n = ros2_node.WallFollowNode()

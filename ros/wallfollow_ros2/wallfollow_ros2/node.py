@@ -19,6 +19,8 @@ from wallfollow.robot import ControllerParams, ScanWatchdog, TableController
 _FLOATS = ("speed_scale", "safety_stop", "safety_half_angle", "control_period", "min_valid_fraction",
            "scan_timeout")
 _STRINGS = ("qtable", "fallback", "scan_topic", "cmd_vel_topic")
+# Unset (or empty) by default: the policy's collision distance and control period.
+_FROM_POLICY = ("safety_stop", "control_period")
 
 
 class WallFollowNode(Node):
@@ -32,8 +34,11 @@ class WallFollowNode(Node):
             # Dynamic typing: a launch file's `speed_scale: 1` (an integer) is a valid float.
             self.declare_parameter(name, default, ParameterDescriptor(dynamic_typing=True))
             values[name] = self._typed(name, self.get_parameter(name).value)
-        self.params = ControllerParams(**{k: v for k, v in values.items() if hasattr(d, k)})
-        self.controller = TableController(self.params)
+        self.controller = TableController(ControllerParams(**{k: v for k, v in values.items() if hasattr(d, k)}))
+        self.params = self.controller.params  # unset ones resolved from the policy
+        self.get_logger().info(f"{self.controller.policy.source or self.params.qtable} (robot "
+                               f"{self.controller.policy.robot}): safety_stop {self.params.safety_stop:.3f} m, "
+                               f"control_period {self.params.control_period:.3f} s")
         warning = self.controller.startup_warning()
         if warning:
             self.get_logger().warn(warning)
@@ -53,6 +58,8 @@ class WallFollowNode(Node):
             return False
 
     def _typed(self, name, value):
+        if name in _FROM_POLICY and (value is None or value == ""):
+            return None
         if name in _FLOATS:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ValueError(f"parameter {name}: expected a number, got {value!r}")
