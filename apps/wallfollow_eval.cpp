@@ -378,6 +378,11 @@ void DrawTrajectories(const std::string& dir, const wf::Map& map,
 }
 
 // A whole suite: one line per family and the overall pass rate.
+// The PD reference scaled for the robot of the settings (the report's robot: the report's PD).
+wf::PdConfig PdFor(const wf::Config& config) {
+  return wf::PdConfigFor(config.env.perception, config.env.actions);
+}
+
 int RunSuite(const std::string& given, const wf::Config& config, const wf::Controller& controller,
              bool compare, std::uint64_t seed, const std::string& json_path) {
   // Generated courses are scaled for the robot the settings describe.
@@ -391,7 +396,7 @@ int RunSuite(const std::string& given, const wf::Config& config, const wf::Contr
   // "passed 0/0" would read as success.
   if (results.empty()) throw wf::InputError(spec, "a suite with at least one task, found none");
   std::vector<wf::TaskResult> pd;
-  if (compare) pd = runner.Run(wf::PdController(), seed);
+  if (compare) pd = runner.Run(wf::PdController(PdFor(config)), seed);
   const wf::Scorecard s = wf::Score(results);
   std::printf("%-16s %7s %7s\n", "family", "passed", "rate");
   for (const auto& [name, c] : s.families) {
@@ -419,7 +424,8 @@ int Run(int argc, char** argv) {
   wf::QTable q;
   const wf::Config config = LoadConfig(o, q);
   const wf::Controller controller =
-      o.qtable_path.empty() ? wf::PdController() : wf::GreedyController(q, config.env.actions);
+      o.qtable_path.empty() ? wf::PdController(PdFor(config))
+                            : wf::GreedyController(q, config.env.actions);
   // A Q-table is compared with the PD controller on the same tasks.
   const bool compare = !o.qtable_path.empty();
   if (!o.suite_spec.empty()) {
@@ -451,7 +457,8 @@ int Run(int argc, char** argv) {
   if (!o.log_path.empty()) wf::WriteFileAtomic(o.log_path, log.text);
   std::vector<wf::TaskResult> pd;
   for (size_t k = 0; compare && k < tasks.size(); ++k) {
-    pd.push_back(wf::EvaluateTask(env, wf::PdController(), tasks[k], wf::DeriveSeed(o.seed, k)));
+    pd.push_back(
+        wf::EvaluateTask(env, wf::PdController(PdFor(config)), tasks[k], wf::DeriveSeed(o.seed, k)));
   }
   PrintResults(results, compare ? &pd : nullptr);
   if (!o.json_path.empty()) {

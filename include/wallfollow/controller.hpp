@@ -1,6 +1,7 @@
 #pragma once
 
 #include <wallfollow/perception.hpp>
+#include <wallfollow/spaces.hpp>
 
 namespace wallfollow {
 
@@ -20,6 +21,7 @@ struct PdConfig {
   double cruise = 0.5;                // m/s along a wall
   double slow = 0.2;                  // m/s when the front is close
   double front_guard = 0.9;           // meters; nearer than this ahead, turn left
+  double slow_over = 1.5;             // meters beyond front_guard over which v rises to cruise
   double lost_above = 1.4;            // meters; a right wall farther than this is lost
   double search_radius = 0.75;        // meters, radius of the right arc that looks for a lost wall
   double w_max = 0.7853981633974483;  // rad/s
@@ -28,5 +30,12 @@ struct PdConfig {
 
 // The command for one observation.
 Command PdWallFollower(const PdConfig& c, const Observation& o);
+
+// The PD reference for a robot of other size and speeds: its distances scaled by the middle of
+// the Good band (against the report's 0.75 m), its speeds the actions' (slowest, middle, fastest),
+// its turn limit the actions' largest turn rate, and its gains scaled so that the response keeps
+// its shape in time (rates by speed over length, kp once more by 1 / length). The report's
+// perception and actions give PdConfig{} exactly.
+PdConfig PdConfigFor(const PerceptionConfig& perception, const ActionSet& actions);
 
 }  // namespace wallfollow

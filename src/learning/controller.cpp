@@ -18,12 +18,31 @@ Command PdWallFollower(const PdConfig& c, const Observation& o) {
     const double e = d - c.target;
     cmd.w = -c.kp * e + c.kd * o.phi;
     // Slow down when the front is getting near or the turn is sharp.
-    const double ahead = std::clamp((o.front - c.front_guard) / 1.5, 0.0, 1.0);
+    const double ahead = std::clamp((o.front - c.front_guard) / c.slow_over, 0.0, 1.0);
     cmd.v = c.slow + (c.cruise - c.slow) * ahead;
   }
   cmd.v = std::clamp(cmd.v, c.v_min, c.v_max);
   cmd.w = std::clamp(cmd.w, -c.w_max, c.w_max);
   return cmd;
+}
+
+PdConfig PdConfigFor(const PerceptionConfig& perception, const ActionSet& actions) {
+  const PdConfig report;
+  PdConfig c;
+  c.target = (perception.close_below + perception.far_above) / 2;
+  const double length = c.target / report.target;  // 1 for the report's bands
+  c.v_min = c.slow = actions.linear[0];
+  c.cruise = actions.linear[1];
+  c.v_max = actions.linear[2];
+  const double speed = c.cruise / report.cruise;  // 1 for the report's actions
+  c.w_max = std::max(std::abs(actions.angular[0]), std::abs(actions.angular[2]));
+  c.front_guard = report.front_guard * length;
+  c.slow_over = report.slow_over * length;
+  c.lost_above = report.lost_above * length;
+  c.search_radius = report.search_radius * length;
+  c.kd = report.kd * speed / length;
+  c.kp = report.kp * speed / (length * length);
+  return c;
 }
 
 }  // namespace wallfollow

@@ -74,7 +74,7 @@ std::vector<SuggestedStart> SuggestStarts(const WallIndex& index, const EnvConfi
                                           int count, double distance) {
   std::vector<SuggestedStart> out;
   Env env(index, config);
-  PdConfig pd;
+  PdConfig pd = PdConfigFor(config.perception, config.actions);
   pd.target = distance;
   const Controller controller = PdController(pd);
   for (const Pose& p : Spread(Candidates(index, distance), count)) {

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <wallfollow/config.hpp>
+#include <wallfollow/controller.hpp>
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 
 #include "test_util.hpp"
@@ -49,6 +51,33 @@ TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
   Env env(index, EnvConfig{});
   const TaskResult r = EvaluateTask(env, PdController(), m.tasks[0], 0, false);
   EXPECT_FALSE(r.success);
+}
+
+TEST(PdConfigFor, TheReportsRobotGetsTheReportsController) {
+  const PdConfig a = PdConfigFor(PerceptionConfig{}, ActionSet{}), b;
+  for (auto [x, y] : {std::pair{a.target, b.target}, {a.kp, b.kp}, {a.kd, b.kd}, {a.cruise, b.cruise},
+                      {a.slow, b.slow}, {a.front_guard, b.front_guard}, {a.slow_over, b.slow_over},
+                      {a.lost_above, b.lost_above}, {a.search_radius, b.search_radius},
+                      {a.w_max, b.w_max}, {a.v_min, b.v_min}, {a.v_max, b.v_max}}) {
+    EXPECT_EQ(x, y);  // bit for bit: the report's evaluations do not move
+  }
+}
+
+TEST(PdConfigFor, ScaledForATurtleBot3ItPassesItsWorld) {
+  Config config;
+  ApplyRobot(config, "turtlebot3_burger");
+  const PdConfig pd = PdConfigFor(config.env.perception, config.env.actions);
+  EXPECT_DOUBLE_EQ(pd.target, 0.3);
+  EXPECT_DOUBLE_EQ(pd.v_max, 0.22);
+  const Map m = LoadMap(testing::SourcePath("maps/turtlebot3_world.yaml"));
+  const WallIndex index(m, config.index);
+  Env env(index, config.env);
+  const TaskResult scaled = EvaluateTask(env, PdController(pd), m.tasks[0], 0, false);
+  EXPECT_TRUE(scaled.success) << (scaled.collided ? "collided" : "timed out");
+  EXPECT_LE(scaled.mean_speed_mps(), 0.22 + 1e-9);
+  // The Triton's gains and distances (0.75 m from the wall, at up to 0.8 m/s) do not.
+  const TaskResult triton = EvaluateTask(env, PdController(), m.tasks[0], 0, false);
+  EXPECT_FALSE(triton.success);
 }
 
 TEST(Evaluate, SpeedAndTimeToGoalComparedWithTheReference) {
