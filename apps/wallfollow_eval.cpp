@@ -423,9 +423,9 @@ int Run(int argc, char** argv) {
   if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
   wf::QTable q;
   const wf::Config config = LoadConfig(o, q);
-  const wf::Controller controller =
-      o.qtable_path.empty() ? wf::PdController(PdFor(config))
-                            : wf::GreedyController(q, config.env.actions);
+  const wf::Controller controller = o.qtable_path.empty()
+                                        ? wf::PdController(PdFor(config))
+                                        : wf::GreedyController(q, config.env.actions);
   // A Q-table is compared with the PD controller on the same tasks.
   const bool compare = !o.qtable_path.empty();
   if (!o.suite_spec.empty()) {
@@ -457,8 +457,8 @@ int Run(int argc, char** argv) {
   if (!o.log_path.empty()) wf::WriteFileAtomic(o.log_path, log.text);
   std::vector<wf::TaskResult> pd;
   for (size_t k = 0; compare && k < tasks.size(); ++k) {
-    pd.push_back(
-        wf::EvaluateTask(env, wf::PdController(PdFor(config)), tasks[k], wf::DeriveSeed(o.seed, k)));
+    pd.push_back(wf::EvaluateTask(env, wf::PdController(PdFor(config)), tasks[k],
+                                  wf::DeriveSeed(o.seed, k)));
   }
   PrintResults(results, compare ? &pd : nullptr);
   if (!o.json_path.empty()) {

@@ -55,10 +55,18 @@ TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
 
 TEST(PdConfigFor, TheReportsRobotGetsTheReportsController) {
   const PdConfig a = PdConfigFor(PerceptionConfig{}, ActionSet{}), b;
-  for (auto [x, y] : {std::pair{a.target, b.target}, {a.kp, b.kp}, {a.kd, b.kd}, {a.cruise, b.cruise},
-                      {a.slow, b.slow}, {a.front_guard, b.front_guard}, {a.slow_over, b.slow_over},
-                      {a.lost_above, b.lost_above}, {a.search_radius, b.search_radius},
-                      {a.w_max, b.w_max}, {a.v_min, b.v_min}, {a.v_max, b.v_max}}) {
+  for (auto [x, y] : {std::pair{a.target, b.target},
+                      {a.kp, b.kp},
+                      {a.kd, b.kd},
+                      {a.cruise, b.cruise},
+                      {a.slow, b.slow},
+                      {a.front_guard, b.front_guard},
+                      {a.slow_over, b.slow_over},
+                      {a.lost_above, b.lost_above},
+                      {a.search_radius, b.search_radius},
+                      {a.w_max, b.w_max},
+                      {a.v_min, b.v_min},
+                      {a.v_max, b.v_max}}) {
     EXPECT_EQ(x, y);  // bit for bit: the report's evaluations do not move
   }
 }
