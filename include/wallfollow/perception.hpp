@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/spaces.hpp>
@@ -51,9 +52,17 @@ struct Observation {
 class Perception {
  public:
   Perception(const PerceptionConfig& config, const LidarConfig& lidar);
+  // For scans of another layout than the one trained with (a real LaserScan's: another start
+  // angle, turning direction, number of beams, range limits): each beam of the trained layout's
+  // sectors reads the scan's beam nearest its direction, at the trained beam's angle, so a scan
+  // with a beam in every trained direction (360 beams from -pi, 720 at half degrees, clockwise,
+  // float32 angles) reads the trained layout's readings bit for bit. Readings are judged by the
+  // scan's range_min and range_max. Perception(config, lidar) is Perception(config, lidar, lidar).
+  Perception(const PerceptionConfig& config, const LidarConfig& trained, const LidarConfig& scan);
 
-  // Allocation-free. Readings below the LiDAR's range_min and NaN count as no return, as REP 117
-  // says of invalid measurements; +infinity is no return.
+  // Allocation-free. Readings below the LiDAR's range_min, above its range_max, NaN and
+  // -infinity count as no return, as REP 117 says of invalid measurements; +infinity is no
+  // return.
   Observation Perceive(std::span<const float> scan) const;
 
   DistanceBin Bin(double range) const;
@@ -61,10 +70,19 @@ class Perception {
 
  private:
   PerceptionConfig config_;
-  std::vector<int> front_, front_right_, right_, fit_;  // beam indices of each sector
+  std::vector<int> front_, front_right_, right_, fit_;  // scan beam of each sector beam (-1: none)
   std::vector<double> fit_cos_, fit_sin_;
   double aligned_ = 0;   // radians
   float range_min_ = 0;  // meters; nearer readings (0, NaN) are invalid (REP 117)
+  float range_max_ = 0;  // meters; farther readings are no return
 };
+
+// Why scans of layout `scan` (a real LaserScan's: its beams, range_min and range_max) cannot give
+// the states a table trained with `config` and the LiDAR `trained` would for the same surroundings,
+// or "" when they can: range_max not above range_min, range_max below far_above or fit_max_range
+// (nearer walls would read as no return), or a trained sector beam with no scan beam within half
+// a step of its direction (a scan narrower than 360 degrees).
+std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig& trained,
+                              const LidarConfig& scan);
 
 }  // namespace wallfollow

@@ -11,13 +11,16 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <thread>
+#include <tuple>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/evaluate.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/perception.hpp>
 #include <wallfollow/policy.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/robot_profile.hpp>
@@ -419,6 +422,43 @@ py::array_t<double> LoadTable(const std::string& path, const std::string& preset
   return TableArray(wf::LoadQTable(path, MakeConfig(preset, settings, robot).env.actions));
 }
 
+// The C++ perception of one scan of any layout (a real LaserScan's), for comparing it with the
+// Python encoder: the observation, and ScanLayoutProblem's reason ("" when there is none).
+py::dict Perceive(const py::array_t<float, py::array::c_style | py::array::forcecast>& ranges,
+                  double angle_min, double angle_increment, double range_min, double range_max,
+                  const py::dict& perception, const py::object& trained) {
+  if (ranges.ndim() != 1 || ranges.size() < 1) {
+    throw wf::InputError("ranges", "a one-dimensional array of at least one range");
+  }
+  wf::LidarConfig lidar;
+  lidar.num_beams = static_cast<int>(ranges.size());
+  lidar.angle_min = angle_min;
+  lidar.angle_increment = angle_increment;
+  lidar.range_min = range_min;
+  lidar.range_max = range_max;
+  const wf::PerceptionConfig config = MakeConfig("report", perception).env.perception;
+  wf::LidarConfig trained_lidar = lidar;  // None: the scan's own layout
+  if (!trained.is_none()) {
+    const auto t = trained.cast<std::tuple<int, double, double>>();
+    trained_lidar.num_beams = std::get<0>(t);
+    trained_lidar.angle_min = std::get<1>(t);
+    trained_lidar.angle_increment = std::get<2>(t);
+    if (trained_lidar.num_beams < 1) throw wf::InputError("trained", "at least one beam");
+  }
+  const wf::Observation o =
+      wf::Perception(config, trained_lidar, lidar)
+          .Perceive(std::span<const float>(ranges.data(), static_cast<size_t>(ranges.size())));
+  py::dict d;
+  d["state"] = o.state();
+  d["front"] = o.front;
+  d["front_right"] = o.front_right;
+  d["right"] = o.right;
+  d["phi"] = o.phi;
+  d["fit_points"] = o.fit_points;
+  d["layout_problem"] = wf::ScanLayoutProblem(config, trained_lidar, lidar);
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -493,6 +533,12 @@ PYBIND11_MODULE(_core, m) {
   m.def("resolve_config", &ResolvedConfig, py::arg("preset") = "default", py::arg("robot") = "",
         py::arg("settings") = py::dict(),
         "Every configuration field (key -> text) of a preset, robot profile and overrides.");
+  m.def("perceive", &Perceive, py::arg("ranges"), py::arg("angle_min"), py::arg("angle_increment"),
+        py::arg("range_min"), py::arg("range_max"), py::arg("perception") = py::dict(),
+        py::arg("trained") = py::none(),
+        "The C++ perception of one scan of this layout, for a table trained with the LiDAR "
+        "trained = (num_beams, angle_min, angle_increment) (None: this layout); perception: "
+        "perception.* settings.");
   m.def("robot_profiles", &RobotProfiles,
         "The robot profiles: name -> description, length_scale, settings, courses, map.");
 }

@@ -20,6 +20,7 @@ from .encoder import (
     action_command,
     greedy_command,
     load_qtable,
+    scan_layout_problem,
     state_name,
     unvisited_states,
 )

@@ -3,8 +3,10 @@
 Every operation that decides a bin is done as the C++ code does it, in IEEE double: beam angles
 wrapped with ``math.remainder`` (C's remainder), the sector minimum over float32 ranges, the
 orientation fit as sequential sums in beam order and the 2x2 normal equations solved as Eigen's
-LDLT with pivoting does. Ranges follow REP 117: below ``range_min``, zero and NaN are invalid (no
-return), +inf is no return.
+LDLT with pivoting does. Ranges follow REP 117: below ``range_min``, zero, NaN and -inf are
+invalid (no return), +inf and readings above ``range_max`` are no return. A scan of another layout
+than the trained one is read at the trained beams' directions (``StateEncoder``'s
+``trained_layout``); ``scan_layout_problem`` says when a layout cannot be.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from __future__ import annotations
 import csv
 import math
 from dataclasses import dataclass, field
-from typing import Iterable, List, Sequence, Tuple
+from typing import Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -76,26 +78,64 @@ def sector_tolerance(angle_increment: float) -> float:
     1 % of a beam step, at least 1e-4 degrees: a LaserScan's float32 angle_min and angle_increment
     move a beam by up to ~4e-5 degrees, and a bound that falls on a beam must still select it.
     """
-    return max(0.01 * angle_increment / _DEG, 1e-4)
+    return max(0.01 * abs(angle_increment) / _DEG, 1e-4)
 
 
-def _is_float32_of(angle_min: float, angle_increment: float, layout: Tuple[float, float]) -> bool:
-    """Whether (angle_min, angle_increment) is `layout` (doubles) or its float32 rounding."""
-    return all(float(v) == float(t) or float(v) == float(np.float32(t))
-               for v, t in zip((angle_min, angle_increment), layout))
+def _beam_degrees(angle_min: float, angle_increment: float, i: int, tol: float) -> float:
+    """Beam i's angle in degrees, wrapped to (-180, 180] (within the tolerance), as the C++."""
+    a = math.remainder((angle_min + i * angle_increment) / _DEG, 360.0)
+    return a + 360.0 if a <= -180.0 + tol else a
 
 
 def _beams_in(num_beams: int, angle_min: float, angle_increment: float, lo: float, hi: float) -> List[int]:
+    """The beams in [lo, hi] degrees (within the tolerance), as the C++ BeamsIn."""
     tol = sector_tolerance(angle_increment)
-    out = []
-    for i in range(num_beams):
-        a = (angle_min + i * angle_increment) / _DEG
-        a = math.remainder(a, 360.0)
-        if a <= -180.0 + tol:
-            a += 360.0
-        if lo - tol <= a <= hi + tol:
-            out.append(i)
-    return out
+    return [i for i in range(num_beams) if lo - tol <= _beam_degrees(angle_min, angle_increment, i, tol) <= hi + tol]
+
+
+def _nearest_beam(num_beams: int, angle_min: float, angle_increment: float, angle: float) -> int:
+    """The scan beam nearest direction `angle` (radians), -1 when none lies within half a step;
+    the nearer of two, the lower index on a tie (as the C++ NearestBeam)."""
+    best, best_err = -1, 0.0
+    for turns in range(-2, 3):
+        d = (angle + turns * 2 * math.pi - angle_min) / angle_increment
+        k = math.floor(d + 0.5)
+        err = abs(d - k)
+        if k < 0 or k >= num_beams:
+            continue
+        if best < 0 or err < best_err or (err == best_err and k < best):
+            best, best_err = int(k), err
+    return best
+
+
+def _g(x: float) -> str:
+    return "%g" % x  # as C's %g
+
+
+def scan_layout_problem(num_beams: int, angle_min: float, angle_increment: float, range_min: float,
+                        range_max: float, config: PerceptionConfig | None = None,
+                        trained: Tuple[int, float, float] | None = None) -> Optional[str]:
+    """Why scans of this layout cannot give the states a table trained with `config` and the LiDAR
+    `trained` = (num_beams, angle_min, angle_increment) (None: this layout) would for the same
+    surroundings, or None; the same text as the C++ ScanLayoutProblem."""
+    c = config or PerceptionConfig()
+    t = trained or (num_beams, angle_min, angle_increment)
+    if not range_max > range_min:
+        return f"range_max {_g(range_max)} m is not above range_min {_g(range_min)} m"
+    needed = max(c.far_above, c.fit_max_range)
+    if range_max < needed:
+        return (f"range_max {_g(range_max)} m is below the {_g(needed)} m the table's perception reads "
+                f"(far_above {_g(c.far_above)} m, fit_max_range {_g(c.fit_max_range)} m)")
+    tol = sector_tolerance(t[2])
+    for name, lo, hi in (("front", c.front_from, c.front_to),
+                         ("front_right", c.front_right_from, c.front_right_to),
+                         ("right", c.right_from, c.right_to),
+                         ("orientation fit", c.fit_from, c.fit_to)):
+        for i in _beams_in(*t, lo, hi):
+            if _nearest_beam(num_beams, angle_min, angle_increment, t[1] + i * t[2]) < 0:
+                return (f"no beam within half a step of {_g(_beam_degrees(t[1], t[2], i, tol))} degrees: "
+                        f"the scan does not cover the {name} sector ({_g(lo)} to {_g(hi)} degrees)")
+    return None
 
 
 def _solve_ldlt(sxx: float, sx: float, n: float, sxy: float, sy: float) -> float:
@@ -158,7 +198,12 @@ class StateEncoder:
     """Scan -> Observation -> state index, for one beam layout.
 
     The layout is that of a ``sensor_msgs/LaserScan``: beam i points at ``angle_min + i *
-    angle_increment`` in the robot frame (x forward, y left, counter-clockwise positive).
+    angle_increment`` in the robot frame (x forward, y left, counter-clockwise positive). Given the
+    layout the table was trained with, ``trained_layout`` = (num_beams, angle_min, angle_increment)
+    (or (angle_min, angle_increment) with this scan's number of beams), each trained sector beam
+    reads the scan's beam nearest its direction, at the trained angle (as the C++ Perception with
+    a trained and a scan LiDAR): a scan with a beam in every trained direction (-pi..pi, 720 beams,
+    clockwise, float32 angles) reads the trained readings bit for bit.
     """
 
     def __init__(
@@ -168,31 +213,44 @@ class StateEncoder:
         angle_increment: float = math.pi / 180.0,
         range_min: float = 0.2,
         config: PerceptionConfig | None = None,
-        trained_layout: Tuple[float, float] | None = None,
+        trained_layout: Tuple[float, ...] | None = None,
+        range_max: float = math.inf,
     ) -> None:
+        """Readings above `range_max` (a driver's value for no return) are no return."""
         c = config or PerceptionConfig()
         _check_layout(num_beams, angle_min, angle_increment, range_min, c)
         self.config = c
         self.num_beams = num_beams
-        if trained_layout is not None and _is_float32_of(angle_min, angle_increment, trained_layout):
-            # A LaserScan's float32 copy of the layout the table was trained with: the trainer's
-            # doubles give its beam angles exactly (the fit's cos and sin, bit for bit).
-            angle_min, angle_increment = (float(v) for v in trained_layout)
+        if trained_layout is None:
+            trained_layout = (num_beams, angle_min, angle_increment)
+        elif len(trained_layout) == 2:
+            trained_layout = (num_beams, *trained_layout)
+        t = (int(trained_layout[0]), float(trained_layout[1]), float(trained_layout[2]))
+        _check_layout(t[0], t[1], t[2], range_min, c)
+        self.trained_layout = t
         self.range_min = float(np.float32(range_min))  # the C++ compares with a float32 copy
-        layout = (num_beams, angle_min, angle_increment)
-        self.front = _beams_in(*layout, c.front_from, c.front_to)
-        self.front_right = _beams_in(*layout, c.front_right_from, c.front_right_to)
-        self.right = _beams_in(*layout, c.right_from, c.right_to)
-        self.fit = _beams_in(*layout, c.fit_from, c.fit_to)
-        self.fit_cos = [math.cos(angle_min + i * angle_increment) for i in self.fit]
-        self.fit_sin = [math.sin(angle_min + i * angle_increment) for i in self.fit]
+        rm = float(range_max)
+        self.range_max = math.inf if math.isnan(rm) else float(np.float32(rm))
+
+        def scan_beams(lo: float, hi: float) -> List[int]:
+            return [_nearest_beam(num_beams, angle_min, angle_increment, t[1] + i * t[2])
+                    for i in _beams_in(*t, lo, hi)]
+
+        self.front = scan_beams(c.front_from, c.front_to)
+        self.front_right = scan_beams(c.front_right_from, c.front_right_to)
+        self.right = scan_beams(c.right_from, c.right_to)
+        self.fit = scan_beams(c.fit_from, c.fit_to)
+        trained_fit = _beams_in(*t, c.fit_from, c.fit_to)
+        self.fit_cos = [math.cos(t[1] + i * t[2]) for i in trained_fit]
+        self.fit_sin = [math.sin(t[1] + i * t[2]) for i in trained_fit]
         self.aligned = c.aligned_within * _DEG
 
     @classmethod
     def for_scan(cls, msg, config: PerceptionConfig | None = None,
                  trained_layout: Tuple[float, float] | None = None) -> "StateEncoder":
         """An encoder for the layout of a LaserScan-like message."""
-        return cls(len(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min, config, trained_layout)
+        return cls(len(msg.ranges), msg.angle_min, msg.angle_increment, msg.range_min, config, trained_layout,
+                   getattr(msg, "range_max", math.inf))
 
     def _bin(self, r: float) -> int:
         if r < self.config.close_below:
@@ -204,8 +262,8 @@ class StateEncoder:
     def _min(self, scan: np.ndarray, beams: Sequence[int]) -> float:
         m = math.inf
         for i in beams:
-            v = float(scan[i])
-            if v >= self.range_min and v < m:  # NaN compares false: ignored
+            v = float(scan[i]) if i >= 0 else math.inf
+            if v >= self.range_min and v <= self.range_max and v < m:  # NaN compares false: ignored
                 m = v
         return m
 
@@ -220,8 +278,8 @@ class StateEncoder:
         sxx = sx = sxy = sy = 0.0
         n = 0
         for k, i in enumerate(self.fit):
-            r = float(scan[i])
-            near = r < self.config.fit_max_range and r >= self.range_min
+            r = float(scan[i]) if i >= 0 else math.inf
+            near = r < self.config.fit_max_range and r >= self.range_min and r <= self.range_max
             x = r * self.fit_cos[k] if near else 0.0
             y = r * self.fit_sin[k] if near else 0.0
             sxx += x * x

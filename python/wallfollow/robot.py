@@ -21,6 +21,7 @@ from .encoder import (
     NUM_STATES,
     PerceptionConfig,
     StateEncoder,
+    scan_layout_problem,
     state_name,
     unvisited_states,
 )
@@ -84,7 +85,7 @@ def untrusted_reason(msg, encoder: StateEncoder, min_valid_fraction: float) -> O
         beams = getattr(encoder, name)
         if not beams:
             return f"no beam in the {name} sector"
-        ok = int(np.count_nonzero(trusted[beams]))
+        ok = sum(1 for i in beams if i >= 0 and trusted[i])
         if ok < min_valid_fraction * len(beams):
             return f"{ok} of {len(beams)} {name} beams valid"
     return None
@@ -191,10 +192,13 @@ class TableController:
             raise ValueError(f"expected a (81, 9) table, found {self.q.shape}")
         self.perception = policy.perception
         lidar = policy.lidar()
-        # Scans whose float32 angles are the training LiDAR's rounding are encoded with its exact
-        # beam angles (the trainer's, bit for bit).
-        self.trained_layout: Tuple[float, float] = (float(lidar.get("angle_min", 0.0)),
-                                                    float(lidar.get("angle_increment", math.pi / 180.0)))
+        # Scans are read at the training LiDAR's beam directions: a scan with a beam in each (float32
+        # angles, -pi..pi, clockwise, 720 beams) gives the trainer's readings bit for bit.
+        self.trained_layout: Tuple[int, float, float] = (int(lidar.get("num_beams", 360)),
+                                                         float(lidar.get("angle_min", 0.0)),
+                                                         float(lidar.get("angle_increment", math.pi / 180.0)))
+        self.trained_range_max = float(lidar.get("range_max", math.inf))
+        self._layout_problem: Optional[str] = None
         listed = _unvisited_from_summary(policy.source or params.qtable) if q is None else None
         self.unvisited = unvisited_states(self.q) if listed is None else listed
         self.stop_reason: Optional[str] = None
@@ -217,19 +221,27 @@ class TableController:
         return "; ".join(parts) or None
 
     def _encoder_for(self, msg) -> StateEncoder:
-        layout = (len(msg.ranges), float(msg.angle_min), float(msg.angle_increment), float(msg.range_min))
+        # Readings beyond the scan's range_max, or the trained LiDAR's, are no return: the trained
+        # LiDAR saw nothing there either.
+        range_max = min(float(getattr(msg, "range_max", math.inf)), self.trained_range_max)
+        layout = (len(msg.ranges), float(msg.angle_min), float(msg.angle_increment), float(msg.range_min),
+                  range_max)
         if layout != self._layout:
-            self._encoder = StateEncoder(*layout, config=self.perception, trained_layout=self.trained_layout)
+            self._layout_problem = scan_layout_problem(*layout, self.perception, self.trained_layout)
+            self._encoder = StateEncoder(*layout[:4], config=self.perception, trained_layout=self.trained_layout,
+                                         range_max=range_max)
             self._layout = layout
         return self._encoder
 
-    def _front_blocked(self, msg) -> bool:
+    def _front_blocked(self, msg, encoder: StateEncoder) -> bool:
         ranges = np.asarray(msg.ranges, dtype=np.float64)
         angles = msg.angle_min + np.arange(len(ranges)) * msg.angle_increment
         ahead = np.abs(np.remainder(angles + math.pi, 2 * math.pi) - math.pi) <= math.radians(
             self.params.safety_half_angle)
-        valid = np.isfinite(ranges) & (ranges >= msg.range_min)
-        return bool(np.any(ahead & valid & (ranges < self.params.safety_stop)))
+        valid = np.isfinite(ranges) & (ranges >= msg.range_min) & (ranges <= encoder.range_max)
+        # -inf: a return too close to measure (REP 117).
+        near = (valid & (ranges < self.params.safety_stop)) | (ranges == -np.inf)
+        return bool(np.any(ahead & near))
 
     def command(self, msg) -> Tuple[float, float]:
         """(v m/s, w rad/s) for one LaserScan-like message; (0, 0) for a scan that cannot be trusted
@@ -238,13 +250,16 @@ class TableController:
             self.stop_reason, self.last_state = "no beams", None
             return 0.0, 0.0
         encoder = self._encoder_for(msg)
+        if self._layout_problem is not None:
+            self.stop_reason, self.last_state = "the scan's layout: " + self._layout_problem, None
+            return 0.0, 0.0
         self.stop_reason = untrusted_reason(msg, encoder, self.params.min_valid_fraction)
         if self.stop_reason is not None:
             self.last_state = None
             return 0.0, 0.0
         state = encoder.state(msg.ranges)
         self.last_state = state
-        if self._front_blocked(msg):
+        if self._front_blocked(msg, encoder):
             self.stop_reason = "obstacle ahead"
             return 0.0, 0.0
         row = state

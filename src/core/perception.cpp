@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
+#include <string>
 #include <wallfollow/perception.hpp>
 
 namespace wallfollow {
@@ -14,31 +16,74 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // 1e-4 degrees. A sensor_msgs/LaserScan carries angle_min and angle_increment as float32, which
 // moves a beam by up to ~4e-5 degrees (a full turn's rounding); a bound that falls on a beam must
 // select it all the same, and no beam between two bounds moves by a step.
+// A clockwise LiDAR (negative angle_increment) has the same tolerance as a counter-clockwise one.
 double SectorTolerance(const LidarConfig& lidar) {
-  return std::max(0.01 * lidar.angle_increment / kDegToRad, 1e-4);
+  return std::max(0.01 * std::abs(lidar.angle_increment) / kDegToRad, 1e-4);
 }
 
-// Beams whose angle, wrapped to (-180, 180] degrees, lies in [from, to] (within the tolerance).
+// Beam i's angle in degrees, wrapped to (-180, 180] (within the tolerance).
+double BeamDegrees(const LidarConfig& lidar, int i, double tol) {
+  const double a = std::remainder((lidar.angle_min + i * lidar.angle_increment) / kDegToRad, 360.0);
+  return a <= -180.0 + tol ? a + 360.0 : a;
+}
+
+// Beams whose angle lies in [from, to] (within the tolerance).
 std::vector<int> BeamsIn(const LidarConfig& lidar, double from_deg, double to_deg) {
   const double tol = SectorTolerance(lidar);
   std::vector<int> out;
   for (int i = 0; i < lidar.num_beams; ++i) {
-    double a = (lidar.angle_min + i * lidar.angle_increment) / kDegToRad;
-    a = std::remainder(a, 360.0);
-    if (a <= -180.0 + tol) a += 360.0;
+    const double a = BeamDegrees(lidar, i, tol);
     if (a >= from_deg - tol && a <= to_deg + tol) out.push_back(i);
   }
   return out;
 }
 
-// The smallest valid reading; readings below range_min and NaN are ignored (the comparison is
-// false for NaN).
-double MinOver(std::span<const float> scan, const std::vector<int>& beams, float range_min) {
+// The scan beam nearest direction `angle` (radians), or -1 when no beam lies within half a step
+// (a scan narrower than a full turn); the nearer of two (a scan whose last beam repeats its
+// first), the lower index on a tie.
+int NearestBeam(const LidarConfig& scan, double angle) {
+  int best = -1;
+  double best_err = 0;
+  for (int turns = -2; turns <= 2; ++turns) {
+    const double d = (angle + turns * 2 * std::numbers::pi - scan.angle_min) / scan.angle_increment;
+    const double k = std::floor(d + 0.5);
+    const double err = std::abs(d - k);
+    if (k < 0 || k >= scan.num_beams) continue;
+    const int i = static_cast<int>(k);
+    if (best < 0 || err < best_err || (err == best_err && i < best)) {
+      best = i;
+      best_err = err;
+    }
+  }
+  return best;
+}
+
+// The scan beams that the trained layout's beams `trained_beams` read (-1: none).
+std::vector<int> ScanBeams(const LidarConfig& trained, const LidarConfig& scan,
+                           const std::vector<int>& trained_beams) {
+  std::vector<int> out;
+  for (int i : trained_beams) {
+    out.push_back(NearestBeam(scan, trained.angle_min + i * trained.angle_increment));
+  }
+  return out;
+}
+
+// Readings a beam treats as no return: beyond range_max (a driver's "nothing there" value; REP
+// 117 would send +infinity).
+float NoReturnAbove(const LidarConfig& lidar) {
+  return std::isnan(lidar.range_max) ? std::numeric_limits<float>::infinity()
+                                     : static_cast<float>(lidar.range_max);
+}
+
+// The smallest valid reading; readings below range_min or above range_max and NaN are ignored
+// (the comparisons are false for NaN).
+double MinOver(std::span<const float> scan, const std::vector<int>& beams, float range_min,
+               float range_max) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   float m = kInf;
   for (int i : beams) {
-    const float v = scan[i];
-    m = std::min(m, v >= range_min ? v : kInf);
+    const float v = i >= 0 ? scan[i] : kInf;
+    m = std::min(m, v >= range_min && v <= range_max ? v : kInf);
   }
   return m;
 }
@@ -46,15 +91,23 @@ double MinOver(std::span<const float> scan, const std::vector<int>& beams, float
 }  // namespace
 
 Perception::Perception(const PerceptionConfig& config, const LidarConfig& lidar)
+    : Perception(config, lidar, lidar) {}
+
+Perception::Perception(const PerceptionConfig& config, const LidarConfig& trained,
+                       const LidarConfig& scan)
     : config_(config),
-      front_(BeamsIn(lidar, config.front_from, config.front_to)),
-      front_right_(BeamsIn(lidar, config.front_right_from, config.front_right_to)),
-      right_(BeamsIn(lidar, config.right_from, config.right_to)),
-      fit_(BeamsIn(lidar, config.fit_from, config.fit_to)),
+      front_(ScanBeams(trained, scan, BeamsIn(trained, config.front_from, config.front_to))),
+      front_right_(ScanBeams(trained, scan,
+                             BeamsIn(trained, config.front_right_from, config.front_right_to))),
+      right_(ScanBeams(trained, scan, BeamsIn(trained, config.right_from, config.right_to))),
+      fit_(ScanBeams(trained, scan, BeamsIn(trained, config.fit_from, config.fit_to))),
       aligned_(config.aligned_within * kDegToRad),
-      range_min_(static_cast<float>(lidar.range_min)) {
-  for (int i : fit_) {
-    const double a = lidar.angle_min + i * lidar.angle_increment;
+      range_min_(static_cast<float>(scan.range_min)),
+      range_max_(NoReturnAbove(scan)) {
+  // The fit places each reading at its trained beam's angle: a scan that has a beam there gives
+  // the trained points bit for bit.
+  for (int i : BeamsIn(trained, config.fit_from, config.fit_to)) {
+    const double a = trained.angle_min + i * trained.angle_increment;
     fit_cos_.push_back(std::cos(a));
     fit_sin_.push_back(std::sin(a));
   }
@@ -68,9 +121,9 @@ DistanceBin Perception::Bin(double range) const {
 
 Observation Perception::Perceive(std::span<const float> scan) const {
   Observation o;
-  o.front = MinOver(scan, front_, range_min_);
-  o.front_right = MinOver(scan, front_right_, range_min_);
-  o.right = MinOver(scan, right_, range_min_);
+  o.front = MinOver(scan, front_, range_min_, range_max_);
+  o.front_right = MinOver(scan, front_right_, range_min_, range_max_);
+  o.right = MinOver(scan, right_, range_min_, range_max_);
   o.front_bin = Bin(o.front);
   o.front_right_bin = Bin(o.front_right);
   o.right_bin = Bin(o.right);
@@ -82,8 +135,8 @@ Observation Perception::Perceive(std::span<const float> scan) const {
   double sxx = 0, sx = 0, sxy = 0, sy = 0;
   int n = 0;
   for (size_t k = 0; k < fit_.size(); ++k) {
-    const double r = scan[fit_[k]];
-    const bool near = r < config_.fit_max_range && r >= range_min_;
+    const double r = fit_[k] >= 0 ? scan[fit_[k]] : std::numeric_limits<double>::infinity();
+    const bool near = r < config_.fit_max_range && r >= range_min_ && r <= range_max_;
     const double x = near ? r * fit_cos_[k] : 0.0, y = near ? r * fit_sin_[k] : 0.0;
     sxx += x * x;
     sx += x;
@@ -119,6 +172,45 @@ Observation Perception::Perceive(std::span<const float> scan) const {
     o.orientation = Orientation::kAligned;
   }
   return o;
+}
+
+std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig& trained,
+                              const LidarConfig& scan) {
+  char buf[200];
+  if (!(scan.range_max > scan.range_min)) {
+    std::snprintf(buf, sizeof buf, "range_max %g m is not above range_min %g m", scan.range_max,
+                  scan.range_min);
+    return buf;
+  }
+  // Nearer than this, the trained LiDAR saw what this one reads as no return.
+  const double needed = std::max(config.far_above, config.fit_max_range);
+  if (scan.range_max < needed) {
+    std::snprintf(buf, sizeof buf,
+                  "range_max %g m is below the %g m the table's perception reads (far_above %g m, "
+                  "fit_max_range %g m)",
+                  scan.range_max, needed, config.far_above, config.fit_max_range);
+    return buf;
+  }
+  const struct {
+    const char* name;
+    double from, to;
+  } sectors[] = {{"front", config.front_from, config.front_to},
+                 {"front_right", config.front_right_from, config.front_right_to},
+                 {"right", config.right_from, config.right_to},
+                 {"orientation fit", config.fit_from, config.fit_to}};
+  for (const auto& sector : sectors) {
+    const double tol = SectorTolerance(trained);
+    for (int i : BeamsIn(trained, sector.from, sector.to)) {
+      if (NearestBeam(scan, trained.angle_min + i * trained.angle_increment) < 0) {
+        std::snprintf(buf, sizeof buf,
+                      "no beam within half a step of %g degrees: the scan does not cover the %s "
+                      "sector (%g to %g degrees)",
+                      BeamDegrees(trained, i, tol), sector.name, sector.from, sector.to);
+        return buf;
+      }
+    }
+  }
+  return "";
 }
 
 }  // namespace wallfollow

@@ -125,6 +125,92 @@ TEST(Perception, Float32RoundedLayoutsSelectTheSameBeams) {
   }
 }
 
+// Real LaserScans of another layout than the trained one (360 beams from 0): each trained sector
+// beam reads the scan beam in its direction. A layout with a beam in every trained direction
+// (another start, clockwise, more beams, float32 angles, narrower than 360 degrees but covering
+// the sectors) gives the trained observation bit for bit.
+TEST(Perception, ScansOfAnotherLayoutReadTheTrainedDirections) {
+  struct Layout {
+    const char* name;
+    int beams;
+    double angle_min, angle_increment;
+  };
+  const LidarConfig trained;
+  for (const Layout& l :
+       {Layout{"-pi..pi", 360, -kPi, kPi / 180}, Layout{"clockwise from 0", 360, 0.0, -kPi / 180},
+        Layout{"clockwise from pi", 360, kPi, -kPi / 180},
+        Layout{"361 beams, -pi..pi inclusive", 361, -kPi, kPi / 180},
+        Layout{"359 beams, -pi..178", 359, -kPi, kPi / 180},
+        Layout{"720 beams", 720, -kPi, kPi / 360},
+        Layout{"1440 beams clockwise", 1440, kPi, -kPi / 720},
+        Layout{"270 degrees", 541, -0.75 * kPi, kPi / 360}}) {
+    LidarConfig scan;
+    scan.num_beams = l.beams;
+    volatile float min32 = static_cast<float>(l.angle_min);  // as a LaserScan carries them
+    volatile float inc32 = static_cast<float>(l.angle_increment);
+    scan.angle_min = min32;
+    scan.angle_increment = inc32;
+    EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, scan), "") << l.name;
+    const Perception ours(PerceptionConfig{}, trained), theirs(PerceptionConfig{}, trained, scan);
+    for (double psi_deg : {-30.0, -10.0, 0.0, 12.0, 35.0}) {
+      for (double d : {0.4, 0.75, 1.3}) {
+        const std::vector<float> want = LineScan(d, psi_deg * kPi / 180);
+        // The scan's beams read the line where they point.
+        std::vector<float> got(l.beams, kInf);
+        for (int i = 0; i < l.beams; ++i) {
+          const double a = std::remainder(scan.angle_min + i * scan.angle_increment, 2 * kPi);
+          const int k = static_cast<int>(std::lround((a < 0 ? a + 2 * kPi : a) * 180 / kPi)) % 360;
+          if (std::abs(std::remainder(a * 180 / kPi - k, 360.0)) < 1e-3) got[i] = want[k];
+        }
+        const Observation a = ours.Perceive(want), b = theirs.Perceive(got);
+        EXPECT_EQ(a.state(), b.state()) << l.name;
+        EXPECT_EQ(a.front, b.front) << l.name;
+        EXPECT_EQ(a.right, b.right) << l.name;
+        EXPECT_EQ(a.phi, b.phi) << l.name;
+        EXPECT_EQ(a.fit_points, b.fit_points) << l.name;
+      }
+    }
+  }
+}
+
+TEST(Perception, ReadingsAboveRangeMaxAreNoReturn) {
+  LidarConfig lidar;
+  lidar.range_max = 8.0;
+  const Perception p(PerceptionConfig{}, lidar);
+  std::vector<float> scan = LineScan(0.75, 0.0);
+  const Observation clean = p.Perceive(scan);
+  for (float& r : scan) {
+    if (std::isinf(r)) r = 65.533f;  // an older driver's "no return"
+  }
+  const Observation o = p.Perceive(scan);
+  EXPECT_EQ(o.state(), clean.state());
+  EXPECT_EQ(o.front, clean.front);
+  EXPECT_EQ(o.fit_points, clean.fit_points);
+}
+
+TEST(Perception, LayoutsThatCannotReadTheTrainedStatesAreNamed) {
+  const LidarConfig trained;
+  LidarConfig half;  // -90..90 degrees: no beam for the right sector's -105 degrees
+  half.num_beams = 181;
+  half.angle_min = -kPi / 2;
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, half),
+            "no beam within half a step of -105 degrees: the scan does not cover the right sector "
+            "(-105 to -75 degrees)");
+  LidarConfig short_range;
+  short_range.range_max = 2.0;
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, short_range),
+            "range_max 2 m is below the 3 m the table's perception reads (far_above 1 m, "
+            "fit_max_range 3 m)");
+  LidarConfig zero;
+  zero.range_max = 0.0;
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, zero),
+            "range_max 0 m is not above range_min 0.2 m");
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, trained), "");
+  // Perceive stays safe on the uncovered beams (-105..-91 degrees): they read as no return.
+  const Perception p(PerceptionConfig{}, trained, half);
+  EXPECT_EQ(p.Perceive(std::vector<float>(181, 0.5f)).right, 0.5f);
+}
+
 TEST(Spaces, StateIndexOrderIsTheFileFormat) {
   EXPECT_EQ(StateIndex(DistanceBin::kClose, DistanceBin::kClose, DistanceBin::kClose,
                        Orientation::kLeftBiased),
