@@ -38,6 +38,11 @@ if(WALLFOLLOW_SANITIZE OR WALLFOLLOW_FUZZ)
                                                        -fno-omit-frame-pointer)
   target_link_options(wallfollow_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+# A sanitizer build compiles at -O1 with line tables only (after the build type's flags, so these
+# win): reports still name file:line, and the build takes about a third of -O2 -g's time.
+if(WALLFOLLOW_SANITIZE)
+  target_compile_options(wallfollow_warnings INTERFACE -O1 -g1)
+endif()
 if(WALLFOLLOW_FUZZ)
   # Coverage for libFuzzer in every library; the targets link the fuzzer itself.
   target_compile_options(wallfollow_warnings INTERFACE -fsanitize=fuzzer-no-link)
@@ -225,7 +230,7 @@ if(WALLFOLLOW_BUILD_PYTHON AND Python_FOUND AND pybind11_FOUND)
     # The bindings instrumented too; Python itself is not, so the tests preload the runtimes
     # (tests/python_test.sh).
     target_compile_options(wallfollow_python PRIVATE -fsanitize=address,undefined
-                                                     -fno-omit-frame-pointer)
+                                                     -fno-omit-frame-pointer -O1 -g1)
     target_link_options(wallfollow_python PRIVATE -fsanitize=address,undefined)
   endif()
   set_target_properties(wallfollow_python PROPERTIES OUTPUT_NAME _core

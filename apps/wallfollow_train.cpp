@@ -11,6 +11,7 @@
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/parallel.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/run_store.hpp>
@@ -330,6 +331,24 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   return o;
 }
 
+// A merge writes a sweep's summaries: into a single run's folder, or beside run-*/ folders of a
+// sweep that is not one of the shards, it would mix two results in one folder.
+void RefuseForeignRuns(const Options& o) {
+  wf::RefuseOtherKind(o.out_dir, true);
+  std::error_code ec;
+  for (const std::string& shard : o.positional) {
+    if (std::filesystem::equivalent(shard, o.out_dir, ec)) return;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(o.out_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("run-", 0) == 0 && e.is_directory(ec)) {
+      throw wf::InputError(o.out_dir,
+                           "a folder for the merged summaries, but it holds run folders (" + name +
+                               "/) of a sweep not merged; choose another --out");
+    }
+  }
+}
+
 int Merge(const Options& o) {
   const std::vector<wf::RunRecord> records = wf::ReadShards(o.positional);
   // The threshold line of the figures comes from the runs' own configuration.
@@ -337,6 +356,7 @@ int Merge(const Options& o) {
   const auto first_dir = std::filesystem::path(o.positional.front());
   wf::CreateFolder(o.out_dir);
   const wf::FolderLock lock(o.out_dir);
+  RefuseForeignRuns(o);
   wf::WriteSweepSummaries(o.out_dir, records, 0.0, 0);
   if (o.figures) {
     for (const auto& dir : o.positional) {
@@ -569,6 +589,17 @@ int Run(int argc, char** argv) {
   }
   if (!o.positional.empty()) {
     throw wf::InputError(o.positional[0], "unexpected argument (see --help)");
+  }
+  // More threads than can run sooner are not started (wf::UsableThreads): said once, and the
+  // number used is the one recorded.
+  if (const int usable = wf::UsableThreads(o.threads); usable < o.threads) {
+    if (!o.quiet) {
+      std::fprintf(stderr,
+                   "wallfollow-train: --threads %d: using %d (twice this machine's hardware "
+                   "threads, at least 4)\n",
+                   o.threads, usable);
+    }
+    o.threads = usable;
   }
   if (o.runs == 0 && (!o.grid.empty() || o.shard_count > 1 || o.resume)) {
     throw wf::InputError(o.resume         ? "--resume"

@@ -415,6 +415,11 @@ PY
     expect_exit 0 "$train" --merge --out "$tmp/merged" "$tmp/shard0" "$tmp/shard1"
     same_sweep "$tmp/whole" "$tmp/merged"
     expect_exit 2 "$train" --merge --out "$tmp/m2" "$tmp/shard0" "$tmp/shard0"; one_line_error "two shard folders"
+    # A merge writes into no folder holding another result: another sweep's run folders, or a
+    # single run's files. Into one of its own shards it may (last below).
+    expect_exit 2 "$train" --merge --out "$tmp/whole" "$tmp/shard0" "$tmp/shard1"; one_line_error "holds run folders"
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/single" --quiet --no-figures
+    expect_exit 2 "$train" --merge --out "$tmp/single" "$tmp/shard0" "$tmp/shard1"; one_line_error "single run"
     expect_exit 2 "$train" --shard 2/2 --runs 3 --out "$tmp/x"; one_line_error "shard"
     # Shards trained with other batch sizes are other algorithms: refused, and resuming with
     # another batch size too.
@@ -426,7 +431,8 @@ PY
     expect_exit 0 "$train" --merge --out "$tmp/gm" "$tmp/g"
     [ -s "$tmp/gm/curve-1.png" ] || fail "no per-combination figure"
     expect_exit 0 "$train" --merge --out "$tmp/gm" "$tmp/shard0" "$tmp/shard1"
-    [ -s "$tmp/gm/curve.png" ] && [ ! -e "$tmp/gm/curve-0.png" ] && [ ! -e "$tmp/gm/curve-1.png" ] || fail "stale per-combination figures: $(ls "$tmp/gm")" ;;
+    [ -s "$tmp/gm/curve.png" ] && [ ! -e "$tmp/gm/curve-0.png" ] && [ ! -e "$tmp/gm/curve-1.png" ] || fail "stale per-combination figures: $(ls "$tmp/gm")"
+    expect_exit 0 "$train" --merge --out "$tmp/shard1" "$tmp/shard0" "$tmp/shard1" --no-figures ;;
   batch_threads)
     expect_exit 0 "$train" --batch-episodes 4 --threads 1 --out "$tmp/b1" --quiet
     expect_exit 0 "$train" --batch-episodes 4 --threads 2 --out "$tmp/b2" --quiet

@@ -32,7 +32,9 @@ void ExpectClearanceExact(const Map& map, int points, std::uint64_t seed) {
       ASSERT_GE(fast, margin) << p.x << ", " << p.y;
     }
     for (const double c : {0.1, 0.3, 0.6, 0.9}) {
-      if (index.ClearanceBelow(p, c)) ASSERT_LT(exact, c) << p.x << ", " << p.y << " " << c;
+      if (index.ClearanceBelow(p, c)) {
+        ASSERT_LT(exact, c) << p.x << ", " << p.y << " " << c;
+      }
     }
   }
   // The points test something: many near a solid, some inside one.
