@@ -339,13 +339,10 @@ void RefuseForeignRuns(const Options& o) {
   for (const std::string& shard : o.positional) {
     if (std::filesystem::equivalent(shard, o.out_dir, ec)) return;
   }
-  for (const auto& e : std::filesystem::directory_iterator(o.out_dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("run-", 0) == 0 && e.is_directory(ec)) {
-      throw wf::InputError(o.out_dir,
-                           "a folder for the merged summaries, but it holds run folders (" + name +
-                               "/) of a sweep not merged; choose another --out");
-    }
+  if (const std::string name = wf::FirstRunFolder(o.out_dir); !name.empty()) {
+    throw wf::InputError(o.out_dir,
+                         "a folder for the merged summaries, but it holds run folders (" + name +
+                             "/) of a sweep not merged; choose another --out");
   }
 }
 

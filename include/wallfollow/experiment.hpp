@@ -67,6 +67,9 @@ struct SweepSetup {
 // Holds an exclusive lock on a folder's ".wallfollow.lock" for the life of the object, so that two
 // programs never write one output folder at once, and removes the ".staging-*" folders a killed
 // writer left in it (and in its run-*/ folders). Throws InputError if another holds it.
+// The name of one run-*/ folder of a sweep in `dir`, or "" if it holds none.
+std::string FirstRunFolder(const std::string& dir);
+
 // What an output folder already holds: nothing of ours, one run's files, or a sweep.
 enum class FolderContents { kEmpty, kSingleRun, kSweep };
 FolderContents ReadFolderContents(const std::string& dir);

@@ -95,15 +95,20 @@ FolderLock::FolderLock(const std::string& dir) {
   RemoveStaleStaging(dir);
 }
 
+std::string FirstRunFolder(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    std::string name = e.path().filename().string();
+    if (name.rfind("run-", 0) == 0 && e.is_directory(ec)) return name;
+  }
+  return {};
+}
+
 FolderContents ReadFolderContents(const std::string& dir) {
   const std::filesystem::path d(dir);
   std::error_code ec;
   if (std::filesystem::exists(d / "sweep.json", ec)) return FolderContents::kSweep;
-  for (const auto& e : std::filesystem::directory_iterator(d, ec)) {
-    if (e.path().filename().string().rfind("run-", 0) == 0 && e.is_directory(ec)) {
-      return FolderContents::kSweep;
-    }
-  }
+  if (!FirstRunFolder(dir).empty()) return FolderContents::kSweep;
   for (const char* f : {"summary.json", "qtable.csv", "qtable.npy"}) {
     if (std::filesystem::exists(d / f, ec)) return FolderContents::kSingleRun;
   }
