@@ -64,7 +64,7 @@ std::vector<Pose> RandomPoses(const Map& map, int n);
 
 // Poses as training visits them, from a fixed seed: 0.5 to 1.0 m from a random point of a
 // surface the LiDAR casts (drawn by length), heading along it with the wall on the right (within
-// 0.3 rad), at least 0.3 m from every solid.
+// 0.3 rad), at least 0.3 m from every solid and inside the map's bounds.
 std::vector<Pose> WallPoses(const WallIndex& index, int n);
 
 // The census of a scan's candidates (the cell's visible set, or on a map without sets every

@@ -60,7 +60,12 @@ std::vector<Pose> WallPoses(const WallIndex& index, int n) {
     // Free space lies on the left of a -> b: the normal (-e.y, e.x) points into it.
     const Pose p{g.a.x + u * g.e.x - d * g.e.y / len, g.a.y + u * g.e.y + d * g.e.x / len,
                  std::atan2(g.e.y, g.e.x) + rng.Uniform(-0.3, 0.3)};
-    if (index.Clearance({p.x, p.y}) >= 0.3) poses.push_back(p);
+    // Inside the map's bounds, where training starts: a surface on the map's outer boundary
+    // faces out of it, and poses beyond it (off the visible-set grid) are never visited.
+    const Map& map = index.map();
+    const bool inside =
+        p.x >= map.lower.x && p.x < map.upper.x && p.y >= map.lower.y && p.y < map.upper.y;
+    if (inside && index.Clearance({p.x, p.y}) >= 0.3) poses.push_back(p);
   }
   return poses;
 }
