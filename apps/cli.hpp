@@ -35,6 +35,15 @@ inline long long ParseInteger(const char* flag, const std::string& text, long lo
   return *v;
 }
 
+// A seed: any 64-bit unsigned integer, as train.seed and the Python bindings take.
+inline std::uint64_t ParseSeed(const char* flag, const std::string& text) {
+  const std::optional<std::uint64_t> v = wallfollow::ParseUnsigned(text);
+  if (!v) {
+    throw InputError(flag, "expected an integer in [0, 18446744073709551615], got '" + text + "'");
+  }
+  return *v;
+}
+
 inline std::vector<double> ParseNumbers(const char* flag, const std::string& text, size_t n,
                                         const char* shape) {
   std::vector<double> out;
@@ -216,6 +225,29 @@ inline void RefuseOverwritingInputs(const std::vector<std::pair<std::string, std
   }
 }
 
+// `text` on one line: control characters (a newline or NUL in a path or a task name the user
+// gave, or in a YAML parser's message) are written as escapes, so an error stays one line.
+inline std::string OneLine(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 // A path for an error line: very long ones are shortened in the middle.
 inline std::string ShortPath(const std::string& path) {
   constexpr size_t kMax = 160;
@@ -230,7 +262,8 @@ inline std::string ShortPath(const std::string& path) {
 inline int FilesystemError(const char* program, const std::filesystem::filesystem_error& e) {
   const int code = e.code().value();
   const bool runtime = code == ENOSPC || code == EDQUOT || code == EIO || code == EROFS;
-  const std::string path = e.path1().empty() ? std::string("a path") : ShortPath(e.path1());
+  const std::string path =
+      e.path1().empty() ? std::string("a path") : OneLine(ShortPath(e.path1()));
   std::fprintf(stderr, "%s: %s: %s\n", program, path.c_str(), e.code().message().c_str());
   return runtime ? kExitFailure : kExitInputError;
 }
@@ -252,13 +285,13 @@ inline int RunGuarded(const char* program, int (*run)(int, char**), int argc, ch
   } catch (const std::filesystem::filesystem_error& e) {
     return FilesystemError(program, e);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    std::fprintf(stderr, "%s: %s\n", program, OneLine(e.what()).c_str());
     return kExitInputError;
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    std::fprintf(stderr, "%s: %s\n", program, OneLine(e.what()).c_str());
     return kExitFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
+    std::fprintf(stderr, "%s: internal error: %s\n", program, OneLine(e.what()).c_str());
     return 1;
   }
 }

@@ -109,10 +109,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          o.robot = v;
        }},
       {"set", true, [&](V v) { o.sets.push_back(v); }, true},
-      {"seed", true,
-       [&](V v) {
-         o.seed = static_cast<std::uint64_t>(wf::cli::ParseInteger("--seed", v, 0, INT64_MAX));
-       }},
+      {"seed", true, [&](V v) { o.seed = wf::cli::ParseSeed("--seed", v); }},
       {"json", true, [&](V v) { o.json_path = v; }},
       {"out", true, [&](V v) { o.out_dir = v; }},
       {"animate", false, [&](V) { o.animate = true; }},
@@ -165,12 +162,11 @@ bool EndsWith(const std::string& s, const std::string& end) {
 // table are the user's own, which may not contradict them.
 void ApplyPolicyOf(const wf::Policy& policy, const wf::ConfigSources& sources,
                    const std::string& config_path, wf::Config& config) {
-  wf::ConfigSources explicit_only = sources, preset_only;
+  wf::ConfigSources explicit_only = sources;
   explicit_only.file = config_path;
-  preset_only.preset = sources.preset;
-  wf::Config given = wf::ResolveConfig(explicit_only);
-  wf::ApplyPolicy(policy, given, wf::ResolveConfig(preset_only));
-  wf::ApplyPolicy(policy, config, config);
+  wf::Config user = wf::ResolveConfig(explicit_only);
+  wf::ApplyPolicy(policy, user, wf::GivenConfigKeys(explicit_only));
+  wf::ApplyPolicy(policy, config, {});
 }
 
 // The configuration: --robot, --config (else config.yaml beside the table) and --set over the
@@ -268,7 +264,10 @@ std::vector<wf::Task> SelectTasks(const Options& o, const wf::Map& map, const wf
     if (o.task_name.empty() || t.name == o.task_name) tasks.push_back(t);
     names += (names.empty() ? "" : ", ") + t.name;
   }
-  if (tasks.empty()) throw wf::InputError("--task", "one of the map's tasks: " + names);
+  if (tasks.empty()) {
+    throw wf::InputError("--task",
+                         "one of the map's tasks (" + names + "), got '" + o.task_name + "'");
+  }
   for (const auto& t : tasks) {
     CheckClearance(map.source, "task " + t.name + ": a start",
                    wf::ClearanceBruteForce(map, {t.start.x, t.start.y}), config);

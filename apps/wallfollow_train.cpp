@@ -12,6 +12,7 @@
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/parallel.hpp>
+#include <wallfollow/policy.hpp>
 #include <wallfollow/qtable.hpp>
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/run_store.hpp>
@@ -49,7 +50,8 @@ Options:
   --seed N              master seed; a sweep's runs use N, N+1, ... [{SEED}]
   --max-episodes N      cap on episodes per learner [{MAX_EPISODES}]{BUDGET}
   --spawn MODE          origin | starts | random [{SPAWN}]
-  --init-qtable F       start from this Q-table (.csv or .npy) instead of zeros
+  --init-qtable F       start from this Q-table (policy.json, .csv or .npy) instead of zeros;
+                        the settings of its policy.json must be this run's
   --out DIR             output folder [results/train]
   --set KEY=VALUE       override one configuration field (repeatable), e.g. --set train.alpha=0.3
   --runs N              a sweep of N independent learners per grid combination
@@ -278,8 +280,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          o.config.robot = v;
        }},
       {"config", true, [&](V v) { o.config.file = v; }},
-      {"seed", true,
-       [&](V v) { o.config.seed = wf::cli::ParseInteger("--seed", v, 0, INT64_MAX / 2); }},
+      {"seed", true, [&](V v) { o.config.seed = wf::cli::ParseSeed("--seed", v); }},
       {"max-episodes", true,
        [&](V v) {
          o.config.max_episodes =
@@ -567,6 +568,18 @@ void ValidateOnMaps(wf::TrainingWorlds& worlds, const wf::Config& config) {
   if (!any) throw wf::InputError("--validate-on-map", "a --map with tasks:");
 }
 
+// The table --init-qtable starts from: policy.json, or a table with the policy.json beside it,
+// whose settings must be this run's (a TurtleBot3 table's rows mean other distances); a bare
+// table is taken as it is.
+wf::QTable InitialTable(const std::string& path, const wf::Config& config) {
+  const bool json = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+  const std::string policy_path = json ? path : wf::PolicyBeside(path);
+  if (policy_path.empty()) return wf::LoadQTable(path, config.env.actions);
+  const wf::Policy policy = wf::LoadPolicy(policy_path);
+  wf::CheckPolicyMatches(policy, config, "this run trains with");
+  return json ? policy.q : wf::LoadQTable(path, config.env.actions);
+}
+
 int Run(int argc, char** argv) {
   const std::optional<Options> parsed = ParseOptions(argc, argv);
   if (!parsed) return 0;
@@ -618,8 +631,7 @@ int Run(int argc, char** argv) {
     const std::string line = wf::ImportLine(worlds->maps.map(k));
     if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
   }
-  const wf::QTable table =
-      o.init_path.empty() ? wf::QTable{} : wf::LoadQTable(o.init_path, config.env.actions);
+  const wf::QTable table = o.init_path.empty() ? wf::QTable{} : InitialTable(o.init_path, config);
   const wf::EvaluationSets eval = LoadEvaluation(o, config);
   // Fail on a map that cannot spawn before any output exists.
   for (size_t k = 0; k < worlds->maps.size(); ++k) {

@@ -118,6 +118,33 @@ case $case_name in
       fail "seed labels: $(cut -d, -f1-4 "$tmp/g/runs.csv")"
     expect_exit 2 "$train" --runs 1 --grid train.alpha=0.1 --grid train.alpha=0.2 --out "$tmp/g2" --quiet
     one_line_error "given twice" ;;
+  hostile_specs)
+    # Seeds: any 64-bit value, but no spec or sweep whose seeds would wrap around to 0.
+    expect_exit 0 "$train" --seed 18446744073709551615 --max-episodes 2 --out "$tmp/s" --quiet --no-figures
+    expect_exit 2 "$train" --seed 18446744073709551615 --runs 2 --max-episodes 2 --out "$tmp/sw" --quiet
+    one_line_error "--runs: seeds up to 18446744073709551615"
+    expect_exit 2 "$eval" --controller pd --suite gen:2:18446744073709551615; one_line_error "SEED + N - 1"
+    expect_exit 2 "$gen" --out "$tmp/g" --suite gen:1:; one_line_error "gen:1:"
+    expect_exit 2 "$train" --set validate.suite=gen:2:18446744073709551615 --max-episodes 2 --out "$tmp/x"
+    one_line_error "validate.suite"
+    # A newline in a path or a task name is written as \n: the error stays one line.
+    expect_exit 2 "$eval" --controller pd --map "$tmp/no
+such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
+    # A TurtleBot3 policy contradicts --robot triton and a triton config, though their values are the
+    # preset's; a run does not start from a table trained for another robot.
+    expect_exit 0 "$train" --robot turtlebot3_burger --max-episodes 2 --out "$tmp/tb" --quiet --no-figures
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/tr" --quiet --no-figures
+    expect_exit 2 "$eval" --qtable "$tmp/tb/policy.json" --map "$src/maps/straight.yaml" --robot triton
+    one_line_error "the table was trained with"
+    expect_exit 2 "$eval" --qtable "$tmp/tb/qtable.npy" --map "$src/maps/straight.yaml" --config "$tmp/tr/config.yaml"
+    one_line_error "tb/policy.json"
+    expect_exit 2 "$train" --init-qtable "$tmp/tb/qtable.npy" --max-episodes 2 --out "$tmp/i" --quiet
+    one_line_error "but this run trains with"
+    expect_exit 0 "$train" --robot turtlebot3_burger --init-qtable "$tmp/tb/policy.json" --max-episodes 2 --out "$tmp/i" --quiet --no-figures
+    # A policy whose LiDAR leaves a sector without a beam is refused, naming the file.
+    sed 's/"lidar.num_beams": 360/"lidar.num_beams": 10/' "$tmp/tr/policy.json" >"$tmp/p10.json"
+    expect_exit 2 "$eval" --qtable "$tmp/p10.json" --map "$src/maps/straight.yaml"; one_line_error "p10.json: settings"
+    ;;
   hostile_outputs)
     # A folder holds one kind of result: a single run into a sweep folder and the reverse are refused.
     expect_exit 0 "$train" --runs 2 --max-episodes 2 --out "$tmp/sw" --quiet --no-figures
@@ -388,7 +415,7 @@ PY
       --start 0,0.75,0 --goal 3,0.75,0.4 --time-limit 10 --json "$tmp/e.json"
     grep -q '"name": "custom"' "$tmp/e.json" || fail "custom task json"
     expect_exit 2 "$eval" --qtable "$tmp/r/qtable.csv" --map "$src/maps/straight.yaml" --task nope
-    one_line_error "one of the map's tasks: straight" ;;
+    one_line_error "one of the map's tasks (straight), got 'nope'" ;;
   sweep_threads)
     expect_exit 0 "$train" --runs 6 --threads 1 --out "$tmp/t1" --quiet
     expect_exit 0 "$train" --runs 6 --threads 2 --out "$tmp/t2" --quiet

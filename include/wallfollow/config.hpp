@@ -49,6 +49,11 @@ struct ConfigSources {
 // The resolved and validated configuration. Throws InputError naming the source of a bad value.
 Config ResolveConfig(const ConfigSources& sources);
 
+// The fields `sources` set beyond the preset: every field a robot profile decides (when a robot is
+// named, whichever: naming one decides them all), those of the configuration file, --seed,
+// --max-episodes, --spawn and the --set keys.
+std::vector<std::string> GivenConfigKeys(const ConfigSources& sources);
+
 // Sets `key` from its text form, checking type and range. `where` names the origin in errors
 // ("--set", "run.yaml:12"). Throws InputError.
 void SetConfigValue(Config& config, const std::string& key, const std::string& value,
@@ -63,6 +68,8 @@ void ApplySetting(Config& config, const std::string& assignment,
 
 // Reads a YAML file of sections ("train: {alpha: 0.3}") onto `config`. Throws InputError.
 void LoadConfigFile(Config& config, const std::string& path);
+// The keys ("section.field") a configuration file sets, in file order.
+std::vector<std::string> ConfigFileKeys(const std::string& path);
 void ParseConfigYaml(Config& config, const std::string& text, const std::string& source);
 
 // The fully resolved configuration as YAML, loadable by LoadConfigFile.

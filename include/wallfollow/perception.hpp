@@ -85,4 +85,9 @@ class Perception {
 std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig& trained,
                               const LidarConfig& scan);
 
+// The first sector of `config` (front, front_right, right, the orientation fit) that holds no beam
+// of `lidar`, as "right (-105 to -75 degrees)", or "" when each holds one. A sector without a beam
+// reads no wall whatever the surroundings (10 beams over 10 degrees, say): its state is constant.
+std::string EmptySector(const PerceptionConfig& config, const LidarConfig& lidar);
+
 }  // namespace wallfollow

@@ -44,9 +44,15 @@ Policy LoadPolicy(const std::string& path);
 // The path of policy.json in the folder of `table_path`, or "" if there is none.
 std::string PolicyBeside(const std::string& table_path);
 
-// Sets the policy's fields in `config`. `baseline` is the same configuration without the user's
-// own settings (--robot, --config, --set): a field that these set to a value other than the
-// policy's is refused, naming it, since the table was not trained for it. Throws InputError.
-void ApplyPolicy(const Policy& policy, Config& config, const Config& baseline);
+// Sets the policy's fields in `config`. `given` are the fields the user's own settings set
+// (GivenConfigKeys of --robot, --config and --set): one of them whose value in `config` is not
+// the policy's is refused, naming it, since the table was not trained for it, even when the value
+// is the preset's (--robot triton for a TurtleBot3 policy). Throws InputError.
+void ApplyPolicy(const Policy& policy, Config& config, const std::vector<std::string>& given);
+
+// Refuses (InputError naming the policy file and the field) a policy whose settings are not those
+// of `config`: a table to train on from (--init-qtable) must have been trained for the same robot,
+// LiDAR, perception and actions.
+void CheckPolicyMatches(const Policy& policy, const Config& config, const std::string& use);
 
 }  // namespace wallfollow

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -31,9 +32,10 @@ class Suite {
  public:
   Suite() = default;
   // Loads `spec`: "gen:N[:SEED[:SCALE]]", a folder of map YAML files (in name order) or a
-  // comma-separated list of map files. Throws InputError naming `where`.
+  // comma-separated list of map files. Throws InputError naming `where`. Once `*stop` is true it
+  // returns after the current map, with the maps loaded so far (Ctrl-C during a long suite).
   static Suite Load(const std::string& spec, const std::string& where,
-                    const WallIndexConfig& index = {});
+                    const WallIndexConfig& index = {}, const std::atomic<bool>* stop = nullptr);
 
   void Add(Map map, const WallIndexConfig& index = {});
   size_t size() const { return maps_.size(); }
@@ -90,9 +92,11 @@ struct TrainingWorlds {
   Suite validation;  // validate.suite (loaded only when validation is on)
   WorldList worlds;  // maps then generated courses, weighted by train.map_weight
 };
+// Once `*stop` is true it returns early, incomplete: the caller must not train on it then.
 std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& map_paths,
                                                 const TrainConfig& train,
-                                                const WallIndexConfig& index = {});
+                                                const WallIndexConfig& index = {},
+                                                const std::atomic<bool>* stop = nullptr);
 
 // Trains one learner of `config` on `worlds` (serially, or batched over threads when batch > 1),
 // with validation when configured. `options.validator` is filled in here.

@@ -42,6 +42,47 @@ constexpr int kMaxThreads = 256;
 // actions.angular (m/s, rad/s). Beyond it Box2D's float32 velocities overflow (1e300 crashed).
 constexpr double kMaxCommand = 10;
 
+// A path from Python: a str may hold NUL, which the file system would cut the path at (so
+// "a.yaml\0b" would open a.yaml).
+const std::string& CheckedPath(const std::string& path, const char* what) {
+  if (path.find('\0') != std::string::npos) {
+    throw py::value_error(std::string(what) + ": a path without NUL characters");
+  }
+  return path;
+}
+
+// Runs `fn` on a worker thread while this one, holding the GIL in short turns, checks for Ctrl-C:
+// on a KeyboardInterrupt `stop` is set, the worker is waited for (it acts on `stop` promptly) and
+// the interrupt raised. `fn`'s own exceptions propagate.
+template <class Fn>
+auto RunInterruptible(std::atomic<bool>& stop, Fn&& fn) {
+  std::future<decltype(fn())> work;
+  {
+    py::gil_scoped_release release;
+    work = std::async(std::launch::async, std::forward<Fn>(fn));
+  }
+  for (;;) {
+    std::future_status status = std::future_status::timeout;
+    {
+      py::gil_scoped_release release;
+      status = work.wait_for(std::chrono::milliseconds(50));
+    }
+    if (status == std::future_status::ready) break;
+    if (PyErr_CheckSignals() != 0) {
+      stop = true;
+      {
+        py::gil_scoped_release release;
+        work.wait();
+      }
+      throw py::error_already_set();
+    }
+  }
+  return work.get();
+}
+
+// Thrown by an evaluation's controller once `stop` is set: ends the task at its next step.
+struct EvaluationStopped {};
+
 // A loaded map and its index, shared by the environments made on it.
 struct MapHandle {
   std::string path;
@@ -51,7 +92,7 @@ struct MapHandle {
 
 std::shared_ptr<MapHandle> LoadMapHandle(const std::string& path) {
   auto h = std::make_shared<MapHandle>();
-  h->path = path;
+  h->path = CheckedPath(path, "load_map");
   h->suite.Add(wf::LoadMap(path));
   return h;
 }
@@ -62,7 +103,22 @@ wf::Config MakeConfig(const std::string& preset, const py::dict& settings,
   s.preset = preset;
   s.robot = robot;
   for (const auto& [k, v] : settings) {
-    s.sets.push_back(py::str(k).cast<std::string>() + "=" + py::str(v).cast<std::string>());
+    // actions.linear=(0.2, 0.5, 0.8) as the config's "0.2,0.5,0.8"; a number as its repr.
+    std::string value;
+    if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+      const std::string key = py::str(k).cast<std::string>();
+      const auto fields = wf::ConfigFields();
+      const bool list_key = std::any_of(fields.begin(), fields.end(), [&](const auto& f) {
+        return f.key == key && !f.default_value.empty() && f.default_value[0] == '[';
+      });
+      if (!list_key) throw py::value_error("settings: " + key + ": a single value, not a list");
+      for (const auto& item : v) {
+        value += (value.empty() ? "" : ",") + py::repr(item).cast<std::string>();
+      }
+    } else {
+      value = py::str(v).cast<std::string>();
+    }
+    s.sets.push_back(py::str(k).cast<std::string>() + "=" + value);
   }
   return wf::ResolveConfig(s);
 }
@@ -292,10 +348,19 @@ py::array_t<double> TableArray(const wf::QTable& q) {
   return a;
 }
 
-wf::QTable TableFrom(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
-  if (a.ndim() != 2 || a.shape(0) != wf::kNumStates || a.shape(1) != wf::kNumActions) {
+wf::QTable TableFrom(const py::array& given) {
+  if (!given) throw py::type_error("a Q-table: an array of shape (81, 9)");
+  // Real numbers only: a complex table would lose its imaginary parts in the cast, text or objects
+  // mean nothing.
+  const char kind = given.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw py::type_error("a Q-table of real numbers, got dtype " +
+                         py::str(given.dtype()).cast<std::string>());
+  }
+  if (given.ndim() != 2 || given.shape(0) != wf::kNumStates || given.shape(1) != wf::kNumActions) {
     throw py::value_error("a Q-table of shape (81, 9)");
   }
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(given);
   wf::QTable q;
   std::copy(a.data(), a.data() + q.values.size(), q.values.begin());
   // The CLI's loaders refuse NaN and infinite entries: a greedy policy over them is meaningless.
@@ -314,36 +379,18 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
                const py::dict& settings, const std::string& robot) {
   wf::Config config = MakeConfig(preset, settings, robot);
   config.train.seed = seed;
-  const auto worlds = wf::PrepareTraining(maps, config.train, config.index);
-  // Training runs on a worker thread while this one, holding the GIL in short turns, checks for
-  // Ctrl-C: a KeyboardInterrupt stops training within one episode's 1024 steps.
+  for (const std::string& m : maps) CheckedPath(m, "train: maps");
+  // Preparing the courses (train.suite, validate.suite) and training run on a worker thread: a
+  // KeyboardInterrupt stops the preparation after the current course and training within one
+  // episode's 1024 steps.
   std::atomic<bool> stop{false};
   wf::TrainOptions options;
   options.stop = &stop;
-  std::future<wf::TrainResult> training;
-  {
-    py::gil_scoped_release release;
-    training = std::async(std::launch::async, [&] {
-      return wf::TrainOn(*worlds, config.env, config.train, 1, 1, options);
-    });
-  }
-  for (;;) {
-    std::future_status status = std::future_status::timeout;
-    {
-      py::gil_scoped_release release;
-      status = training.wait_for(std::chrono::milliseconds(50));
-    }
-    if (status == std::future_status::ready) break;
-    if (PyErr_CheckSignals() != 0) {
-      stop = true;
-      {
-        py::gil_scoped_release release;
-        training.wait();
-      }
-      throw py::error_already_set();
-    }
-  }
-  const wf::TrainResult r = training.get();
+  const wf::TrainResult r = RunInterruptible(stop, [&] {
+    const auto worlds = wf::PrepareTraining(maps, config.train, config.index, &stop);
+    if (stop) return wf::TrainResult{};
+    return wf::TrainOn(*worlds, config.env, config.train, 1, 1, options);
+  });
   std::vector<double> returns;
   for (const auto& e : r.episodes) returns.push_back(e.episode_return);
   py::dict out;
@@ -360,21 +407,37 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
 
 // wallfollow-eval on a map's tasks: the greedy policy of `qtable`, task k seeded DeriveSeed(seed,
 // k).
-py::list Evaluate(const py::array_t<double, py::array::c_style | py::array::forcecast>& qtable,
-                  const std::string& map, const std::string& preset, std::uint64_t seed,
-                  const py::dict& settings, const std::string& robot) {
+py::list Evaluate(const py::object& qtable, const std::string& map, const std::string& preset,
+                  std::uint64_t seed, const py::dict& settings, const std::string& robot) {
   const wf::Config config = MakeConfig(preset, settings, robot);
-  const wf::QTable q = TableFrom(qtable);
-  const wf::Map m = wf::LoadMap(map);
+  const wf::QTable q = TableFrom(py::array::ensure(qtable));
+  const wf::Map m = wf::LoadMap(CheckedPath(map, "evaluate: map"));
   // As wallfollow-eval: no tasks is not "passed 0 of 0".
   if (m.tasks.empty()) {
     throw wf::InputError(map, "a map with at least one task (tasks:) to evaluate on");
   }
-  const wf::WallIndex index(m, config.index);
-  wf::Env env(index, config.env);
+  // On a worker thread, the GIL released: Ctrl-C ends the evaluation at the task's next step.
+  std::atomic<bool> stop{false};
+  const auto results = RunInterruptible(stop, [&] {
+    const wf::WallIndex index(m, config.index);
+    wf::Env env(index, config.env);
+    const wf::Controller greedy = wf::GreedyController(q, config.env.actions);
+    const wf::Controller controller = [&](const wf::Observation& o) {
+      if (stop) throw EvaluationStopped{};
+      return greedy(o);
+    };
+    std::vector<wf::TaskResult> done;
+    try {
+      for (size_t k = 0; k < m.tasks.size(); ++k) {
+        done.push_back(wf::EvaluateTask(env, controller, m.tasks[k], wf::DeriveSeed(seed, k)));
+      }
+    } catch (const EvaluationStopped&) {
+      done.clear();  // interrupted: the caller raises KeyboardInterrupt
+    }
+    return done;
+  });
   py::list out;
-  for (size_t k = 0; k < m.tasks.size(); ++k) {
-    const wf::TaskResult r = wf::EvaluateTask(env, q, m.tasks[k], wf::DeriveSeed(seed, k));
+  for (const wf::TaskResult& r : results) {
     py::dict d;
     d["name"] = r.name;
     d["success"] = r.success;
@@ -422,6 +485,22 @@ py::array_t<double> LoadTable(const std::string& path, const std::string& preset
   return TableArray(wf::LoadQTable(path, MakeConfig(preset, settings, robot).env.actions));
 }
 
+// The bounds the Python encoder's StateEncoder puts on a layout (encoder.py, _check_layout):
+// beyond them (an angle_increment of 0 or NaN, 10^9 beams) the perception would divide by zero or
+// run for ever.
+void CheckLayout(const wf::LidarConfig& l, const std::string& what) {
+  const auto fail = [&](const std::string& field, const std::string& expected) {
+    throw py::value_error(what + ": " + field + ": expected " + expected);
+  };
+  constexpr double kTurn = 2 * 3.14159265358979323846;
+  if (l.num_beams < 1 || l.num_beams > 100000) fail("num_beams", "1 to 100000 beams");
+  if (!(std::abs(l.angle_min) <= kTurn)) fail("angle_min", "a finite angle within 2 pi radians");
+  if (!(std::abs(l.angle_increment) >= 1e-5 && std::abs(l.angle_increment) <= kTurn)) {
+    fail("angle_increment", "1e-5 to 2 pi radians in magnitude");
+  }
+  if (!(l.range_min >= 0 && l.range_min < 1000)) fail("range_min", "0 to 1000 meters");
+}
+
 // The C++ perception of one scan of any layout (a real LaserScan's), for comparing it with the
 // Python encoder: the observation, and ScanLayoutProblem's reason ("" when there is none).
 py::dict Perceive(const py::array_t<float, py::array::c_style | py::array::forcecast>& ranges,
@@ -443,8 +522,9 @@ py::dict Perceive(const py::array_t<float, py::array::c_style | py::array::force
     trained_lidar.num_beams = std::get<0>(t);
     trained_lidar.angle_min = std::get<1>(t);
     trained_lidar.angle_increment = std::get<2>(t);
-    if (trained_lidar.num_beams < 1) throw wf::InputError("trained", "at least one beam");
   }
+  CheckLayout(lidar, "perceive");
+  CheckLayout(trained_lidar, "perceive: trained");
   const wf::Observation o =
       wf::Perception(config, trained_lidar, lidar)
           .Perceive(std::span<const float>(ranges.data(), static_cast<size_t>(ranges.size())));

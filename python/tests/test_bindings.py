@@ -255,6 +255,73 @@ def test_train_stops_promptly_on_ctrl_c():
     assert time.monotonic() - start < 5
 
 
+def _interrupt_after(seconds):
+    import signal
+    import threading
+
+    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    return timer
+
+
+def test_train_stops_promptly_on_ctrl_c_while_preparing_its_courses():
+    import time
+
+    start = time.monotonic()
+    _interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):  # 3000 generated courses take a minute to prepare
+        wallfollow.train([UTURN], preset="default", settings={"train.suite": "gen:3000:1"})
+    assert time.monotonic() - start < 4
+
+
+def test_evaluate_stops_promptly_on_ctrl_c(tmp_path):
+    import time
+
+    # Turning on the spot in a 100 m room until the 10^5 s time limit: 10^6 steps.
+    (tmp_path / "room.yaml").write_text(
+        "walls:\n  - points: [[-50, -50], [50, -50], [50, 50], [-50, 50], [-50, -50]]\n"
+        "tasks:\n  - {name: spin, start: [0, 0, 0], goal: [40, 40, 0.3], time_limit: 100000}\n")
+    q = np.zeros((81, 9))
+    q[:, 2] = 1
+    start = time.monotonic()
+    _interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        wallfollow.evaluate(q, str(tmp_path / "room.yaml"))
+    assert time.monotonic() - start < 4
+
+
+def test_paths_with_nul_lists_as_settings_and_tables_of_other_kinds():
+    with pytest.raises(ValueError, match="NUL"):
+        wallfollow.load_map(UTURN + "\0.yaml")  # would open u_turn.yaml
+    with pytest.raises(ValueError, match="NUL"):
+        wallfollow.evaluate(np.zeros((81, 9)), UTURN + "\0x")
+    m = wallfollow.load_map(UTURN)
+    env = wallfollow.Env(m, settings={"actions.linear": (0.2, 0.5, 0.8)})
+    assert env.reset()[1]["steps"] == 0
+    with pytest.raises(ValueError, match="a single value"):
+        wallfollow.Env(m, settings={"train.alpha": [0.1]})
+    with pytest.raises(TypeError, match="real numbers"):
+        wallfollow.evaluate(np.zeros((81, 9), dtype=complex), UTURN)
+    ones = np.ones((81, 9))
+    assert wallfollow.evaluate(ones.tolist(), UTURN) == wallfollow.evaluate(ones, UTURN)
+    wide = np.zeros((81, 18))
+    wide[:, ::2] = np.arange(729).reshape(81, 9) % 7
+    assert wallfollow.evaluate(wide[:, ::2], UTURN) == wallfollow.evaluate(wide[:, ::2].copy(), UTURN)
+
+
+def test_perceive_refuses_layouts_it_cannot_read():
+    from wallfollow import _core
+
+    scan = np.ones(360, np.float32)
+    for bad in (dict(angle_increment=0.0), dict(angle_min=float("nan")), dict(range_min=float("inf"))):
+        kw = dict(angle_min=0.0, angle_increment=math.pi / 180, range_min=0.1, range_max=10.0)
+        kw.update(bad)
+        with pytest.raises(ValueError):
+            _core.perceive(scan, kw["angle_min"], kw["angle_increment"], kw["range_min"], kw["range_max"])
+    with pytest.raises(ValueError, match="num_beams"):
+        _core.perceive(scan, 0.0, math.pi / 180, 0.1, 10.0, trained=(10**9, 0.0, 1e-9))
+
+
 def test_load_qtable_is_the_cpp_loader(tmp_path):
     from wallfollow import _core
 

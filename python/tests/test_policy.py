@@ -61,6 +61,11 @@ def test_a_table_that_does_not_fit_its_settings_is_refused():
         (lambda j: j.update({"format": "other"}), "a wallfollow policy"),
         (lambda j: j["settings"].update({"lidar.num_beams": 1e300}),
          "settings.lidar.num_beams: expected an integer from 1 to 100000"),
+        # As the C++ loader: an unknown field, a LiDAR that leaves a sector without a beam or
+        # cannot reach far_above.
+        (lambda j: j.update({"comment": "hi"}), "comment: not a policy field"),
+        (lambda j: j["settings"].update({"lidar.num_beams": 10}), "the front_right .* sector holds none"),
+        (lambda j: j["settings"].update({"lidar.range_max": 0.5}), "lidar.range_max: expected at least"),
     ]
     for edit, message in cases:
         j = json.loads(json.dumps(good))

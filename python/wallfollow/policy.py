@@ -16,7 +16,7 @@ from typing import Dict, Optional, Tuple
 
 import numpy as np
 
-from .encoder import NUM_ACTIONS, NUM_STATES, PerceptionConfig, load_qtable, state_name
+from .encoder import NUM_ACTIONS, NUM_STATES, PerceptionConfig, _beams_in, _check_layout, load_qtable, state_name
 
 POLICY_FORMAT = "wallfollow-policy"
 POLICY_VERSION = 1
@@ -120,6 +120,23 @@ def _check_settings(settings: object, source: str) -> Dict[str, object]:
         v = settings[key]
         if v != int(v) or not 1 <= v <= hi:
             raise _fail(source, f"settings.{key}: expected an integer from 1 to {hi}, found {v!r}")
+    # As the C++ configuration: the layout within bounds, a beam in every sector (a sector without
+    # one never reads a wall), a range that reaches far_above.
+    c = PerceptionConfig(**{f.name: settings[f"perception.{f.name}"] for f in fields(PerceptionConfig)})
+    c.fit_min_points = int(c.fit_min_points)
+    layout = (int(settings["lidar.num_beams"]), settings["lidar.angle_min"], settings["lidar.angle_increment"])
+    try:
+        _check_layout(*layout, settings["lidar.range_min"], c)
+    except ValueError as e:
+        raise _fail(source, f"settings: {e}") from None
+    for name in ("front", "front_right", "right", "fit"):
+        lo, hi = getattr(c, f"{name}_from"), getattr(c, f"{name}_to")
+        if not _beams_in(*layout, lo, hi):
+            raise _fail(source, f"settings: lidar.num_beams/angle_min/angle_increment: expected a LiDAR with a beam in "
+                                f"every perception sector, but the {name} ({lo:g} to {hi:g} degrees) sector holds none")
+    if not settings["lidar.range_max"] >= c.far_above:
+        raise _fail(source, f"settings: lidar.range_max: expected at least perception.far_above ({c.far_above:g} m), "
+                            f"got {settings['lidar.range_max']!r}")
     return dict(settings)
 
 
@@ -152,6 +169,10 @@ def parse_policy(text: str, source: str = "policy.json") -> Policy:
     for key in ("robot", "settings", "states", "actions", "qtable"):
         if key not in root:
             raise _fail(source, f"a field '{key}'")
+    for key in root:
+        if key not in ("format", "version", "robot", "settings", "states", "actions", "qtable"):
+            raise _fail(source, f"{key}: not a policy field (expected format, version, robot, settings, states, "
+                                "actions and qtable)")
     settings = _check_settings(root["settings"], source)
     policy = Policy(np.zeros((NUM_STATES, NUM_ACTIONS)), settings, str(root["robot"]), source)
     states = [state_name(s) for s in range(NUM_STATES)]

@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <new>
 #include <string>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
@@ -58,14 +62,18 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
     const long den = maxval * static_cast<long>(channels);
     return static_cast<std::uint8_t>((sum * 255 + den / 2) / den);
   };
+  // The raster must fit in what is left of the file before a buffer of its size is made (a
+  // 30-byte header declaring 16000 x 16000 pixels would allocate 256 MB): binary samples take 1 or
+  // 2 bytes each, text samples at least a digit and a separator.
+  const size_t left = data.size() - std::min(data.size(), pos + 1);
+  if (binary ? left < n * channels * (maxval > 255 ? 2 : 1) : left + 2 < 2 * n * channels) {
+    throw InputError(path, std::string(kind) + " raster of " + std::to_string(w) + " x " +
+                               std::to_string(h) + " pixels (the file is truncated)");
+  }
   gray.resize(n);
   if (binary) {
     ++pos;  // exactly one whitespace byte separates the header from the raster
     const size_t bytes = maxval > 255 ? 2 : 1;
-    if (data.size() < pos + n * channels * bytes) {
-      throw InputError(path,
-                       std::string(kind) + " raster of width*height pixels (file is truncated)");
-    }
     const auto* raster = reinterpret_cast<const unsigned char*>(data.data() + pos);
     for (size_t i = 0; i < n; ++i) {
       long sum = 0;
@@ -86,31 +94,104 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
   }
 }
 
-// A PNG of any colour type (gray, RGB, palette, with or without alpha, 1 to 16 bits), decoded by
-// libpng to 8-bit RGBA.
+// A PNG's raw samples as map_server reads them (SDL_image): no colour management, so a gAMA
+// chunk or 16-bit samples do not move a cell across the thresholds (libpng's simplified API
+// treats 16-bit files as linear light and converts them to sRGB: a 30 % gray read as 58 %).
+struct PngSource {
+  const unsigned char* data;
+  size_t size;
+  size_t pos;
+  char message[160];
+};
+
+void PngReadBytes(png_structp png, png_bytep out, size_t n) {
+  auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (n > src->size - src->pos) png_error(png, "the file ends early");
+  std::memcpy(out, src->data + src->pos, n);
+  src->pos += n;
+}
+
+void PngOnError(png_structp png, png_const_charp message) {
+  auto* src = static_cast<PngSource*>(png_get_error_ptr(png));
+  std::snprintf(src->message, sizeof src->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void PngOnWarning(png_structp, png_const_charp) {}
+
+// The header, with the transforms to 8-bit gray, gray+alpha, RGB or RGBA samples set. Only
+// trivially destructible locals here: libpng's errors longjmp out of this frame.
+bool PngReadHeader(png_structp png, png_infop info, png_uint_32& width, png_uint_32& height,
+                   size_t& raw_bytes) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_read_info(png, info);
+  width = png_get_image_width(png, info);
+  height = png_get_image_height(png, info);
+  raw_bytes = (png_get_rowbytes(png, info) + 1) * static_cast<size_t>(height);
+  png_set_scale_16(png);
+  png_set_palette_to_rgb(png);
+  png_set_expand_gray_1_2_4_to_8(png);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  return true;
+}
+
+bool PngReadRows(png_structp png, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_read_image(png, rows);
+  return true;
+}
+
+// deflate expands at most about 1032:1: a file declaring more pixels than its bytes can hold is
+// refused before a buffer of its declared size is made.
+constexpr size_t kMaxDeflateRatio = 1100;
+
 void ReadMapPng(const std::string& path, const std::string& data, int& width, int& height,
                 std::vector<std::uint8_t>& gray) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&image, data.data(), data.size())) {
-    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
+  PngSource src{reinterpret_cast<const unsigned char*>(data.data()), data.size(), 0, ""};
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &src, PngOnError, PngOnWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    throw std::bad_alloc();
   }
-  if (static_cast<size_t>(image.width) * image.height > kMaxImageCells) {
-    png_image_free(&image);
-    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " pixels");
+  png_set_read_fn(png, &src, PngReadBytes);
+  // The image's own limits are ours: libpng refuses what exceeds them before allocating.
+  png_set_user_limits(png, 1u << 20, 1u << 20);
+  const auto fail = [&](const std::string& what) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw InputError(path, what);
+  };
+  png_uint_32 w = 0, h = 0;
+  size_t raw_bytes = 0;
+  if (!PngReadHeader(png, info, w, h, raw_bytes)) {
+    fail(std::string("a readable PNG image (") + src.message + ")");
   }
-  image.format = PNG_FORMAT_RGBA;
-  std::vector<std::uint8_t> rgba(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, rgba.data(), 0, nullptr)) {
-    png_image_free(&image);
-    throw InputError(path, std::string("a readable PNG image (") + image.message + ")");
+  if (static_cast<size_t>(w) * h > kMaxImageCells) {
+    fail("an image of at most " + std::to_string(kMaxImageCells) + " pixels");
   }
-  width = static_cast<int>(image.width);
-  height = static_cast<int>(image.height);
-  gray.resize(static_cast<size_t>(width) * height);
+  if (raw_bytes / kMaxDeflateRatio > data.size()) {
+    fail("a PNG whose " + std::to_string(data.size()) + " bytes can hold the " + std::to_string(w) +
+         " x " + std::to_string(h) + " pixels it declares (the file is truncated or corrupt)");
+  }
+  const size_t channels = png_get_channels(png, info);
+  const size_t row_bytes = png_get_rowbytes(png, info);
+  const size_t colours = channels >= 3 ? 3 : 1;  // alpha left out, as map_server does
+  std::vector<std::uint8_t> pixels(row_bytes * h);
+  std::vector<png_bytep> rows(h);
+  for (png_uint_32 j = 0; j < h; ++j) rows[j] = pixels.data() + j * row_bytes;
+  if (!PngReadRows(png, rows.data())) {
+    fail(std::string("a readable PNG image (") + src.message + ")");
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
+  gray.resize(static_cast<size_t>(w) * h);
   for (size_t i = 0; i < gray.size(); ++i) {
-    const int sum = rgba[4 * i] + rgba[4 * i + 1] + rgba[4 * i + 2];
-    gray[i] = static_cast<std::uint8_t>((sum + 1) / 3);
+    const std::uint8_t* px = pixels.data() + (i / w) * row_bytes + (i % w) * channels;
+    int sum = 0;
+    for (size_t c = 0; c < colours; ++c) sum += px[c];
+    gray[i] = static_cast<std::uint8_t>(colours == 3 ? (sum + 1) / 3 : sum);
   }
 }
 

@@ -93,7 +93,7 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
   r.CheckKeys(root, "", {"name", "wall_thickness", "walls", "obstacles", "starts", "tasks"});
   Map map;
   map.source = r.source();
-  map.name = root["name"] ? r.String(root["name"], "name") : default_name;
+  map.name = root["name"] ? r.Name(root["name"], "name") : default_name;
   const double thickness = root["wall_thickness"]
                                ? r.Length(root["wall_thickness"], "wall_thickness")
                                : kDefaultWallThickness;
@@ -124,8 +124,9 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
       r.Fail(w, field, "either points: [[x, y], ...] or center/length/angle");
     }
     for (size_t k = 0; k + 1 < pts.size(); ++k) {
-      if (std::hypot(pts[k + 1].x - pts[k].x, pts[k + 1].y - pts[k].y) < 1e-9) {
-        r.Fail(w, field + ".points", "distinct consecutive points");
+      if (std::hypot(pts[k + 1].x - pts[k].x, pts[k + 1].y - pts[k].y) < kMinSolidSize) {
+        r.Fail(w, field + (w["points"] ? ".points" : ".length"),
+               "consecutive points at least " + FormatDouble(kMinSolidSize) + " m apart");
       }
       map.boxes.push_back(SegmentBox(pts[k], pts[k + 1], t));
     }
@@ -133,7 +134,11 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
   if (const YAML::Node obs = root["obstacles"]) {
     if (!obs.IsSequence()) r.Fail(obs, "obstacles", "a list of [x, y, r]");
     for (size_t i = 0; i < obs.size(); ++i) {
-      map.circles.push_back(r.CircleOf(obs[i], "obstacles[" + std::to_string(i) + "]"));
+      const std::string field = "obstacles[" + std::to_string(i) + "]";
+      map.circles.push_back(r.CircleOf(obs[i], field));
+      if (map.circles.back().radius < kMinSolidSize) {
+        r.Fail(obs[i], field, "a radius of at least " + FormatDouble(kMinSolidSize) + " m");
+      }
     }
   }
   for (const Box& b : map.boxes) AppendBoxSurfaces(b, map.surfaces);

@@ -19,6 +19,9 @@
 namespace wallfollow {
 
 constexpr double kMaxCoordinate = 1e4;  // meters
+// The smallest wall thickness, wall length and obstacle radius: what Box2D's float32 still
+// resolves at kMaxCoordinate (1e-300 read as 0, a solid of no area).
+constexpr double kMinSolidSize = 1e-3;  // meters
 
 // Reads YAML values, turning every problem into an InputError at the node's line.
 class MapReader {
@@ -65,6 +68,7 @@ class MapReader {
   double Length(const YAML::Node& node, const std::string& field) const {
     const double v = Positive(node, field);
     if (v > kMaxCoordinate) Fail(node, field, "at most " + FormatDouble(kMaxCoordinate) + " m");
+    if (v < kMinSolidSize) Fail(node, field, "at least " + FormatDouble(kMinSolidSize) + " m");
     return v;
   }
 
@@ -83,6 +87,13 @@ class MapReader {
     if (!node.IsDefined()) Fail(node, field, "a string (missing)");
     if (!node.IsScalar()) Fail(node, field, "a string");
     return node.Scalar();
+  }
+
+  // A map's name: reports, summary.json and the figures' legends tell worlds apart by it.
+  std::string Name(const YAML::Node& node, const std::string& field) const {
+    const std::string name = String(node, field);
+    if (Trim(name).empty()) Fail(node, field, "a non-empty name");
+    return name;
   }
 
   bool Bool(const YAML::Node& node, const std::string& field) const {

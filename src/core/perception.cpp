@@ -213,4 +213,45 @@ std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig&
   return "";
 }
 
+std::string EmptySector(const PerceptionConfig& config, const LidarConfig& lidar) {
+  const struct {
+    const char* name;
+    double from, to;
+  } sectors[] = {{"front", config.front_from, config.front_to},
+                 {"front_right", config.front_right_from, config.front_right_to},
+                 {"right", config.right_from, config.right_to},
+                 {"fit", config.fit_from, config.fit_to}};
+  const double tol = SectorTolerance(lidar);
+  for (const auto& sector : sectors) {
+    // In each turn the beams' angles pass through, the beams next to the sector's lower bound: a
+    // sector holds a beam exactly when one of them lies in it (as BeamsIn decides), without a
+    // pass over every beam. Beams span at most num_beams turns.
+    bool found = false;
+    const double span = (lidar.num_beams - 1) * lidar.angle_increment;
+    const double first = std::min(lidar.angle_min, lidar.angle_min + span);
+    const double last = std::max(lidar.angle_min, lidar.angle_min + span);
+    const auto lowest = static_cast<long long>(std::floor(first / (2 * std::numbers::pi))) - 1;
+    const auto highest = static_cast<long long>(std::ceil(last / (2 * std::numbers::pi))) + 1;
+    for (long long turn = lowest; turn <= highest && !found; ++turn) {
+      const double base = turn * 2 * std::numbers::pi - lidar.angle_min;
+      const double a = (base + (sector.from - tol) * kDegToRad) / lidar.angle_increment;
+      const double b = (base + (sector.to + tol) * kDegToRad) / lidar.angle_increment;
+      const double lo = std::min(a, b), hi = std::max(a, b);
+      if (hi < -1 || lo > lidar.num_beams) continue;
+      const long long k = std::max<long long>(0, static_cast<long long>(std::ceil(lo)));
+      for (long long i = k - 1; i <= k + 1 && !found; ++i) {
+        if (i < 0 || i >= lidar.num_beams) continue;
+        const double deg = BeamDegrees(lidar, static_cast<int>(i), tol);
+        found = deg >= sector.from - tol && deg <= sector.to + tol;
+      }
+    }
+    if (!found) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s (%g to %g degrees)", sector.name, sector.from, sector.to);
+      return buf;
+    }
+  }
+  return "";
+}
+
 }  // namespace wallfollow

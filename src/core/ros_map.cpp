@@ -23,6 +23,7 @@ RosMapInfo ParseRosInfo(const YAML::Node& root, const MapReader& r) {
                "unknown", "despeckle", "simplify", "starts", "tasks", "name"});
   RosMapInfo info;
   info.image = r.String(root["image"], "image");
+  if (Trim(info.image).empty()) r.Fail(root["image"], "image", "the image file's name");
   info.resolution = r.Positive(root["resolution"], "resolution");
   if (info.resolution > 100) r.Fail(root["resolution"], "resolution", "at most 100 m per cell");
   // Below a millimetre per cell the walls are smaller than Box2D resolves (1e-300 was taken).
@@ -137,7 +138,7 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
   map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.source = path;
   map.name =
-      root["name"] ? r.String(root["name"], "name") : std::filesystem::path(path).stem().string();
+      root["name"] ? r.Name(root["name"], "name") : std::filesystem::path(path).stem().string();
   map.import.warning = ResolutionWarning(info.resolution, width, height);
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
   ParsePoses(root, r, map);

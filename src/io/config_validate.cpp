@@ -5,6 +5,8 @@
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/perception.hpp>
+#include <wallfollow/suite.hpp>
 
 // Cross-field checks and the limits of what the simulator represents.
 namespace wallfollow {
@@ -90,6 +92,13 @@ void ValidateConfig(const Config& c) {
   if (!(c.env.perception.close_below <= c.env.perception.far_above)) {
     fail("perception.close_below", "at most perception.far_above");
   }
+  // Beyond range_max a reading is no return: a LiDAR that cannot reach far_above never tells a
+  // Good wall from a Far one.
+  if (!(c.env.lidar.range_max >= c.env.perception.far_above)) {
+    fail("lidar.range_max", "at least perception.far_above (" +
+                                FormatDouble(c.env.perception.far_above) + " m), got " +
+                                FormatDouble(c.env.lidar.range_max));
+  }
   if (c.env.lidar.num_beams > 100000) fail("lidar.num_beams", "at most 100000 beams");
   if (c.env.lidar.angle_increment < 1e-5) {
     fail("lidar.angle_increment", "at least 1e-5 radians");
@@ -99,12 +108,27 @@ void ValidateConfig(const Config& c) {
     if (v < 0) fail("actions.linear", "non-negative speeds");
   }
   if (c.env.world.control_period / c.env.world.substeps > 0.5) {
-    fail("world.substeps", "a Box2D step of at most 0.5 s");
+    fail("world.control_period / world.substeps",
+         "a Box2D step (control period over substeps) of at most 0.5 s, got " +
+             FormatDouble(c.env.world.control_period) + " s over " +
+             std::to_string(c.env.world.substeps));
   }
   if (!(c.train.epsilon_min <= c.train.epsilon0)) {
     fail("train.epsilon_min", "at most train.epsilon0");
   }
   ValidateRanges(c);
+  const std::string empty = EmptySector(c.env.perception, c.env.lidar);
+  if (!empty.empty()) {
+    fail("lidar.num_beams/angle_min/angle_increment",
+         "a LiDAR with a beam in every perception sector, but the " + empty + " sector holds none");
+  }
+  // Checked whether or not validation runs (validate.every 0): a bad spec is not left to wait.
+  if ((c.train.validation.every > 0 || !c.train.validation.suite.empty()) &&
+      !ParseGenSpec(c.train.validation.suite, "validate.suite")) {
+    fail("validate.suite",
+         "generated courses gen:N[:SEED[:SCALE]], got '" + c.train.validation.suite + "'");
+  }
+  if (!c.train.suite.empty()) ParseGenSpec(c.train.suite, "train.suite");
 }
 
 }  // namespace wallfollow

@@ -48,6 +48,21 @@ void LoadConfigFile(Config& config, const std::string& path) {
   ParseConfigYaml(config, ReadFile(path), path);
 }
 
+std::vector<std::string> ConfigFileKeys(const std::string& path) {
+  return GuardYaml(path, "a well-formed configuration", [&] {
+    std::vector<std::string> keys;
+    const YAML::Node root = LoadYaml(ReadFile(path), path);
+    if (!root.IsMap()) return keys;
+    for (const auto& section : root) {
+      if (!section.second.IsMap()) continue;
+      for (const auto& kv : section.second) {
+        keys.push_back(section.first.Scalar() + "." + kv.first.Scalar());
+      }
+    }
+    return keys;
+  });
+}
+
 std::string ConfigToYaml(const Config& config) {
   std::string out = "# wallfollow resolved configuration\n";
   std::string section;

@@ -30,7 +30,8 @@ JsonT ParseJsonUniqueKeys(const std::string& text, const std::string& source,
   JsonT root;
   try {
     root = JsonT::parse(text, check);
-  } catch (const typename JsonT::parse_error& e) {
+  } catch (const typename JsonT::exception& e) {
+    // Not only syntax errors: a number beyond a double (1e400) is an out_of_range error.
     throw InputError(source, what + " (" + e.what() + ")");
   }
   if (!duplicate.empty()) {

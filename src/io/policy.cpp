@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -45,7 +46,12 @@ std::vector<std::pair<std::string, std::string>> ParseSettings(const Json& s, Co
     SetConfigValue(config, key, v.dump(), source + ": settings");
     out.emplace_back(key, GetConfigValue(config, key));
   }
-  ValidateConfig(config);
+  try {
+    ValidateConfig(config);
+  } catch (const InputError& e) {
+    // Named by the policy file, not "config": the settings it holds are what is wrong.
+    throw InputError(source, "settings: " + std::string(e.what()).substr(e.where().size() + 2));
+  }
   return out;
 }
 
@@ -164,6 +170,16 @@ Policy ParsePolicyJson(const std::string& text, const std::string& source) {
     throw InputError(source, std::string("a wallfollow policy: an object with \"format\": \"") +
                                  kPolicyFormat + "\"");
   }
+  for (const auto& item : root.items()) {
+    constexpr const char* kKeys[] = {"format", "version", "robot", "settings",
+                                     "states", "actions", "qtable"};
+    if (std::none_of(std::begin(kKeys), std::end(kKeys),
+                     [&](const char* k) { return item.key() == k; })) {
+      throw InputError(source, item.key() +
+                                   ": not a policy field (expected format, version, robot, "
+                                   "settings, states, actions and qtable)");
+    }
+  }
   if (Field(root, "version", source) != kPolicyVersion) {
     throw InputError(source, "version: expected " + std::to_string(kPolicyVersion) + ", found " +
                                  root["version"].dump());
@@ -192,19 +208,31 @@ std::string PolicyBeside(const std::string& table_path) {
   return std::filesystem::is_regular_file(beside, ec) ? beside.string() : "";
 }
 
-void ApplyPolicy(const Policy& policy, Config& config, const Config& baseline) {
+void ApplyPolicy(const Policy& policy, Config& config, const std::vector<std::string>& given) {
   for (const auto& [key, value] : policy.settings) {
-    const std::string given = GetConfigValue(config, key);
-    if (given != GetConfigValue(baseline, key) && given != value) {
+    const std::string set = GetConfigValue(config, key);
+    if (set != value && std::find(given.begin(), given.end(), key) != given.end()) {
       throw InputError(policy.source, key + ": the table was trained with " + value + " (robot " +
                                           policy.robot + "), but --robot, --config or --set give " +
-                                          given +
+                                          set +
                                           "; drop that setting, or evaluate a policy trained "
                                           "with it");
     }
     SetConfigValue(config, key, value, policy.source);
   }
   ValidateConfig(config);
+}
+
+void CheckPolicyMatches(const Policy& policy, const Config& config, const std::string& use) {
+  for (const auto& [key, value] : policy.settings) {
+    const std::string set = GetConfigValue(config, key);
+    if (set != value) {
+      throw InputError(policy.source, key + ": the table was trained with " + value + " (robot " +
+                                          policy.robot + "), but " + use + " " + set +
+                                          "; give the settings it was trained with (its " +
+                                          "config.yaml, or --robot " + policy.robot + ")");
+    }
+  }
 }
 
 }  // namespace wallfollow

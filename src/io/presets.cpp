@@ -61,4 +61,21 @@ Config ResolveConfig(const ConfigSources& sources) {
   return config;
 }
 
+std::vector<std::string> GivenConfigKeys(const ConfigSources& sources) {
+  std::vector<std::string> keys;
+  if (!sources.robot.empty()) {
+    for (const RobotProfile& p : RobotProfiles()) {
+      for (const auto& [key, value] : p.settings) keys.push_back(key);
+    }
+  }
+  if (!sources.file.empty()) {
+    for (const std::string& key : ConfigFileKeys(sources.file)) keys.push_back(key);
+  }
+  if (sources.seed) keys.emplace_back("train.seed");
+  if (sources.max_episodes) keys.emplace_back("train.max_episodes");
+  if (!sources.spawn.empty()) keys.emplace_back("env.spawn");
+  for (const auto& s : sources.sets) keys.push_back(Trim(s.substr(0, s.find('='))));
+  return keys;
+}
+
 }  // namespace wallfollow

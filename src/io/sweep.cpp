@@ -2,6 +2,7 @@
 #include <cassert>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -95,7 +96,14 @@ std::vector<RunSpec> PlanSweep(const Config& base, const std::vector<std::string
       s.settings = combos[k];
       s.config = base;
       for (const auto& [key, value] : combos[k]) SetConfigValue(s.config, key, value, "--grid");
-      // Seeds count up from the combination's train.seed: the gridded one when it is swept.
+      // Seeds count up from the combination's train.seed: the gridded one when it is swept. The
+      // last run's seed must not wrap around to 0 (it would repeat another sweep's runs).
+      if (s.config.train.seed >
+          std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(runs - 1)) {
+        throw InputError("--runs", "seeds up to 18446744073709551615, but train.seed " +
+                                       std::to_string(s.config.train.seed) + " and " +
+                                       std::to_string(runs) + " runs count beyond it");
+      }
       s.config.train.seed += static_cast<std::uint64_t>(r);
       ValidateConfig(s.config);
       specs.push_back(std::move(s));

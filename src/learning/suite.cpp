@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -21,9 +22,11 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
   const auto bad = [&] {
     return InputError(
         where, "expected gen:N[:SEED[:SCALE]] with 1 <= N <= " + std::to_string(kMaxGenerated) +
-                   " and 0.01 <= SCALE <= 100, got '" + spec + "'");
+                   ", SEED + N - 1 <= 18446744073709551615 and 0.01 <= SCALE <= 100, got '" + spec +
+                   "'");
   };
-  if (parts.empty() || parts.size() > 3) throw bad();
+  // Split drops a trailing empty part: "gen:1:" would read as gen:1.
+  if (parts.empty() || parts.size() > 3 || spec.back() == ':') throw bad();
   GenSpec g;
   const std::optional<std::int64_t> n = ParseInteger(parts[0], 1, kMaxGenerated);
   if (!n) throw bad();
@@ -32,6 +35,11 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
     const std::optional<std::uint64_t> s = ParseUnsigned(parts[1]);
     if (!s) throw bad();
     g.first_seed = *s;
+    // Course k has seed SEED + k: the last one must not wrap around to seed 0.
+    if (g.first_seed >
+        std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(g.count - 1)) {
+      throw bad();
+    }
   }
   if (parts.size() == 3) {
     const std::optional<double> scale = ParseDecimal(parts[2]);
@@ -64,14 +72,16 @@ void RefuseRepeatedFiles(const std::vector<std::string>& paths, const std::strin
 
 }  // namespace
 
-Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index) {
+Suite Suite::Load(const std::string& spec, const std::string& where, const WallIndexConfig& index,
+                  const std::atomic<bool>* stop) {
   Suite s;
+  const auto stopped = [&] { return stop != nullptr && stop->load(); };
   if (const auto gen = ParseGenSpec(spec, where)) {
     // Generated courses are small and each is driven briefly: building their visible sets costs
     // more than the sets save (the scans are the same either way).
     WallIndexConfig courses = index;
     courses.visible_sets_from = 0;
-    for (int k = 0; k < gen->count; ++k) {
+    for (int k = 0; k < gen->count && !stopped(); ++k) {
       const GeneratedCourse c =
           GenerateCourse(k % kNumCourseFamilies, gen->first_seed + static_cast<std::uint64_t>(k));
       // Solved at the report's scale, then scaled: the same drafts for every robot.
@@ -95,7 +105,7 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
       throw InputError(where, "gen:N[:SEED[:SCALE]], a folder of maps or map files");
   }
   RefuseRepeatedFiles(paths, where);
-  for (const std::string& p : paths) s.Add(LoadMap(p), index);
+  for (size_t k = 0; k < paths.size() && !stopped(); ++k) s.Add(LoadMap(paths[k]), index);
   return s;
 }
 
@@ -160,12 +170,16 @@ ValidationScore SuiteValidator::Check(const QTable& q, int check, int needed) {
 
 std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& map_paths,
                                                 const TrainConfig& train,
-                                                const WallIndexConfig& index) {
+                                                const WallIndexConfig& index,
+                                                const std::atomic<bool>* stop) {
   auto w = std::make_unique<TrainingWorlds>();
+  const auto stopped = [&] { return stop != nullptr && stop->load(); };
   RefuseRepeatedFiles(map_paths, "--map");
-  for (const std::string& p : map_paths) w->maps.Add(LoadMap(p), index);
+  for (size_t k = 0; k < map_paths.size() && !stopped(); ++k) {
+    w->maps.Add(LoadMap(map_paths[k]), index);
+  }
   if (!train.suite.empty()) {
-    w->generated = Suite::Load(train.suite, "train.suite", index);
+    w->generated = Suite::Load(train.suite, "train.suite", index, stop);
   }
   if (train.validation.every > 0) {
     if (!ParseGenSpec(train.validation.suite, "validate.suite")) {
@@ -174,8 +188,9 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
           "generated courses gen:N[:SEED[:SCALE]] (validation never uses evaluation maps), got '" +
               train.validation.suite + "'");
     }
-    w->validation = Suite::Load(train.validation.suite, "validate.suite", index);
+    w->validation = Suite::Load(train.validation.suite, "validate.suite", index, stop);
   }
+  if (stopped()) return w;
   const size_t given = w->maps.size(), generated = w->generated.size();
   const auto given_d = static_cast<double>(given), generated_d = static_cast<double>(generated);
   for (size_t k = 0; k < given; ++k) w->worlds.indices.push_back(&w->maps.index(k));

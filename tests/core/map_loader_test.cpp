@@ -528,5 +528,82 @@ TEST(RosMap, WarnsOfAnImplausibleResolution) {
   EXPECT_NE(ImportLine(typo).find("warning: "), std::string::npos) << ImportLine(typo);
 }
 
+// A 16-bit PNG (libpng's simplified writer marks it linear, gAMA 1.0) is read as its raw samples,
+// as map_server reads it: 30 % gray stays 77 of 255 (occupied), not the 149 an sRGB conversion
+// would make of it (unknown).
+TEST(RosMap, A16BitOrGammaTaggedPngIsReadAsItsRawSamples) {
+  testing::TempDir dir;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = 2;
+  image.height = 1;
+  image.format = PNG_FORMAT_LINEAR_Y;
+  const std::uint16_t samples[2] = {77 * 257, 65535};
+  const std::string path = dir / "deep.png";
+  ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, samples, 0, nullptr));
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> gray;
+  ReadGrayImage(path, w, h, gray);
+  ASSERT_EQ(gray.size(), 2u);
+  EXPECT_EQ(gray[0], 77);
+  EXPECT_EQ(gray[1], 255);
+}
+
+// A header declaring far more pixels than the file holds is refused before a buffer of that size
+// is made (a 30-byte PGM or a 100-byte PNG declaring 16000 x 16000 pixels took 256 MB or 1 GB).
+TEST(RosMap, AnImageDeclaringMorePixelsThanItsFileHoldsIsRefusedUpFront) {
+  testing::TempDir dir;
+  std::ofstream(dir / "p5.pgm", std::ios::binary) << "P5\n16000 16000\n255\n"
+                                                  << std::string(99, '\0');
+  std::ofstream(dir / "p2.pgm") << "P2\n16000 16000\n255\n0 0 0\n";
+  const std::vector<std::uint8_t> one(16000, 0);
+  WriteGrayPng(dir / "wide.png", 16000, 1, one);
+  // The same IDAT under a header declaring 16000 rows.
+  std::string png;
+  {
+    std::ifstream in(dir / "wide.png", std::ios::binary);
+    png.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  png[20] = 0;  // IHDR height, big-endian at bytes 20..23: 16000 = 0x3e80
+  png[21] = 0;
+  png[22] = 0x3e;
+  png[23] = static_cast<char>(0x80);
+  std::ofstream(dir / "tall.png", std::ios::binary) << png;
+  for (const char* name : {"p5.pgm", "p2.pgm", "tall.png"}) {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> gray;
+    try {
+      ReadGrayImage(dir / name, w, h, gray);
+      ADD_FAILURE() << name << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+    EXPECT_LT(gray.capacity(), 1000u) << name;
+  }
+}
+
+TEST(RosMap, AnEmptyImageOrMapNameIsRefused) {
+  const std::vector<std::uint8_t> gray(4, 254);
+  for (const char* yaml : {"image: ''\nresolution: 0.05\norigin: [0, 0, 0]\n",
+                           "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nname: ' '\n"}) {
+    EXPECT_THROW(ParseRosMap(yaml, "m.yaml", 2, 2, gray), InputError) << yaml;
+  }
+  EXPECT_NE(ErrorOf("name: ''\nwalls:\n  - points: [[0, 0], [4, 0]]\n").find("m.yaml:1: name"),
+            std::string::npos);
+}
+
+TEST(MapLoader, SolidsSmallerThanAMillimetreAreRefusedWithTheirField) {
+  const std::string wall = "walls:\n  - points: [[0, 0], [4, 0]]\n";
+  EXPECT_NE(ErrorOf("wall_thickness: 1e-300\n" + wall).find("m.yaml:1: wall_thickness"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("walls:\n  - {points: [[0, 0], [4, 0]], thickness: 1e-12}\n").find("thickness"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(wall + "obstacles:\n  - [2, 2, 1e-300]\n").find("m.yaml:4: obstacles[0]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("walls:\n  - {center: [0, 0], length: 1e-6}\n").find("length"),
+            std::string::npos);
+  EXPECT_NO_THROW(ParseMap("wall_thickness: 0.001\n" + wall, "m.yaml"));
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <wallfollow/perception.hpp>
+#include <wallfollow/rng.hpp>
 
 namespace wallfollow {
 namespace {
@@ -242,6 +245,50 @@ TEST(Spaces, ActionIndexIsThreeTimesLinearPlusAngular) {
   EXPECT_DOUBLE_EQ(a.v(8), 0.8);
   EXPECT_DOUBLE_EQ(a.w(8), kPi / 4);
   EXPECT_EQ(ActionName(a, 5), "v0.5_w+0.785");
+}
+
+// EmptySector decides as BeamsIn does (its sectors are those Perception reads), in O(1): compared
+// on random layouts with the beams a Perception actually selects.
+TEST(Perception, EmptySectorNamesASectorWithoutABeam) {
+  const PerceptionConfig c;
+  EXPECT_EQ(EmptySector(c, LidarConfig{}), "");
+  LidarConfig narrow;
+  narrow.num_beams = 10;  // 0..9 degrees: only the front sector has beams
+  EXPECT_EQ(EmptySector(c, narrow), "front_right (-60 to -30 degrees)");
+  LidarConfig clockwise;
+  clockwise.num_beams = 720;
+  clockwise.angle_min = -3.14159;
+  clockwise.angle_increment = 3.14159 / 360;
+  EXPECT_EQ(EmptySector(c, clockwise), "");
+  Rng rng(7);
+  for (int k = 0; k < 2000; ++k) {
+    LidarConfig l;
+    l.num_beams = 1 + static_cast<int>(rng.Uniform(0, 400));
+    l.angle_min = rng.Uniform(-6.28, 6.28);
+    l.angle_increment = std::exp(rng.Uniform(std::log(1e-4), std::log(6.28)));
+    PerceptionConfig p;
+    p.front_from = rng.Uniform(-180, 0);
+    p.front_to = p.front_from + rng.Uniform(0, 5);
+    const bool empty = !EmptySector(p, l).empty();
+    // Brute force: a beam's angle, wrapped as the perception wraps it, in a sector.
+    bool brute_empty = false;
+    for (const auto& [from, to] :
+         {std::pair{p.front_from, p.front_to}, std::pair{p.front_right_from, p.front_right_to},
+          std::pair{p.right_from, p.right_to}, std::pair{p.fit_from, p.fit_to}}) {
+      const double tol =
+          std::max(0.01 * std::abs(l.angle_increment) * 180 / std::numbers::pi, 1e-4);
+      bool any = false;
+      for (int i = 0; i < l.num_beams && !any; ++i) {
+        double a =
+            std::remainder((l.angle_min + i * l.angle_increment) * 180 / std::numbers::pi, 360.0);
+        if (a <= -180 + tol) a += 360;
+        any = a >= from - tol && a <= to + tol;
+      }
+      brute_empty = brute_empty || !any;
+    }
+    ASSERT_EQ(empty, brute_empty) << k << " " << l.num_beams << " " << l.angle_min << " "
+                                  << l.angle_increment << " " << p.front_from << " " << p.front_to;
+  }
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   }
   Config config;
   try {
-    ApplyPolicy(policy, config, Config{});
+    ApplyPolicy(policy, config, {});
   } catch (const InputError&) {
     return 0;
   }

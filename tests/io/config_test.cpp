@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <string>
+#include <vector>
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
 
@@ -139,6 +143,46 @@ TEST(Config, ValidateRefusesWhatTheSimulatorCannotRepresent) {
   Config ok;
   ApplyPreset(ok, "default");
   EXPECT_NO_THROW(ValidateConfig(ok));
+}
+
+TEST(Config, ALidarLayoutEveryPerceptionReadsAndSuiteSpecsAreCheckedWhenSet) {
+  const auto error = [](const std::vector<std::string>& sets) {
+    ConfigSources s;
+    s.preset = "report";
+    s.sets = sets;
+    return ErrorOf([&] { ResolveConfig(s); });
+  };
+  EXPECT_NE(error({"lidar.num_beams=10"}).find("the front_right (-60 to -30 degrees) sector"),
+            std::string::npos);
+  EXPECT_NE(error({"lidar.angle_increment=0.0001"}).find("holds none"), std::string::npos);
+  EXPECT_NE(error({"lidar.range_max=0.5"}).find("lidar.range_max: expected at least"),
+            std::string::npos);
+  // Named whether or not validation runs (the report preset has validate.every 0).
+  EXPECT_NE(error({"validate.suite=gen:27:18446744073709551615"}).find("validate.suite"),
+            std::string::npos);
+  EXPECT_NE(error({"train.suite=gen:2:18446744073709551615"}).find("train.suite"),
+            std::string::npos);
+  EXPECT_NE(error({"world.control_period=5"}).find("world.control_period / world.substeps"),
+            std::string::npos);
+  EXPECT_EQ(error({"lidar.num_beams=720", "lidar.angle_increment=0.00872664625997165"}), "");
+}
+
+TEST(Config, GivenKeysAreThoseTheSourcesSet) {
+  testing::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "train:\n  alpha: 0.3\nlidar:\n  range_max: 8\n";
+  ConfigSources s;
+  s.file = dir / "c.yaml";
+  s.sets = {"perception.far_above=1.2"};
+  s.seed = 3;
+  const auto keys = GivenConfigKeys(s);
+  for (const char* k : {"train.alpha", "lidar.range_max", "perception.far_above", "train.seed"}) {
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  }
+  EXPECT_EQ(std::find(keys.begin(), keys.end(), "perception.close_below"), keys.end());
+  s.robot = "triton";  // naming a robot decides every field a profile sets
+  const auto with_robot = GivenConfigKeys(s);
+  EXPECT_NE(std::find(with_robot.begin(), with_robot.end(), "perception.close_below"),
+            with_robot.end());
 }
 
 }  // namespace

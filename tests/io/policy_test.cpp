@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
@@ -43,7 +44,7 @@ TEST(Policy, RoundTripsTheTableAndSettingsExactly) {
 TEST(Policy, ApplyingItGivesTheTrainingSettings) {
   const Policy p = MakePolicy(Numbered(), TurtleBot());
   Config c;  // the report preset
-  ApplyPolicy(p, c, Config{});
+  ApplyPolicy(p, c, {});
   for (const std::string& key : PolicyKeys()) {
     EXPECT_EQ(GetConfigValue(c, key), GetConfigValue(TurtleBot(), key)) << key;
   }
@@ -53,15 +54,69 @@ TEST(Policy, ContradictingSettingsAreRefusedAndAgreeingOnesKept) {
   const Policy p = MakePolicy(Numbered(), TurtleBot());
   Config user;
   ApplySetting(user, "perception.close_below=0.3");
-  const std::string e = ErrorOf([&] { ApplyPolicy(p, user, Config{}); });
+  const std::string e = ErrorOf([&] { ApplyPolicy(p, user, {"perception.close_below"}); });
   EXPECT_NE(e.find("perception.close_below: the table was trained with 0.2"), std::string::npos)
       << e;
   Config agreeing;
   ApplySetting(agreeing, "perception.close_below=0.2");
   ApplySetting(agreeing, "lidar.noise_stddev=0.02");  // not a policy setting: kept
-  ApplyPolicy(p, agreeing, Config{});
+  ApplyPolicy(p, agreeing, {"perception.close_below", "lidar.noise_stddev"});
   EXPECT_DOUBLE_EQ(agreeing.env.lidar.noise_stddev, 0.02);
   EXPECT_DOUBLE_EQ(agreeing.env.perception.far_above, 0.4);
+}
+
+TEST(Policy, ASettingGivenAtThePresetsValueStillContradictsTheTable) {
+  // A TurtleBot3 table evaluated with --robot triton, or --set perception.far_above=1: the values
+  // are the preset's own, but the user gave them, and the table was not trained with them.
+  const Policy p = MakePolicy(Numbered(), TurtleBot());
+  ConfigSources robot;
+  robot.preset = "report";
+  robot.robot = "triton";
+  Config c = ResolveConfig(robot);
+  EXPECT_NE(ErrorOf([&] { ApplyPolicy(p, c, GivenConfigKeys(robot)); }).find("trained with"),
+            std::string::npos);
+  ConfigSources set;
+  set.preset = "report";
+  set.sets = {"perception.far_above=1"};
+  c = ResolveConfig(set);
+  EXPECT_NE(ErrorOf([&] {
+              ApplyPolicy(p, c, GivenConfigKeys(set));
+            }).find("perception.far_above: the table was trained with 0.4"),
+            std::string::npos);
+  // Not given: the policy's values are applied.
+  c = ResolveConfig(ConfigSources{});
+  ApplyPolicy(p, c, GivenConfigKeys(ConfigSources{}));
+  EXPECT_DOUBLE_EQ(c.env.perception.far_above, 0.4);
+}
+
+TEST(Policy, AStartingTableMustHaveBeenTrainedWithTheRunsSettings) {
+  const Policy p = MakePolicy(Numbered(), TurtleBot());
+  EXPECT_NO_THROW(CheckPolicyMatches(p, TurtleBot(), "this run trains with"));
+  EXPECT_NE(ErrorOf([&] {
+              CheckPolicyMatches(p, Config{}, "this run trains with");
+            }).find("but this run trains with"),
+            std::string::npos);
+}
+
+TEST(Policy, AnUnknownFieldANumberBeyondADoubleOrALayoutWithoutBeamsInASectorIsRefused) {
+  const auto error = [](const std::function<void(nlohmann::json&)>& edit) {
+    return ErrorOf([&] { Edited(edit); });
+  };
+  EXPECT_NE(error([](nlohmann::json& j) { j["comment"] = "hi"; }).find("p.json: comment"),
+            std::string::npos);
+  // 10 beams over 10 degrees: the right sectors never read a wall.
+  EXPECT_NE(error([](nlohmann::json& j) {
+              j["settings"]["lidar.num_beams"] = 10;
+            }).find("p.json: settings: lidar.num_beams/angle_min/angle_increment"),
+            std::string::npos);
+  EXPECT_NE(error([](nlohmann::json& j) {
+              j["settings"]["lidar.range_max"] = 0.5;
+            }).find("p.json: settings: lidar.range_max"),
+            std::string::npos);
+  std::string text = PolicyToJson(MakePolicy(Numbered(), Config{}));
+  text.insert(text.find("\"qtable\": [\n    [") + 17, "1e400, ");
+  EXPECT_NE(ErrorOf([&] { ParsePolicyJson(text, "p.json"); }).find("p.json: a JSON policy file"),
+            std::string::npos);
 }
 
 TEST(Policy, AShapeThatDoesNotFitTheSettingsIsRefused) {

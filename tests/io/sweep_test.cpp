@@ -51,5 +51,14 @@ TEST(Sweep, AKeyOrValueTwiceAndOversizedSweepsAreRefusedUpFront) {
   EXPECT_THROW(PlanSweep(base, {"train.alpha=0.1,0.2"}, 600000), InputError);
 }
 
+TEST(Sweep, RunSeedsThatWouldWrapAroundAreRefusedUpFront) {
+  Config base;
+  base.train.seed = 18446744073709551615u;
+  EXPECT_EQ(PlanSweep(base, {}, 1).size(), 1u);
+  EXPECT_THROW(PlanSweep(base, {}, 2), InputError);
+  base.train.seed = 1;
+  EXPECT_THROW(PlanSweep(base, {"train.seed=18446744073709551614,5"}, 3), InputError);
+}
+
 }  // namespace
 }  // namespace wallfollow

@@ -132,6 +132,24 @@ TEST(Suite, GenSpecsParseAndRejectNonsense) {
   }
 }
 
+TEST(Suite, AGenSpecWhoseSeedsWouldWrapAroundOrWithAnEmptyPartIsRefused) {
+  // Course k has seed SEED + k: gen:2:2^64-1 would give its second course seed 0.
+  EXPECT_EQ(ParseGenSpec("gen:1:18446744073709551615", "x")->first_seed, 18446744073709551615u);
+  EXPECT_EQ(ParseGenSpec("gen:2:18446744073709551614", "x")->count, 2);
+  for (const char* bad : {"gen:2:18446744073709551615", "gen:3:18446744073709551614",
+                          "gen:1:", "gen:1:5:", "gen:1::1"}) {
+    EXPECT_THROW(ParseGenSpec(bad, "x"), InputError) << bad;
+  }
+}
+
+TEST(Suite, PreparingStopsEarlyOnceTheStopFlagIsSet) {
+  TrainConfig train;
+  train.suite = "gen:2000:1";
+  const std::atomic<bool> stop{true};
+  const auto worlds = PrepareTraining({}, train, {}, &stop);
+  EXPECT_LT(worlds->generated.size(), 2000u);
+}
+
 TEST(Suite, AScaledSuiteHoldsTheSameCoursesScaled) {
   const Suite plain = Suite::Load("gen:9:100", "x");
   const Suite small = Suite::Load("gen:9:100:0.4", "x");
