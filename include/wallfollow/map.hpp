@@ -55,6 +55,7 @@ struct ImportInfo {
   int despeckle = 0;        // cells: the blob size below which blobs and holes were removed
   int speckle_cells = 0;    // solid cells removed as speckle (small solid blobs)
   int hole_cells = 0;       // free cells filled (small enclosed holes)
+  int edge_cells = 0;       // free cells on the image's edge, walled off beyond it
   double simplify = 0;      // meters, boundary simplification tolerance (0: exact)
   int traced_surfaces = 0;  // boundary surfaces before simplification
   double seconds = 0;       // wall time of decoding and importing

@@ -46,6 +46,10 @@ struct RosMapInfo {
 struct ImportOptions {
   int despeckle = kDefaultDespeckle;  // cells: smaller solid blobs and enclosed free holes go
   double simplify = 0.0;  // meters: boundary simplification tolerance (0: exact grid edges)
+  // Whether beyond the image counts as a wall: map_server leaves it unknown, so a map whose
+  // unknown is a wall gets a one-cell wall around the image when free cells reach its edge
+  // (else the robot drives off the map, where nothing is).
+  bool wall_beyond_image = false;
 };
 
 // Builds a ROS map_server map from its YAML text and its already decoded gray image (row 0 at
@@ -70,6 +74,8 @@ void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hol
 
 // Turns an occupancy grid into merged solid boxes and traced boundary surfaces (collinear runs
 // merged; with options.simplify > 0, staircases within that tolerance become single surfaces).
+// With options.wall_beyond_image and free cells on the image's edge, the grid is first framed by
+// a ring of solid cells (so the boxes and bounds reach one cell beyond the image).
 Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
                      const ImportOptions& options = {});
 

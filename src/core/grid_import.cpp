@@ -1,5 +1,6 @@
 // An occupancy grid turned into a map: solid boxes for the physics, boundary surfaces for the
 // LiDAR, and the line that says how.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -58,6 +59,34 @@ void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose&
   }
 }
 
+// The free cells on the grid's edge.
+int FreeEdgeCells(const OccupancyImage& grid) {
+  const Cells cells(grid);
+  int free = 0;
+  for (int i = 0; i < grid.width; ++i) {
+    free += !cells.solid(i, 0);
+    if (grid.height > 1) free += !cells.solid(i, grid.height - 1);
+  }
+  for (int j = 1; j + 1 < grid.height; ++j) {
+    free += !cells.solid(0, j);
+    if (grid.width > 1) free += !cells.solid(grid.width - 1, j);
+  }
+  return free;
+}
+
+// The grid inside a ring of solid cells.
+OccupancyImage Framed(const OccupancyImage& grid) {
+  OccupancyImage out;
+  out.width = grid.width + 2;
+  out.height = grid.height + 2;
+  out.cells.assign(static_cast<size_t>(out.width) * out.height, 1);
+  for (int r = 0; r < grid.height; ++r) {
+    std::copy_n(grid.cells.begin() + static_cast<std::ptrdiff_t>(r) * grid.width, grid.width,
+                out.cells.begin() + static_cast<std::ptrdiff_t>(r + 1) * out.width + 1);
+  }
+  return out;
+}
+
 }  // namespace
 
 Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
@@ -69,9 +98,16 @@ Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
   map.import.despeckle = options.despeckle;
   map.import.simplify = options.simplify;
   Despeckle(grid, options.despeckle, &map.import.speckle_cells, &map.import.hole_cells);
-  AddOccupiedBoxes(grid, resolution, origin, map);
-  AddBoundary(grid, resolution, origin, false, map);
-  AddBoundary(grid, resolution, origin, true, map);
+  Pose corner = origin;
+  if (options.wall_beyond_image) map.import.edge_cells = FreeEdgeCells(grid);
+  if (map.import.edge_cells > 0) {
+    grid = Framed(grid);
+    const Vec2 c = CellCorner(origin, resolution, -1, -1);
+    corner = {c.x, c.y, origin.yaw};
+  }
+  AddOccupiedBoxes(grid, resolution, corner, map);
+  AddBoundary(grid, resolution, corner, false, map);
+  AddBoundary(grid, resolution, corner, true, map);
   map.import.traced_surfaces = static_cast<int>(map.surfaces.size());
   if (options.simplify > 0.0) {
     map.surfaces = SimplifyBoundary(map.surfaces, resolution, options.simplify);
@@ -85,9 +121,14 @@ std::string ImportLine(const Map& map) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "imported %s: %d x %d cells at %g m; despeckle %d removed %d speckle and filled "
-                "%d hole cells; %zu boxes, %zu surfaces%s; %.3f s",
+                "%d hole cells;%s %zu boxes, %zu surfaces%s; %.3f s",
                 map.source.c_str(), i.width, i.height, i.resolution, i.despeckle, i.speckle_cells,
-                i.hole_cells, map.boxes.size(), map.surfaces.size(),
+                i.hole_cells,
+                i.edge_cells > 0 ? (" walled " + std::to_string(i.edge_cells) +
+                                    " free cells off the image's edge;")
+                                       .c_str()
+                                 : "",
+                map.boxes.size(), map.surfaces.size(),
                 i.simplify > 0 ? (" (" + std::to_string(i.traced_surfaces) + " before simplify " +
                                   FormatDouble(i.simplify) + " m)")
                                      .c_str()

@@ -134,7 +134,7 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
   }
   const auto t0 = std::chrono::steady_clock::now();
   Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution,
-                             info.origin, {info.despeckle, info.simplify});
+                             info.origin, {info.despeckle, info.simplify, info.unknown_is_wall});
   map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.source = path;
   map.name =

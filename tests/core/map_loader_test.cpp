@@ -393,25 +393,26 @@ TEST(RosMap, DespeckleAndSimplifyAreMapKeys) {
 }
 
 TEST(RosMap, SimplifyTurnsAStaircaseIntoFewSurfaces) {
-  // A wall slanted one cell per row: a staircase of 2 surfaces per row on each side.
+  // A wall slanted one cell per row: a staircase of 2 surfaces per row on each side (beyond the
+  // image free, so that only the staircase is traced).
   std::vector<std::string> rows;
   for (int j = 0; j < 40; ++j) {
     std::string r(60, '.');
     for (int i = j; i < j + 6; ++i) r[i] = '#';
     rows.push_back(r);
   }
-  const Map exact = RosMapOf(rows, "simplify: 0\n");
+  const Map exact = RosMapOf(rows, "simplify: 0\nunknown: free\n");
   EXPECT_GT(exact.surfaces.size(), 150u);
   for (const char* tolerance : {"0.025", "0.05"}) {
-    const Map simple = RosMapOf(rows, std::string("simplify: ") + tolerance + "\n");
+    const Map simple = RosMapOf(rows, std::string("unknown: free\nsimplify: ") + tolerance + "\n");
     EXPECT_LT(simple.surfaces.size(), 20u);
     EXPECT_EQ(simple.import.traced_surfaces, static_cast<int>(exact.surfaces.size()));
     ExpectWithinOf(simple, exact, std::stod(tolerance));
     EXPECT_EQ(simple.boxes.size(), exact.boxes.size());
   }
   // By default: within one cell, as few surfaces.
-  EXPECT_LT(RosMapOf(rows, "").surfaces.size(), 20u);
-  ExpectWithinOf(RosMapOf(rows, ""), exact, 0.05);
+  EXPECT_LT(RosMapOf(rows, "unknown: free\n").surfaces.size(), 20u);
+  ExpectWithinOf(RosMapOf(rows, "unknown: free\n"), exact, 0.05);
 }
 
 // A noisy room drawn at an angle to the grid (staircase walls, speckle, bumps, an unknown blob)
@@ -434,6 +435,42 @@ TEST(RosMap, DefaultImportKeepsEverySurfaceWithinOneCellOfTheOccupiedCells) {
   const Map exact = RosMapOf(rows, "simplify: 0\n"), simple = RosMapOf(rows, "");
   EXPECT_LT(simple.surfaces.size() * 3, exact.surfaces.size());
   ExpectWithinOf(simple, exact, 0.05);
+}
+
+// map_server leaves beyond the image unknown: where free cells reach the image's edge, a map whose
+// unknown is a wall is closed one cell beyond it, so that the robot cannot drive off the map.
+TEST(RosMap, FreeCellsOnTheImageEdgeAreWalledOffBeyondIt) {
+  const std::vector<std::string> rows = {"########", "#......#", ".......#", "#......#",
+                                         "########"};
+  const Map closed = RosMapOf(rows, "simplify: 0\n");
+  EXPECT_EQ(closed.import.edge_cells, 1);
+  EXPECT_EQ(closed.import.width, 8);  // the image's size, as read
+  // Row 2 of the image is j = 2 from the bottom: y in [0.10, 0.15]; beyond x = 0 is now a wall.
+  EXPECT_LT(ClearanceBruteForce(closed, {-0.025, 0.125}), 0.0);
+  EXPECT_GT(ClearanceBruteForce(closed, {0.025, 0.125}), 0.0);
+  EXPECT_DOUBLE_EQ(closed.lower.x, -0.05);
+  // The LiDAR sees the new wall at x = 0 across the doorway (free on its right, +x).
+  const auto at_edge = std::count_if(closed.surfaces.begin(), closed.surfaces.end(), [](auto& s) {
+    return std::abs(s.a.x) < 1e-9 && std::abs(s.b.x) < 1e-9 && std::abs(s.a.y - 0.15) < 1e-9 &&
+           std::abs(s.b.y - 0.10) < 1e-9;
+  });
+  EXPECT_EQ(at_edge, 1);
+  EXPECT_NE(ImportLine(closed).find("walled 1 free cells off the image's edge"), std::string::npos)
+      << ImportLine(closed);
+  // Unknown as free: beyond the image is free too, as before.
+  const Map open = RosMapOf(rows, "simplify: 0\nunknown: free\n");
+  EXPECT_EQ(open.import.edge_cells, 0);
+  EXPECT_GT(ClearanceBruteForce(open, {-0.025, 0.125}), 0.0);
+  EXPECT_DOUBLE_EQ(open.lower.x, 0.0);
+  // A map closed within its image is imported as before: same boxes, same surfaces, same bounds.
+  std::vector<std::string> inner = rows;
+  inner[2][0] = '#';
+  const Map a = RosMapOf(inner, ""), b = RosMapOf(inner, "unknown: free\n");
+  EXPECT_EQ(a.import.edge_cells, 0);
+  EXPECT_EQ(a.boxes.size(), b.boxes.size());
+  EXPECT_EQ(a.surfaces.size(), b.surfaces.size());
+  EXPECT_DOUBLE_EQ(a.lower.x, b.lower.x);
+  EXPECT_EQ(ImportLine(a).find("walled"), std::string::npos);
 }
 
 TEST(RosMap, ImportLineSaysWhatHappened) {
