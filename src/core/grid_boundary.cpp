@@ -46,14 +46,21 @@ namespace {
 
 using StartIndex = std::map<std::pair<long long, long long>, std::vector<int>>;
 
+// A point of a traced loop: a cell-sized piece's midpoint or a corner.
+struct LoopPoint {
+  Vec2 p;       // meters
+  bool corner;  // the end of a surface (a vertex of the cell edges)
+};
+
 std::pair<long long, long long> PointKey(Vec2 p) {
   return {std::llround(p.x * 1e6), std::llround(p.y * 1e6)};
 }
 
 // The closed loop of surfaces through `first` (following unused surfaces that start where the
-// last one ends), as the midpoints of its cell-sized pieces.
+// last one ends), as the midpoints of its cell-sized pieces and its corners (the ends of its
+// surfaces): points on the cell edges, between each two of which the cell edges are straight.
 void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int first,
-               double resolution, std::vector<std::uint8_t>& used, std::vector<Vec2>& line) {
+               double resolution, std::vector<std::uint8_t>& used, std::vector<LoopPoint>& line) {
   line.clear();
   for (int e = first; e >= 0;) {
     used[e] = 1;
@@ -62,8 +69,9 @@ void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int fir
         1, static_cast<int>(std::lround(std::hypot(s.b.x - s.a.x, s.b.y - s.a.y) / resolution)));
     for (int k = 0; k < pieces; ++k) {
       const double t = (k + 0.5) / pieces;
-      line.push_back({s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
+      line.push_back({{s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)}, false});
     }
+    line.push_back({s.b, true});
     int next = -1;
     const auto it = starts.find(PointKey(s.b));
     if (it != starts.end()) {
@@ -82,13 +90,12 @@ void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int fir
 
 std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
                                       double tolerance) {
-  const double dp = tolerance - std::sqrt(2.0) / 4 * resolution;
-  if (dp < 0) return in;
+  if (tolerance <= 0) return in;
   StartIndex starts;
   for (size_t n = 0; n < in.size(); ++n) starts[PointKey(in[n].a)].push_back(static_cast<int>(n));
   std::vector<std::uint8_t> used(in.size(), 0);
   std::vector<Surface> out;
-  std::vector<Vec2> line;
+  std::vector<LoopPoint> line;
   std::vector<std::pair<size_t, size_t>> todo;
   std::vector<std::uint8_t> keep;
   const auto simplify = [&]() {
@@ -98,16 +105,22 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
     while (!todo.empty()) {
       const auto [i, j] = todo.back();
       todo.pop_back();
-      const Vec2 a = line[i], b = line[j];
-      const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
-      double far = -1;
-      size_t at = i;
+      const Vec2 a = line[i].p, b = line[j].p;
+      const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+      // The farthest point, and the farthest midpoint: a chord is split at a midpoint when there
+      // is one (a staircase's midpoints lie on a line, its corners alternate about it).
+      double far = -1, far_mid = -1;
+      size_t at = i, at_mid = i;
       for (size_t k = i + 1; k < j; ++k) {
-        const double d = len > 0 ? std::abs((line[k].x - a.x) * dy - (line[k].y - a.y) * dx) / len
-                                 : std::hypot(line[k].x - a.x, line[k].y - a.y);
+        // Distance to the chord as a segment, so that the edges stay within reach of its ends.
+        const double px = line[k].p.x - a.x, py = line[k].p.y - a.y;
+        const double u = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
+        const double d = std::hypot(px - u * dx, py - u * dy);
         if (d > far) far = d, at = k;
+        if (!line[k].corner && d > far_mid) far_mid = d, at_mid = k;
       }
-      if (far > dp) {
+      if (far > tolerance) {
+        if (far_mid >= 0) at = at_mid;
         keep[at] = 1;
         todo.push_back({i, at});
         todo.push_back({at, j});
@@ -116,7 +129,7 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
     size_t last = 0;
     for (size_t k = 1; k < line.size(); ++k) {
       if (keep[k]) {
-        out.push_back({line[last], line[k]});
+        out.push_back({line[last].p, line[k].p});
         last = k;
       }
     }
@@ -127,11 +140,13 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
     // Closed: simplified as two halves, so that the far side survives.
     line.push_back(line.front());
     if (line.size() < 4) {
-      for (size_t k = 0; k + 1 < line.size(); ++k) out.push_back({line[k], line[k + 1]});
+      for (size_t k = 0; k + 1 < line.size(); ++k) out.push_back({line[k].p, line[k + 1].p});
       continue;
     }
-    const std::vector<Vec2> loop = line;
-    const size_t half = loop.size() / 2;
+    const std::vector<LoopPoint> loop = line;
+    // The halves meet at a midpoint (a corner is followed by one).
+    const size_t half =
+        std::min(loop.size() / 2 + (loop[loop.size() / 2].corner ? 1 : 0), loop.size() - 2);
     line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
     simplify();
     line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());

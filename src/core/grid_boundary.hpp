@@ -35,11 +35,15 @@ class Cells {
 void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
                  Map& map);
 
-// Joins boundary surfaces end to start into closed loops and simplifies each: the loop's vertices
-// become the midpoints of its cell-sized edges (a polyline within sqrt(2)/4 of a cell of the cell
-// edges, on which a staircase at 45 degrees is straight), then Douglas-Peucker keeps the ends
-// and, recursively, the point farthest from the chord while it is farther than what is left of
-// the tolerance. The result lies within `tolerance` meters of the cell edges.
+// Joins boundary surfaces end to start into closed loops and simplifies each: the loop's points
+// are the midpoints of its cell-sized edges and its corners, all on the cell edges, which are
+// straight between each two of them. Douglas-Peucker keeps the ends and, recursively, the point
+// farthest from the chord (a segment) while it is farther than `tolerance`. Every point of the
+// cell edges between a chord's ends is then within `tolerance` of the chord (the distance to a
+// segment is convex, so the straight pieces between the points are no farther than their ends),
+// and every point of the chord within `tolerance` of those cell edges (they run from one end of
+// the chord to the other, so each perpendicular of the chord meets them within the tolerance):
+// the result lies within `tolerance` meters of the cell edges, both ways.
 std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
                                       double tolerance);
 
