@@ -76,7 +76,11 @@ class Env {
   const EnvConfig& config() const { return config_; }
   const Map& map() const { return index_.map(); }
 
-  // Draws a free pose as SpawnMode::kRandom does (for tests and tools).
+  // Draws a free pose as SpawnMode::kRandom does (for tests and tools): uniform over the points
+  // at least spawn_clearance from every wall, uniform yaw. On a map imported from an occupancy
+  // grid the points are drawn in the clearance cells that can hold one (a SLAM image is mostly
+  // unknown: olin_ac109's uniform draw over the image took 2,500 tries a spawn); elsewhere over
+  // the map's bounds, as always.
   Pose RandomFreePose(Rng& rng) const;
   // Whether a robot centred at `p` counts as collided.
   bool Collides(Vec2 p) const;
@@ -95,6 +99,8 @@ class Env {
   Rng noise_;
   int steps_ = 0;
   int streak_ = 0;
+  // Grid maps: the clearance cells a random spawn is drawn in (WallIndex::CellsNotBelow).
+  std::vector<std::int32_t> spawn_cells_;
 };
 
 }  // namespace wallfollow

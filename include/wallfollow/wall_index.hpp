@@ -111,6 +111,12 @@ class WallIndex {
   // cell of the clearance grid, without computing it; false says nothing. A cheap first test
   // for rejection sampling on maps with little free space.
   bool ClearanceBelow(Vec2 p, double clearance) const;
+  // The clearance cells that ClearanceBelow(., clearance) does not rule out, ascending: every
+  // point of the grid with a clearance of at least `clearance` lies in one of them.
+  std::vector<std::int32_t> CellsNotBelow(double clearance) const;
+  // The lower left corner of clearance cell `k` and the side of every cell, meters.
+  Vec2 ClearanceCellCorner(std::int32_t k) const;
+  double clearance_cell() const { return solid_cell_; }
 
  private:
   // Builds the visible sets (src/core/visible_sets.cpp).

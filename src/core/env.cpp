@@ -36,14 +36,28 @@ Env::Env(const WallIndex& index, const EnvConfig& config)
       world_(index.map(), config.world),
       lidar_(index, config.lidar),
       perception_(config.perception, config.lidar),
-      scan_(config.lidar.num_beams) {}
+      scan_(config.lidar.num_beams) {
+  if (index.map().import.width > 0) spawn_cells_ = index.CellsNotBelow(config.spawn_clearance);
+}
 
 bool Env::Collides(Vec2 p) const { return index_.Clearance(p) < config_.collision_distance; }
 
 Pose Env::RandomFreePose(Rng& rng) const {
   const Map& m = index_.map();
-  for (int k = 0; k < kMaxSpawnTries; ++k) {
-    const Vec2 p{rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
+  const bool by_cell = m.import.width > 0;
+  const double side = index_.clearance_cell();
+  for (int k = 0; k < kMaxSpawnTries && (!by_cell || !spawn_cells_.empty()); ++k) {
+    Vec2 p;
+    if (by_cell) {
+      // Uniform in a uniform cell (all of one size) is uniform over the cells; a point beyond
+      // the bounds (the grid's last row and column reach past them) is drawn again.
+      const Vec2 c = index_.ClearanceCellCorner(
+          spawn_cells_[rng.Below(static_cast<std::uint32_t>(spawn_cells_.size()))]);
+      p = {c.x + side * rng.Uniform(), c.y + side * rng.Uniform()};
+      if (p.x < m.lower.x || p.y < m.lower.y || p.x >= m.upper.x || p.y >= m.upper.y) continue;
+    } else {
+      p = {rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
+    }
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
     // Most tries of a map with little free space land near walls: their cell's bound rejects
     // them without a distance (the same decision, so the same draws and poses).

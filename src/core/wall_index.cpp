@@ -383,6 +383,19 @@ bool WallIndex::ClearanceBelow(Vec2 p, double clearance) const {
   return k >= 0 && solid_upper_[k] < clearance;
 }
 
+std::vector<std::int32_t> WallIndex::CellsNotBelow(double clearance) const {
+  std::vector<std::int32_t> cells;
+  for (std::int32_t k = 0; k < static_cast<std::int32_t>(solid_upper_.size()); ++k) {
+    if (!(solid_upper_[k] < clearance)) cells.push_back(k);
+  }
+  return cells;
+}
+
+Vec2 WallIndex::ClearanceCellCorner(std::int32_t k) const {
+  return {solid_origin_.x + (k % solid_cols_) * solid_cell_,
+          solid_origin_.y + static_cast<double>(k / solid_cols_) * solid_cell_};
+}
+
 double WallIndex::Clearance(Vec2 p) const {
   const int k = SolidCell(p);
   if (k < 0) {

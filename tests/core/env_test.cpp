@@ -120,6 +120,39 @@ TEST(Env, RandomSpawnsKeepTheirClearance) {
   }
 }
 
+// A grid map draws random spawns in the clearance cells that can hold one, still uniformly over
+// the points at least spawn_clearance from the walls: two rooms (one open to the image's right
+// edge, beyond which is free) get spawns in proportion to those points' areas.
+TEST(Env, RandomSpawnsOnAGridMapAreUniformOverTheFreePoints) {
+  const int w = 100, h = 60;  // 5 m x 3 m at 5 cm
+  std::vector<std::uint8_t> gray(w * h, 0);
+  for (int y = 2; y < h - 2; ++y) {
+    for (int x = 2; x < w; ++x) {
+      if (x < 38 || x >= 42) gray[y * w + x] = 254;  // room A: x in [0.1, 1.9] m, B: from 2.1 m
+    }
+  }
+  const Map map = ParseRosMap("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nunknown: free\n",
+                              "m.yaml", w, h, gray);
+  const WallIndex index(map);
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kRandom;
+  Env env(index, cfg);
+  Rng rng(5);
+  const int n = 4000;
+  int in_b = 0;
+  double x_b = 0;
+  for (int k = 0; k < n; ++k) {
+    const Pose p = env.RandomFreePose(rng);
+    ASSERT_GE(ClearanceBruteForce(map, {p.x, p.y}), cfg.spawn_clearance);
+    ASSERT_LT(p.x, map.upper.x);
+    if (p.x > 2.0) ++in_b, x_b += p.x;
+  }
+  // Points 0.6 m from the walls: A 0.6 m x 1.6 m, B from 2.7 m to the bound at 5 m, 1.6 m high.
+  const double area_a = 0.6 * 1.6, area_b = 2.3 * 1.6;
+  EXPECT_NEAR(static_cast<double>(in_b) / n, area_b / (area_a + area_b), 0.03);
+  EXPECT_NEAR(x_b / in_b, 0.5 * (2.7 + 5.0), 0.05);
+}
+
 TEST(Env, OriginModeUsesTheFirstStart) {
   Fixture f;
   EnvConfig cfg;
