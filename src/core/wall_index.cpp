@@ -392,8 +392,8 @@ std::vector<std::int32_t> WallIndex::CellsNotBelow(double clearance) const {
 }
 
 Vec2 WallIndex::ClearanceCellCorner(std::int32_t k) const {
-  return {solid_origin_.x + (k % solid_cols_) * solid_cell_,
-          solid_origin_.y + static_cast<double>(k / solid_cols_) * solid_cell_};
+  const int row = k / solid_cols_, col = k % solid_cols_;
+  return {solid_origin_.x + col * solid_cell_, solid_origin_.y + row * solid_cell_};
 }
 
 double WallIndex::Clearance(Vec2 p) const {
