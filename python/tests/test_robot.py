@@ -127,6 +127,30 @@ def test_scans_that_cannot_be_trusted_stop_the_robot():
     assert c.command(scan(np.full(n, np.inf))) != (0.0, 0.0)
 
 
+def test_a_scan_layout_the_encoder_cannot_read_stops_the_robot_and_it_drives_on_after():
+    r = wall_right()
+    c = TableController(ControllerParams(fallback="table"), q=table_for(StateEncoder().state(r), 7))
+    assert c.command(scan(r)) != (0.0, 0.0)
+    hostile = [scan(r, inc=0.0), scan(r, inc=float("nan")), scan(r, angle_min=1e10),
+               scan(r, range_min=float("nan")), scan(r, range_min=-1.0), scan(r, inc=1e-7),
+               scan([1.0] * 200000, inc=2 * math.pi / 200000), scan(r, angle_min=float("nan"))]
+    for msg in hostile:
+        assert c.command(msg) == (0.0, 0.0)
+        assert c.stop_reason.startswith("the scan's layout: "), c.stop_reason
+    assert c.command(scan(r)) != (0.0, 0.0)
+
+
+def test_parameters_out_of_their_range_are_refused_with_their_name():
+    for name, value in [("speed_scale", float("nan")), ("speed_scale", -1.0), ("speed_scale", 1e9),
+                        ("speed_scale", "0.5"), ("safety_half_angle", float("nan")),
+                        ("safety_half_angle", 400.0), ("min_valid_fraction", float("nan")),
+                        ("min_valid_fraction", 2.0), ("scan_timeout", float("inf")), ("scan_timeout", -1.0),
+                        ("control_period", 1e-12), ("control_period", float("inf")),
+                        ("safety_stop", float("inf")), ("fallback", 5)]:
+        with pytest.raises(ValueError, match=name):
+            TableController(ControllerParams(**{name: value}), q=table_for(0, 0))
+
+
 def test_float32_messages_read_the_sector_bounds():
     # A wall seen only on the beam at -15 degrees (the front sector's first beam) is Close.
     r = np.full(360, np.inf)

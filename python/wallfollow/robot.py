@@ -30,6 +30,17 @@ from .policy import POLICY_FILE, Policy, load_policy, policy_from_table
 FALLBACKS = ("nearest", "stop", "table")
 
 
+def _bounded(name: str, value, lo: float, hi: float, unit: str) -> float:
+    """A parameter that is a finite number in [lo, hi] (a NaN speed_scale published NaN commands,
+    a NaN safety_half_angle or min_valid_fraction switched their checks off)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a number, got {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and lo <= v <= hi):
+        raise ValueError(f"{name}: expected {lo:g} to {hi:g} {unit}, got {value!r}")
+    return v
+
+
 @dataclass
 class ControllerParams:
     """The node parameters (ROS parameter names in brackets)."""
@@ -158,8 +169,18 @@ class TableController:
         """The policy comes from ``policy``, else from the table ``q`` (with ``perception``, else
         the report's settings), else from the file ``params.qtable``. A ``perception`` that
         contradicts the policy's own is refused (ValueError)."""
-        if params.fallback not in FALLBACKS:
+        if not isinstance(params.fallback, str) or params.fallback not in FALLBACKS:
             raise ValueError(f"fallback: expected one of {', '.join(FALLBACKS)}, got {params.fallback!r}")
+        params = replace(
+            params,
+            speed_scale=_bounded("speed_scale", params.speed_scale, 0, 10, "(a factor on v and w)"),
+            safety_half_angle=_bounded("safety_half_angle", params.safety_half_angle, 0, 180, "degrees"),
+            min_valid_fraction=_bounded("min_valid_fraction", params.min_valid_fraction, 0, 1, "(a fraction)"),
+            scan_timeout=_bounded("scan_timeout", params.scan_timeout, 0, 3600, "s (0: from the scan rate)"))
+        if params.safety_stop is not None:
+            params = replace(params, safety_stop=_bounded("safety_stop", params.safety_stop, 0, 100, "m"))
+        if params.control_period is not None:
+            params = replace(params, control_period=_bounded("control_period", params.control_period, 1e-4, 10, "s"))
         self.params = params
         self.settings_warning: Optional[str] = None
         if policy is None and q is not None:
@@ -220,16 +241,21 @@ class TableController:
                          f"(fallback: {self.params.fallback}): {names}")
         return "; ".join(parts) or None
 
-    def _encoder_for(self, msg) -> StateEncoder:
+    def _encoder_for(self, msg) -> Optional[StateEncoder]:
         # Readings beyond the scan's range_max, or the trained LiDAR's, are no return: the trained
         # LiDAR saw nothing there either.
         range_max = min(float(getattr(msg, "range_max", math.inf)), self.trained_range_max)
         layout = (len(msg.ranges), float(msg.angle_min), float(msg.angle_increment), float(msg.range_min),
                   range_max)
         if layout != self._layout:
-            self._layout_problem = scan_layout_problem(*layout, self.perception, self.trained_layout)
-            self._encoder = StateEncoder(*layout[:4], config=self.perception, trained_layout=self.trained_layout,
-                                         range_max=range_max)
+            # A layout the encoder cannot read (angle_increment 0 or NaN, 10^6 beams, range_min NaN)
+            # stops the robot with the reason, as one that does not cover the sectors does.
+            try:
+                self._encoder = StateEncoder(*layout[:4], config=self.perception, trained_layout=self.trained_layout,
+                                             range_max=range_max)
+                self._layout_problem = scan_layout_problem(*layout, self.perception, self.trained_layout)
+            except (ValueError, ZeroDivisionError, OverflowError) as e:
+                self._encoder, self._layout_problem = None, str(e)
             self._layout = layout
         return self._encoder
 

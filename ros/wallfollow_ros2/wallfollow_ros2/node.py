@@ -7,6 +7,8 @@ stop when the scan is stale or cannot be trusted. All the logic is
 wallfollow.robot.TableController (tested without ROS); this file only declares typed parameters,
 subscribes, publishes, and stops the robot before rclpy shuts down.
 """
+import sys
+
 import rclpy
 from geometry_msgs.msg import Twist
 from rcl_interfaces.msg import ParameterDescriptor
@@ -118,11 +120,16 @@ def _init():
 def main(args=None):
     _init()
     node = None
+    code = 0
     try:
         node = WallFollowNode()
         rclpy.spin(node)
     except KeyboardInterrupt:
         pass
+    except (ValueError, OSError) as e:
+        # A bad parameter or table: one line naming it, exit 2 (bad input), no traceback.
+        print(f"wallfollow_node: {e}", file=sys.stderr)
+        code = 2
     except Exception as e:  # noqa: BLE001 -- ExternalShutdownException and friends
         if type(e).__name__ != "ExternalShutdownException":
             raise
@@ -132,6 +139,8 @@ def main(args=None):
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+    if code:
+        sys.exit(code)
 
 
 if __name__ == "__main__":
