@@ -174,13 +174,15 @@ std::string SweepOutcome(const wf::SweepResult& r, const wf::TrainConfig& c, boo
 
 // Renders figures; a renderer failure is a warning, never a lost training result. A figure that
 // cannot be written (a full disk) is an error, exit 1, as in wallfollow-eval.
-void TryFigure(const char* what, const std::function<void()>& draw) {
+bool TryFigure(const char* what, const std::function<void()>& draw) {
   try {
     draw();
+    return true;
   } catch (const wf::OutputError&) {
     throw;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wallfollow-train: warning: %s not written (%s)\n", what, e.what());
+    return false;
   }
 }
 
@@ -385,21 +387,35 @@ wf::EvaluationSets LoadEvaluation(const Options& o, const wf::Config& config) {
                                   o.eval_noisy, config);
 }
 
-void WriteRunFigures(const std::string& dir, const wf::Config& config, const wf::Map& map,
-                     const wf::TrainResult& result, wf::FigureRecorder& recorder,
-                     const std::vector<wf::WorldTally>& tallies) {
+constexpr const char* kRunFigures[] = {"reward.png", "qtable_evolution.png", "heatmap.png"};
+
+// Draws the run's figures into `dir` (the run folder's staging folder); returns the names drawn
+// (a renderer failure is a warning and leaves one out).
+std::vector<std::string> WriteRunFigures(const std::string& dir, const wf::Config& config,
+                                         const wf::Map& map, const wf::TrainResult& result,
+                                         wf::FigureRecorder& recorder,
+                                         const std::vector<wf::WorldTally>& tallies) {
   const std::filesystem::path out(dir);
   recorder.Finish(result.episodes.back().episode, result.q);
-  TryFigure("reward.png", [&] {
-    wf::WriteRewardFigure((out / "reward.png").string(), result.episodes,
-                          config.train.return_threshold, result.converged_episode, tallies);
-  });
-  TryFigure("qtable_evolution.png", [&] {
-    wf::WriteQTableEvolutionFigure((out / "qtable_evolution.png").string(), recorder.snapshots(),
-                                   config.env.actions);
-  });
-  TryFigure("heatmap.png",
-            [&] { wf::WriteHeatmapFigure((out / "heatmap.png").string(), map, recorder.grid()); });
+  std::vector<std::string> drawn;
+  if (TryFigure("reward.png", [&] {
+        wf::WriteRewardFigure((out / "reward.png").string(), result.episodes,
+                              config.train.return_threshold, result.converged_episode, tallies);
+      })) {
+    drawn.emplace_back("reward.png");
+  }
+  if (TryFigure("qtable_evolution.png", [&] {
+        wf::WriteQTableEvolutionFigure((out / "qtable_evolution.png").string(),
+                                       recorder.snapshots(), config.env.actions);
+      })) {
+    drawn.emplace_back("qtable_evolution.png");
+  }
+  if (TryFigure("heatmap.png", [&] {
+        wf::WriteHeatmapFigure((out / "heatmap.png").string(), map, recorder.grid());
+      })) {
+    drawn.emplace_back("heatmap.png");
+  }
+  return drawn;
 }
 
 // How the run ended, in words: converged, validated, or stopped by a budget.
@@ -463,17 +479,24 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   if (eval_cut) results.clear();
   std::vector<wf::WorldTally> tallies = wf::TallyWorlds(worlds, result.episodes);
   wf::ScoreMapTasks(tallies, worlds, config.env, result.q);
-  wf::WriteRunFolder(out.string(), config, map, result, wall, results, nullptr, tallies);
+  // The figures are drawn into the run's staging folder and moved in with its other files: a
+  // figure that cannot be written (a full disk) leaves the folder as it was.
+  std::vector<std::string> drawn;
+  wf::WriteRunFolder(out.string(), config, map, result, wall, results, nullptr, tallies,
+                     [&](const std::string& stage) {
+                       if (o.figures && !result.episodes.empty()) {
+                         drawn = WriteRunFigures(stage, config, map, result, recorder, tallies);
+                       }
+                     });
   // Files of an earlier run that this one did not write again would mix two runs: removed once
   // the new ones are in place, never before.
-  std::vector<const char*> stale;
-  if (results.empty()) stale.push_back("eval.json");
-  if (!o.figures) stale.insert(stale.end(), {"reward.png", "qtable_evolution.png", "heatmap.png"});
-  for (const char* f : stale) std::filesystem::remove(out / f);
-  if (!result.interrupted) std::filesystem::remove_all(out / "interrupted");
-  if (o.figures && !result.episodes.empty()) {
-    WriteRunFigures(out.string(), config, map, result, recorder, tallies);
+  std::vector<std::string> stale;
+  if (results.empty()) stale.emplace_back("eval.json");
+  for (const char* f : kRunFigures) {
+    if (std::find(drawn.begin(), drawn.end(), f) == drawn.end()) stale.emplace_back(f);
   }
+  for (const std::string& f : stale) std::filesystem::remove(out / f);
+  if (!result.interrupted) std::filesystem::remove_all(out / "interrupted");
   int passed = 0;
   for (const auto& t : results) passed += t.success ? 1 : 0;
   std::printf("%s (%lld steps, %.3f s, %.0f steps/s)", Ending(result).c_str(),

@@ -553,7 +553,17 @@ PY
     expect_exit 0 "$train" --runs 3 --out "$tmp/s" --quiet
     [ -s "$tmp/s/curve.png" ] && [ ! -e "$tmp/s/run-000/heatmap.png" ] || fail "sweep figures"
     expect_exit 0 "$train" --no-figures --out "$tmp/n" --quiet
-    [ ! -e "$tmp/n/reward.png" ] || fail "--no-figures wrote figures" ;;
+    [ ! -e "$tmp/n/reward.png" ] || fail "--no-figures wrote figures"
+    # A re-run whose figure cannot be written (a 16 KB file size limit stands in for a full disk:
+    # qtable_evolution.png needs 30 KB) fails with exit 1 and leaves the earlier run as it was, not
+    # its new tables beside the old figures.
+    expect_exit 0 env -u DISPLAY "$train" --max-episodes 30 --seed 1 --out "$tmp/fd" --quiet
+    cp -r "$tmp/fd" "$tmp/fd0"
+    (trap '' XFSZ; ulimit -f 16; exec env -u DISPLAY "$train" --max-episodes 30 --seed 2 --out "$tmp/fd" --quiet) 2>"$tmp/err"
+    [ $? -eq 1 ] || fail "a figure that could not be written: not exit 1: $(cat "$tmp/err")"
+    one_line_error "qtable_evolution.png"
+    for f in "$tmp/fd0"/*; do cmp -s "$f" "$tmp/fd/${f##*/}" || fail "${f##*/} replaced by a failed re-run"; done
+    [ -z "$(find "$tmp/fd" -name '.staging-*')" ] || fail "staging folder left" ;;
   figures_without_osmesa)
     # A renderer failure is one warning per figure; the training results still land.
     WALLFOLLOW_OSMESA=libnonexistent-osmesa.so expect_exit 0 "$train" --out "$tmp/f" --quiet

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,11 +48,14 @@ void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& r
 
 // Writes a run's folder: qtable.csv, qtable.npy, episodes.csv, config.yaml, summary.json (with
 // `worlds`, how training went per world, when given) and, if there are evaluation results,
-// eval.json; plus run.json (the RunRecord) when `spec` is given.
+// eval.json; plus run.json (the RunRecord) when `spec` is given. `extra`, when given, writes more
+// files (the figures) into the staging folder it is passed: they are moved in with the others, so
+// a failure (a full disk) leaves the folder as it was, never half new.
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
                     const std::vector<TaskResult>& eval, const RunSpec* spec,
-                    const std::vector<WorldTally>& worlds = {});
+                    const std::vector<WorldTally>& worlds = {},
+                    const std::function<void(const std::string&)>& extra = nullptr);
 
 // Whether `dir` holds the files of a single run that was not interrupted (its summary.json says
 // so): a result an interrupted run must not replace. False for anything unreadable.

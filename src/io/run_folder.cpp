@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -48,7 +49,8 @@ std::string RunFolderName(int run) {
 void WriteRunFolder(const std::string& dir, const Config& config, const Map& map,
                     const TrainResult& result, double wall_time_s,
                     const std::vector<TaskResult>& eval, const RunSpec* spec,
-                    const std::vector<WorldTally>& worlds) {
+                    const std::vector<WorldTally>& worlds,
+                    const std::function<void(const std::string&)>& extra) {
   // Everything is written into a staging folder first and moved in at the end (run.json last), so
   // a failure half way (a full disk) leaves neither partial nor mixed files in `dir`.
   const std::filesystem::path out(dir);
@@ -58,8 +60,20 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
   CreateFolder(stage.string());
   try {
     WriteRunFiles(stage, config, map, result, wall_time_s, eval, spec, worlds);
-    for (const char* f : {"qtable.csv", "qtable.npy", kPolicyFileName, "episodes.csv",
-                          "config.yaml", "eval.json", "summary.json", "run.json"}) {
+    const std::vector<std::string> own = {"qtable.csv",   "qtable.npy",  kPolicyFileName,
+                                          "episodes.csv", "config.yaml", "eval.json",
+                                          "summary.json", "run.json"};
+    if (extra) {
+      extra(stage.string());
+      // The extra files first: a reader that sees the new run.json sees its figures too.
+      for (const auto& e : std::filesystem::directory_iterator(stage)) {
+        const std::string name = e.path().filename().string();
+        if (std::find(own.begin(), own.end(), name) == own.end()) {
+          std::filesystem::rename(e.path(), out / name);
+        }
+      }
+    }
+    for (const std::string& f : own) {
       if (std::filesystem::exists(stage / f)) std::filesystem::rename(stage / f, out / f);
     }
     std::filesystem::remove_all(stage);
