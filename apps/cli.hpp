@@ -188,15 +188,26 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   return positional;
 }
 
+// `path` with its symlinks followed, also a dangling one (--log L where L is a symlink to the
+// --json file not yet written): the file a write through it would create or replace.
+inline std::filesystem::path WrittenPath(const std::string& path) {
+  std::filesystem::path p = path;
+  std::error_code ec;
+  for (int hops = 0; hops < 40 && std::filesystem::is_symlink(p, ec); ++hops) {
+    const auto target = std::filesystem::read_symlink(p, ec);
+    if (ec) break;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  const auto canonical = std::filesystem::weakly_canonical(p, ec);
+  return ec ? std::filesystem::absolute(p, ec).lexically_normal() : canonical;
+}
+
 // Whether two paths name the same file: the same inode when both exist (a symlink, "./x" and
-// "x"), else the same absolute path.
+// "x", a hard link), else the same path once symlinks are followed.
 inline bool SameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
   if (std::filesystem::equivalent(a, b, ec) && !ec) return true;
-  const auto ca = std::filesystem::weakly_canonical(a, ec);
-  if (ec) return false;
-  const auto cb = std::filesystem::weakly_canonical(b, ec);
-  return !ec && ca == cb;
+  return WrittenPath(a) == WrittenPath(b);
 }
 
 // Refuses an output that would overwrite an input or another output (--json onto the --qtable

@@ -146,6 +146,17 @@ void CheckOptions(const Options& o) {
     throw wf::InputError("--time-limit", "goes with --start/--goal");
   }
   std::vector<std::string> inputs = {o.qtable_path, o.config_path, o.map_path};
+  // The maps of a suite folder or list are inputs too (--json onto one of them destroyed it).
+  if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.suite_spec, ec)) {
+      for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {
+        inputs.push_back(e.path().string());
+      }
+    } else {
+      for (const std::string& p : wf::Split(o.suite_spec, ',')) inputs.push_back(wf::Trim(p));
+    }
+  }
   if (!o.qtable_path.empty()) {
     const auto dir = std::filesystem::path(o.qtable_path).parent_path();
     inputs.push_back((dir / "config.yaml").string());

@@ -40,7 +40,8 @@ Options:
 constexpr double kAreaCell = 0.05;       // meters, the free-area sampling step
 constexpr double kMaxAreaSamples = 4e6;  // samples: coarser steps on maps wider than 100 m
 
-// Square meters of free space: cells whose centre is outside every solid, on a grid of at most
+// Square meters of free space: cells whose centre is in the map's area and outside every solid, on
+// a grid of at most
 // kMaxAreaSamples cells (bounded in time whatever the map's extent).
 double FreeArea(const wf::Map& map, const wf::WallIndex& index) {
   const double w = map.upper.x - map.lower.x, h = map.upper.y - map.lower.y;
@@ -53,7 +54,7 @@ double FreeArea(const wf::Map& map, const wf::WallIndex& index) {
     for (std::int64_t i = 0; i < cols; ++i) {
       const double x = map.lower.x + (static_cast<double>(i) + 0.5) * step;
       const double y = map.lower.y + (static_cast<double>(j) + 0.5) * step;
-      free += index.Clearance({x, y}) > 0;
+      free += wf::InArea(map, {x, y}) && index.Clearance({x, y}) > 0;
     }
   }
   return static_cast<double>(free) * step * step;

@@ -591,6 +591,28 @@ void ValidateOnMaps(wf::TrainingWorlds& worlds, const wf::Config& config) {
   if (!any) throw wf::InputError("--validate-on-map", "a --map with tasks:");
 }
 
+// A map that the run's own files would replace (--map DIR/summary.json --out DIR destroyed the
+// map). Its --config (config.yaml, rewritten as the resolved configuration) and --init-qtable (a
+// table trained further in its own folder) may be there.
+void RefuseMapsAmongOutputs(const Options& o) {
+  std::vector<std::pair<std::string, std::string>> outputs;
+  for (const char* f : {"qtable.csv", "qtable.npy", "policy.json", "episodes.csv", "summary.json",
+                        "eval.json", "run.json", "reward.png", "qtable_evolution.png",
+                        "heatmap.png", "runs.csv", "curve.csv", "sweep.json", "curve.png"}) {
+    outputs.emplace_back("--out", (std::filesystem::path(o.out_dir) / f).string());
+  }
+  std::vector<std::string> maps = o.map_paths;
+  for (const std::string& p : wf::Split(o.eval_maps, ',')) maps.push_back(wf::Trim(p));
+  for (const auto& [flag, out] : outputs) {
+    for (const std::string& m : maps) {
+      if (!m.empty() && wf::cli::SameFile(out, m)) {
+        throw wf::InputError("--map", m + ": a map outside the files the run writes into " +
+                                          o.out_dir + " (it would be overwritten)");
+      }
+    }
+  }
+}
+
 // The table --init-qtable starts from: policy.json, or a table with the policy.json beside it,
 // whose settings must be this run's (a TurtleBot3 table's rows mean other distances); a bare
 // table is taken as it is.
@@ -647,6 +669,7 @@ int Run(int argc, char** argv) {
         "maps/" + wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot).map + ".yaml");
   }
   for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
+  RefuseMapsAmongOutputs(o);
   const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
   for (size_t k = 0; k < worlds->maps.size(); ++k) WarnDegrees(worlds->maps.map(k));
   if (o.validate_on_map) ValidateOnMaps(*worlds, config);

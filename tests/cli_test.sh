@@ -144,6 +144,15 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     # A policy whose LiDAR leaves a sector without a beam is refused, naming the file.
     sed 's/"lidar.num_beams": 360/"lidar.num_beams": 10/' "$tmp/tr/policy.json" >"$tmp/p10.json"
     expect_exit 2 "$eval" --qtable "$tmp/p10.json" --map "$src/maps/straight.yaml"; one_line_error "p10.json: settings"
+    # Outputs onto inputs, however named: --log through a symlink to the --json file not yet
+    # written, --json onto a map of a --suite folder, a --map among the run's own files.
+    ln -s "$tmp/same.json" "$tmp/link.csv"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/straight.yaml" --json "$tmp/same.json" --log "$tmp/link.csv"
+    one_line_error "--log: a file other than the one --json writes"
+    mkdir -p "$tmp/suite" "$tmp/runs"; cp "$src/maps/straight.yaml" "$tmp/suite/"; cp "$src/maps/straight.yaml" "$tmp/runs/summary.json"
+    expect_exit 2 "$eval" --controller pd --suite "$tmp/suite" --json "$tmp/suite/straight.yaml"; one_line_error "--json"
+    expect_exit 2 "$train" --map "$tmp/runs/summary.json" --max-episodes 2 --out "$tmp/runs" --quiet; one_line_error "overwritten"
+    grep -q walls "$tmp/suite/straight.yaml" && grep -q walls "$tmp/runs/summary.json" || fail "an input was overwritten"
     ;;
   hostile_outputs)
     # A folder holds one kind of result: a single run into a sweep folder and the reverse are refused.

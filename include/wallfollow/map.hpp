@@ -72,9 +72,13 @@ struct Map {
   std::vector<Surface> surfaces;  // the boundary of the solids, facing free space
   std::vector<Pose> starts;       // training spawn poses
   std::vector<Task> tasks;        // evaluation courses
-  Vec2 lower;                     // meters, bounding box of everything above
-  Vec2 upper;                     // meters
-  ImportInfo import;              // set by the occupancy-grid importer
+  // The known area of an imported grid map: its image's corners, counter-clockwise, turned by the
+  // origin's yaw; empty for a wallfollow map, whose area is its bounds. Random spawns keep inside
+  // it (a yawed image's bounding box is up to twice its area, all of the rest outside the map).
+  std::vector<Vec2> area;  // meters
+  Vec2 lower;              // meters, bounding box of everything above
+  Vec2 upper;              // meters
+  ImportInfo import;       // set by the occupancy-grid importer
 };
 
 // The corners of `box`, counter-clockwise, starting at (-length, -width) in its own frame.
@@ -83,8 +87,11 @@ std::array<Vec2, 4> BoxCorners(const Box& box);
 // Appends the four outward-facing sides of `box` to `out`.
 void AppendBoxSurfaces(const Box& box, std::vector<Surface>& out);
 
-// Recomputes `map.lower` / `map.upper` from its solids, starts and tasks.
+// Recomputes `map.lower` / `map.upper` from its solids, starts, tasks and area.
 void ComputeBounds(Map& map);
+
+// Whether `p` lies in the map's area (always, for a map without one).
+bool InArea(const Map& map, Vec2 p);
 
 // `map` with every length multiplied by `scale` (> 0) about the world origin: solids, surfaces,
 // starts, tasks (start, goal centre and radius; time limits unchanged) and bounds. A robot whose

@@ -59,6 +59,8 @@ Pose Env::RandomFreePose(Rng& rng) const {
       p = {rng.Uniform(m.lower.x, m.upper.x), rng.Uniform(m.lower.y, m.upper.y)};
     }
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    // A yawed grid map's bounding box holds corners outside its image: no map there.
+    if (!InArea(m, p)) continue;
     // Most tries of a map with little free space land near walls: their cell's bound rejects
     // them without a distance (the same decision, so the same draws and poses).
     if (index_.ClearanceBelow(p, config_.spawn_clearance)) continue;

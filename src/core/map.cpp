@@ -48,9 +48,20 @@ void ComputeBounds(Map& map) {
     grow(t.goal.center.x - t.goal.radius, t.goal.center.y - t.goal.radius);
     grow(t.goal.center.x + t.goal.radius, t.goal.center.y + t.goal.radius);
   }
+  for (const Vec2& v : map.area) grow(v.x, v.y);
   if (lx > ux) lx = ly = ux = uy = 0.0;
   map.lower = {lx, ly};
   map.upper = {ux, uy};
+}
+
+bool InArea(const Map& map, Vec2 p) {
+  // A convex polygon, counter-clockwise: p is on the left of (or on) every edge.
+  const size_t n = map.area.size();
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 a = map.area[k], b = map.area[(k + 1) % n];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < 0) return false;
+  }
+  return true;
 }
 
 Map ScaledMap(const Map& map, double scale) {
@@ -66,6 +77,7 @@ Map ScaledMap(const Map& map, double scale) {
     c.radius *= scale;
   }
   for (Surface& s : m.surfaces) s = {scaled(s.a), scaled(s.b)};
+  for (Vec2& v : m.area) v = scaled(v);
   for (Pose& p : m.starts) p = {p.x * scale, p.y * scale, p.yaw};
   for (Task& t : m.tasks) {
     t.start = {t.start.x * scale, t.start.y * scale, t.start.yaw};

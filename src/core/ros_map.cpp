@@ -141,16 +141,14 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
       root["name"] ? r.Name(root["name"], "name") : std::filesystem::path(path).stem().string();
   map.import.warning = ResolutionWarning(info.resolution, width, height);
   // Starts and tasks may be added to a ROS map YAML as a wallfollow extension.
+  // The map is the image: its corners bound it, wherever its walls are, and random spawns keep
+  // inside them.
+  map.area = {CellCorner(info.origin, info.resolution, 0, 0),
+              CellCorner(info.origin, info.resolution, width, 0),
+              CellCorner(info.origin, info.resolution, width, height),
+              CellCorner(info.origin, info.resolution, 0, height)};
   ParsePoses(root, r, map);
   ComputeBounds(map);
-  // The map is the image: its corners bound it, wherever its walls are.
-  for (const int i : {0, width}) {
-    for (const int j : {0, height}) {
-      const Vec2 c = CellCorner(info.origin, info.resolution, i, j);
-      map.lower = {std::min(map.lower.x, c.x), std::min(map.lower.y, c.y)};
-      map.upper = {std::max(map.upper.x, c.x), std::max(map.upper.y, c.y)};
-    }
-  }
   CheckParsedTasks(root, r, map);
   return map;
 }

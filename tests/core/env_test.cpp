@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/wall_index.hpp>
 
 #include "test_util.hpp"
 
@@ -151,6 +153,34 @@ TEST(Env, RandomSpawnsOnAGridMapAreUniformOverTheFreePoints) {
   const double area_a = 0.6 * 1.6, area_b = 2.3 * 1.6;
   EXPECT_NEAR(static_cast<double>(in_b) / n, area_b / (area_a + area_b), 0.03);
   EXPECT_NEAR(x_b / in_b, 0.5 * (2.7 + 5.0), 0.05);
+}
+
+// A ROS map whose origin turns it by 0.6 rad: its bounding box is twice its image, and a random
+// spawn in the box's corners would start the robot outside the map (half of them did).
+TEST(Env, RandomSpawnsOfAYawedGridMapKeepInsideItsImage) {
+  const int n = 40;
+  std::vector<std::uint8_t> gray(n * n, 254);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if (i == 0 || j == 0 || i == n - 1 || j == n - 1) gray[j * n + i] = 0;
+    }
+  }
+  const Map map =
+      ParseRosMap("image: m.pgm\nresolution: 0.25\norigin: [-5, -5, 0.6]\nunknown: free\n",
+                  "m.yaml", n, n, gray);
+  ASSERT_EQ(map.area.size(), 4u);
+  EXPECT_FALSE(InArea(map, map.lower));
+  EXPECT_TRUE(
+      InArea(map, {0.5 * (map.area[0].x + map.area[2].x), 0.5 * (map.area[0].y + map.area[2].y)}));
+  const WallIndex index(map);
+  EnvConfig cfg;
+  cfg.spawn = SpawnMode::kRandom;
+  Env env(index, cfg);
+  Rng rng(3);
+  for (int k = 0; k < 300; ++k) {
+    env.Reset(rng);
+    ASSERT_TRUE(InArea(map, {env.pose().x, env.pose().y})) << k;
+  }
 }
 
 TEST(Env, OriginModeUsesTheFirstStart) {
