@@ -179,7 +179,13 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
     w->maps.Add(LoadMap(map_paths[k]), index);
   }
   if (!train.suite.empty()) {
-    w->generated = Suite::Load(train.suite, "train.suite", index, stop);
+    try {
+      w->generated = Suite::Load(train.suite, "train.suite", index, stop);
+    } catch (const InputError& e) {
+      // A map of a folder or list the key names: say which key named it.
+      if (e.where() == "train.suite") throw;
+      throw InputError("train.suite", e.what());
+    }
   }
   if (train.validation.every > 0) {
     if (!ParseGenSpec(train.validation.suite, "validate.suite")) {
