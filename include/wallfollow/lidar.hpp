@@ -42,10 +42,12 @@ struct LidarCaster;  // one scan's view of a Lidar (src/core/lidar_caster.hpp)
 // eight beams at a time from its window's first beam, with no per-surface branch. Elsewhere it
 // walks the index's tree front to back (nearer child first), skipping a node when every beam of
 // its window already has a return nearer than the node's box or the box is beyond range_max.
-// Either way the work follows what the sensor can see, not the map's size. A small map's surfaces
-// are prepared four at a time in double precision, so its scans never change; a bigger map's
-// eight at a time in single precision (WallIndex::float_edges, when it has them), and its tree
-// walk computes each surface the same way, so that both give the same ranges bit for bit.
+// A map without visible sets of up to a thousand items is cast as one list instead (the walk
+// costs more there). Either way the work follows what the sensor can see, not the map's size. A
+// small map's surfaces are prepared four at a time in double precision, so its scans never change;
+// a bigger map's eight at a time in single precision (WallIndex::float_edges, when it has them),
+// and its tree walk computes each surface the same way, so that both give the same ranges bit for
+// bit.
 class Lidar {
  public:
   // `index` must outlive the Lidar.
@@ -93,6 +95,9 @@ class Lidar {
   };
   std::vector<Pending> stack_;       // the walk's stack, sized once from the tree's depth
   std::vector<std::int32_t> whole_;  // a small map's items, cast without the tree
+  // A mid-sized map's items when it has no visible sets: cast as one list (in single precision
+  // when the map has float_edges, as its tree walk would be), which costs a third of the walk.
+  std::vector<std::int32_t> all_;
   // The scratch table of the list and visible-set casts (src/core/lidar.cpp), rows_cap_ rows.
   int rows_cap_ = 0;
   std::vector<float> rows_f_;

@@ -31,6 +31,10 @@ struct WallIndexConfig {
   double visible_set_cell = 0.0;
   double visible_set_range = 10.0;  // meters, the longest LiDAR range the sets serve
   int build_threads = 0;            // threads for building the sets; 0: all cores
+  // Surfaces and circles: a map without visible sets of at most this many is cast as one list of
+  // all its items instead of by the tree walk (the same ranges bit for bit; the walk costs more
+  // there, see src/core/lidar.cpp); 0: always the walk.
+  int list_cast_up_to = 1024;
 };
 
 // The surfaces a ray from free space can meet: the map's surfaces without those inside another
@@ -106,7 +110,8 @@ class WallIndex {
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
   // below `clearance_margin`; otherwise some value >= the margin.
   double Clearance(Vec2 p) const;
-  double clearance_margin() const { return margin_; }  // meters
+  double clearance_margin() const { return margin_; }       // meters
+  int list_cast_up_to() const { return list_cast_up_to_; }  // WallIndexConfig's, items
   // True when Clearance(p) is known to be below `clearance` (meters) from a bound stored per
   // cell of the clearance grid, without computing it; false says nothing. A cheap first test
   // for rejection sampling on maps with little free space.
@@ -142,6 +147,7 @@ class WallIndex {
   std::vector<BoxFrame> box_frames_;
   // The clearance grid: solids (boxes >= 0, circles ~index) near each cell.
   double margin_ = 1.0;
+  int list_cast_up_to_ = 0;
   double solid_cell_ = 1.0;
   Vec2 solid_origin_;
   int solid_cols_ = 1, solid_rows_ = 1;

@@ -48,10 +48,21 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
   buffer_.assign(static_cast<size_t>(groups + 1) * kGroup, 0.0f);
   stack_.resize(static_cast<size_t>(index.depth()) + 2);
   // A small map is cast whole, without the tree: circles first, then every edge.
-  if (index.map().circles.size() + index.edges().size() <= kCastWhole) whole_ = index.AllItems();
+  const std::size_t items = index.map().circles.size() + index.edges().size();
+  if (items <= kCastWhole) {
+    whole_ = index.AllItems();
+  } else if (!index.has_visible_sets() &&
+             items <= static_cast<std::size_t>(std::max(index.list_cast_up_to(), 0))) {
+    // Measured (issue 22): a generated 480-item occupancy-grid room scans in 15 us instead of
+    // 50 us as a list, 1,048 scattered walls in 21 instead of 33 us, but a 3,766-item building
+    // in 56 against the walk's 30 us: the default stays below that crossover.
+    all_ = index.AllItems();
+  }
   // The scratch table: a row per edge of the longest list cast, plus eight rows' slack (the first
   // pass writes whole groups of four or eight).
-  rows_cap_ = std::max(static_cast<int>(whole_.size()), index.max_visible_set_size()) + 8;
+  rows_cap_ = std::max({static_cast<int>(whole_.size()), static_cast<int>(all_.size()),
+                        index.max_visible_set_size()}) +
+              8;
   rows_f_.assign(static_cast<size_t>(rows_cap_) * 7, 0.0f);
   rows_i_.assign(static_cast<size_t>(rows_cap_) * 2, 0);
 }
@@ -147,6 +158,8 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
       __builtin_prefetch(line);
     }
     CastList(caster, first, last);
+  } else if (!all_.empty()) {
+    CastList(caster, all_.data(), all_.data() + all_.size());
   } else if (!index_.items().empty()) {
     CastTree(caster);
   }

@@ -275,6 +275,7 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   // Clearance grid: each solid is listed in every cell within `margin` of it, then each cell's
   // list is pruned to the solids that can be nearest to one of its points.
   margin_ = config.clearance_margin;
+  list_cast_up_to_ = config.list_cast_up_to;
   solid_cell_ = std::max(
       {kClearanceCell, width / kMaxClearanceCellsPerAxis, height / kMaxClearanceCellsPerAxis});
   solid_origin_ = origin;

@@ -48,15 +48,18 @@ TEST(Alloc, CounterSeesAllocations) {
 }
 
 TEST(Alloc, StepLoopDoesNotAllocate) {
-  // Cast whole, by the tree, and through visible sets (a SLAM-like building).
-  for (const char* name : {"maps/largemaze.yaml", "maps/u_turn.yaml", "slam", "slam-tree"}) {
+  // Cast whole, by the tree, as one list and through visible sets (a SLAM-like building).
+  for (const char* name :
+       {"maps/largemaze.yaml", "maps/u_turn.yaml", "slam", "slam-tree", "slam-list"}) {
     const std::string what = name;
     const Map map = what.rfind("slam", 0) == 0
                         ? ParseRosMap("image: b.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n",
                                       "b.yaml", 300, 300, GenerateSlamImage(300, 300, 0.05, 2))
                         : LoadMap(testing::SourcePath(name));
     WallIndexConfig index_config;
-    if (what == "slam-tree") index_config.visible_sets_from = 0;
+    if (what == "slam-tree" || what == "slam-list") index_config.visible_sets_from = 0;
+    if (what == "slam-tree") index_config.list_cast_up_to = 0;
+    if (what == "slam-list") index_config.list_cast_up_to = 1 << 20;
     const WallIndex index(map, index_config);
     if (what == "slam") {
       EXPECT_TRUE(index.has_visible_sets());

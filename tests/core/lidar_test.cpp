@@ -218,6 +218,7 @@ std::vector<Pose> FreePoses(const Map& map, const WallIndex& index, int n, doubl
 void ExpectSetsEqualTreeWalk(const Map& map, double cell, double clearance) {
   WallIndexConfig off, on;
   off.visible_sets_from = 0;
+  off.list_cast_up_to = 0;  // the tree walk
   on.visible_sets_from = 1;
   on.visible_set_cell = cell;
   const WallIndex tree(map, off), sets(map, on);
@@ -303,6 +304,7 @@ TEST(Lidar, ScansOnlyTheGivenItems) {
   ExpectScanOfHitItemsIsTheScan(SlamLikeMap());
   WallIndexConfig tree;
   tree.visible_sets_from = 0;
+  tree.list_cast_up_to = 0;
   ExpectScanOfHitItemsIsTheScan(SlamLikeMap(), tree);
   // Double precision, cast whole: a wall and a post, and the large maze.
   ExpectScanOfHitItemsIsTheScan(ParseMap(kWallAndPost, "inline"));
@@ -326,7 +328,8 @@ TEST(WallIndex, KeepsSurfacesInSinglePrecisionNearTheCentre) {
   EXPECT_LE(worst, 4.8e-7);
 }
 
-TEST(VisibleSets, ScansEqualTheTreeWalkAmongFreeStandingWallsAndPosts) {
+// 120 free-standing walls and 20 posts in a 15 m room.
+Map FreeStandingWallsAndPosts() {
   std::string yaml = "walls:\n  - points: [[0, 0], [15, 0], [15, 15], [0, 15], [0, 0]]\n";
   Rng rng(8);
   for (int k = 0; k < 120; ++k) {
@@ -339,14 +342,47 @@ TEST(VisibleSets, ScansEqualTheTreeWalkAmongFreeStandingWallsAndPosts) {
     yaml += "  - [" + std::to_string(rng.Uniform(1, 14)) + ", " +
             std::to_string(rng.Uniform(1, 14)) + ", 0.25]\n";
   }
-  const Map m = ParseMap(yaml, "inline");
-  ExpectSetsEqualTreeWalk(m, 0.5, 0.2);
+  return ParseMap(yaml, "inline");
+}
+
+TEST(VisibleSets, ScansEqualTheTreeWalkAmongFreeStandingWallsAndPosts) {
+  ExpectSetsEqualTreeWalk(FreeStandingWallsAndPosts(), 0.5, 0.2);
+}
+
+// A map without visible sets and of at most list_cast_up_to items is cast as one list of all its
+// items, not by the tree walk: the same ranges bit for bit, without visiting a node.
+TEST(Lidar, CastsAMidSizedMapWithoutSetsAsOneListLikeTheTreeWalk) {
+  for (const Map& m : {SlamLikeMap(), FreeStandingWallsAndPosts()}) {
+    WallIndexConfig walk, list;
+    walk.visible_sets_from = list.visible_sets_from = 0;
+    walk.list_cast_up_to = 0;
+    list.list_cast_up_to = 1 << 20;
+    const WallIndex a_index(m, walk), b_index(m, list);
+    ASSERT_GT(a_index.edges().size() + m.circles.size(), 64u);  // not cast whole
+    Lidar a(a_index, LidarConfig{}), b(b_index, LidarConfig{});
+    std::vector<float> sa(360), sb(360);
+    long long differing = 0, walk_nodes = 0, list_nodes = 0;
+    for (const Pose& p : FreePoses(m, a_index, 1000, 0.2, 9)) {
+      a.Scan(p, sa);
+      b.Scan(p, sb);
+      walk_nodes += a.last_work().nodes;
+      list_nodes += b.last_work().nodes;
+      EXPECT_EQ(b.last_work().items, static_cast<int>(b_index.AllItems().size()));
+      for (int i = 0; i < 360; ++i) differing += std::memcmp(&sa[i], &sb[i], sizeof(float)) != 0;
+    }
+    EXPECT_EQ(differing, 0);
+    EXPECT_GT(walk_nodes, 0);
+    EXPECT_EQ(list_nodes, 0);
+  }
+  // The default threshold covers a generated occupancy-grid room, not a big building.
+  EXPECT_GE(WallIndexConfig{}.list_cast_up_to, 600);
 }
 
 TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
   const Map m = SlamLikeMap();
   WallIndexConfig off, on;
   off.visible_sets_from = 0;
+  off.list_cast_up_to = 0;  // the tree walk
   on.visible_sets_from = 1;
   const WallIndex tree(m, off), sets(m, on);
   const std::int32_t *first = nullptr, *last = nullptr;
