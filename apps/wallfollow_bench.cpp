@@ -53,6 +53,8 @@ Options:
   --steps N      training steps per throughput measurement [2000000; --quick 200000]
   --poses N      random poses for the LiDAR measurements [2000; --quick 300]
   --no-import    skip the 4000 x 4000 import measurement
+  --train        (largemaze) also time the default recipe's training, wallfollow-train --seed 3
+                 --threads 1, and its steps per second against the raw environment's
   --json F       also write the JSON to F
   --help, --version
 )";
@@ -92,7 +94,15 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
   out["env_steps_per_s_all_threads"] = wf::bench::Highest(all);
   out["threads"] = o.threads;
   out["thread_speedup"] = wf::bench::Highest(all) / wf::bench::Highest(one);
-  if (s.name == "largemaze") wf::bench::BenchTraining(index, config, o, out);
+  if (s.name == "largemaze") {
+    wf::bench::BenchTraining(index, config, o, out);
+    if (o.train) {
+      // The raw environment's best figure of this run, with or without figures' hooks.
+      const double env = std::max(out["env_steps_per_s_1thread"].get<double>(),
+                                  out["env_steps_per_s_1thread_no_figures"].get<double>());
+      wf::bench::BenchRecipe(wf::cli::ResolveMapPath("maps/largemaze.yaml"), env, o, out);
+    }
+  }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   // The process's peak so far: this scene and every one before it.
@@ -108,6 +118,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"map", true, [&](V v) { o.maps.push_back(v); }, true},
       {"quick", false, [&](V) { o.quick = true; }},
       {"no-import", false, [&](V) { o.import = false; }},
+      {"train", false, [&](V) { o.train = true; }},
       {"repeats", true,
        [&](V v) {
          o.repeats = static_cast<int>(wf::cli::ParseInteger("--repeats", v, 1, 1000));

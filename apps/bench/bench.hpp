@@ -45,7 +45,7 @@ struct Options {
   int repeats = 5, threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::int64_t steps = 2000000;
   int poses = 2000;
-  bool quick = false, import = true;
+  bool quick = false, import = true, train = false;
   bool repeats_set = false, steps_set = false, poses_set = false;
 };
 
@@ -84,5 +84,14 @@ Visibility Census(const WallIndex& index, Lidar& lidar, const std::vector<Pose>&
 // Our LiDAR against Box2D's ray cast on the same poses: agreement and time per scan.
 void BenchLidar(const Scene& s, const WallIndex& index, const Config& config, const Options& o,
                 nlohmann::json& out);
+
+// The seed of the default recipe's timed training run (issue 22 measured its throughput on it).
+constexpr int kRecipeSeed = 3;
+
+// Largemaze with --train: a training run of the default recipe (wallfollow-train --seed 3
+// --threads 1, figures recorded) timed as wallfollow-train times it, its validation checks' share,
+// and its steps per second against `env_steps_per_s` (the raw environment's, this run).
+void BenchRecipe(const std::string& map_path, double env_steps_per_s, const Options& o,
+                 nlohmann::json& out);
 
 }  // namespace wallfollow::bench

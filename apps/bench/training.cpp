@@ -4,6 +4,7 @@
 #include <wallfollow/env.hpp>
 #include <wallfollow/figures.hpp>
 #include <wallfollow/parallel.hpp>
+#include <wallfollow/suite.hpp>
 #include <wallfollow/trainer.hpp>
 
 #include "bench.hpp"
@@ -23,6 +24,23 @@ class StepBudget : public TrainHooks {
  private:
   std::int64_t budget_, used_ = 0;
   std::atomic<bool>& stop_;
+};
+
+// Times the validation checks of a training run. The bench's clock, not the trainer's: the
+// learning path never reads one, and the checks' results pass through unchanged.
+class TimedValidator : public Validator {
+ public:
+  explicit TimedValidator(Validator& inner) : inner_(inner) {}
+  ValidationScore Check(const QTable& q, int check, int needed) override {
+    const auto t0 = Clock::now();
+    const ValidationScore s = inner_.Check(q, check, needed);
+    seconds += Seconds(t0);
+    return s;
+  }
+  double seconds = 0;
+
+ private:
+  Validator& inner_;
 };
 
 }  // namespace
@@ -80,6 +98,61 @@ void BenchTraining(const WallIndex& index, const Config& config, const Options& 
   }
   out["train_wall_s"] = Fastest(walls);
   out["train_episodes"] = episodes;
+}
+
+void BenchRecipe(const std::string& map_path, double env_steps_per_s, const Options& o,
+                 nlohmann::json& out) {
+  Config config;
+  ApplyPreset(config, "default");
+  config.train.seed = kRecipeSeed;
+  std::vector<double> loads, walls, validations;
+  TrainResult result;
+  std::int64_t runs = 0, recalled = 0;
+  for (int r = 0; r < o.repeats; ++r) {
+    // What wallfollow-train --seed 3 --threads 1 does: load the map and generate the courses,
+    // then time TrainOn (its environments, the episodes with the figures' recording, and the
+    // validation checks), here with the checks' share timed apart.
+    const auto t0 = Clock::now();
+    const auto worlds = PrepareTraining({map_path}, config.train, config.index);
+    loads.push_back(Seconds(t0));
+    FigureRecorder recorder(worlds->maps.map(0));
+    SuiteValidator validator(worlds->validation, config.env, config.train.seed);
+    TimedValidator timed(validator);
+    TrainOptions options;
+    options.hooks = &recorder;
+    options.validator = &timed;
+    const auto t1 = Clock::now();
+    EnvSet envs(worlds->worlds, config.env);
+    result = Train(envs, &worlds->worlds, config.train, options);
+    walls.push_back(Seconds(t1));
+    validations.push_back(timed.seconds);
+    runs = validator.runs();
+    recalled = validator.recalled();
+  }
+  const size_t best =
+      static_cast<size_t>(std::min_element(walls.begin(), walls.end()) - walls.begin());
+  const double steps = static_cast<double>(result.total_steps);
+  nlohmann::json& j = out["default_recipe"];
+  j["seed"] = kRecipeSeed;
+  j["steps"] = result.total_steps;
+  j["episodes"] = static_cast<int>(result.episodes.size());
+  j["load_s"] = Fastest(loads);
+  j["train_wall_s"] = walls[best];
+  j["validation_s"] = validations[best];
+  j["validation_share"] = validations[best] / walls[best];
+  j["validation_checks"] = static_cast<int>(result.checks.size());
+  j["validation_runs"] = runs;
+  j["validation_runs_recalled"] = recalled;
+  j["steps_per_s"] = steps / walls[best];
+  j["steps_per_s_with_load"] = steps / (walls[best] + Fastest(loads));
+  j["env_steps_per_s_1thread"] = env_steps_per_s;
+  j["ratio_to_env"] = steps / walls[best] / env_steps_per_s;
+  std::fprintf(stderr,
+               "default recipe, seed %d: %.0f steps in %.3f s = %.0f steps/s (validation %.3f s, "
+               "%.0f%%), %.0f%% of the raw env's %.0f steps/s; courses loaded in %.3f s\n",
+               kRecipeSeed, steps, walls[best], steps / walls[best], validations[best],
+               100.0 * validations[best] / walls[best],
+               100.0 * steps / walls[best] / env_steps_per_s, env_steps_per_s, Fastest(loads));
 }
 
 }  // namespace wallfollow::bench

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -59,6 +60,8 @@ class SuiteRunner {
   std::vector<TaskResult> Run(const Controller& controller, std::uint64_t seed,
                               const std::function<bool(const std::vector<TaskResult>&)>& more);
   size_t tasks() const;  // tasks in the suite
+  // The environment of map `m`, made on first use.
+  Env& env(size_t m);
 
  private:
   const Suite& suite_;
@@ -72,16 +75,41 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
 
 // Judges tables by greedy runs on a validation suite (train.validation.suite), with the training
 // run's environment settings (noise included). Never given evaluation courses.
+//
+// Without noise (range noise, dropout, actuation noise all 0) a greedy run is a function of the
+// actions the table picks in the states it visits. So each task's last run is kept with those
+// (state, action) pairs, and a later table that picks the same action in every one of them gets
+// that result again without simulating it: the same score bit for bit, at a fraction of the cost
+// late in training, when a check's table differs from the last one in a few states.
 class SuiteValidator : public Validator {
  public:
   // `suite` must outlive the validator.
   SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed);
   ValidationScore Check(const QTable& q, int check, int needed) override;
 
+  // Greedy runs simulated and results given again from an earlier run, over all checks so far.
+  std::int64_t runs() const { return runs_; }
+  std::int64_t recalled() const { return recalled_; }
+
  private:
+  // A task's last simulated run: the action its table picked in each state it visited (-1: not
+  // visited) and its result.
+  struct LastRun {
+    bool valid = false;
+    std::array<std::int8_t, kNumStates> action{};
+    TaskResult result;
+  };
+  // Task `k` (counted over the suite) of map `m` under `q`: recalled or run.
+  const TaskResult& RunOrRecall(const QTable& q, size_t m, const Task& task, size_t k,
+                                std::uint64_t seed);
+
+  const Suite& suite_;
   SuiteRunner runner_;
   ActionSet actions_;
   std::uint64_t seed_;
+  bool deterministic_ = false;  // no noise: a run depends only on the table's greedy actions
+  std::vector<LastRun> last_;   // one per task
+  std::int64_t runs_ = 0, recalled_ = 0;
 };
 
 // Everything one training configuration needs besides its seed: the given maps, the generated

@@ -124,12 +124,16 @@ std::vector<TaskResult> SuiteRunner::Run(
   for (size_t m = 0; m < suite_.size(); ++m) {
     for (const Task& t : suite_.map(m).tasks) {
       if (more && !more(out)) return out;
-      // Made when first needed, so that a stop request does not wait for every map's.
-      if (!envs_[m]) envs_[m] = std::make_unique<Env>(suite_.index(m), config_);
-      out.push_back(EvaluateTask(*envs_[m], controller, t, DeriveSeed(seed, k++), false));
+      out.push_back(EvaluateTask(env(m), controller, t, DeriveSeed(seed, k++), false));
     }
   }
   return out;
+}
+
+Env& SuiteRunner::env(size_t m) {
+  // Made when first needed, so that a stop request does not wait for every map's.
+  if (!envs_[m]) envs_[m] = std::make_unique<Env>(suite_.index(m), config_);
+  return *envs_[m];
 }
 
 size_t SuiteRunner::tasks() const {
@@ -144,26 +148,62 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
 }
 
 SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed)
-    : runner_(suite, config), actions_(config.actions), seed_(seed) {}
+    : suite_(suite),
+      runner_(suite, config),
+      actions_(config.actions),
+      seed_(seed),
+      deterministic_(config.lidar.noise_stddev == 0.0 && config.lidar.dropout == 0.0 &&
+                     config.v_noise == 0.0 && config.w_noise == 0.0),
+      last_(runner_.tasks()) {}
+
+const TaskResult& SuiteValidator::RunOrRecall(const QTable& q, size_t m, const Task& task, size_t k,
+                                              std::uint64_t seed) {
+  LastRun& last = last_[k];
+  if (deterministic_ && last.valid) {
+    bool same = true;
+    for (int s = 0; s < kNumStates && same; ++s) {
+      const int a = last.action[static_cast<size_t>(s)];
+      same = a < 0 || q.Greedy(s) == a;
+    }
+    if (same) {
+      ++recalled_;
+      return last.result;
+    }
+  }
+  last.action.fill(-1);
+  const Controller greedy = [&q, &last, this](const Observation& o) {
+    const int s = o.state();
+    const int a = q.Greedy(s);
+    last.action[static_cast<size_t>(s)] = static_cast<std::int8_t>(a);
+    return Command{actions_.v(a), actions_.w(a)};
+  };
+  last.result = EvaluateTask(runner_.env(m), greedy, task, seed, false);
+  last.valid = true;
+  ++runs_;
+  return last.result;
+}
 
 ValidationScore SuiteValidator::Check(const QTable& q, int check, int needed) {
-  const int total = static_cast<int>(runner_.tasks());
-  int failed = 0;
-  // A table that can no longer pass `needed` courses would not be kept: stop its check there.
-  const auto more = [&](const std::vector<TaskResult>& so_far) {
-    if (!so_far.empty() && !so_far.back().success) ++failed;
-    return total - failed >= needed;
-  };
-  const auto results =
-      runner_.Run(GreedyController(q, actions_),
-                  DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check)), more);
+  const int total = static_cast<int>(last_.size());
+  const std::uint64_t seed =
+      DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check));
   ValidationScore s;
-  for (const TaskResult& r : results) {
-    s.passed += r.success ? 1 : 0;
-    s.quality += r.good_fraction;
-  }
-  s.complete = static_cast<int>(results.size()) == total;
   s.total = total;
+  int failed = 0, run = 0;
+  size_t k = 0;
+  for (size_t m = 0; m < suite_.size(); ++m) {
+    for (const Task& t : suite_.map(m).tasks) {
+      // A table that can no longer pass `needed` courses would not be kept: its check stops.
+      if (total - failed < needed) break;
+      const TaskResult& r = RunOrRecall(q, m, t, k, DeriveSeed(seed, k));
+      ++k;
+      ++run;
+      s.passed += r.success ? 1 : 0;
+      failed += r.success ? 0 : 1;
+      s.quality += r.good_fraction;
+    }
+  }
+  s.complete = run == total;
   if (s.total > 0) s.quality /= s.total;
   return s;
 }

@@ -264,6 +264,56 @@ TEST(Suite, ValidationStopsOnceATableCannotReachTheBest) {
   EXPECT_TRUE(validator.Check(zeros, 0, full.passed).complete);
 }
 
+bool SameScore(const ValidationScore& a, const ValidationScore& b) {
+  return a.passed == b.passed && a.total == b.total && a.quality == b.quality &&
+         a.complete == b.complete;
+}
+
+TEST(Suite, ValidationRecallsRunsWhoseGreedyActionsDidNotChange) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const QTable q = TrainOn(*worlds, c.env, c.train, 1, 1, {}).q;
+  SuiteValidator validator(worlds->validation, c.env, 1);
+  const ValidationScore first = validator.Check(q, 0, 0);
+  ASSERT_EQ(validator.runs(), 9);
+  ASSERT_GT(first.passed, 0);
+  // The same table again (another check, so another noise seed, which no noise makes moot):
+  // every run is recalled, with the same score bit for bit.
+  EXPECT_TRUE(SameScore(validator.Check(q, 1, 0), first));
+  EXPECT_EQ(validator.runs(), 9);
+  EXPECT_EQ(validator.recalled(), 9);
+  // One state's greedy action changed at a time: only the runs through it are simulated again,
+  // and the score is what a validator that never saw the first table gives.
+  std::int64_t recalled = validator.recalled();
+  for (int s = 0; s < kNumStates; ++s) {
+    QTable changed = q;
+    changed.at(s, (q.Greedy(s) + 1) % kNumActions) = q.MaxValue(s) + 1;
+    const ValidationScore again = validator.Check(changed, 2 + s, 0);
+    EXPECT_TRUE(SameScore(again, SuiteValidator(worlds->validation, c.env, 1).Check(changed, 0, 0)))
+        << "state " << s;
+  }
+  EXPECT_GT(validator.recalled(), recalled);
+  EXPECT_GT(validator.runs(), 9);
+  // Every greedy action changed: nothing is recalled.
+  QTable other = q;
+  for (int s = 0; s < kNumStates; ++s) {
+    other.at(s, (q.Greedy(s) + 1) % kNumActions) = q.MaxValue(s) + 1;
+  }
+  recalled = validator.recalled();
+  EXPECT_TRUE(SameScore(validator.Check(other, 100, 0),
+                        SuiteValidator(worlds->validation, c.env, 1).Check(other, 0, 0)));
+  EXPECT_EQ(validator.recalled(), recalled);
+  // With range noise a run depends on its check's noise seed: none is recalled.
+  EnvConfig noisy = c.env;
+  noisy.lidar.noise_stddev = 0.02;
+  SuiteValidator fresh(worlds->validation, noisy, 1);
+  fresh.Check(q, 0, 0);
+  fresh.Check(q, 1, 0);
+  EXPECT_EQ(fresh.recalled(), 0);
+  EXPECT_EQ(fresh.runs(), 18);
+}
+
 TEST(Suite, FailureFocusDrawsFailingWorldsMoreOftenAndStaysDeterministic) {
   Config c = SmallRecipe();
   const auto worlds =
