@@ -53,8 +53,9 @@ Options:
   --steps N      training steps per throughput measurement [2000000; --quick 200000]
   --poses N      random poses for the LiDAR measurements [2000; --quick 300]
   --no-import    skip the 4000 x 4000 import measurement
-  --train        (largemaze) also time the default recipe's training, wallfollow-train --seed 3
-                 --threads 1, and its steps per second against the raw environment's
+  --train        (largemaze) also time the default recipe's training (wallfollow-train --seed 3)
+                 on one thread and with its validation overlapped on a second, and its steps
+                 per second against the raw environment's
   --json F       also write the JSON to F
   --help, --version
 )";

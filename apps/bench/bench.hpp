@@ -88,9 +88,10 @@ void BenchLidar(const Scene& s, const WallIndex& index, const Config& config, co
 // The seed of the default recipe's timed training run (issue 22 measured its throughput on it).
 constexpr int kRecipeSeed = 3;
 
-// Largemaze with --train: a training run of the default recipe (wallfollow-train --seed 3
-// --threads 1, figures recorded) timed as wallfollow-train times it, its validation checks' share,
-// and its steps per second against `env_steps_per_s` (the raw environment's, this run).
+// Largemaze with --train: training runs of the default recipe (wallfollow-train --seed 3, figures
+// recorded) timed as wallfollow-train times them, on one thread and with the validation checks
+// overlapped on a second (--threads 2 or more): their checks' time, and their steps per second
+// against `env_steps_per_s` (the raw environment's, this run).
 void BenchRecipe(const std::string& map_path, double env_steps_per_s, const Options& o,
                  nlohmann::json& out);
 

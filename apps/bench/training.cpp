@@ -100,59 +100,88 @@ void BenchTraining(const WallIndex& index, const Config& config, const Options& 
   out["train_episodes"] = episodes;
 }
 
+namespace {
+
+struct RecipeRun {
+  double load_s = 0, wall_s = 0, validation_s = 0;
+  TrainResult result;
+  std::int64_t runs = 0, recalled = 0;
+};
+
+// What wallfollow-train --seed 3 --threads T does: load the map and generate the courses, then
+// time TrainOn (its environments, the episodes with the figures' recording, and the validation
+// checks, on a second thread when T >= 2), here with the checks' own time measured apart.
+RecipeRun RunRecipe(const std::string& map_path, const Config& config, int threads) {
+  RecipeRun run;
+  const auto t0 = Clock::now();
+  const auto worlds = PrepareTraining({map_path}, config.train, config.index);
+  run.load_s = Seconds(t0);
+  FigureRecorder recorder(worlds->maps.map(0));
+  SuiteValidator validator(worlds->validation, config.env, config.train.seed);
+  TimedValidator timed(validator);
+  TrainOptions options;
+  options.hooks = &recorder;
+  options.validator = &timed;
+  options.overlap_validation = threads >= 2;
+  const auto t1 = Clock::now();
+  EnvSet envs(worlds->worlds, config.env);
+  run.result = Train(envs, &worlds->worlds, config.train, options);
+  run.wall_s = Seconds(t1);
+  run.validation_s = timed.seconds;
+  run.runs = validator.runs();
+  run.recalled = validator.recalled();
+  return run;
+}
+
+nlohmann::json RecipeJson(const std::vector<RecipeRun>& runs, double env_steps_per_s) {
+  const auto best = std::min_element(
+      runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.wall_s < b.wall_s; });
+  double load = best->load_s;
+  for (const RecipeRun& r : runs) load = std::min(load, r.load_s);
+  const double steps = static_cast<double>(best->result.total_steps);
+  return {{"steps", best->result.total_steps},
+          {"episodes", static_cast<int>(best->result.episodes.size())},
+          {"load_s", load},
+          {"train_wall_s", best->wall_s},
+          {"validation_s", best->validation_s},
+          {"validation_share", best->validation_s / best->wall_s},
+          {"validation_checks", static_cast<int>(best->result.checks.size())},
+          {"validation_runs", best->runs},
+          {"validation_runs_recalled", best->recalled},
+          {"steps_per_s", steps / best->wall_s},
+          {"steps_per_s_with_load", steps / (best->wall_s + load)},
+          {"ratio_to_env", steps / best->wall_s / env_steps_per_s}};
+}
+
+}  // namespace
+
 void BenchRecipe(const std::string& map_path, double env_steps_per_s, const Options& o,
                  nlohmann::json& out) {
   Config config;
   ApplyPreset(config, "default");
   config.train.seed = kRecipeSeed;
-  std::vector<double> loads, walls, validations;
-  TrainResult result;
-  std::int64_t runs = 0, recalled = 0;
+  // One thread, and (with --threads 2 or more) the checks overlapped on a second one,
+  // interleaved so that drift in the machine's speed hits both.
+  std::vector<RecipeRun> serial, overlapped;
   for (int r = 0; r < o.repeats; ++r) {
-    // What wallfollow-train --seed 3 --threads 1 does: load the map and generate the courses,
-    // then time TrainOn (its environments, the episodes with the figures' recording, and the
-    // validation checks), here with the checks' share timed apart.
-    const auto t0 = Clock::now();
-    const auto worlds = PrepareTraining({map_path}, config.train, config.index);
-    loads.push_back(Seconds(t0));
-    FigureRecorder recorder(worlds->maps.map(0));
-    SuiteValidator validator(worlds->validation, config.env, config.train.seed);
-    TimedValidator timed(validator);
-    TrainOptions options;
-    options.hooks = &recorder;
-    options.validator = &timed;
-    const auto t1 = Clock::now();
-    EnvSet envs(worlds->worlds, config.env);
-    result = Train(envs, &worlds->worlds, config.train, options);
-    walls.push_back(Seconds(t1));
-    validations.push_back(timed.seconds);
-    runs = validator.runs();
-    recalled = validator.recalled();
+    serial.push_back(RunRecipe(map_path, config, 1));
+    if (o.threads >= 2) overlapped.push_back(RunRecipe(map_path, config, o.threads));
   }
-  const size_t best =
-      static_cast<size_t>(std::min_element(walls.begin(), walls.end()) - walls.begin());
-  const double steps = static_cast<double>(result.total_steps);
   nlohmann::json& j = out["default_recipe"];
   j["seed"] = kRecipeSeed;
-  j["steps"] = result.total_steps;
-  j["episodes"] = static_cast<int>(result.episodes.size());
-  j["load_s"] = Fastest(loads);
-  j["train_wall_s"] = walls[best];
-  j["validation_s"] = validations[best];
-  j["validation_share"] = validations[best] / walls[best];
-  j["validation_checks"] = static_cast<int>(result.checks.size());
-  j["validation_runs"] = runs;
-  j["validation_runs_recalled"] = recalled;
-  j["steps_per_s"] = steps / walls[best];
-  j["steps_per_s_with_load"] = steps / (walls[best] + Fastest(loads));
   j["env_steps_per_s_1thread"] = env_steps_per_s;
-  j["ratio_to_env"] = steps / walls[best] / env_steps_per_s;
-  std::fprintf(stderr,
-               "default recipe, seed %d: %.0f steps in %.3f s = %.0f steps/s (validation %.3f s, "
-               "%.0f%%), %.0f%% of the raw env's %.0f steps/s; courses loaded in %.3f s\n",
-               kRecipeSeed, steps, walls[best], steps / walls[best], validations[best],
-               100.0 * validations[best] / walls[best],
-               100.0 * steps / walls[best] / env_steps_per_s, env_steps_per_s, Fastest(loads));
+  j["one_thread"] = RecipeJson(serial, env_steps_per_s);
+  if (!overlapped.empty()) j["validation_overlapped"] = RecipeJson(overlapped, env_steps_per_s);
+  for (const auto& [name, r] : j.items()) {
+    if (!r.is_object()) continue;
+    std::fprintf(stderr,
+                 "default recipe, seed %d, %s: %.0f steps in %.3f s = %.0f steps/s, %.0f%% of the "
+                 "raw env's %.0f steps/s (validation %.3f s); courses loaded in %.3f s\n",
+                 kRecipeSeed, name.c_str(), r["steps"].get<double>(),
+                 r["train_wall_s"].get<double>(), r["steps_per_s"].get<double>(),
+                 100.0 * r["ratio_to_env"].get<double>(), env_steps_per_s,
+                 r["validation_s"].get<double>(), r["load_s"].get<double>());
+  }
 }
 
 }  // namespace wallfollow::bench

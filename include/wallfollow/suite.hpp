@@ -127,7 +127,8 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
                                                 const std::atomic<bool>* stop = nullptr);
 
 // Trains one learner of `config` on `worlds` (serially, or batched over threads when batch > 1),
-// with validation when configured. `options.validator` is filled in here.
+// with validation when configured. `options.validator` is filled in here; with threads >= 2 a
+// serial run's checks run on a second thread, overlapped with training (the same result).
 TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
                     int batch, int threads, TrainOptions options);
 

@@ -144,6 +144,9 @@ struct TrainOptions {
   TrainHooks* hooks = nullptr;              // not owned
   Validator* validator = nullptr;           // not owned; used when validation.every > 0
   const std::atomic<bool>* stop = nullptr;  // set to stop after the current episode
+  // Train(): run each validation check on a second thread while the next episodes train (the
+  // same result and hook calls, bit for bit; the validator is then called on that thread).
+  bool overlap_validation = false;
 };
 
 struct TrainResult {

@@ -259,6 +259,8 @@ TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const Tr
     options.validator = validator.get();
   }
   if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);
+  // A second thread runs each check while the next episodes train: the same result.
+  options.overlap_validation = threads >= 2;
   EnvSet envs(worlds.worlds, env);
   return Train(envs, &worlds.worlds, train, options);
 }

@@ -2,7 +2,9 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <optional>
+#include <thread>
 #include <wallfollow/error.hpp>
 #include <wallfollow/parallel.hpp>
 #include <wallfollow/trainer.hpp>
@@ -14,24 +16,48 @@ namespace {
 // validation checks, budgets. Returns true when training stops.
 class Stopping {
  public:
-  Stopping(const TrainConfig& c, const TrainOptions& o) : c_(c), o_(o) {
+  Stopping(const TrainConfig& c, const TrainOptions& o, TrainHooks* hooks)
+      : c_(c), o_(o), hooks_(hooks) {
     validating_ = o.validator != nullptr && c.validation.every > 0;
   }
 
   bool AfterEpisode(TrainResult& result, const Learner& learner) {
     const EpisodeRecord& rec = result.episodes.back();
     const int k = rec.episode;
-    if (o_.hooks != nullptr) o_.hooks->OnEpisode(rec, learner.q);
+    if (hooks_ != nullptr) hooks_->OnEpisode(rec, learner.q);
     if (validating_) {
-      if ((k + 1) % c_.validation.every == 0 && Validate(result, learner, k)) return true;
+      if (IsCheck(k) && Validate(result, learner, k)) return true;
     } else if (HasConverged(result.episodes, c_.convergence_window, c_.return_threshold)) {
       return Stop(result, "converged", true, k);
     }
-    if (c_.max_total_steps > 0 &&
-        static_cast<std::uint64_t>(result.total_steps) >= c_.max_total_steps) {
-      return Stop(result, "max_total_steps", false, k);
-    }
+    if (BudgetReached(result)) return Stop(result, "max_total_steps", false, k);
     return false;
+  }
+
+  // Whether a validation check follows episode k.
+  bool IsCheck(int k) const { return validating_ && (k + 1) % c_.validation.every == 0; }
+  bool BudgetReached(const TrainResult& result) const {
+    return c_.max_total_steps > 0 &&
+           static_cast<std::uint64_t>(result.total_steps) >= c_.max_total_steps;
+  }
+  // The courses the next check must pass for its table to be kept.
+  int Needed(const TrainResult& result) const {
+    return result.kept_check < 0 ? 0 : best_score_.passed;
+  }
+  // Records the score `s` of `table`, the check after episode k; true when it stops the run.
+  bool Apply(TrainResult& result, const QTable& table, const ValidationScore& s, int k) {
+    const int check = static_cast<int>(result.checks.size());
+    result.checks.push_back({k, s});
+    // Ties keep the later table: it has learned from more experience.
+    if (result.kept_check < 0 || s.passed > best_score_.passed ||
+        (s.passed == best_score_.passed && s.quality >= best_score_.quality)) {
+      best_ = table;
+      best_score_ = s;
+      result.kept_check = check;
+    }
+    if (hooks_ != nullptr) hooks_->OnValidation(result.checks.back(), result.kept_check == check);
+    passing_ = s.passed == s.total ? passing_ + 1 : 0;
+    return passing_ >= c_.validation.patience && Stop(result, "validated", true, k);
   }
 
   // The table handed out: the best validated one if there was a check, else the final one.
@@ -46,20 +72,7 @@ class Stopping {
   bool Validate(TrainResult& result, const Learner& learner, int k) {
     const QTable table = learner.Table(c_.learner.rule);
     const int check = static_cast<int>(result.checks.size());
-    const ValidationScore s =
-        o_.validator->Check(table, check, result.kept_check < 0 ? 0 : best_score_.passed);
-    result.checks.push_back({k, s});
-    // Ties keep the later table: it has learned from more experience.
-    if (result.kept_check < 0 || s.passed > best_score_.passed ||
-        (s.passed == best_score_.passed && s.quality >= best_score_.quality)) {
-      best_ = table;
-      best_score_ = s;
-      result.kept_check = check;
-    }
-    if (o_.hooks != nullptr)
-      o_.hooks->OnValidation(result.checks.back(), result.kept_check == check);
-    passing_ = s.passed == s.total ? passing_ + 1 : 0;
-    return passing_ >= c_.validation.patience && Stop(result, "validated", true, k);
+    return Apply(result, table, o_.validator->Check(table, check, Needed(result)), k);
   }
 
   static bool Stop(TrainResult& result, const char* reason, bool converged, int k) {
@@ -71,6 +84,7 @@ class Stopping {
 
   const TrainConfig& c_;
   const TrainOptions& o_;
+  TrainHooks* hooks_;  // the options' hooks, or a gate in front of them
   bool validating_ = false;
   int passing_ = 0;
   QTable best_;
@@ -294,6 +308,168 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
   return rec;
 }
 
+// The hooks of a run whose validation check runs on another thread. While a check is pending, the
+// calls of the episodes after it are logged; once it is applied they are replayed, or dropped when
+// it stops the run there, so the hooks see the serial run's calls in its order. The logs keep their
+// capacity: after the first checks nothing is allocated.
+class HookGate : public TrainHooks {
+ public:
+  explicit HookGate(TrainHooks* hooks) : hooks_(hooks) {}
+  void Defer() { deferring_ = true; }
+  void Forward() { deferring_ = false; }
+  void Replay() {
+    for (const Event& e : events_) {
+      if (e.kind == Event::kBegin) hooks_->OnEpisodeBegin(e.a, e.b);
+      if (e.kind == Event::kStep) hooks_->OnStep(e.pose, e.a);
+      if (e.kind == Event::kEpisode) {
+        hooks_->OnEpisode(records_[static_cast<size_t>(e.a)], tables_[static_cast<size_t>(e.a)]);
+      }
+    }
+    Drop();
+  }
+  void Drop() {
+    events_.clear();
+    records_.clear();
+    tables_.clear();
+  }
+
+  void OnEpisodeBegin(int episode, int world) override {
+    if (deferring_) {
+      events_.push_back({Event::kBegin, episode, world, {}});
+    } else {
+      hooks_->OnEpisodeBegin(episode, world);
+    }
+  }
+  void OnStep(const Pose& pose, int state) override {
+    if (deferring_) {
+      events_.push_back({Event::kStep, state, 0, pose});
+    } else {
+      hooks_->OnStep(pose, state);
+    }
+  }
+  void OnEpisode(const EpisodeRecord& record, const QTable& q) override {
+    if (!deferring_) {
+      hooks_->OnEpisode(record, q);
+      return;
+    }
+    events_.push_back({Event::kEpisode, static_cast<int>(records_.size()), 0, {}});
+    records_.push_back(record);
+    tables_.push_back(q);
+  }
+  void OnValidation(const ValidationCheck& check, bool kept) override {
+    assert(!deferring_);  // a check is applied only once its episode's calls are through
+    hooks_->OnValidation(check, kept);
+  }
+
+ private:
+  struct Event {
+    enum Kind { kBegin, kStep, kEpisode } kind;
+    int a, b;  // episode and world, the step's state, or the episode's index into records_
+    Pose pose;
+  };
+  TrainHooks* hooks_;
+  bool deferring_ = false;
+  std::vector<Event> events_;
+  std::vector<EpisodeRecord> records_;
+  std::vector<QTable> tables_;
+};
+
+// A validation check running on its own thread, with what undoing the episodes trained meanwhile
+// needs: the learner, and the run's counts, as they were after its episode.
+struct PendingCheck {
+  PendingCheck() = default;
+  PendingCheck(const PendingCheck&) = delete;
+  PendingCheck& operator=(const PendingCheck&) = delete;
+  ~PendingCheck() {
+    if (worker.joinable()) worker.join();  // an exception left the run while it was checking
+  }
+  std::thread worker;
+  std::exception_ptr error;  // what the check threw, rethrown on the training thread
+  QTable table;
+  ValidationScore score;
+  int episode = -1;
+  Learner learner;
+  size_t episodes = 0;
+  std::int64_t total_steps = 0, simulated_steps = 0;
+};
+
+// Train() with each validation check on a second thread while the next episodes train (they do not
+// depend on it). A check is applied before the next one starts and before the run ends; when it
+// stops the run, the episodes trained after it are undone. The result and the hooks' calls are
+// the serial run's, bit for bit.
+TrainResult TrainOverlapped(EnvSet& envs, const WorldList* worlds, const TrainConfig& c,
+                            const TrainOptions& o) {
+  TrainResult result;
+  Learner learner = InitialLearner(c, o);
+  HookGate gate(o.hooks);
+  TrainHooks* const hooks = o.hooks != nullptr ? &gate : nullptr;
+  Stopping stopping(c, o, hooks);
+  WorldFocus focus(c, worlds, envs.size());
+  PendingCheck pending;
+  // Applies the pending check, if any; true when it stops the run at its episode.
+  const auto resolve = [&] {
+    if (!pending.worker.joinable()) return false;
+    pending.worker.join();
+    if (pending.error) std::rethrow_exception(pending.error);
+    gate.Forward();
+    if (stopping.Apply(result, pending.table, pending.score, pending.episode)) {
+      gate.Drop();
+      learner = pending.learner;
+      result.episodes.resize(pending.episodes);
+      result.total_steps = pending.total_steps;
+      result.simulated_steps = pending.simulated_steps;
+      return true;
+    }
+    gate.Replay();
+    return false;
+  };
+  for (int k = 0; k < c.max_episodes; ++k) {
+    focus.Apply(envs);
+    if (StopRequested(o)) {
+      if (!resolve()) MarkInterrupted(result);
+      break;
+    }
+    Rng rng(DeriveSeed(c.seed, static_cast<std::uint64_t>(k)));
+    EpisodeRecord rec = RunEpisode(envs, learner, c, k, rng, hooks, nullptr, o.stop);
+    if (rec.outcome == Outcome::kInterrupted) {
+      if (!resolve()) MarkInterrupted(result);
+      break;
+    }
+    result.episodes.push_back(rec);
+    result.total_steps += rec.steps;
+    result.simulated_steps += rec.steps;
+    focus.Record(rec);
+    const bool last = k + 1 == c.max_episodes || stopping.BudgetReached(result);
+    if ((stopping.IsCheck(k) || last) && resolve()) break;
+    if (!stopping.IsCheck(k) || last) {
+      if (stopping.AfterEpisode(result, learner)) break;
+      continue;
+    }
+    // AfterEpisode's work, with the check started on the worker instead of waited for (the
+    // budget is not reached: `last` is false).
+    if (hooks != nullptr) hooks->OnEpisode(result.episodes.back(), learner.q);
+    pending.table = learner.Table(c.learner.rule);
+    pending.episode = k;
+    pending.learner = learner;
+    pending.episodes = result.episodes.size();
+    pending.total_steps = result.total_steps;
+    pending.simulated_steps = result.simulated_steps;
+    gate.Defer();
+    const int check = static_cast<int>(result.checks.size());
+    const int needed = stopping.Needed(result);
+    pending.worker = std::thread([&pending, &o, check, needed] {
+      try {
+        pending.score = o.validator->Check(pending.table, check, needed);
+      } catch (...) {
+        pending.error = std::current_exception();
+      }
+    });
+  }
+  resolve();  // none is pending here: the last episode applied it
+  stopping.Finish(result, learner);
+  return result;
+}
+
 }  // namespace
 
 EpisodeRecord RunEpisode(EnvSet& envs, Learner& l, const TrainConfig& c, int episode, Rng& rng,
@@ -309,8 +485,11 @@ TrainResult Train(EnvSet& envs, const TrainConfig& c, const TrainOptions& o) {
 TrainResult Train(EnvSet& envs, const WorldList* worlds, const TrainConfig& c,
                   const TrainOptions& o) {
   TrainResult result;
+  if (o.overlap_validation && o.validator != nullptr && c.validation.every > 0) {
+    return TrainOverlapped(envs, worlds, c, o);
+  }
   Learner learner = InitialLearner(c, o);
-  Stopping stopping(c, o);
+  Stopping stopping(c, o, o.hooks);
   WorldFocus focus(c, worlds, envs.size());
   for (int k = 0; k < c.max_episodes; ++k) {
     focus.Apply(envs);
@@ -351,7 +530,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
   TrainResult result;
   result.batch_episodes = batch;
   Learner learner = InitialLearner(c, o);
-  Stopping stopping(c, o);
+  Stopping stopping(c, o, o.hooks);
   WorldFocus focus(c, &worlds, worlds.indices.size());
   bool done = false;
   for (int first = 0; first < c.max_episodes && !done; first += batch) {

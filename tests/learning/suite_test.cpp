@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/course_gen.hpp>
@@ -312,6 +313,84 @@ TEST(Suite, ValidationRecallsRunsWhoseGreedyActionsDidNotChange) {
   fresh.Check(q, 1, 0);
   EXPECT_EQ(fresh.recalled(), 0);
   EXPECT_EQ(fresh.runs(), 18);
+}
+
+// Every hook call of a run, in order, folded into one hash (the tables and poses bit for bit).
+class CallLog : public TrainHooks {
+ public:
+  void OnEpisodeBegin(int episode, int world) override { Mix(1, episode, world); }
+  void OnStep(const Pose& pose, int state) override {
+    Mix(2, state, 0);
+    Bits(pose.x);
+    Bits(pose.y);
+  }
+  void OnEpisode(const EpisodeRecord& r, const QTable& q) override {
+    Mix(3, r.episode, r.steps);
+    for (double v : q.values) Bits(v);
+  }
+  void OnValidation(const ValidationCheck& c, bool kept) override {
+    Mix(4, c.episode, c.score.passed * 2 + (kept ? 1 : 0));
+    Bits(c.score.quality);
+  }
+  std::uint64_t hash = 1469598103934665603ull;
+  std::int64_t calls = 0;
+
+ private:
+  void Mix(int kind, int a, int b) {
+    ++calls;
+    for (std::int64_t v : {std::int64_t{kind}, std::int64_t{a}, std::int64_t{b}}) Word(v);
+  }
+  void Bits(double v) {
+    std::int64_t w = 0;
+    std::memcpy(&w, &v, sizeof w);
+    Word(w);
+  }
+  void Word(std::int64_t v) { hash = (hash ^ static_cast<std::uint64_t>(v)) * 1099511628211ull; }
+};
+
+// Validation overlapped on a second thread (TrainOn with two threads) gives the serial run's
+// result and hook calls bit for bit: when the run ends at the step budget, and when a check stops
+// it (the episodes trained while that check ran are undone).
+TEST(Suite, OverlappedValidationGivesTheSerialRun) {
+  Config budget = SmallRecipe();
+  Config validated = SmallRecipe();
+  validated.train.validation.suite = "gen:2:200000";
+  validated.train.validation.patience = 1;
+  validated.train.validation.every = 5;
+  for (const Config* c : {&budget, &validated}) {
+    const auto worlds =
+        PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c->train, c->index);
+    CallLog serial_log, overlapped_log;
+    TrainOptions serial_options, overlapped_options;
+    serial_options.hooks = &serial_log;
+    overlapped_options.hooks = &overlapped_log;
+    const TrainResult serial = TrainOn(*worlds, c->env, c->train, 1, 1, serial_options);
+    const TrainResult overlapped = TrainOn(*worlds, c->env, c->train, 1, 2, overlapped_options);
+    const std::string why = c == &budget ? "max_total_steps" : "validated";
+    ASSERT_EQ(serial.stop_reason, why);
+    EXPECT_EQ(overlapped.stop_reason, serial.stop_reason);
+    EXPECT_EQ(overlapped.q.values, serial.q.values);
+    EXPECT_EQ(overlapped.visits, serial.visits);
+    EXPECT_EQ(overlapped.unvisited, serial.unvisited);
+    EXPECT_EQ(overlapped.total_steps, serial.total_steps);
+    EXPECT_EQ(overlapped.simulated_steps, serial.simulated_steps);
+    EXPECT_EQ(overlapped.converged_episode, serial.converged_episode);
+    EXPECT_EQ(overlapped.kept_check, serial.kept_check);
+    ASSERT_EQ(overlapped.episodes.size(), serial.episodes.size());
+    for (size_t k = 0; k < serial.episodes.size(); ++k) {
+      EXPECT_EQ(overlapped.episodes[k].episode_return, serial.episodes[k].episode_return) << k;
+      EXPECT_EQ(overlapped.episodes[k].steps, serial.episodes[k].steps) << k;
+    }
+    ASSERT_EQ(overlapped.checks.size(), serial.checks.size());
+    ASSERT_GE(serial.checks.size(), 2u) << why;
+    for (size_t k = 0; k < serial.checks.size(); ++k) {
+      EXPECT_EQ(overlapped.checks[k].episode, serial.checks[k].episode);
+      EXPECT_TRUE(SameScore(overlapped.checks[k].score, serial.checks[k].score)) << k;
+    }
+    EXPECT_GT(serial_log.calls, serial.total_steps);
+    EXPECT_EQ(overlapped_log.calls, serial_log.calls) << why;
+    EXPECT_EQ(overlapped_log.hash, serial_log.hash) << why;
+  }
 }
 
 TEST(Suite, FailureFocusDrawsFailingWorldsMoreOftenAndStaysDeterministic) {
