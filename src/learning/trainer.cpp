@@ -314,7 +314,16 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
 // capacity: after the first checks nothing is allocated.
 class HookGate : public TrainHooks {
  public:
-  explicit HookGate(TrainHooks* hooks) : hooks_(hooks) {}
+  // Room for the calls of `episodes` episodes of up to `max_steps` steps (at most 2^18 calls: a
+  // longer log grows), so that the step loop does not allocate.
+  HookGate(TrainHooks* hooks, int episodes, int max_steps) : hooks_(hooks) {
+    if (hooks == nullptr) return;
+    constexpr std::int64_t kMaxReserved = 1 << 18;
+    const std::int64_t calls = static_cast<std::int64_t>(episodes) * (std::int64_t{max_steps} + 2);
+    events_.reserve(static_cast<size_t>(std::min(calls, kMaxReserved)));
+    records_.reserve(static_cast<size_t>(episodes));
+    tables_.reserve(static_cast<size_t>(episodes));
+  }
   void Defer() { deferring_ = true; }
   void Forward() { deferring_ = false; }
   void Replay() {
@@ -401,7 +410,7 @@ TrainResult TrainOverlapped(EnvSet& envs, const WorldList* worlds, const TrainCo
                             const TrainOptions& o) {
   TrainResult result;
   Learner learner = InitialLearner(c, o);
-  HookGate gate(o.hooks);
+  HookGate gate(o.hooks, c.validation.every, c.max_steps);
   TrainHooks* const hooks = o.hooks != nullptr ? &gate : nullptr;
   Stopping stopping(c, o, hooks);
   WorldFocus focus(c, worlds, envs.size());
