@@ -96,7 +96,7 @@ class SuiteValidator : public Validator {
   // visited) and its result.
   struct LastRun {
     bool valid = false;
-    std::array<std::int8_t, kNumStates> action{};
+    std::array<std::int16_t, kNumStates> action{};
     TaskResult result;
   };
   // Task `k` (counted over the suite) of map `m` under `q`: recalled or run.

@@ -174,7 +174,7 @@ const TaskResult& SuiteValidator::RunOrRecall(const QTable& q, size_t m, const T
   const Controller greedy = [&q, &last, this](const Observation& o) {
     const int s = o.state();
     const int a = q.Greedy(s);
-    last.action[static_cast<size_t>(s)] = static_cast<std::int8_t>(a);
+    last.action[static_cast<size_t>(s)] = static_cast<std::int16_t>(a);
     return Command{actions_.v(a), actions_.w(a)};
   };
   last.result = EvaluateTask(runner_.env(m), greedy, task, seed, false);
