@@ -103,6 +103,7 @@ target_link_libraries(wallfollow_core PRIVATE box2d::box2d Eigen3::Eigen yaml-cp
 wallfollow_library(learning
   src/learning/controller.cpp
   src/learning/course_gen.cpp
+  src/learning/episode_start.cpp
   src/learning/evaluate.cpp
   src/learning/learner.cpp
   src/learning/qtable.cpp

@@ -45,6 +45,12 @@ struct TrainConfig {
   // Failure-focused sampling: a world's weight is multiplied by (1 + focus * f), f the running
   // mean (over its last episodes, rate 0.2) of its episodes that ended in a collision (0: off).
   double focus = 0.0;
+  // Share of episodes with an exploring start (0..1, 0: off): the episode starts at the least
+  // updated state among random free poses of its world, with a uniformly drawn first action.
+  double explore_starts = 0.0;
+  // Count-based exploration: in a state where an action has fewer than this many updates, the
+  // behaviour takes the least tried one instead of the epsilon-greedy choice (0: off).
+  int min_tries = 0;
   UnvisitedFallback fallback = UnvisitedFallback::kNone;
   ValidationConfig validation;
   std::uint64_t seed = 1;  // fixes every random draw of the run

@@ -113,6 +113,12 @@ void ValidateConfig(const Config& c) {
              FormatDouble(c.env.world.control_period) + " s over " +
              std::to_string(c.env.world.substeps));
   }
+  if (c.train.learner.lambda > 0 && c.train.learner.rule != LearningRule::kQLearning &&
+      c.train.learner.rule != LearningRule::kSarsa) {
+    fail("train.lambda", "0 with train.rule " +
+                             std::string(LearningRuleName(c.train.learner.rule)) +
+                             " (eligibility traces are for q and sarsa)");
+  }
   if (!(c.train.epsilon_min <= c.train.epsilon0)) {
     fail("train.epsilon_min", "at most train.epsilon0");
   }

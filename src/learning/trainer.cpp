@@ -9,6 +9,8 @@
 #include <wallfollow/parallel.hpp>
 #include <wallfollow/trainer.hpp>
 
+#include "episode_start.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -233,21 +235,23 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
                            TrainHooks* hooks, std::vector<Transition>* record,
                            const std::atomic<bool>* stop, BatchBudget* budget, int slot) {
   const LearningRule rule = c.learner.rule;
-  const bool sarsa = rule == LearningRule::kSarsa;
+  const bool picks_next = rule == LearningRule::kSarsa || c.learner.lambda > 0.0;
   EpisodeRecord rec;
   rec.episode = episode;
   rec.epsilon = EpsilonAt(c, episode);
   rec.world = static_cast<int>(envs.Draw(rng));
   Env& env = envs.at(static_cast<size_t>(rec.world));
   if (hooks != nullptr) hooks->OnEpisodeBegin(episode, rec.world);
-  int state = env.Reset(rng).state();
+  auto [state, first] = BeginEpisode(env, l, c, rng);  // first: an exploring start's action
   rec.start = env.pose();
-  // SARSA picks a' before its update; the other rules pick each action after the last update
-  // (Algorithm 1's order, which the report preset's golden hash pins).
-  int action = sarsa ? SelectAction(l, rule, state, rec.epsilon, rng) : 0;
+  // SARSA and the traced rules pick a' before their update, the others each action after the last
+  // update (Algorithm 1's order, which the report preset's golden hash pins).
+  int action = first >= 0 ? first : picks_next ? ChooseAction(l, c, state, rec.epsilon, rng) : 0;
   int since_follow = 0;
   while (true) {
-    if (!sarsa) action = SelectAction(l, rule, state, rec.epsilon, rng);
+    if (!picks_next && (first < 0 || rec.steps > 0)) {
+      action = ChooseAction(l, c, state, rec.epsilon, rng);
+    }
     const StepResult r = env.Step(action);
     TdStep t;
     t.s = state;
@@ -256,7 +260,7 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
     t.s_next = r.observation->state();
     t.terminal = r.collided;
     t.epsilon = rec.epsilon;
-    if (sarsa && !r.collided) t.a_next = SelectAction(l, rule, t.s_next, rec.epsilon, rng);
+    if (picks_next && !r.collided) t.a_next = ChooseAction(l, c, t.s_next, rec.epsilon, rng);
     if (rule == LearningRule::kDoubleQ) t.flip = rng.Uniform() < 0.5;
     Update(l, c.learner, t);
     state = t.s_next;
@@ -575,6 +579,7 @@ TrainResult TrainBatched(const WorldList& worlds, const EnvConfig& env_config, c
     }
     for (int j = 0; j < count && !done; ++j) {
       if (o.hooks != nullptr) o.hooks->OnEpisodeBegin(first + j, records[j].world);
+      learner.traces.Clear();
       for (const Transition& tr : logs[j]) {
         TdStep t;
         t.s = tr.state;

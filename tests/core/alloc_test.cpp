@@ -47,6 +47,17 @@ TEST(Alloc, CounterSeesAllocations) {
   EXPECT_GE(g_allocations.load(), 1);
 }
 
+// Every learning rule in turn; traces (q and sarsa), exploring starts and count-based
+// exploration in every fourth episode.
+void SetOptions(TrainConfig& c, int k) {
+  c.learner.rule = static_cast<LearningRule>(k % 4);
+  const bool options = k % 8 < 2;
+  c.learner.lambda = options ? 0.9 : 0.0;
+  c.learner.alpha_start = options ? 1.0 : 0.0;
+  c.explore_starts = options ? 0.5 : 0.0;
+  c.min_tries = options ? 2 : 0;
+}
+
 TEST(Alloc, StepLoopDoesNotAllocate) {
   // Cast whole, by the tree, as one list and through visible sets (a SLAM-like building).
   for (const char* name :
@@ -81,7 +92,7 @@ TEST(Alloc, StepLoopDoesNotAllocate) {
     // Warm up: Box2D's block allocator grows to its working size in the first episodes.
     for (int k = 0; k < 20; ++k) {
       Rng rng(DeriveSeed(1, k));
-      c.learner.rule = static_cast<LearningRule>(k % 4);
+      SetOptions(c, k);
       RunEpisode(envs, q, c, k, rng, nullptr);
     }
     g_allocations = 0;
@@ -89,7 +100,7 @@ TEST(Alloc, StepLoopDoesNotAllocate) {
     std::int64_t steps = 0;
     for (int k = 20; k < 220; ++k) {
       Rng rng(DeriveSeed(1, k));
-      c.learner.rule = static_cast<LearningRule>(k % 4);
+      SetOptions(c, k);
       steps += RunEpisode(envs, q, c, k, rng, nullptr).steps;
     }
     g_counting = false;

@@ -129,6 +129,25 @@ TEST(Config, ValidateCatchesInconsistentRanges) {
   EXPECT_THROW(ValidateConfig(c), InputError);
 }
 
+TEST(Config, EligibilityTracesOnlyForQAndSarsa) {
+  Config c;
+  ApplySetting(c, "train.lambda=0.9");
+  ApplySetting(c, "train.explore_starts=0.5");
+  ApplySetting(c, "train.min_tries=10");
+  ApplySetting(c, "train.alpha_start=1");
+  ValidateConfig(c);
+  ApplySetting(c, "train.rule=sarsa");
+  ValidateConfig(c);
+  ApplySetting(c, "train.rule=double_q");
+  EXPECT_EQ(ErrorOf([&] { ValidateConfig(c); }),
+            "config: train.lambda: expected 0 with train.rule double_q (eligibility traces are for "
+            "q and sarsa)");
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.lambda=1.5"); }).find("[0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "train.min_tries=-1"); }).find("non-negative"),
+            std::string::npos);
+}
+
 TEST(Config, ValidateRefusesWhatTheSimulatorCannotRepresent) {
   for (const char* bad :
        {"world.robot_density=1e300", "actions.angular=1e300,0,-1e300", "env.collision_distance=2",

@@ -99,6 +99,96 @@ TEST(Learner, DoubleQUpdatesOneTableWithTheOthersValue) {
   EXPECT_DOUBLE_EQ(l.Table(LearningRule::kDoubleQ).at(20, 5), 25.0);
 }
 
+TEST(Learner, QLambdaCarriesTheTdErrorBackAlongTheTrace) {
+  Learner l;
+  LearnerConfig c{0.5, 0.9};
+  c.lambda = 0.8;
+  // Every entry is 0, so a_next = 3 is greedy (a tie) and the trace goes on.
+  Update(l, c, {.s = 1, .a = 2, .r = 0.0, .s_next = 2, .a_next = 3});
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.0);
+  EXPECT_EQ(l.traces.count, 1);
+  Update(l, c, {.s = 2, .a = 3, .r = 10.0, .s_next = 5, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(2, 3), 0.5 * 10.0);
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.5 * 10.0 * 0.9 * 0.8);  // one step back: gamma * lambda
+  EXPECT_EQ(l.traces.count, 0);                            // a terminal step ends the trace
+}
+
+TEST(Learner, QLambdaCutsTheTraceAfterAnExploratoryAction) {
+  Learner l;
+  l.q.at(2, 0) = 1.0;  // the greedy action of state 2 is 0 ...
+  LearnerConfig c{0.5, 0.9};
+  c.lambda = 0.8;
+  Update(l, c, {.s = 1, .a = 2, .r = 0.0, .s_next = 2, .a_next = 3});  // ... but 3 is taken
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.5 * 0.9 * 1.0);
+  EXPECT_EQ(l.traces.count, 0);
+  Update(l, c, {.s = 2, .a = 3, .r = 10.0, .s_next = 5, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.5 * 0.9 * 1.0);  // not reached by the later error
+}
+
+TEST(Learner, SarsaLambdaFollowsTheActionsTaken) {
+  Learner l;
+  l.q.at(2, 0) = 1.0;
+  LearnerConfig c{0.5, 0.9, LearningRule::kSarsa};
+  c.lambda = 0.8;
+  Update(l, c, {.s = 1, .a = 2, .r = 0.0, .s_next = 2, .a_next = 3});
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.0);  // bootstraps from Q(2, 3) = 0, and keeps the trace
+  Update(l, c, {.s = 2, .a = 3, .r = 10.0, .s_next = 5, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(1, 2), 0.5 * 10.0 * 0.9 * 0.8);
+}
+
+TEST(Learner, TracesAreReplacedAndClearTheStatesOtherActions) {
+  Learner l;
+  LearnerConfig c{0.5, 0.9, LearningRule::kSarsa};
+  c.lambda = 0.8;
+  Update(l, c, {.s = 1, .a = 4, .r = 0.0, .s_next = 1, .a_next = 0});
+  Update(l, c, {.s = 1, .a = 0, .r = 0.0, .s_next = 1, .a_next = 0});
+  Update(l, c, {.s = 1, .a = 0, .r = 10.0, .s_next = 5, .terminal = true});
+  // (1, 0) has weight 1, not 1 + 0.72; (1, 4) was cleared when (1, 0) was taken.
+  EXPECT_DOUBLE_EQ(l.q.at(1, 0), 0.5 * 10.0);
+  EXPECT_DOUBLE_EQ(l.q.at(1, 4), 0.0);
+}
+
+TEST(Learner, TracesDropEntriesBelowTheCutoff) {
+  Learner l;
+  LearnerConfig c{0.5, 0.9};
+  c.lambda = 0.9;
+  // After k more steps an entry weighs 0.81^k: 0.81^43 = 1.2e-4 is kept, 0.81^44 = 9.4e-5 is not.
+  for (int k = 0; k < 80; ++k) {
+    Update(l, c, {.s = k % 80, .a = 1, .r = 0.0, .s_next = (k + 1) % 80, .a_next = 0});
+  }
+  EXPECT_EQ(l.traces.count, 43);
+  l.traces.Clear();
+  EXPECT_EQ(l.traces.count, 0);
+  for (double w : l.traces.weight) EXPECT_EQ(w, 0.0);
+}
+
+TEST(Learner, AlphaStartAveragesAnEntrysFirstTargets) {
+  Learner l;
+  LearnerConfig c{0.2, 0.9};
+  c.alpha_start = 1.0;
+  Update(l, c, {.s = 3, .a = 1, .r = 100.0, .s_next = 4, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(3, 1), 100.0);  // the first update takes its target whole
+  Update(l, c, {.s = 3, .a = 1, .r = 50.0, .s_next = 4, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(3, 1), 75.0);  // the mean of two
+  for (int k = 0; k < 10; ++k) Update(l, c, {.s = 3, .a = 1, .r = 0.0, .terminal = true});
+  EXPECT_EQ(l.tries[3 * kNumActions + 1], 12);
+  // From the fifth update on the step size is alpha: 1 / n would be below 0.2.
+  const double before = l.q.at(3, 1);
+  Update(l, c, {.s = 3, .a = 1, .r = 0.0, .terminal = true});
+  EXPECT_DOUBLE_EQ(l.q.at(3, 1), before * 0.8);
+}
+
+TEST(Learner, UntriedActionIsTheLeastTriedUntilEachHasMinTries) {
+  Learner l;
+  EXPECT_EQ(UntriedAction(l, 7, 2), 0);
+  for (int a = 0; a < kNumActions; ++a) l.tries[7 * kNumActions + a] = 2;
+  EXPECT_EQ(UntriedAction(l, 7, 2), -1);
+  l.tries[7 * kNumActions + 5] = 1;
+  l.tries[7 * kNumActions + 6] = 0;
+  EXPECT_EQ(UntriedAction(l, 7, 2), 6);
+  EXPECT_EQ(UntriedAction(l, 7, 0), -1);
+}
+
 TEST(Learner, EpsilonHasAFloor) {
   TrainConfig c;
   c.epsilon_min = 0.05;

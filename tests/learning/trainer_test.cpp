@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <wallfollow/config.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -170,6 +171,94 @@ TEST(Trainer, BatchResultDoesNotDependOnThreads) {
   // A larger batch is a different (stale-table) algorithm: it learns, but not identically.
   const TrainResult serial = TrainBatched(WorldList{{&m.index}, {}}, EnvConfig{}, c, 1, 1);
   EXPECT_NE(one.q.values, serial.q.values);
+}
+
+// The options of docs/learning-study.md's third round, all on.
+TrainConfig WithTracesAndExploration(std::uint64_t seed) {
+  TrainConfig c;
+  c.seed = seed;
+  c.max_episodes = 80;
+  c.truncate_after = 150;
+  c.learner.lambda = 0.9;
+  c.learner.alpha_start = 1.0;
+  c.explore_starts = 0.5;
+  c.min_tries = 2;
+  return c;
+}
+
+TEST(Trainer, TracesAndExplorationKeepABatchOfOneSerialAndThreadsIrrelevant) {
+  LargeMaze m;
+  const WorldList worlds{{&m.index}, {}};
+  for (const LearningRule rule : {LearningRule::kQLearning, LearningRule::kSarsa}) {
+    TrainConfig c = WithTracesAndExploration(6);
+    c.learner.rule = rule;
+    Env env(m.index, EnvConfig{});
+    const TrainResult serial = Train(env, c);
+    const TrainResult batched = TrainBatched(worlds, EnvConfig{}, c, 1, 1);
+    EXPECT_EQ(serial.q.values, batched.q.values);
+    EXPECT_EQ(HashOf(serial), HashOf(batched));
+    const TrainResult one = TrainBatched(worlds, EnvConfig{}, c, 4, 1);
+    const TrainResult two = TrainBatched(worlds, EnvConfig{}, c, 4, 2);
+    EXPECT_EQ(HashOf(one), HashOf(two));
+    // Each option changes what is learned.
+    TrainConfig plain = c;
+    plain.learner.lambda = 0;
+    EXPECT_NE(HashOf(Train(env, plain)), HashOf(serial));
+    plain = c;
+    plain.explore_starts = 0;
+    EXPECT_NE(HashOf(Train(env, plain)), HashOf(serial));
+  }
+}
+
+TEST(Trainer, ExploringStartsBeginWhereTheLearnerHasBeenLeast) {
+  LargeMaze m;
+  EnvConfig env_config;  // random spawns at least 0.6 m from walls: never a wall close ahead
+  Env env(m.index, env_config);
+  EnvSet envs(env);
+  TrainConfig c;
+  c.max_steps = 1;
+  Learner l;
+  // The learner has never been where a wall is close ahead, and often everywhere else.
+  for (int s = 0; s < kNumStates; ++s) l.visits[s] = s < 27 ? 0 : 1000;
+  int close_ahead = 0, plain_close_ahead = 0;
+  for (int k = 0; k < 40; ++k) {
+    for (const double share : {0.0, 1.0}) {
+      c.explore_starts = share;
+      Rng rng(DeriveSeed(9, k));
+      Learner copy = l;
+      const Pose start = RunEpisode(envs, copy, c, k, rng, nullptr).start;
+      const Observation& o = env.ResetTo(start);
+      const bool close = o.front_bin == DistanceBin::kClose;
+      (share > 0 ? close_ahead : plain_close_ahead) += close ? 1 : 0;
+      // Never in collision: at least 0.05 m beyond the collision distance (0.3 m).
+      float nearest = 1e9F;
+      for (float r : env.scan()) nearest = std::min(nearest, r);
+      EXPECT_GE(nearest, 0.35F);
+    }
+  }
+  EXPECT_EQ(plain_close_ahead, 0);
+  EXPECT_GE(close_ahead, 30);
+}
+
+TEST(Trainer, MinTriesTakesEveryActionOfAFrequentStateThatOften) {
+  LargeMaze m;
+  Env env(m.index, EnvConfig{});
+  EnvSet envs(env);
+  TrainConfig c;
+  c.truncate_after = 150;
+  c.min_tries = 3;
+  Learner l;
+  for (int k = 0; k < 60; ++k) {
+    Rng rng(DeriveSeed(4, k));
+    RunEpisode(envs, l, c, k, rng, nullptr);
+  }
+  int frequent = 0;
+  for (int s = 0; s < kNumStates; ++s) {
+    if (l.visits[s] < 3 * kNumActions) continue;
+    ++frequent;
+    for (int a = 0; a < kNumActions; ++a) EXPECT_GE(l.tries[s * kNumActions + a], 3) << s;
+  }
+  EXPECT_GT(frequent, 10);
 }
 
 TEST(Trainer, ABatchRunsAboutTheStepBudgetNotBatchTimesMaxSteps) {
