@@ -95,7 +95,7 @@ int UntriedAction(const Learner& l, int state, int min_tries) {
   int best = -1;
   std::int32_t fewest = min_tries;
   for (int a = 0; a < kNumActions; ++a) {
-    const std::int32_t n = l.tries[static_cast<size_t>(state * kNumActions + a)];
+    const std::int32_t n = l.tries[(state * kNumActions) + a];
     if (n < fewest) {
       fewest = n;
       best = a;
@@ -106,7 +106,7 @@ int UntriedAction(const Learner& l, int state, int min_tries) {
 
 void Update(Learner& l, const LearnerConfig& config, const TdStep& t) {
   ++l.visits[t.s];
-  ++l.tries[static_cast<size_t>(t.s * kNumActions + t.a)];
+  ++l.tries[(t.s * kNumActions) + t.a];
   LearnerConfig c = config;
   c.alpha = StepSize(l, config, t.s * kNumActions + t.a);
   if (c.lambda > 0.0 && c.rule == LearningRule::kQLearning) {
