@@ -52,7 +52,7 @@ struct Learner {
   QTable q;
   QTable q2;
   std::array<std::int64_t, kNumStates> visits{};
-  std::array<std::int32_t, kNumStates * kNumActions> tries{};  // updates per entry, QTable order
+  std::array<std::int64_t, kNumStates * kNumActions> tries{};  // updates per entry, QTable order
   EligibilityTraces traces;  // used when lambda > 0; cleared at each episode's start
 
   // The table a user receives: q, or (q + q2) / 2 for Double Q-learning.

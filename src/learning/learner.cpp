@@ -57,8 +57,8 @@ namespace {
 // The step size of an entry's next update: alpha, or max(alpha, alpha_start / n) after its n-th.
 double StepSize(const Learner& l, const LearnerConfig& c, int entry) {
   if (c.alpha_start <= 0) return c.alpha;
-  const std::int32_t n = std::max<std::int32_t>(1, l.tries[static_cast<size_t>(entry)]);
-  return std::max(c.alpha, c.alpha_start / n);
+  const std::int64_t n = std::max<std::int64_t>(1, l.tries[static_cast<size_t>(entry)]);
+  return std::max(c.alpha, c.alpha_start / static_cast<double>(n));
 }
 
 // One step of Q(lambda) or Sarsa(lambda) towards `target`: the visited entry's trace is set to 1
@@ -93,9 +93,9 @@ void TraceUpdate(Learner& l, const LearnerConfig& c, const TdStep& t, double tar
 
 int UntriedAction(const Learner& l, int state, int min_tries) {
   int best = -1;
-  std::int32_t fewest = min_tries;
+  std::int64_t fewest = min_tries;
   for (int a = 0; a < kNumActions; ++a) {
-    const std::int32_t n = l.tries[(state * kNumActions) + a];
+    const std::int64_t n = l.tries[(state * kNumActions) + a];
     if (n < fewest) {
       fewest = n;
       best = a;
