@@ -1,5 +1,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -86,6 +87,19 @@ double MinOver(std::span<const float> scan, const std::vector<int>& beams, float
     m = std::min(m, v >= range_min && v <= range_max ? v : kInf);
   }
   return m;
+}
+
+// The four sectors the perception reads, with the names its messages give them; the fit
+// sector's name is the caller's.
+struct Sector {
+  const char* name;
+  double from, to;  // degrees
+};
+std::array<Sector, 4> Sectors(const PerceptionConfig& config, const char* fit_name) {
+  return {{{"front", config.front_from, config.front_to},
+           {"front_right", config.front_right_from, config.front_right_to},
+           {"right", config.right_from, config.right_to},
+           {fit_name, config.fit_from, config.fit_to}}};
 }
 
 }  // namespace
@@ -191,14 +205,7 @@ std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig&
                   scan.range_max, needed, config.far_above, config.fit_max_range);
     return buf;
   }
-  const struct {
-    const char* name;
-    double from, to;
-  } sectors[] = {{"front", config.front_from, config.front_to},
-                 {"front_right", config.front_right_from, config.front_right_to},
-                 {"right", config.right_from, config.right_to},
-                 {"orientation fit", config.fit_from, config.fit_to}};
-  for (const auto& sector : sectors) {
+  for (const auto& sector : Sectors(config, "orientation fit")) {
     const double tol = SectorTolerance(trained);
     for (int i : BeamsIn(trained, sector.from, sector.to)) {
       if (NearestBeam(scan, trained.angle_min + i * trained.angle_increment) < 0) {
@@ -214,15 +221,8 @@ std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig&
 }
 
 std::string EmptySector(const PerceptionConfig& config, const LidarConfig& lidar) {
-  const struct {
-    const char* name;
-    double from, to;
-  } sectors[] = {{"front", config.front_from, config.front_to},
-                 {"front_right", config.front_right_from, config.front_right_to},
-                 {"right", config.right_from, config.right_to},
-                 {"fit", config.fit_from, config.fit_to}};
   const double tol = SectorTolerance(lidar);
-  for (const auto& sector : sectors) {
+  for (const auto& sector : Sectors(config, "fit")) {
     // In each turn the beams' angles pass through, the beams next to the sector's lower bound: a
     // sector holds a beam exactly when one of them lies in it (as BeamsIn decides), without a
     // pass over every beam. Beams span at most num_beams turns.
