@@ -233,7 +233,7 @@ std::string EmptySector(const PerceptionConfig& config, const LidarConfig& lidar
     const auto lowest = static_cast<long long>(std::floor(first / (2 * std::numbers::pi))) - 1;
     const auto highest = static_cast<long long>(std::ceil(last / (2 * std::numbers::pi))) + 1;
     for (long long turn = lowest; turn <= highest && !found; ++turn) {
-      const double base = turn * 2 * std::numbers::pi - lidar.angle_min;
+      const double base = static_cast<double>(turn) * 2 * std::numbers::pi - lidar.angle_min;
       const double a = (base + (sector.from - tol) * kDegToRad) / lidar.angle_increment;
       const double b = (base + (sector.to + tol) * kDegToRad) / lidar.angle_increment;
       const double lo = std::min(a, b), hi = std::max(a, b);
