@@ -97,6 +97,10 @@ struct Scorecard {
 };
 Scorecard Score(const std::vector<TaskResult>& results);
 
+// The key of results[k] in summaries (run.json, runs.csv, sweep.json): its name, or "set/name"
+// when an earlier result has the same name (--eval-noisy runs the courses again as another set).
+std::string EvalKey(const std::vector<TaskResult>& results, size_t k);
+
 // The evaluation JSON of wallfollow-eval: every task, and with `families` the scorecard. With
 // `reference` (the PD controller's results on the same tasks, in order) each task also holds the
 // reference's outcome, speed and time, and the whole the speed comparison.

@@ -170,14 +170,16 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
   summary["fallback"] = FallbackName(config.train.fallback);
   AddValidation(summary, result);
   if (!worlds.empty()) summary["worlds"] = WorldsJson(worlds);
-  WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomic((out / "summary.json").string(),
+                  summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   if (spec != nullptr) {
     nlohmann::json settings = nlohmann::json::array();
     for (const auto& [k, v] : spec->settings) settings.push_back({k, v});
     nlohmann::json passes = nlohmann::json::array();
     nlohmann::json detail = nlohmann::json::array();
-    for (const auto& t : eval) {
-      passes.push_back({t.name, t.success});
+    for (size_t k = 0; k < eval.size(); ++k) {
+      const TaskResult& t = eval[k];
+      passes.push_back({EvalKey(eval, k), t.success});
       detail.push_back(
           {t.name, t.family, t.success, t.collided, t.steps, t.mean_abs_distance_error_m, t.set});
     }
@@ -194,7 +196,8 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
                                 {"eval", passes},
                                 {"eval_detail", detail}};
     // Moved in last: a folder with run.json is a finished run.
-    WriteFileAtomic((out / "run.json").string(), run.dump(2) + "\n");
+    WriteFileAtomic((out / "run.json").string(),
+                    run.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
 }
 

@@ -183,7 +183,8 @@ void WriteSweepSummaries(const std::string& dir, const std::vector<RunRecord>& r
     summary["combos"].push_back(g);
   }
   WriteFileAtomic((out / "curve.csv").string(), curve);
-  WriteFileAtomic((out / "sweep.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomic((out / "sweep.json").string(),
+                  summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace wallfollow

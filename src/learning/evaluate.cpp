@@ -128,6 +128,13 @@ nlohmann::json TimeToGoal(const TaskResult& r) {
 
 }  // namespace
 
+std::string EvalKey(const std::vector<TaskResult>& results, size_t k) {
+  for (size_t j = 0; j < k; ++j) {
+    if (results[j].name == results[k].name) return results[k].set + "/" + results[k].name;
+  }
+  return results[k].name;
+}
+
 std::string EvalJson(const std::vector<TaskResult>& results, bool families,
                      const std::vector<TaskResult>* reference) {
   assert(reference == nullptr || reference->size() == results.size());
@@ -188,7 +195,7 @@ std::string EvalJson(const std::vector<TaskResult>& results, bool families,
     j["collisions_per_10k_steps"] = s.collisions_per_10k_steps();
     j["mean_abs_distance_error_m"] = s.mean_abs_distance_error_m;
   }
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace wallfollow

@@ -98,14 +98,32 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     std::sort(paths.begin(), paths.end());
     if (paths.empty()) throw InputError(where, "a folder holding map .yaml files: " + spec);
   } else {
-    for (const std::string& p : Split(spec, ',')) {
-      if (!Trim(p).empty()) paths.push_back(Trim(p));
+    for (const std::string& p : Split(spec, ',')) paths.push_back(Trim(p));
+    // "a.yaml,,b.yaml" or "a.yaml,": a name left out, not a list of two.
+    if (paths.empty() || spec.back() == ',' ||
+        std::find(paths.begin(), paths.end(), "") != paths.end()) {
+      throw InputError(where,
+                       "gen:N[:SEED[:SCALE]], a folder of maps or map files F,F,... "
+                       "without empty entries, got '" +
+                           spec + "'");
     }
-    if (paths.empty())
-      throw InputError(where, "gen:N[:SEED[:SCALE]], a folder of maps or map files");
   }
   RefuseRepeatedFiles(paths, where);
-  for (size_t k = 0; k < paths.size() && !stopped(); ++k) s.Add(LoadMap(paths[k]), index);
+  // Results, summaries and figures are keyed by task name: two maps' tasks of one name could not
+  // be told apart.
+  std::map<std::string, std::string> owner;
+  for (size_t k = 0; k < paths.size() && !stopped(); ++k) {
+    s.Add(LoadMap(paths[k]), index);
+    for (const Task& t : s.map(k).tasks) {
+      const auto [it, added] = owner.emplace(t.name, paths[k]);
+      if (!added) {
+        throw InputError(where, paths[k] + ": task '" + t.name + "' is also a task of " +
+                                    it->second +
+                                    "; task names must differ across the maps of a set, as "
+                                    "results are keyed by them (rename one in its tasks:)");
+      }
+    }
+  }
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/course_gen.hpp>
@@ -141,6 +142,46 @@ TEST(Suite, AGenSpecWhoseSeedsWouldWrapAroundOrWithAnEmptyPartIsRefused) {
                           "gen:1:", "gen:1:5:", "gen:1::1"}) {
     EXPECT_THROW(ParseGenSpec(bad, "x"), InputError) << bad;
   }
+}
+
+TEST(Suite, TwoMapsWithATaskOfOneNameOrAnEmptyEntryAreRefused) {
+  // Results, run.json, runs.csv and sweep.json are keyed by task name: two u_turn tasks could not
+  // be told apart (eval.json listed both, the summaries folded them into one).
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  std::filesystem::copy_file(testing::SourcePath("maps/u_turn.yaml"), dir / "a/m.yaml");
+  std::filesystem::copy_file(testing::SourcePath("maps/u_turn.yaml"), dir / "b/m.yaml");
+  const std::string error = testing::ErrorOf(
+      [&] { Suite::Load(dir / "a/m.yaml" + "," + dir / "b/m.yaml", "--eval-maps"); });
+  EXPECT_EQ(error.rfind("--eval-maps: " + dir / "b/m.yaml" + ": task 'u_turn' is also a task of " +
+                            dir / "a/m.yaml",
+                        0),
+            0u)
+      << error;
+  EXPECT_NE(testing::ErrorOf([&] {
+              Suite::Load(dir / "a/m.yaml" + ",,", "--suite");
+            }).find("without empty entries"),
+            std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] {
+              Suite::Load(dir / "a/m.yaml" + ",", "--suite");
+            }).find("without empty entries"),
+            std::string::npos);
+  EXPECT_EQ(Suite::Load(dir / "a/m.yaml", "--suite").size(), 1u);
+}
+
+TEST(Evaluate, KeysOfAResultAreUniqueAcrossSets) {
+  // --eval-noisy runs the courses again as another set: its results are keyed "set/name".
+  std::vector<TaskResult> r(3);
+  r[0].name = "u_turn";
+  r[0].set = "courses";
+  r[1].name = "straight";
+  r[1].set = "courses";
+  r[2].name = "u_turn";
+  r[2].set = "courses_noisy";
+  EXPECT_EQ(EvalKey(r, 0), "u_turn");
+  EXPECT_EQ(EvalKey(r, 1), "straight");
+  EXPECT_EQ(EvalKey(r, 2), "courses_noisy/u_turn");
 }
 
 TEST(Suite, PreparingStopsEarlyOnceTheStopFlagIsSet) {
