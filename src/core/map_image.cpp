@@ -18,6 +18,15 @@ namespace {
 
 constexpr size_t kMaxImageCells = size_t{1} << 28;  // cells; a 16384 x 16384 map
 
+// A sample above maxval is a malformed file, not a level to guess.
+InputError SampleAboveMaxval(const std::string& path, const char* kind, long maxval, size_t i,
+                             long width) {
+  const auto w = static_cast<size_t>(width);
+  return InputError(path, std::string(kind) + " sample of at most maxval " +
+                              std::to_string(maxval) + " (pixel " + std::to_string(i % w) + ", " +
+                              std::to_string(i / w) + ")");
+}
+
 // A netpbm image: P2/P5 (gray) or P3/P6 (RGB), text or binary, 8 or 16 bits per sample.
 void ReadNetpbm(const std::string& path, const std::string& data, int& width, int& height,
                 std::vector<std::uint8_t>& gray) {
@@ -80,7 +89,8 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
       for (size_t c = 0; c < channels; ++c) {
         const unsigned char* s = raster + (i * channels + c) * bytes;
         const long v = bytes == 2 ? (long{s[0]} << 8) | s[1] : long{s[0]};
-        sum += std::min(v, maxval);
+        if (v > maxval) throw SampleAboveMaxval(path, kind, maxval, i, w);
+        sum += v;
       }
       gray[i] = level(sum);
     }
@@ -88,7 +98,11 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
     const std::string what = std::string("a P") + data[1] + " raster of width*height pixels";
     for (size_t i = 0; i < n; ++i) {
       long sum = 0;
-      for (size_t c = 0; c < channels; ++c) sum += std::min(next_token(what), maxval);
+      for (size_t c = 0; c < channels; ++c) {
+        const long v = next_token(what);
+        if (v > maxval) throw SampleAboveMaxval(path, kind, maxval, i, w);
+        sum += v;
+      }
       gray[i] = level(sum);
     }
   }

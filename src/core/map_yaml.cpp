@@ -33,6 +33,12 @@ Box SegmentBox(Vec2 a, Vec2 b, double thickness) {
 
 void CheckStartFree(const MapReader& r, const Map& map, const YAML::Node& node,
                     const std::string& field, const Pose& p) {
+  // Beyond an image the map knows nothing: no walls, so the robot would drive off into nowhere.
+  if (!InArea(map, {p.x, p.y})) {
+    r.Fail(node, field,
+           "a pose inside the map's image, but (" + FormatDouble(p.x) + ", " + FormatDouble(p.y) +
+               ") is outside it");
+  }
   if (ClearanceBruteForce(map, {p.x, p.y}) <= 0.0) {
     r.Fail(node, field,
            "a pose in free space, but (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
@@ -106,6 +112,10 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
     r.CheckKeys(w, field, {"points", "center", "length", "angle", "thickness"});
     const double t = w["thickness"] ? r.Length(w["thickness"], field + ".thickness") : thickness;
     std::vector<Vec2> pts;
+    // Both forms in one wall: which one did the user mean?
+    if (w["points"] && (w["center"] || w["length"] || w["angle"])) {
+      r.Fail(w, field, "either points: [[x, y], ...] or center/length/angle, not both");
+    }
     if (w["points"]) {
       const YAML::Node p = w["points"];
       if (!p.IsSequence() || p.size() < 2)

@@ -53,8 +53,15 @@ void CheckTask(const Map& map, const Task& task, const std::string& where) {
                                 FormatDouble(kMaxPoseValue) + " and a positive radius");
   }
   const Vec2 start{task.start.x, task.start.y};
-  if (!Inside(map, start)) throw InputError(where, what + "a start inside the map's bounds");
-  if (!Inside(map, g.center)) throw InputError(where, what + "a goal inside the map's bounds");
+  // An imported grid map's bounds hold its own poses; its image is what it knows.
+  if (!Inside(map, start) || !InArea(map, start)) {
+    throw InputError(
+        where, what + "a start inside the map" + (map.area.empty() ? "'s bounds" : "'s image"));
+  }
+  if (!Inside(map, g.center) || !InArea(map, g.center)) {
+    throw InputError(
+        where, what + "a goal inside the map" + (map.area.empty() ? "'s bounds" : "'s image"));
+  }
   if (ClearanceBruteForce(map, start) <= 0.0) {
     throw InputError(where, what + "a start in free space, but (" + FormatDouble(start.x) + ", " +
                                 FormatDouble(start.y) + ") is inside a wall");

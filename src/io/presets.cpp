@@ -57,7 +57,24 @@ Config ResolveConfig(const ConfigSources& sources) {
     keys.push_back(key);
     ApplySetting(config, s);
   }
-  ValidateConfig(config);
+  try {
+    ValidateConfig(config);
+  } catch (const InputError& e) {
+    // Named by where the value came from: the --config file, unless --set gave it too.
+    if (sources.file.empty()) throw;
+    // "config: KEY: ..." or "KEY: ..." (train.suite's spec check).
+    const bool generic = e.where() == "config";
+    const std::string message =
+        generic ? std::string(e.what()).substr(e.where().size() + 2) : std::string(e.what());
+    const std::string field = generic ? message.substr(0, message.find_first_of(":/")) : e.where();
+    const auto names = [&](const std::string& k) { return k.rfind(field, 0) == 0; };
+    const std::vector<std::string> in_file = ConfigFileKeys(sources.file);
+    if (std::none_of(keys.begin(), keys.end(), names) &&
+        std::any_of(in_file.begin(), in_file.end(), names)) {
+      throw InputError(sources.file, message);
+    }
+    throw;
+  }
   return config;
 }
 

@@ -108,6 +108,15 @@ TEST(MapLoader, RejectsNanAndNegativeThickness) {
             std::string::npos);
 }
 
+TEST(MapLoader, AWallGivenBothAsPointsAndAsCentreIsRefused) {
+  EXPECT_NE(ErrorOf("walls:\n  - {points: [[0, 0], [1, 0]], center: [0, 2], length: 4, angle: 0}\n")
+                .find("m.yaml:2: walls[0]: expected either points: [[x, y], ...] or "
+                      "center/length/angle, not both"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("walls:\n  - {points: [[0, 0], [1, 0]], angle: 0.5}\n").find("not both"),
+            std::string::npos);
+}
+
 TEST(MapLoader, UnknownKeyIsAnError) {
   const std::string e = ErrorOf("walls: []\nwal: 3\n");
   EXPECT_NE(e.find("m.yaml:2: wal: expected one of the keys"), std::string::npos) << e;
@@ -253,6 +262,42 @@ TEST(RosMap, StartsAndTasksAreCheckedAgainstTheGrid) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("inside a wall"), std::string::npos) << e.what();
   }
+}
+
+TEST(RosMap, PosesOutsideTheImageAreRefusedWithTheirLine) {
+  // Beyond the image the map has no walls: the bounds grew to hold such a pose, so it was accepted
+  // and the robot started (or was sent) into nowhere.
+  testing::TempDir dir;
+  WriteTestPgm(dir / "room.pgm", true);
+  const std::string head = "image: room.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n";
+  const auto error = [&](const std::string& tail) {
+    std::ofstream(dir / "room.yaml") << head << tail;
+    return testing::ErrorOf([&] { LoadMap(dir / "room.yaml"); });
+  };
+  EXPECT_NE(error("starts:\n  - [-50, -50, 0]\n")
+                .find("room.yaml:5: starts[0]: expected a pose "
+                      "inside the map's image"),
+            std::string::npos);
+  EXPECT_NE(error("tasks:\n  - {name: t, start: [100, 100, 0], goal: [1, -0.25, 0.2]}\n")
+                .find("room.yaml:5: tasks[0].start: expected a pose inside the map's image"),
+            std::string::npos);
+  EXPECT_NE(error("tasks:\n  - {name: t, start: [0.25, -0.25, 0], goal: [100, 100, 0.2]}\n")
+                .find("task t: a goal inside the map's image"),
+            std::string::npos);
+  EXPECT_EQ(error("starts:\n  - [0.25, -0.25, 0]\n"), "");
+}
+
+TEST(RosMap, ASampleAboveMaxvalIsRefused) {
+  testing::TempDir dir;
+  std::ofstream(dir / "m.yaml") << "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  std::ofstream(dir / "m.pgm") << "P2\n2 2\n255\n0 300 0 0\n";
+  EXPECT_NE(testing::ErrorOf([&] {
+              LoadMap(dir / "m.yaml");
+            }).find("sample of at most maxval 255 (pixel 1, 0)"),
+            std::string::npos);
+  std::ofstream(dir / "m.pgm", std::ios::binary) << "P5\n2 1\n100\n" << '\x00' << '\xc8';
+  EXPECT_NE(testing::ErrorOf([&] { LoadMap(dir / "m.yaml"); }).find("at most maxval 100"),
+            std::string::npos);
 }
 
 TEST(RosMap, RejectsAMissingOrVanishingResolution) {

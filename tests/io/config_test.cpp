@@ -86,6 +86,27 @@ TEST(Config, YamlFileNamesTheLineOfABadValue) {
   EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
 }
 
+TEST(Config, AnOutOfRangeValueOfAConfigFileIsNamedByTheFile) {
+  // Range checks run once every source is applied: a value the file gave is named by the file
+  // (not "config"), one --set gave by --set.
+  testing::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "lidar:\n  num_beams: 1000000000\n";
+  ConfigSources s;
+  s.file = dir / "c.yaml";
+  EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": lidar.num_beams: ", 0), 0u)
+      << ErrorOf([&] { ResolveConfig(s); });
+  std::ofstream(dir / "c.yaml") << "perception:\n  front_from: 400\n";
+  EXPECT_EQ(
+      ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": perception.front_from/_to", 0),
+      0u);
+  std::ofstream(dir / "c.yaml") << "train:\n  suite: gen:abc\n";
+  EXPECT_EQ(
+      ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": train.suite: expected gen:", 0),
+      0u);
+  s.sets = {"train.suite=gen:0"};
+  EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }).rfind("train.suite: ", 0), 0u);
+}
+
 TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
   Config c;
   EXPECT_EQ(
