@@ -581,8 +581,11 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyEnv>(m, "Env")
       .def(py::init<std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, std::string,
                     std::string>(),
-           py::arg("map"), py::arg("settings") = py::dict(), py::arg("preset") = "report",
-           py::arg("seed") = 0, py::arg("observation") = "ranges", py::arg("robot") = "")
+           // none(false): pybind11 passes None as an empty holder, which the constructor would
+           // dereference (a crash, not a TypeError).
+           py::arg("map").none(false), py::arg("settings") = py::dict(),
+           py::arg("preset") = "report", py::arg("seed") = 0, py::arg("observation") = "ranges",
+           py::arg("robot") = "")
       .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::Step, py::arg("action"))
       .def("reset_to", &PyEnv::ResetTo, py::arg("x"), py::arg("y"), py::arg("yaw"),
@@ -597,7 +600,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyVecEnv>(m, "VecEnv")
       .def(py::init<int, std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, int,
                     std::string>(),
-           py::arg("n"), py::arg("map"), py::arg("settings") = py::dict(),
+           py::arg("n"), py::arg("map").none(false), py::arg("settings") = py::dict(),
            py::arg("preset") = "report", py::arg("seed") = 0, py::arg("threads") = 2,
            py::arg("robot") = "")
       .def("reset", &PyVecEnv::Reset, py::arg("seed") = py::none())

@@ -131,6 +131,13 @@ def test_stepping_before_reset_raises_instead_of_crashing():
         wallfollow.VecEnv(4, m).step(np.zeros(4, dtype=np.int64))
 
 
+def test_a_none_map_raises_instead_of_crashing():
+    # pybind11 passed None as an empty map handle, which the constructors dereferenced (signal 11).
+    for make in (lambda: wallfollow.Env(None), lambda: wallfollow.VecEnv(4, None)):
+        with pytest.raises(TypeError):
+            make()
+
+
 def test_vecenv_refuses_float_and_out_of_range_actions_and_unbounded_sizes():
     m = wallfollow.load_map(MAZE)
     vec = wallfollow.VecEnv(4, m, threads=2)

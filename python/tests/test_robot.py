@@ -151,6 +151,14 @@ def test_parameters_out_of_their_range_are_refused_with_their_name():
             TableController(ControllerParams(**{name: value}), q=table_for(0, 0))
 
 
+def test_a_qtable_parameter_that_is_not_a_path_is_refused_with_its_name():
+    # A ROS parameter may be any YAML value (_qtable:=3): a ValueError the nodes turn into one line
+    # and exit 2, never a TypeError traceback.
+    for value in (3, None, "", "  ", ["a.npy"], True):
+        with pytest.raises(ValueError, match="qtable"):
+            TableController(ControllerParams(qtable=value))
+
+
 def test_float32_messages_read_the_sector_bounds():
     # A wall seen only on the beam at -15 degrees (the front sector's first beam) is Close.
     r = np.full(360, np.inf)

@@ -189,6 +189,10 @@ class TableController:
                 settings = {f"perception.{k}": v for k, v in vars(perception).items()}
             policy = policy_from_table(q, settings)
         elif policy is None:
+            # A ROS parameter may be any YAML value (qtable: 3): a path or a refusal, never a traceback.
+            if not isinstance(params.qtable, str) or not params.qtable.strip():
+                raise ValueError(f"qtable: expected the path of policy.json, qtable.npy or qtable.csv, "
+                                 f"got {params.qtable!r}")
             policy = load_policy(params.qtable, warn=False)
             if not policy.from_file:
                 self.settings_warning = (
