@@ -127,6 +127,23 @@ inline std::string ResolveMapPath(const std::string& path) {
   return path;
 }
 
+// getopt_long takes any unique prefix of a long option ("--see 5" for --seed), which a later
+// option's name could make ambiguous or turn into another option: every program refuses them. Call
+// right after getopt_long matched the long option `name`.
+inline void RefuseAbbreviation(int argc, char** argv, const char* name) {
+  // The option's own argument: the one before its value when the value was the next argument.
+  const int at = optarg != nullptr && optind >= 2 && optind - 1 < argc && optarg == argv[optind - 1]
+                     ? optind - 2
+                     : optind - 1;
+  if (at < 1 || at >= argc) return;
+  const std::string given = argv[at];
+  const std::string typed = given.substr(0, given.find('='));
+  if (typed != std::string("--") + name) {
+    throw InputError(typed,
+                     std::string("options are not abbreviated: give it in full as --") + name);
+  }
+}
+
 // One command-line flag: its long name, whether it takes a value, what it does with it, and
 // whether it may be given more than once (--set, --map of wallfollow-train).
 struct Flag {
@@ -158,7 +175,10 @@ inline std::optional<std::vector<std::string>> ParseFlags(int argc, char** argv,
   std::vector<std::string> names = {"help", "version"};
   for (const Flag& f : flags) names.emplace_back(f.name);
   std::vector<std::string> given;
-  while ((opt = getopt_long(argc, argv, "", options.data(), nullptr)) != -1) {
+  int index = -1;
+  while ((opt = getopt_long(argc, argv, "", options.data(), &index)) != -1) {
+    if (index >= 0) RefuseAbbreviation(argc, argv, options[static_cast<size_t>(index)].name);
+    index = -1;
     if (opt >= kFirst) {
       const Flag& flag = flags[static_cast<size_t>(opt - kFirst)];
       const std::string value = optarg != nullptr ? optarg : "";
@@ -198,8 +218,11 @@ inline std::filesystem::path WrittenPath(const std::string& path) {
     if (ec) break;
     p = target.is_absolute() ? target : p.parent_path() / target;
   }
-  const auto canonical = std::filesystem::weakly_canonical(p, ec);
-  return ec ? std::filesystem::absolute(p, ec).lexically_normal() : canonical;
+  // Absolute first: weakly_canonical leaves a relative path none of whose parts exist as it is,
+  // so "r.json" and "./r.json" would differ.
+  const auto absolute = std::filesystem::absolute(p, ec).lexically_normal();
+  const auto canonical = std::filesystem::weakly_canonical(absolute, ec);
+  return ec ? absolute : canonical;
 }
 
 // Whether two paths name the same file: the same inode when both exist (a symlink, "./x" and
@@ -210,10 +233,29 @@ inline bool SameFile(const std::string& a, const std::string& b) {
   return WrittenPath(a) == WrittenPath(b);
 }
 
+// Refuses, before any work, an output file that could never be written: a folder, or a path
+// (a symlink's target) whose folder does not exist. Found only at the end, it cost a whole
+// benchmark or evaluation.
+inline void RefuseUnwritableFile(const std::string& flag, const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path target = WrittenPath(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(target, ec)) {
+    throw InputError(flag, "a file to write, but " + path + " is a folder");
+  }
+  const auto folder = target.parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+    throw InputError(flag, "a file in an existing folder, but " + folder.string() +
+                               " is not one (" + path + ")");
+  }
+}
+
 // Refuses an output that would overwrite an input or another output (--json onto the --qtable
-// destroyed the table). `outputs` are (flag, path) pairs; empty paths are skipped.
+// destroyed the table), or that could never be written. `outputs` are (flag, path) pairs; empty
+// paths are skipped.
 inline void RefuseOverwritingInputs(const std::vector<std::pair<std::string, std::string>>& outputs,
                                     const std::vector<std::string>& inputs) {
+  for (const auto& [flag, out] : outputs) RefuseUnwritableFile(flag, out);
   for (size_t k = 0; k < outputs.size(); ++k) {
     const auto& [flag, out] = outputs[k];
     std::error_code ec;

@@ -239,6 +239,7 @@ int Run(int argc, char** argv) {
                                 ? wf::LoadMap(wf::cli::ResolveMapPath("maps/largemaze.yaml"))
                                 : wf::GenerateBenchScene(name)});
   }
+  wf::cli::RefuseUnwritableFile("--json", o.json_path);
   for (const std::string& path : o.maps) {
     const auto t0 = Clock::now();
     wf::Map map = wf::LoadMap(path);
@@ -264,7 +265,8 @@ int Run(int argc, char** argv) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB to MiB
-  const std::string text = result.dump(2) + "\n";
+  const std::string text =
+      result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   std::fputs(text.c_str(), stdout);
   if (!o.json_path.empty()) wf::WriteFileAtomic(o.json_path, text);
   return 0;

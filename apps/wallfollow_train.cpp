@@ -203,21 +203,40 @@ void RemoveOtherCurveFigures(const std::string& dir, const std::vector<std::stri
   for (const auto& p : stale) std::filesystem::remove(p, ec);
 }
 
+// Drawn into a staging folder and renamed into place together, as a single run's figures are: a
+// figure that cannot be drawn or written never leaves an earlier sweep's figure of its name
+// beside these summaries (a full disk removes the old ones and exits 1).
 void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>& records,
                        double threshold) {
   const auto groups = wf::GroupByCombo(records);
-  std::vector<std::string> written;
-  for (size_t k = 0; k < groups.size(); ++k) {
-    const auto& group = groups[k];
-    if (group.empty()) continue;
-    const std::string name =
-        groups.size() == 1 ? "curve.png" : "curve-" + std::to_string(k) + ".png";
-    TryFigure(name.c_str(), [&] {
-      wf::WriteCurveFigure((std::filesystem::path(dir) / name).string(),
-                           wf::LearningCurve(wf::Series(group)), threshold);
-    });
-    written.push_back(name);
+  const std::filesystem::path stage =
+      std::filesystem::path(dir) / (".staging-curves-" + std::to_string(::getpid()));
+  std::error_code ec;
+  std::filesystem::remove_all(stage, ec);
+  wf::CreateFolder(stage.string());
+  std::vector<std::string> written, planned;
+  try {
+    for (size_t k = 0; k < groups.size(); ++k) {
+      if (groups[k].empty()) continue;
+      const std::string name =
+          groups.size() == 1 ? "curve.png" : "curve-" + std::to_string(k) + ".png";
+      planned.push_back(name);
+      const bool drawn = TryFigure(name.c_str(), [&] {
+        wf::WriteCurveFigure((stage / name).string(), wf::LearningCurve(wf::Series(groups[k])),
+                             threshold);
+      });
+      if (drawn) written.push_back(name);
+    }
+    for (const std::string& name : written) {
+      std::filesystem::rename(stage / name, std::filesystem::path(dir) / name);
+    }
+  } catch (...) {
+    std::filesystem::remove_all(stage, ec);
+    for (const std::string& name : planned)
+      std::filesystem::remove(std::filesystem::path(dir) / name, ec);
+    throw;
   }
+  std::filesystem::remove_all(stage, ec);
   RemoveOtherCurveFigures(dir, written);
 }
 
@@ -596,9 +615,10 @@ void ValidateOnMaps(wf::TrainingWorlds& worlds, const wf::Config& config) {
 // table trained further in its own folder) may be there.
 void RefuseMapsAmongOutputs(const Options& o) {
   std::vector<std::pair<std::string, std::string>> outputs;
-  for (const char* f : {"qtable.csv", "qtable.npy", "policy.json", "episodes.csv", "summary.json",
-                        "eval.json", "run.json", "reward.png", "qtable_evolution.png",
-                        "heatmap.png", "runs.csv", "curve.csv", "sweep.json", "curve.png"}) {
+  for (const char* f :
+       {"qtable.csv", "qtable.npy", "policy.json", "episodes.csv", "summary.json", "config.yaml",
+        "eval.json", "run.json", "reward.png", "qtable_evolution.png", "heatmap.png", "runs.csv",
+        "curve.csv", "sweep.json", "curve.png"}) {
     outputs.emplace_back("--out", (std::filesystem::path(o.out_dir) / f).string());
   }
   std::vector<std::string> maps = o.map_paths;
@@ -661,6 +681,15 @@ int Run(int argc, char** argv) {
                          : o.grid.empty() ? "--shard"
                                           : "--grid",
                          "goes with --runs N");
+  }
+  // A typo would otherwise start a fresh sweep in a new folder without a word.
+  if (std::error_code ec; o.resume && !std::filesystem::is_directory(o.out_dir, ec)) {
+    throw wf::InputError("--resume", "the folder of a sweep to continue, but " + o.out_dir +
+                                         (std::filesystem::exists(o.out_dir, ec)
+                                              ? " is not a folder"
+                                              : " does not exist (to start a sweep there, give "
+                                                "--out " +
+                                                    o.out_dir + ")"));
   }
   const wf::Config config = wf::ResolveConfig(o.config);
   const bool implicit_map = o.map_paths.empty();

@@ -36,7 +36,9 @@ train=${WALLFOLLOW_BUILD_DIR:-build}/wallfollow-train
 out=${WALLFOLLOW_OUT:-results/shards}
 mkdir -p "$out" 2>/dev/null && [ -w "$out" ] || fail "cannot write the output folder $out"
 echo "wallfollow-sweep: shard $index/$shards of $runs runs into $out/$index"
+# --resume: a resubmitted task keeps the runs its killed predecessor finished (the folder is
+# made first: wallfollow-train refuses to resume a folder that does not exist, a typo's sign).
+mkdir -p "$out/$index"
 # shellcheck disable=SC2086
-# --resume: a resubmitted task keeps the runs its killed predecessor finished.
 "$train" --runs "$runs" --shard "$index/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" \
   --resume "$out/$index" --quiet ${WALLFOLLOW_SWEEP_ARGS:-}

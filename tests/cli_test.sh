@@ -195,6 +195,61 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     # An empty suite is not a pass.
     mkdir -p "$tmp/nosuite" && printf 'walls:\n  - points: [[0, 0], [4, 0]]\n' >"$tmp/nosuite/m.yaml"
     expect_exit 2 "$eval" --controller pd --suite "$tmp/nosuite"; one_line_error "at least one task" ;;
+  hostile_round3)
+    # Abbreviated long options (getopt_long takes unique prefixes: --see 5 was --seed 5) are
+    # refused by every program, naming the option in full.
+    for p in "$train" "$eval" "$bin/wallfollow-map" "$gen" "$bin/wallfollow-bench"; do
+      expect_exit 2 "$p" --hel; one_line_error "give it in full as --help"
+    done
+    expect_exit 2 "$train" --see 5 --out "$tmp/x"
+    one_line_error "wallfollow-train: --see: options are not abbreviated: give it in full as --seed"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --js="$tmp/r.json"
+    one_line_error "in full as --json"
+    [ ! -e "$tmp/x" ] && [ ! -e "$tmp/r.json" ] || fail "an abbreviated option wrote output"
+    # --resume of a folder that does not exist no longer starts a fresh sweep.
+    expect_exit 2 "$train" --runs 2 --resume "$tmp/nothere"; one_line_error "does not exist"
+    [ ! -e "$tmp/nothere" ] || fail "--resume created the folder"
+    # "r.json" and "./r.json" are one file; a dangling symlink stays a symlink; a file whose folder
+    # does not exist is refused before any work.
+    cd "$tmp" || fail "cd"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json r.json --log ./r.json
+    one_line_error "--log: a file other than the one --json writes"
+    ln -s nowhere/x.json "$tmp/dl"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json "$tmp/dl"
+    one_line_error "is not one"
+    mkdir "$tmp/nowhere"
+    expect_exit 0 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json "$tmp/dl"
+    [ -L "$tmp/dl" ] && [ -s "$tmp/nowhere/x.json" ] || fail "the symlink was replaced by a file"
+    expect_exit 2 "$bin/wallfollow-bench" --quick --json "$tmp/missing/b.json"
+    one_line_error "--json: a file in an existing folder"
+    # A map inside --out under the name of a file the run writes (config.yaml) is refused.
+    mkdir "$tmp/m" && cp "$src/maps/u_turn.yaml" "$tmp/m/config.yaml"
+    expect_exit 2 "$train" --max-episodes 3 --map "$tmp/m/config.yaml" --out "$tmp/m" --quiet
+    one_line_error "would be overwritten"
+    cmp -s "$src/maps/u_turn.yaml" "$tmp/m/config.yaml" || fail "the map was overwritten"
+    # A map name that is not UTF-8 reaches summary.json replaced (U+FFFD), not as an internal error.
+    { printf 'name: "\xff"\n'; grep -v '^name:' "$src/maps/u_turn.yaml"; } >"$tmp/nu.yaml"
+    expect_exit 0 "$train" --max-episodes 3 --map "$tmp/nu.yaml" --out "$tmp/nu" --quiet --no-figures
+    grep -q "$(printf '"name": "\xef\xbf\xbd"')" "$tmp/nu/summary.json" || fail "name not replaced"
+    # Two evaluation maps with a task of one name are refused (results are keyed by name); the
+    # courses run again under --eval-noisy are keyed set/name in runs.csv and sweep.json.
+    mkdir -p "$tmp/a" "$tmp/b" && cp "$src/maps/u_turn.yaml" "$tmp/a/m.yaml" && cp "$src/maps/u_turn.yaml" "$tmp/b/m.yaml"
+    expect_exit 2 "$train" --max-episodes 3 --eval-maps "$tmp/a/m.yaml,$tmp/b/m.yaml" --out "$tmp/e" --quiet
+    one_line_error "task 'u_turn' is also a task of $tmp/a/m.yaml"
+    expect_exit 0 "$train" --max-episodes 3 --runs 2 --eval-maps "$src/maps/u_turn.yaml" \
+      --eval-noisy lidar.noise_stddev=0.02 --out "$tmp/n" --quiet --no-figures
+    head -1 "$tmp/n/runs.csv" | grep -q "pass_u_turn,pass_courses_noisy/u_turn" || fail "runs.csv: $(head -1 "$tmp/n/runs.csv")"
+    grep -q '"courses_noisy/u_turn"' "$tmp/n/sweep.json" || fail "sweep.json pass_rates"
+    # A sweep's curve figure that cannot be written (a 4 KB file size limit for a full disk;
+    # curve.png needs 9 KB) exits 1 and leaves neither the earlier sweep's curve.png beside the new
+    # summaries nor a staging folder.
+    expect_exit 0 env -u DISPLAY "$train" --runs 2 --max-episodes 30 --out "$tmp/cs" --quiet
+    [ -s "$tmp/cs/curve.png" ] || fail "no curve.png"
+    (trap '' XFSZ; ulimit -f 4; exec env -u DISPLAY "$train" --runs 2 --max-episodes 30 --resume "$tmp/cs" --quiet) 2>"$tmp/err"
+    [ $? -eq 1 ] || fail "a curve that could not be written: not exit 1: $(cat "$tmp/err")"
+    one_line_error "curve.png"
+    [ ! -e "$tmp/cs/curve.png" ] || fail "the earlier sweep's curve.png left beside the new summaries"
+    [ -z "$(find "$tmp/cs" -name '.staging-*')" ] || fail "staging folder left" ;;
   map_preview)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"

@@ -34,9 +34,18 @@ void WriteFileAtomic(const std::string& requested, const std::string& content) {
   // A symlink stays a symlink: its target is what gets replaced.
   std::string path = requested;
   if (std::filesystem::is_symlink(requested, ec)) {
-    const auto target = std::filesystem::weakly_canonical(requested, ec);
-    if (ec) throw OutputError(requested, "a symlink that resolves (" + ec.message() + ")");
-    path = target.string();
+    // Followed link by link: weakly_canonical gives a dangling link back unresolved, and the
+    // rename would then replace the link with a file.
+    std::filesystem::path p = requested;
+    for (int hops = 0; std::filesystem::is_symlink(p, ec); ++hops) {
+      const auto target = std::filesystem::read_symlink(p, ec);
+      if (ec || hops == 40) {
+        throw OutputError(requested, "a symlink that resolves (" +
+                                         (ec ? ec.message() : std::string("a loop")) + ")");
+      }
+      p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    path = p.string();
   }
   const auto status = std::filesystem::status(path, ec);
   if (std::filesystem::is_directory(status)) throw OutputError(requested, "a file, not a folder");
