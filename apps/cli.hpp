@@ -69,6 +69,15 @@ inline std::string RejectedOption(char** argv, int opt_index) {
 inline std::string DidYouMean(const std::string& option, const std::vector<std::string>& names) {
   std::string name = option.rfind("--", 0) == 0 ? option.substr(2) : option;
   name = name.substr(0, name.find('='));
+  // An ambiguous abbreviation (--se): every option it begins.
+  std::string starts;
+  int count = 0;
+  for (const std::string& n : names) {
+    if (!name.empty() && n.rfind(name, 0) == 0) {
+      starts += (count++ == 0 ? "--" : " or --") + n;
+    }
+  }
+  if (count > 1) return " (options are not abbreviated: did you mean " + starts + "?)";
   std::string best;
   size_t best_distance = 3;
   for (const std::string& n : names) {

@@ -205,6 +205,7 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     one_line_error "wallfollow-train: --see: options are not abbreviated: give it in full as --seed"
     expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --js="$tmp/r.json"
     one_line_error "in full as --json"
+    expect_exit 2 "$train" --se 3; one_line_error "did you mean --seed or --set?"
     [ ! -e "$tmp/x" ] && [ ! -e "$tmp/r.json" ] || fail "an abbreviated option wrote output"
     # --resume of a folder that does not exist no longer starts a fresh sweep.
     expect_exit 2 "$train" --runs 2 --resume "$tmp/nothere"; one_line_error "does not exist"
