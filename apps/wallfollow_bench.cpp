@@ -232,6 +232,8 @@ int Run(int argc, char** argv) {
   const std::optional<Options> parsed = ParseOptions(argc, argv);
   if (!parsed) return 0;
   const Options& o = *parsed;
+  // Before the scenes are generated (seconds) and benched (minutes).
+  wf::cli::RefuseUnwritableFile("--json", o.json_path);
   std::vector<Scene> scenes;
   for (const std::string& name : wf::BenchSceneNames()) {
     if (o.scene != "all" && o.scene != name) continue;
@@ -239,7 +241,6 @@ int Run(int argc, char** argv) {
                                 ? wf::LoadMap(wf::cli::ResolveMapPath("maps/largemaze.yaml"))
                                 : wf::GenerateBenchScene(name)});
   }
-  wf::cli::RefuseUnwritableFile("--json", o.json_path);
   for (const std::string& path : o.maps) {
     const auto t0 = Clock::now();
     wf::Map map = wf::LoadMap(path);
