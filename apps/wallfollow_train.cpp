@@ -415,11 +415,14 @@ std::vector<std::string> WriteRunFigures(const std::string& dir, const wf::Confi
                                          wf::FigureRecorder& recorder,
                                          const std::vector<wf::WorldTally>& tallies) {
   const std::filesystem::path out(dir);
-  recorder.Finish(result.episodes.back().episode, result.q);
+  const int kept =
+      result.kept_check >= 0 ? result.checks[static_cast<size_t>(result.kept_check)].episode : -1;
+  recorder.Finish(result.episodes.back().episode, result.q, kept);
   std::vector<std::string> drawn;
   if (TryFigure("reward.png", [&] {
         wf::WriteRewardFigure((out / "reward.png").string(), result.episodes,
-                              config.train.return_threshold, result.converged_episode, tallies);
+                              config.train.return_threshold, result.converged_episode, tallies,
+                              kept);
       })) {
     drawn.emplace_back("reward.png");
   }

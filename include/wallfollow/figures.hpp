@@ -42,7 +42,8 @@ class VisitGrid {
 
 // The greedy action of every state at one moment of training; -1 marks a state not yet visited.
 struct QSnapshot {
-  int episode = 0;
+  int episode = 0;    // the episode after which the table was taken (0-based)
+  bool kept = false;  // the table validation kept (taken at `episode`), drawn as the last column
   std::array<int, kNumStates> greedy{};
 };
 
@@ -58,8 +59,10 @@ class FigureRecorder : public TrainHooks {
     visited_[state] = true;
   }
   void OnEpisode(const EpisodeRecord& record, const QTable& q) override;
-  // Takes the final snapshot if the last episode was not one.
-  void Finish(int last_episode, const QTable& q);
+  // Takes the final snapshot of `q`, the table the run hands over: with `kept_episode` >= 0 the
+  // table validation kept from that episode (marked kept), else the last episode's table (unless
+  // the last episode was a snapshot already).
+  void Finish(int last_episode, const QTable& q, int kept_episode = -1);
 
   const VisitGrid& grid() const { return grid_; }
   const std::vector<QSnapshot>& snapshots() const { return snapshots_; }
@@ -91,11 +94,13 @@ constexpr int kTrajectoryLeft = 70, kTrajectoryTop = 60, kTrajectoryPlot = 600;
 
 // Fig. 4: return per episode, its moving average, the threshold and the converged episode. With
 // two or more `worlds` (a --map and the generated courses), one colour per world: its episodes'
-// returns and their moving average, and a legend with its episodes and collisions.
+// returns and their moving average, and a legend with its episodes and collisions. With
+// `kept_episode` >= 0, the episode whose table validation kept is marked too.
 void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>& episodes,
                        double threshold, int converged_episode,
-                       const std::vector<WorldTally>& worlds = {});
-// Fig. 5: the greedy action of each state (rows) at each snapshot (columns).
+                       const std::vector<WorldTally>& worlds = {}, int kept_episode = -1);
+// Fig. 5: the greedy action of each state (rows) at each snapshot (columns); a kept snapshot's
+// column is labelled "kept" with its episode.
 void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnapshot>& snapshots,
                                 const ActionSet& actions);
 // Fig. 6: the walls and the visit density (log colour scale, with a colour bar).

@@ -61,7 +61,7 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
     const size_t every = std::max<size_t>(1, cols.size() / 8);
     const bool last = k + 1 == cols.size();
     if ((k % every == 0 && k + every / 2 + 1 < cols.size()) || last) {
-      const std::string e = std::to_string(cols[k].episode);
+      const std::string e = (cols[k].kept ? "kept " : "") + std::to_string(cols[k].episode);
       c->Text(x, kTop + kNumStates * kRow + 6, e, 1.3f, kAxis);
     }
   }

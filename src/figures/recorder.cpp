@@ -35,8 +35,12 @@ void FigureRecorder::OnEpisode(const EpisodeRecord& record, const QTable& q) {
   if (record.episode % every_ == 0) snapshots_.push_back(Snapshot(record.episode, q));
 }
 
-void FigureRecorder::Finish(int last_episode, const QTable& q) {
-  if (snapshots_.empty() || snapshots_.back().episode != last_episode) {
+void FigureRecorder::Finish(int last_episode, const QTable& q, int kept_episode) {
+  if (kept_episode >= 0) {
+    // The kept table is not the last episode's: labelling it so would misdate it.
+    snapshots_.push_back(Snapshot(kept_episode, q));
+    snapshots_.back().kept = true;
+  } else if (snapshots_.empty() || snapshots_.back().episode != last_episode) {
     snapshots_.push_back(Snapshot(last_episode, q));
   }
 }

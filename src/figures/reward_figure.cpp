@@ -79,11 +79,25 @@ void ConvergedMark(Canvas& c, const Axes& ax, int converged_episode) {
   c.Text(std::clamp(x - w / 2, ax.left, ax.right - w), ax.top - 16, s, kSmallFont, {44, 120, 44});
 }
 
+// The episode whose table validation kept: a dashed line, labelled inside the plot's top so
+// that it never covers the converged label above the frame.
+void KeptMark(Canvas& c, const Axes& ax, int kept_episode) {
+  constexpr Rgb kKept{148, 103, 189};
+  const float x = ax.X(kept_episode);
+  constexpr float kDash = 8;
+  for (float y = ax.top; y < ax.bottom; y += 2 * kDash) {
+    c.Lines({{x, y}, {x, std::min(y + kDash, ax.bottom)}}, 2.0f, kKept);
+  }
+  const std::string s = "kept the table of episode " + std::to_string(kept_episode);
+  const float w = render::TextWidth(s, kSmallFont);
+  c.Text(std::clamp(x + 6, ax.left, ax.right - w - 4), ax.top + 4, s, kSmallFont, kKept);
+}
+
 }  // namespace
 
 void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>& episodes,
                        double threshold, int converged_episode,
-                       const std::vector<WorldTally>& worlds) {
+                       const std::vector<WorldTally>& worlds, int kept_episode) {
   auto c = render::MakeCanvas(kLineFigureWidth, kLineFigureHeight);
   c->Clear(kWhite);
   std::vector<double> returns;
@@ -98,6 +112,7 @@ void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>
   for (const Series& s : series) c->Lines(s.mean_points, 2.5f, s.mean);
   ThresholdLine(*c, ax, threshold);
   if (converged_episode >= 0) ConvergedMark(*c, ax, converged_episode);
+  if (kept_episode >= 0) KeptMark(*c, ax, kept_episode);
   std::vector<LegendItem> legend;
   if (series.size() == 1) {
     legend = {{"return", kRawColor, false}, {"moving average (20)", kMeanColor, false}};

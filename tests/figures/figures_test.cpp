@@ -188,6 +188,55 @@ TEST_F(Figures, RewardCurveStaysVisibleEverywhereInThePlot) {
   }
 }
 
+TEST_F(Figures, TheKeptTableIsTheLastColumnUnderItsOwnEpisode) {
+  const Map map = ParseMap(kWall, "wall");
+  QTable learner, kept;
+  learner.at(40, 2) = 1;  // the learner's last table turns left in state 40
+  kept.at(40, 6) = 1;     // the kept one, from episode 12, turns right
+  FigureRecorder rec(map);
+  rec.OnStep({0, 1, 0}, 40);
+  for (int e = 0; e < 25; ++e) rec.OnEpisode(EpisodeRecord{e}, e < 13 ? kept : learner);
+  rec.Finish(24, kept, 12);
+  ASSERT_EQ(rec.snapshots().size(), 4u);  // episodes 0, 10, 20, then the kept table
+  const QSnapshot& last = rec.snapshots().back();
+  EXPECT_TRUE(last.kept);
+  EXPECT_EQ(last.episode, 12);
+  EXPECT_EQ(last.greedy[40], 6);
+  EXPECT_EQ(last.greedy[41], -1);  // never visited
+  EXPECT_FALSE(rec.snapshots()[2].kept);
+  // Without a kept table the last episode's table closes the figure, as before.
+  FigureRecorder plain(map);
+  for (int e = 0; e < 25; ++e) plain.OnEpisode(EpisodeRecord{e}, learner);
+  plain.Finish(24, learner);
+  EXPECT_EQ(plain.snapshots().back().episode, 24);
+  EXPECT_FALSE(plain.snapshots().back().kept);
+  WriteQTableEvolutionFigure(dir_ / "q.png", rec.snapshots(), ActionSet{});
+  EXPECT_GT(ReadPng(dir_ / "q.png").height, 81 * 10);
+}
+
+TEST_F(Figures, RewardFigureMarksTheKeptTablesEpisode) {
+  std::vector<EpisodeRecord> episodes(200);
+  for (int k = 0; k < 200; ++k) {
+    episodes[k].episode = k;
+    episodes[k].episode_return = 20000;
+  }
+  const auto purple_in_column = [](const RgbImage& img, int x) {
+    int n = 0;
+    for (int y = static_cast<int>(kLinePlot.top); y < static_cast<int>(kLinePlot.bottom); ++y) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::uint8_t* p = img.at(x + dx, y);
+        n += p[0] > 120 && p[0] < 175 && p[1] < 130 && p[2] > 160 ? 1 : 0;
+      }
+    }
+    return n;
+  };
+  const LinePlotPixels px{199, 0, 1};
+  WriteRewardFigure(dir_ / "kept.png", episodes, 50000, -1, {}, 150);
+  WriteRewardFigure(dir_ / "none.png", episodes, 50000, -1);
+  EXPECT_GT(purple_in_column(ReadPng(dir_ / "kept.png"), px.X(150)), 100);
+  EXPECT_EQ(purple_in_column(ReadPng(dir_ / "none.png"), px.X(150)), 0);
+}
+
 TEST_F(Figures, CurveBandsAndThresholdLabelAreDrawn) {
   std::vector<CurvePoint> curve(100);
   for (int k = 0; k < 100; ++k) {
