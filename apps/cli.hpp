@@ -101,6 +101,14 @@ inline void CommonOption(int opt, const char* program, const char* usage, char**
     std::printf("%s %s\n", program, WALLFOLLOW_VERSION);
   } else {
     const std::string rejected = RejectedOption(argv, optind);
+    const std::string name = rejected.substr(0, rejected.find('='));
+    // A known option getopt_long still rejected: a value missing at the end, or one given to a
+    // flag that takes none; "did you mean --out?" for "--out" would not help.
+    if (name.size() > 2 && std::find(names.begin(), names.end(), name.substr(2)) != names.end()) {
+      throw InputError(name, name.size() < rejected.size()
+                                 ? "takes no value, got '" + rejected + "'"
+                                 : "expected a value after it (see --help)");
+    }
     throw InputError(rejected,
                      "unknown option or missing value (see --help)" + DidYouMean(rejected, names));
   }

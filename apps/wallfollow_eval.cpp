@@ -362,11 +362,12 @@ void PrintResults(const std::vector<wf::TaskResult>& results,
   if (pd != nullptr && results.size() > 1) PrintSpeed(results, *pd);
 }
 
-// Draws a figure; a renderer that cannot run is a warning, an output that cannot be written an
-// error.
-void TryFigure(const std::string& path, const std::function<void()>& draw) {
+// Draws a figure; a renderer that cannot run is a warning (and false), an output that cannot be
+// written an error.
+bool TryFigure(const std::string& path, const std::function<void()>& draw) {
   try {
     draw();
+    return true;
   } catch (const wf::OutputError&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -374,17 +375,23 @@ void TryFigure(const std::string& path, const std::function<void()>& draw) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wallfollow-eval: warning: %s not written (%s)\n", path.c_str(), e.what());
   }
+  return false;
 }
 
-void DrawTrajectories(const std::string& dir, const wf::Map& map,
-                      const std::vector<wf::Task>& tasks,
-                      const std::vector<wf::TaskResult>& results) {
+// Draws each task's trajectory into `dir`; returns the names of the files drawn.
+std::vector<std::string> DrawTrajectories(const std::string& dir, const wf::Map& map,
+                                          const std::vector<wf::Task>& tasks,
+                                          const std::vector<wf::TaskResult>& results) {
   wf::CreateFolder(dir);
+  std::vector<std::string> drawn;
   for (size_t k = 0; k < results.size(); ++k) {
-    const std::string path =
-        (std::filesystem::path(dir) / ("eval_" + tasks[k].name + ".png")).string();
-    TryFigure(path, [&] { wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]); });
+    const std::string name = "eval_" + tasks[k].name + ".png";
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    if (TryFigure(path, [&] { wf::WriteTrajectoryFigure(path, map, tasks[k], results[k]); })) {
+      drawn.push_back(name);
+    }
   }
+  return drawn;
 }
 
 // A whole suite: one line per family and the overall pass rate.
@@ -474,16 +481,24 @@ int Run(int argc, char** argv) {
   if (!o.json_path.empty()) {
     wf::WriteFileAtomic(o.json_path, wf::EvalJson(results, false, compare ? &pd : nullptr));
   }
-  if (!o.out_dir.empty()) DrawTrajectories(o.out_dir, map, tasks, results);
-  if (o.animate) {
-    for (size_t k = 0; k < tasks.size(); ++k) {
-      const std::string path =
-          (std::filesystem::path(o.out_dir) / ("eval_" + tasks[k].name + ".gif")).string();
-      TryFigure(path, [&] {
-        wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
-                               animations[k].every_steps() * config.env.world.control_period);
-      });
+  if (o.out_dir.empty()) return 0;
+  std::vector<std::string> drawn = DrawTrajectories(o.out_dir, map, tasks, results);
+  for (size_t k = 0; o.animate && k < tasks.size(); ++k) {
+    const std::string name = "eval_" + tasks[k].name + ".gif";
+    const std::string path = (std::filesystem::path(o.out_dir) / name).string();
+    if (TryFigure(path, [&] {
+          wf::WriteEvalAnimation(path, map, tasks[k], results[k], animations[k].frames(),
+                                 animations[k].every_steps() * config.env.world.control_period);
+        })) {
+      drawn.push_back(name);
     }
+  }
+  // Where the figures went, as wallfollow-train and wallfollow-map say.
+  if (!drawn.empty()) {
+    std::string dir = o.out_dir, names;
+    while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+    for (const std::string& n : drawn) names += (names.empty() ? "" : ", ") + n;
+    std::printf("wrote %s/: %s\n", dir.c_str(), names.c_str());
   }
   return 0;
 }

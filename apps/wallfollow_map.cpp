@@ -147,25 +147,44 @@ wf::UnknownCells ReadUnknownCells(const std::string& path, const wf::Map& map) {
   return u;
 }
 
-// --suggest: YAML lines to paste into the map file.
-std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, double distance) {
+// The provenance line of --suggest's YAML: what found it and where the lines go.
+void PrintSuggestHeader(const wf::Map& map, size_t found, int count, double distance,
+                        bool distance_given) {
+  std::string command = "wallfollow-map --suggest " + std::to_string(count);
+  if (distance_given) command += " --distance " + wf::FormatRounded(distance);
+  // A key given twice is refused, so a map with its own lists takes the items, not the keys.
+  const std::string where =
+      map.starts.empty() && map.tasks.empty()
+          ? "paste into " + map.source
+          : "add the items to the starts: and tasks: lists " + map.source + " has";
+  std::printf("# %zu start%s %s m from a wall on the right, heading along it (%s); %s\n", found,
+              found == 1 ? "" : "s", wf::FormatRounded(distance).c_str(), command.c_str(),
+              where.c_str());
+}
+
+// --suggest: YAML lines to paste into the map file. A list left empty is not printed (an empty
+// key does not load); a start without a task says why.
+std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, double distance,
+                                       bool distance_given) {
   const auto found = wf::SuggestStarts(index, wf::EnvConfig{}, count, distance);
   std::vector<wf::Pose> poses;
-  std::printf(
-      "# %zu start%s %s m from a wall on the right, heading along it (wallfollow-map "
-      "--suggest %d); paste into %s\nstarts:\n",
-      found.size(), found.size() == 1 ? "" : "s", wf::FormatRounded(distance).c_str(), count,
-      index.map().source.c_str());
   const auto pose = [](const wf::Pose& p) {
     return "[" + wf::FormatRounded(p.x) + ", " + wf::FormatRounded(p.y) + ", " +
            wf::FormatRounded(p.yaw) + "]";
   };
+  if (!found.empty()) {
+    PrintSuggestHeader(index.map(), found.size(), count, distance, distance_given);
+    std::printf("starts:\n");
+  }
+  size_t tasks = 0;
   for (size_t k = 0; k < found.size(); ++k) {
     std::printf("  - %-28s # suggestion %zu, %s m from the wall\n", pose(found[k].start).c_str(), k,
                 wf::FormatRounded(found[k].clearance).c_str());
     poses.push_back(found[k].start);
+    tasks += found[k].has_task ? 1 : 0;
   }
-  std::printf("tasks:   # goal: where the PD wall follower got to in 20 s from the start\n");
+  if (tasks > 0)
+    std::printf("tasks:   # goal: where the PD wall follower got to in 20 s from the start\n");
   for (size_t k = 0; k < found.size(); ++k) {
     const auto& s = found[k];
     if (!s.has_task) continue;
@@ -174,11 +193,26 @@ std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, do
                 wf::FormatRounded(s.goal.center.y).c_str(),
                 wf::FormatRounded(s.goal.radius).c_str(), wf::FormatRounded(s.time_limit).c_str());
   }
+  if (!found.empty() && tasks < found.size()) {
+    std::printf("# no task from suggestion%s", found.size() - tasks == 1 ? "" : "s");
+    for (size_t k = 0, n = 0; k < found.size(); ++k) {
+      if (!found[k].has_task) std::printf("%s %zu", n++ == 0 ? "" : ",", k);
+    }
+    std::printf(
+        ": the PD wall follower collided or ended within 2 m of the start in 20 s (give a goal "
+        "by hand; wallfollow-eval --controller pd --start X,Y,YAW --goal X,Y,R tries it)\n");
+  }
   if (found.size() < static_cast<size_t>(count)) {
+    // Narrow rooms and corridors have starts nearer the wall, still in the Good band.
+    const double good_from = wf::PerceptionConfig{}.close_below;
+    const std::string hint = distance > good_from ? " (a smaller --distance, down to " +
+                                                        wf::FormatRounded(good_from) +
+                                                        " where Good begins, fits narrower spaces)"
+                                                  : "";
     std::fprintf(stderr,
                  "wallfollow-map: found %zu of %d starts: no more straight walls with %s m "
-                 "of free space beside them\n",
-                 found.size(), count, wf::FormatRounded(distance).c_str());
+                 "of free space beside them%s\n",
+                 found.size(), count, wf::FormatRounded(distance).c_str(), hint.c_str());
   }
   return poses;
 }
@@ -203,7 +237,13 @@ int Run(int argc, char** argv) {
   };
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-map", kUsage, flags);
   if (!positional) return 0;
-  if (positional->size() != 1) throw wf::InputError("wallfollow-map", "one map file (see --help)");
+  if (positional->empty()) {
+    throw wf::InputError("no map file given",
+                         "wallfollow-map F [--suggest N] [--out map.png] (see --help)");
+  }
+  if (positional->size() > 1) {
+    throw wf::InputError((*positional)[1], "unexpected argument: one map file (see --help)");
+  }
   const std::string path = wf::cli::ResolveMapPath(positional->front());
   if (distance_given && suggest == 0) throw wf::InputError("--distance", "goes with --suggest N");
   // The preview must not replace the map or its image.
@@ -231,7 +271,7 @@ int Run(int argc, char** argv) {
   }
   PrintPoses(map);
   const std::vector<wf::Pose> suggested =
-      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance)
+      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance, distance_given)
                   : std::vector<wf::Pose>{};
   if (!out.empty()) {
     const wf::UnknownCells unknown = ReadUnknownCells(path, map);

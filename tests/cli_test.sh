@@ -255,12 +255,21 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --out "$tmp/m.png"
     grep -q "surfaces  32 as drawn, 20 cast" "$tmp/out" && grep -q "task maze_loop" "$tmp/out" || fail "facts: $(cat "$tmp/out")"
     [ "$(head -c 8 "$tmp/m.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] || fail "preview is not a PNG"
-    expect_exit 2 "$bin/wallfollow-map"; one_line_error "one map file" ;;
+    expect_exit 2 "$bin/wallfollow-map"; one_line_error "no map file given: wallfollow-map F"
+    grep -q "wallfollow-map: wallfollow-map" "$tmp/err" && fail "program named twice: $(cat "$tmp/err")"
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" "$src/maps/u_turn.yaml"
+    one_line_error "u_turn.yaml: unexpected argument: one map file" ;;
   flag_typos)
     # A near miss gets a suggestion; a value that is an option is not taken as the value.
     expect_exit 2 "$train" --seeds 3; one_line_error "did you mean --seed?"
     expect_exit 2 "$eval" --qtabel x.npy; one_line_error "did you mean --qtable?"
     expect_exit 2 "$train" --map --out "$tmp/x"; one_line_error "got the option '--out'"
+    # A known flag without its value, or with one it does not take, says so (not "did you mean").
+    expect_exit 2 "$train" --seed 3 --out; one_line_error "^wallfollow-train: --out: expected a value after it"
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest
+    one_line_error "^wallfollow-map: --suggest: expected a value after it"
+    expect_exit 2 "$train" --quiet=yes; one_line_error "^wallfollow-train: --quiet: takes no value, got '--quiet=yes'"
+    grep -q "did you mean" "$tmp/err" && fail "a known flag got a suggestion: $(cat "$tmp/err")"
     [ ! -e "$tmp/x" ] || fail "--out was created"
     # Defaults in --help are the preset's.
     expect_exit 0 "$train_default" --preset report --help; grep -q "cap on episodes per learner \[3000\]" "$tmp/out" || fail "report help"
@@ -274,13 +283,25 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
   map_suggest)
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 3 --out "$tmp/m.png"
     [ "$(grep -c "# suggestion" "$tmp/out")" -eq 3 ] || fail "three suggestions: $(cat "$tmp/out")"
+    # largemaze has starts: and tasks: already: the items go into them (a second key is refused).
+    grep -q "^# 3 starts .*(wallfollow-map --suggest 3); add the items to the starts: and tasks: lists" "$tmp/out" || fail "header: $(head -12 "$tmp/out")"
     # The printed block is valid map YAML: pasted into the map, it loads and every start is free.
     sed -n '/^starts:/,$p' "$tmp/out" | grep -v '^wrote' >"$tmp/s.yaml"
     { sed '/^starts:/,$d' "$src/maps/largemaze.yaml"; cat "$tmp/s.yaml"; } >"$tmp/mine.yaml"
     expect_exit 0 "$bin/wallfollow-map" "$tmp/mine.yaml"
     [ "$(grep -c "^start [0-9]" "$tmp/out")" -eq 3 ] || fail "pasted starts: $(cat "$tmp/out")"
     grep -q "too close" "$tmp/out" && fail "a suggested start is too close to a wall"
-    expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 0; one_line_error "--suggest" ;;
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 0; one_line_error "--suggest"
+    # A corridor too narrow for 0.75 m: no empty starts:/tasks: keys (they would not load), a hint.
+    printf 'walls:\n  - {points: [[0, 0], [10, 0]]}\n  - {points: [[0, 1.2], [10, 1.2]]}\n' >"$tmp/narrow.yaml"
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow.yaml" --suggest 2
+    grep -q -e "^starts:" -e "^tasks:" "$tmp/out" && fail "empty lists printed: $(cat "$tmp/out")"
+    one_line_error "found 0 of 2 starts: .*a smaller --distance"
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow.yaml" --suggest 2 --distance 0.5
+    grep -q "^# [12] starts\? 0.5 m .*(wallfollow-map --suggest 2 --distance 0.5); paste into" "$tmp/out" || fail "header with --distance: $(cat "$tmp/out")"
+    sed -n '/^starts:/,$p' "$tmp/out" >"$tmp/narrow-s.yaml"
+    cat "$tmp/narrow.yaml" "$tmp/narrow-s.yaml" >"$tmp/narrow-mine.yaml"
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow-mine.yaml" ;;
   per_world)
     # With --map and generated courses, the end line and summary.json say how each world went.
     small=(--set train.suite=gen:3:100000 --set validate.suite=gen:3:200000 --set train.max_total_steps=20000)
@@ -609,6 +630,7 @@ PY
     [ -s "$tmp/e/eval_u_turn.png" ] || fail "eval figure"
     expect_exit 0 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/a" --animate
     [ "$(head -c 6 "$tmp/a/eval_u_turn.gif")" = "GIF89a" ] || fail "no animated GIF"
+    grep -q "^wrote $tmp/a/: eval_u_turn.png, eval_u_turn.gif$" "$tmp/out" || fail "where the figures went: $(cat "$tmp/out")"
     # An animation that cannot be written is a failure (exit 1) in one line, and leaves no file.
     mkdir -p "$tmp/a2/eval_u_turn.gif/busy"
     expect_exit 1 env -u DISPLAY "$eval" --qtable "$tmp/f/qtable.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/a2" --animate
