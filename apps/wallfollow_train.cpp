@@ -34,9 +34,9 @@ constexpr const char* kUsage = R"(Usage: wallfollow-train [options]
        wallfollow-train --merge --out DIR SHARD_DIR...
 Trains tabular Q-learning wall followers (the report's Algorithm 1).
 
-One learner (the default) writes to --out: qtable.csv, qtable.npy, episodes.csv, summary.json,
-config.yaml (and eval.json with --eval). A sweep (--runs N) writes run-000/, run-001/, ... and
-runs.csv, curve.csv and sweep.json.
+One learner (the default) writes to --out: qtable.csv, qtable.npy, policy.json (the table with
+its settings), episodes.csv, summary.json, config.yaml, the figures (and eval.json with --eval).
+A sweep (--runs N) writes run-000/, run-001/, ... and runs.csv, curve.csv and sweep.json.
 
 Options:
   --preset NAME         the recipe to start from: default (README "Training recipes") or report
