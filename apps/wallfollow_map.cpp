@@ -156,7 +156,7 @@ void PrintSuggestHeader(const wf::Map& map, size_t found, int count, double dist
   const std::string where =
       map.starts.empty() && map.tasks.empty()
           ? "paste into " + map.source
-          : "add the items to the starts: and tasks: lists " + map.source + " has";
+          : map.source + " has starts: or tasks: already: add the items to its lists";
   std::printf("# %zu start%s %s m from a wall on the right, heading along it (%s); %s\n", found,
               found == 1 ? "" : "s", wf::FormatRounded(distance).c_str(), command.c_str(),
               where.c_str());

@@ -284,7 +284,7 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     expect_exit 0 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest 3 --out "$tmp/m.png"
     [ "$(grep -c "# suggestion" "$tmp/out")" -eq 3 ] || fail "three suggestions: $(cat "$tmp/out")"
     # largemaze has starts: and tasks: already: the items go into them (a second key is refused).
-    grep -q "^# 3 starts .*(wallfollow-map --suggest 3); add the items to the starts: and tasks: lists" "$tmp/out" || fail "header: $(head -12 "$tmp/out")"
+    grep -q "^# 3 starts .*(wallfollow-map --suggest 3); .*/largemaze.yaml has starts: or tasks: already: add the items to its lists" "$tmp/out" || fail "header: $(head -12 "$tmp/out")"
     # The printed block is valid map YAML: pasted into the map, it loads and every start is free.
     sed -n '/^starts:/,$p' "$tmp/out" | grep -v '^wrote' >"$tmp/s.yaml"
     { sed '/^starts:/,$d' "$src/maps/largemaze.yaml"; cat "$tmp/s.yaml"; } >"$tmp/mine.yaml"
