@@ -77,7 +77,10 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"qtable", true, [&](V v) { o.qtable_path = v; }},
       {"controller", true,
        [&](V v) {
-         if (v != "pd") throw wf::InputError("--controller", "pd, got '" + v + "'");
+         if (v != "pd")
+           throw wf::InputError(
+               "--controller",
+               "expected pd (the PD wall follower; a table goes with --qtable), got '" + v + "'");
          o.controller_name = v;
        }},
       {"map", true, [&](V v) { o.map_path = v; }},

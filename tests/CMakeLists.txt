@@ -53,7 +53,7 @@ endforeach()
 set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_set_key
     malformed_map start_in_wall bad_qtable no_partial_output ros_map eval_custom_task
     sweep_threads sweep_grid_eval shard_merge batch_threads sweep_interrupt figures
-    figures_without_osmesa default_recipe gen_suite map_preview flag_typos map_suggest per_world
+    figures_without_osmesa default_recipe gen_suite map_preview flag_typos map_suggest run_script per_world
     map_bounded resume_after_kill output_folders robot_profile policy_file hostile_paths
     hostile_specs hostile_outputs interrupts unreadable_inputs hostile_round3)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)

@@ -268,6 +268,7 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     expect_exit 2 "$train" --seed 3 --out; one_line_error "^wallfollow-train: --out: expected a value after it"
     expect_exit 2 "$bin/wallfollow-map" "$src/maps/largemaze.yaml" --suggest
     one_line_error "^wallfollow-map: --suggest: expected a value after it"
+    expect_exit 2 "$eval" --controller PD --map "$src/maps/u_turn.yaml"; one_line_error "^wallfollow-eval: --controller: expected pd (the PD wall follower; a table goes with --qtable), got 'PD'"
     expect_exit 2 "$train" --quiet=yes; one_line_error "^wallfollow-train: --quiet: takes no value, got '--quiet=yes'"
     grep -q "did you mean" "$tmp/err" && fail "a known flag got a suggestion: $(cat "$tmp/err")"
     [ ! -e "$tmp/x" ] || fail "--out was created"
@@ -302,6 +303,17 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     sed -n '/^starts:/,$p' "$tmp/out" >"$tmp/narrow-s.yaml"
     cat "$tmp/narrow.yaml" "$tmp/narrow-s.yaml" >"$tmp/narrow-mine.yaml"
     expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow-mine.yaml" ;;
+  run_script)
+    # scripts/run's count is the table's: the report recipe's seed 1 times out on three courses
+    # where the PD controller passes (the count once took the PD's "passed" for the table's).
+    WALLFOLLOW_NO_BUILD=1 WALLFOLLOW_BUILD_DIR="$bin" WALLFOLLOW_OUT="$tmp/run" \
+      "$src/scripts/run" --preset report --seed 1 --no-figures >"$tmp/out" 2>"$tmp/err" || fail "scripts/run: $(cat "$tmp/err")"
+    rows=$(awk '$2 == "PASS" || $2 == "TIMEOUT" || $2 == "COLLIDE"' "$tmp/out" | wc -l)
+    pass=$(awk '$2 == "PASS"' "$tmp/out" | wc -l)
+    [ "$rows" -eq 6 ] && [ "$pass" -lt 6 ] || fail "expected 6 rows, some failing: $(cat "$tmp/out")"
+    grep -q "^passed $pass/6 courses$" "$tmp/out" || fail "count is not the table's ($pass): $(cat "$tmp/out")"
+    grep -q "^wrote" "$tmp/out" && fail "eval's wrote line in the table: $(cat "$tmp/out")"
+    grep -q "^  policy         $tmp/run/train/policy.json" "$tmp/out" || fail "no policy line: $(cat "$tmp/out")" ;;
   per_world)
     # With --map and generated courses, the end line and summary.json say how each world went.
     small=(--set train.suite=gen:3:100000 --set validate.suite=gen:3:200000 --set train.max_total_steps=20000)
