@@ -139,7 +139,8 @@ void CheckOptions(const Options& o) {
   }
   if (o.start_text.empty() != o.goal_text.empty()) {
     throw wf::InputError(o.start_text.empty() ? "--start" : "--goal",
-                         "--start and --goal together");
+                         o.start_text.empty() ? "missing: --start goes with --goal X,Y,R"
+                                              : "missing: --goal goes with --start X,Y,YAW");
   }
   if (!o.start_text.empty() && !o.task_name.empty()) {
     throw wf::InputError("--task", "either --task or --start/--goal, not both");
@@ -262,6 +263,7 @@ wf::Task CustomTask(const Options& o, const wf::Map& map, const wf::Config& conf
   // Finite and representable, inside the map, in free space, a goal not containing the start:
   // the check every task passes (the map loader's too).
   wf::CheckTask(map, t, "--start/--goal");
+  wf::cli::WarnDegrees("wallfollow-eval", "--start", t.start.yaw);
   CheckClearance("--start", "a pose", wf::ClearanceBruteForce(map, {t.start.x, t.start.y}), config);
   return t;
 }
@@ -285,6 +287,7 @@ std::vector<wf::Task> SelectTasks(const Options& o, const wf::Map& map, const wf
   for (const auto& t : tasks) {
     CheckClearance(map.source, "task " + t.name + ": a start",
                    wf::ClearanceBruteForce(map, {t.start.x, t.start.y}), config);
+    wf::cli::WarnDegrees("wallfollow-eval", map.source + ": task " + t.name, t.start.yaw);
   }
   return tasks;
 }

@@ -279,6 +279,13 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     sed 's/\[0.0, -3.25, 0.0\]/[0.0, -3.25, 90]/' "$src/maps/largemaze.yaml" >"$tmp/deg.yaml"
     expect_exit 0 "$train" --map "$tmp/deg.yaml" --max-episodes 2 --out "$tmp/d" --no-figures
     grep -q "yaw 90 is beyond +-2 pi" "$tmp/err" || fail "no degree warning: $(cat "$tmp/err")"
+    # wallfollow-eval warns too, for a map's task and for --start.
+    expect_exit 0 "$eval" --controller pd --map "$tmp/deg.yaml"
+    grep -q "wallfollow-eval: warning: .*task maze_loop: yaw 90 is beyond +-2 pi" "$tmp/err" || fail "no eval map warning: $(cat "$tmp/err")"
+    expect_exit 0 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --start 1,0.75,180 --goal 3,0.75,0.3 --time-limit 1
+    grep -q "wallfollow-eval: warning: --start: yaw 180 is beyond +-2 pi" "$tmp/err" || fail "no --start warning: $(cat "$tmp/err")"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --start 1,0.75,0
+    one_line_error "^wallfollow-eval: --goal: missing: --goal goes with --start X,Y,YAW"
     expect_exit 0 "$train" --max-episodes 2 --out "$tmp/n" --no-figures
     grep -q "no --map given: training on .*maps/largemaze.yaml" "$tmp/err" || fail "no implicit-map warning" ;;
   map_suggest)
