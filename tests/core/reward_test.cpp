@@ -62,5 +62,29 @@ TEST(Reward, ProgressPaysForSpeedOnlyWhileFollowing) {
   EXPECT_DOUBLE_EQ(Reward(c, lost, 0, false, 0.8), 0);
 }
 
+TEST(Reward, FrontPenaltyChargesSpeedTowardsAWallAhead) {
+  RewardConfig c;
+  const Observation open = Obs(kF, kG, kG, Orientation::kAligned);
+  const Observation ahead = Obs(kG, kF, kG, Orientation::kAligned);
+  const Observation close = Obs(kC, kF, kF, Orientation::kAligned);
+  // Off by default: a wall ahead costs nothing (the report's reward).
+  EXPECT_EQ(Reward(c, ahead, 3, false, 0.8), Reward(c, ahead, 3, false, 0.2));
+  c.front_penalty = 50;
+  EXPECT_DOUBLE_EQ(Reward(c, ahead, 3, false, 0.8), 10 + 30 - 40);
+  EXPECT_DOUBLE_EQ(Reward(c, ahead, 3, false, 0.2), 10 + 30 - 10);
+  EXPECT_DOUBLE_EQ(Reward(c, close, 0, false, 0.2), -5 - 10);
+  EXPECT_DOUBLE_EQ(Reward(c, open, 3, false, 0.8), 10 + 30);
+}
+
+TEST(Reward, StreakCapBoundsTheStreakTerm) {
+  RewardConfig c;
+  const Observation follow = Obs(kF, kG, kG, Orientation::kAligned);
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 500, false), 10 + 5000);
+  c.streak_cap = 20;
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 500, false), 10 + 200);
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 20, false), 10 + 200);
+  EXPECT_DOUBLE_EQ(Reward(c, follow, 7, false), 10 + 70);
+}
+
 }  // namespace
 }  // namespace wallfollow

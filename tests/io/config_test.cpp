@@ -169,6 +169,19 @@ TEST(Config, EligibilityTracesOnlyForQAndSarsa) {
             std::string::npos);
 }
 
+TEST(Config, FrontPenaltyAndStreakCapAreNonNegative) {
+  Config c;
+  ApplySetting(c, "reward.front_penalty=300");
+  ApplySetting(c, "reward.streak_cap=20");
+  ValidateConfig(c);
+  EXPECT_EQ(c.env.reward.front_penalty, 300);
+  EXPECT_EQ(c.env.reward.streak_cap, 20);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "reward.front_penalty=-1"); }).find("non-negative"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "reward.streak_cap=-3"); }).find("non-negative"),
+            std::string::npos);
+}
+
 TEST(Config, ValidateRefusesWhatTheSimulatorCannotRepresent) {
   for (const char* bad :
        {"world.robot_density=1e300", "actions.angular=1e300,0,-1e300", "env.collision_distance=2",
