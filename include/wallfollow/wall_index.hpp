@@ -37,9 +37,16 @@ struct WallIndexConfig {
   int list_cast_up_to = 1024;
 };
 
+// Box tests VisibleSurfaces spends on finding hidden surfaces by default (about 0.2 s).
+constexpr std::int64_t kMaxHiddenSurfaceTests = 32'000'000;
+
 // The surfaces a ray from free space can meet: the map's surfaces without those inside another
-// box, with collinear touching pieces merged (a wall drawn in many pieces casts as one).
-std::vector<Surface> VisibleSurfaces(const Map& map);
+// box, with collinear touching pieces merged (a wall drawn in many pieces casts as one). After
+// `max_tests` box tests the remaining surfaces are kept as they are: a hidden surface only costs
+// casting work (no ray from free space reaches it first), so a map whose boxes pile up in one
+// place loads in bounded time instead of testing every surface against every box.
+std::vector<Surface> VisibleSurfaces(const Map& map,
+                                     std::int64_t max_tests = kMaxHiddenSurfaceTests);
 
 // The static geometry of a Map arranged for fast queries, built once and shared read-only by every
 // environment on that map. It answers two questions fast: which surfaces and circles a ray can

@@ -18,9 +18,28 @@ constexpr int kMaxClearanceCellsPerAxis = 1024;  // cells
 constexpr double kClearanceSlack = 1e-9;         // meters, rounding of the pruning bounds
 constexpr double kOnSurface = 1e-9;              // meters: "in or on" a box
 constexpr double kMergeTolerance = 1e-9;         // radians and meters: "the same line"
+// Cells of the grid that finds the boxes hiding a surface: fine enough that a polyline of
+// millimetre pieces lists a few hundred boxes in a cell, not thousands.
+constexpr double kCoverCell = 0.25;  // meters
 
 struct Aabb {
   double x0, y0, x1, y1;
+};
+
+// A box with its rotation computed once: Distance is DistanceToBox's signed distance, the same
+// arithmetic bit for bit.
+struct CoverBox {
+  Vec2 center;                     // meters
+  double cos, sin;                 // of the box's angle
+  double half_length, half_width;  // meters
+
+  double Distance(Vec2 p) const {
+    const double dx = p.x - center.x, dy = p.y - center.y;
+    const double qu = std::abs(cos * dx + sin * dy) - half_length;
+    const double qw = std::abs(-sin * dx + cos * dy) - half_width;
+    const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
+    return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
+  }
 };
 
 // The region an item is listed for in a cell table: the points within `radius` of the segment
@@ -155,7 +174,7 @@ class TreeBuilder {
 
 }  // namespace
 
-std::vector<Surface> VisibleSurfaces(const Map& map) {
+std::vector<Surface> VisibleSurfaces(const Map& map, std::int64_t max_tests) {
   // Drop surfaces inside another box: both ends in or on it and the middle strictly inside (by
   // convexity the whole surface is then inside, where no ray from free space can reach it). These
   // are the joints of walls drawn piece by piece and the corners of polylines.
@@ -164,31 +183,36 @@ std::vector<Surface> VisibleSurfaces(const Map& map) {
   const Vec2 origin{map.lower.x - pad, map.lower.y - pad};
   const double width = map.upper.x - map.lower.x + 2 * pad;
   const double height = map.upper.y - map.lower.y + 2 * pad;
-  const double cell = std::max({1.0, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
+  const double cell = std::max({kCoverCell, width / kMaxCellsPerAxis, height / kMaxCellsPerAxis});
   const int cols = std::max(1, static_cast<int>(std::ceil(width / cell)));
   const int rows = std::max(1, static_cast<int>(std::ceil(height / cell)));
   std::vector<Footprint> prints;
   std::vector<std::int32_t> ids;
+  std::vector<CoverBox> frames;
   for (size_t n = 0; n < map.boxes.size(); ++n) {
-    prints.push_back(BoxFootprint(map.boxes[n], 0.0));
+    const Box& b = map.boxes[n];
+    prints.push_back(BoxFootprint(b, 0.0));
     ids.push_back(static_cast<std::int32_t>(n));
+    frames.push_back({b.center, std::cos(b.angle), std::sin(b.angle), b.half_length, b.half_width});
   }
   std::vector<std::int32_t> start, items;
   BuildCsr(prints, ids, origin, cell, cols, rows, start, items);
   std::vector<Surface> kept;
+  std::int64_t tests = 0;
   for (const Surface& s : map.surfaces) {
     const Vec2 mid{0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y)};
     const int i = std::clamp(static_cast<int>(std::floor((mid.x - origin.x) / cell)), 0, cols - 1);
     const int j = std::clamp(static_cast<int>(std::floor((mid.y - origin.y) / cell)), 0, rows - 1);
     const std::int32_t* first = &items[start[j * cols + i]];
     const std::int32_t* last = &items[start[j * cols + i + 1]];
+    tests += last - first;
     // Traced occupancy boundaries are never hidden (and simplified ones cut through the
     // corners of their boxes on purpose).
-    const bool covered = map.import.width == 0 && std::any_of(first, last, [&](std::int32_t id) {
-                           const Box& b = map.boxes[id];
-                           return DistanceToBox(b, mid) < -kOnSurface &&
-                                  DistanceToBox(b, s.a) <= kOnSurface &&
-                                  DistanceToBox(b, s.b) <= kOnSurface;
+    const bool covered = map.import.width == 0 && tests <= max_tests &&
+                         std::any_of(first, last, [&](std::int32_t id) {
+                           const CoverBox& b = frames[id];
+                           return b.Distance(mid) < -kOnSurface && b.Distance(s.a) <= kOnSurface &&
+                                  b.Distance(s.b) <= kOnSurface;
                          });
     if (!covered) kept.push_back(s);
   }

@@ -149,6 +149,41 @@ TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {
   }
 }
 
+TEST(WallIndex, HiddenSurfacesBeyondTheTestBudgetStayAndCastTheSame) {
+  std::string yaml = "walls:\n";
+  for (int k = 0; k < 10; ++k) {
+    yaml += "  - points: [[" + std::to_string(0.5 * k) + ", 0], [" + std::to_string(0.5 * (k + 1)) +
+            ", 0]]\n";
+  }
+  const Map pieces = ParseMap(yaml, "pieces");
+  // With no test to spend, the 18 inner joints stay; the long faces still merge.
+  const auto untested = VisibleSurfaces(pieces, 0);
+  EXPECT_EQ(VisibleSurfaces(pieces).size(), 4u);
+  EXPECT_EQ(untested.size(), 22u);
+  const auto some = VisibleSurfaces(pieces, 40);
+  EXPECT_GT(some.size(), 4u);
+  EXPECT_LT(some.size(), 22u);
+  // Casting against every kept surface reads what the single wall reads.
+  Map kept;
+  kept.surfaces = untested;
+  ComputeBounds(kept);
+  const WallIndex a(ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one")), b(kept);
+  EXPECT_EQ(b.edges().size(), 22u);
+  Lidar la(a, LidarConfig{}), lb(b, LidarConfig{});
+  std::vector<float> sa(360), sb(360);
+  for (const Pose& p : {Pose{1.3, 0.8, 0.2}, Pose{6.0, -1.0, 2.0}, Pose{-0.7, 0.1, -1.0}}) {
+    la.Scan(p, sa);
+    lb.Scan(p, sb);
+    for (int i = 0; i < 360; ++i) {
+      if (std::isinf(sa[i]) || std::isinf(sb[i])) {
+        EXPECT_EQ(sa[i], sb[i]) << i;
+      } else {
+        EXPECT_NEAR(sa[i], sb[i], 1e-5) << i;
+      }
+    }
+  }
+}
+
 TEST(WallIndex, KeepsSurfacesThatOnlyTouchABox) {
   // Two boxes side by side: the shared side is on both boxes' boundaries, never strictly inside
   // one, so both copies stay (a ray cannot reach them anyway; dropping them is not needed).
