@@ -8,11 +8,15 @@ namespace wallfollow {
 
 // The automatic visible-set cell (WallIndexConfig::visible_set_cell = 0): the smallest of
 // kMinAutoVisibleSetCell, then sqrt(2) times larger up to kMaxAutoVisibleSetCell, whose grid's
-// estimated build fits a budget (a 60 m x 60 m building of 5 cm cells gets 0.5 m, maps of
-// 30 m x 30 m and less 0.25 m, a 100 m building 1.4 m). Smaller cells see fewer items (a faster
-// scan) but take longer to build.
-constexpr double kMinAutoVisibleSetCell = 0.25;  // meters
-constexpr double kMaxAutoVisibleSetCell = 2.0;   // meters
+// estimated build fits a budget and keeps within 64 cells per item (a 20 m x 20 m SLAM map at
+// 5 cm gets 0.25 m, a 60 m building 0.35 m, a 100 m one 1 m). A map imported from a grid finer
+// than kMinAutoVisibleSetCell / kGridCellsPerVisibleSetCell also tries the rungs below, down to
+// kMinGridVisibleSetCell and not below that many grid cells (a 2 cm map gets 0.18 m). Smaller
+// cells see fewer items (a faster scan) but take longer to build.
+constexpr double kMinAutoVisibleSetCell = 0.25;    // meters
+constexpr double kMinGridVisibleSetCell = 0.125;   // meters
+constexpr double kGridCellsPerVisibleSetCell = 8;  // grid cells per side of the smallest cell
+constexpr double kMaxAutoVisibleSetCell = 2.0;     // meters
 
 // Maps whose surfaces all lie within this many meters of the map's centre (on each axis) also get
 // their surfaces in single precision (WallIndex::float_edges), which the caster reads on maps too

@@ -405,8 +405,14 @@ struct LidarCaster {
     static_assert(sizeof(WallIndex::FloatEdge) == sizeof(Float4));
     // Eight (ax, ay, ex, ey) records, transposed into four vectors of eight.
     Float4 r[8];
-    for (int j = 0; j < 8; ++j)
-      std::memcpy(&r[j], float_edges + ids[j < lanes ? j : 0], sizeof r[j]);
+    // A full group (all but a list's last) without the per-lane select, which cost more than
+    // the loads.
+    if (lanes == 8) [[likely]] {
+      for (int j = 0; j < 8; ++j) std::memcpy(&r[j], float_edges + ids[j], sizeof r[j]);
+    } else {
+      for (int j = 0; j < 8; ++j)
+        std::memcpy(&r[j], float_edges + ids[j < lanes ? j : 0], sizeof r[j]);
+    }
     Float8 q[4];
     for (int j = 0; j < 4; ++j)
       q[j] = __builtin_shufflevector(r[j], r[j + 4], 0, 1, 2, 3, 4, 5, 6, 7);

@@ -507,17 +507,23 @@ bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circl
 // (kMinAutoVisibleSetCell, then kCellLadderStep times larger up to kMaxAutoVisibleSetCell) whose
 // grid fits (CellFits); 0 when none does. Decided up front, so that no map starts a build that
 // runs out of budget: the sets of a big map get larger cells (their scans cast more), a sparse
-// one smaller.
+// one smaller. A map imported from a grid of `resolution` meters (0: none) fine enough also tries
+// the rungs below kMinAutoVisibleSetCell that keep kGridCellsPerVisibleSetCell grid cells: its
+// sets are loose where single grid cells make its surfaces (measured, 0.18 m cells cut the sets of
+// a 2 cm map by 18 % and of 5 cm maps by 4-5 %, for twice to seven times the build).
 double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Edge>& edges,
-                  const std::vector<Circle>& circles, Vec2 origin, double width, double height) {
+                  const std::vector<Circle>& circles, Vec2 origin, double width, double height,
+                  double resolution) {
   const double range = config.visible_set_range;
   if (config.visible_set_cell > 0) {
     return CellFits(edges, circles, origin, width, height, config.visible_set_cell, range)
                ? config.visible_set_cell
                : 0.0;
   }
-  for (double cell = kMinAutoVisibleSetCell; cell <= kMaxAutoVisibleSetCell * (1 + 1e-9);
-       cell *= kCellLadderStep) {
+  double first = kMinAutoVisibleSetCell;
+  const double finest = std::max(kMinGridVisibleSetCell, kGridCellsPerVisibleSetCell * resolution);
+  while (resolution > 0 && first / kCellLadderStep >= finest * (1 - 1e-9)) first /= kCellLadderStep;
+  for (double cell = first; cell <= kMaxAutoVisibleSetCell * (1 + 1e-9); cell *= kCellLadderStep) {
     if (CellFits(edges, circles, origin, width, height, cell, range)) return cell;
   }
   return 0.0;
@@ -530,7 +536,8 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
   const double width = map_.upper.x - map_.lower.x, height = map_.upper.y - map_.lower.y;
-  const double cell = ChooseCell(config, edges_, map_.circles, map_.lower, width, height);
+  const double cell =
+      ChooseCell(config, edges_, map_.circles, map_.lower, width, height, map_.import.resolution);
   // No grid fits: the tree serves every scan.
   if (cell <= 0) return;
   const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
