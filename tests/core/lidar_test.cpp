@@ -460,9 +460,8 @@ TEST(VisibleSets, AFineGridGetsCellsBelowTheUsualSmallest) {
   // The same kind of building at 2 cm (20 m x 20 m): the rung below 0.25 m that keeps eight grid
   // cells (0.18 m), and its scans are the tree walk's bit for bit.
   constexpr int kSize = 1000;
-  const Map fine =
-      ParseRosMap("image: b.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\n", "b.yaml", kSize,
-                  kSize, GenerateSlamImage(kSize, kSize, 0.02, 11));
+  const Map fine = ParseRosMap("image: b.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\n",
+                               "b.yaml", kSize, kSize, GenerateSlamImage(kSize, kSize, 0.02, 11));
   const WallIndex index(fine);
   ASSERT_TRUE(index.has_visible_sets());
   EXPECT_NEAR(index.visible_set_cell(), kMinAutoVisibleSetCell / std::numbers::sqrt2, 1e-9);
