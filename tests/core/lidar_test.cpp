@@ -121,19 +121,18 @@ void CompareWithBox2D(const Map& map, int poses, double range_max) {
   EXPECT_GT(a.compared, poses * 300);
 }
 
-TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {
-  const Map one = ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one");
+// A wall from x = 0 to 5 along y = 0, drawn as ten 0.5 m pieces.
+Map TenPieceWall() {
   std::string yaml = "walls:\n";
   for (int k = 0; k < 10; ++k) {
     yaml += "  - points: [[" + std::to_string(0.5 * k) + ", 0], [" + std::to_string(0.5 * (k + 1)) +
             ", 0]]\n";
   }
-  const Map pieces = ParseMap(yaml, "pieces");
-  EXPECT_EQ(pieces.surfaces.size(), 40u);
-  // The hidden joints go, the long faces merge: the same four surfaces as the single wall.
-  const WallIndex a(one), b(pieces);
-  EXPECT_EQ(a.edges().size(), 4u);
-  EXPECT_EQ(b.edges().size(), 4u);
+  return ParseMap(yaml, "pieces");
+}
+
+// The two indexes' scans agree (within float rounding) from three poses around that wall.
+void ExpectSameScansBesideAWall(const WallIndex& a, const WallIndex& b) {
   Lidar la(a, LidarConfig{}), lb(b, LidarConfig{});
   std::vector<float> sa(360), sb(360);
   for (const Pose& p : {Pose{1.3, 0.8, 0.2}, Pose{6.0, -1.0, 2.0}, Pose{-0.7, 0.1, -1.0}}) {
@@ -149,13 +148,19 @@ TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {
   }
 }
 
+TEST(WallIndex, PiecewiseWallCastsLikeOneWall) {
+  const Map one = ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one");
+  const Map pieces = TenPieceWall();
+  EXPECT_EQ(pieces.surfaces.size(), 40u);
+  // The hidden joints go, the long faces merge: the same four surfaces as the single wall.
+  const WallIndex a(one), b(pieces);
+  EXPECT_EQ(a.edges().size(), 4u);
+  EXPECT_EQ(b.edges().size(), 4u);
+  ExpectSameScansBesideAWall(a, b);
+}
+
 TEST(WallIndex, HiddenSurfacesBeyondTheTestBudgetStayAndCastTheSame) {
-  std::string yaml = "walls:\n";
-  for (int k = 0; k < 10; ++k) {
-    yaml += "  - points: [[" + std::to_string(0.5 * k) + ", 0], [" + std::to_string(0.5 * (k + 1)) +
-            ", 0]]\n";
-  }
-  const Map pieces = ParseMap(yaml, "pieces");
+  const Map pieces = TenPieceWall();
   // With no test to spend, the 18 inner joints stay; the long faces still merge.
   const auto untested = VisibleSurfaces(pieces, 0);
   EXPECT_EQ(VisibleSurfaces(pieces).size(), 4u);
@@ -169,19 +174,7 @@ TEST(WallIndex, HiddenSurfacesBeyondTheTestBudgetStayAndCastTheSame) {
   ComputeBounds(kept);
   const WallIndex a(ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one")), b(kept);
   EXPECT_EQ(b.edges().size(), 22u);
-  Lidar la(a, LidarConfig{}), lb(b, LidarConfig{});
-  std::vector<float> sa(360), sb(360);
-  for (const Pose& p : {Pose{1.3, 0.8, 0.2}, Pose{6.0, -1.0, 2.0}, Pose{-0.7, 0.1, -1.0}}) {
-    la.Scan(p, sa);
-    lb.Scan(p, sb);
-    for (int i = 0; i < 360; ++i) {
-      if (std::isinf(sa[i]) || std::isinf(sb[i])) {
-        EXPECT_EQ(sa[i], sb[i]) << i;
-      } else {
-        EXPECT_NEAR(sa[i], sb[i], 1e-5) << i;
-      }
-    }
-  }
+  ExpectSameScansBesideAWall(a, b);
 }
 
 TEST(WallIndex, KeepsSurfacesThatOnlyTouchABox) {
