@@ -172,7 +172,8 @@ TEST(WallIndex, HiddenSurfacesBeyondTheTestBudgetStayAndCastTheSame) {
   Map kept;
   kept.surfaces = untested;
   ComputeBounds(kept);
-  const WallIndex a(ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one")), b(kept);
+  const Map one = ParseMap("walls:\n  - points: [[0, 0], [5, 0]]\n", "one");
+  const WallIndex a(one), b(kept);
   EXPECT_EQ(b.edges().size(), 22u);
   ExpectSameScansBesideAWall(a, b);
 }
