@@ -84,7 +84,8 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
 class SuiteValidator : public Validator {
  public:
   // `suite` must outlive the validator.
-  SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed);
+  SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed,
+                 ValidationQuality quality = ValidationQuality::kGood);
   ValidationScore Check(const QTable& q, int check, int needed) override;
 
   // Greedy runs simulated and results given again from an earlier run, over all checks so far.
@@ -107,6 +108,7 @@ class SuiteValidator : public Validator {
   SuiteRunner runner_;
   ActionSet actions_;
   std::uint64_t seed_;
+  ValidationQuality quality_;
   bool deterministic_ = false;  // no noise: a run depends only on the table's greedy actions
   std::vector<LastRun> last_;   // one per task
   std::int64_t runs_ = 0, recalled_ = 0;

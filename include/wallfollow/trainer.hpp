@@ -20,11 +20,24 @@ enum class UnvisitedFallback {
 UnvisitedFallback ParseFallback(const std::string& name);  // throws InputError("", expectation)
 const char* FallbackName(UnvisitedFallback f);
 
+// What breaks a tie between validation checks that pass as many courses.
+enum class ValidationQuality {
+  kGood,   // the mean fraction of steps with the right sector Good, over the courses
+  kSpeed,  // the mean forward speed over the courses, a failed course counting 0
+};
+ValidationQuality ParseValidationQuality(const std::string& name);  // throws InputError("", ...)
+const char* ValidationQualityName(ValidationQuality q);
+
 // Selection of the table to keep by greedy runs on validation courses during training.
 struct ValidationConfig {
   int every = 0;                        // episodes between checks (0: no validation)
   int patience = 3;                     // stop after this many checks in a row passing every course
   std::string suite = "gen:27:200000";  // the validation courses (a suite spec, see suite.hpp)
+  ValidationQuality quality = ValidationQuality::kGood;  // the tie-break between checks
+  // The checks' runs with LiDAR noise (each > 0 replaces lidar.noise_stddev or lidar.dropout
+  // there): a table is kept for how it drives with noisy ranges. Seeded per check.
+  double noise_stddev = 0.0;  // m, Gaussian range noise of the checks' runs (0: lidar.*'s)
+  double dropout = 0.0;       // probability of a dropped beam in the checks' runs (0: lidar.*'s)
 };
 
 // Episodes, exploration schedule and stopping. The defaults are the report's (Table II).

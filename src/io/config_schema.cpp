@@ -67,6 +67,20 @@ std::vector<Row> TrainRows() {
                 R::kPositive}},
       {"validate.suite", "validation courses gen:N:SEED",
        Ref<std::string>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::suite>}},
+      {"validate.quality", "good|speed, the tie-break between checks passing as many courses",
+       Choice{[](const Config& c) {
+                return std::string(ValidationQualityName(c.train.validation.quality));
+              },
+              [](Config& c, const std::string& v) {
+                c.train.validation.quality = ParseValidationQuality(v);
+              },
+              "good or speed"}},
+      {"validate.noise_stddev", "m, LiDAR range noise of the checks' runs, 0: lidar.noise_stddev",
+       Ref<double>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::noise_stddev>,
+                   R::kNonNegative}},
+      {"validate.dropout", "dropped-beam probability of the checks' runs, 0: lidar.dropout",
+       Ref<double>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::dropout>,
+                   R::kProbability}},
   };
 }
 

@@ -109,7 +109,8 @@ nlohmann::json WorldsJson(const std::vector<WorldTally>& worlds) {
 }
 
 // summary.json's "validation" (every check) and "kept_table" (which table was kept, and why).
-void AddValidation(nlohmann::json& summary, const TrainResult& result) {
+void AddValidation(nlohmann::json& summary, const TrainResult& result, ValidationQuality quality) {
+  const bool speed = quality == ValidationQuality::kSpeed;
   if (!result.checks.empty()) {
     nlohmann::json checks = nlohmann::json::array();
     for (const auto& c : result.checks) {
@@ -117,7 +118,7 @@ void AddValidation(nlohmann::json& summary, const TrainResult& result) {
                         {"passed", c.score.passed},
                         {"total", c.score.total},
                         {"complete", c.score.complete},
-                        {"good_fraction", c.score.quality}});
+                        {speed ? "mean_speed_mps" : "good_fraction", c.score.quality}});
     }
     const auto& kept = result.checks[static_cast<size_t>(result.kept_check)];
     summary["validation"] = checks;
@@ -126,9 +127,10 @@ void AddValidation(nlohmann::json& summary, const TrainResult& result) {
         {"episode", kept.episode},
         {"passed", kept.score.passed},
         {"total", kept.score.total},
-        {"why",
-         "the validation check with the most courses passed (ties: higher mean Good "
-         "fraction, then the later check)"}};
+        {"why", speed ? "the validation check with the most courses passed (ties: higher mean "
+                        "forward speed, a failed course 0, then the later check)"
+                      : "the validation check with the most courses passed (ties: higher mean "
+                        "Good fraction, then the later check)"}};
   } else {
     summary["kept_table"] = {{"why", "the table at the end of training (no validation)"}};
   }
@@ -168,7 +170,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
   for (int st : result.unvisited) unvisited.push_back(StateName(st));
   summary["unvisited_states"] = unvisited;
   summary["fallback"] = FallbackName(config.train.fallback);
-  AddValidation(summary, result);
+  AddValidation(summary, result, config.train.validation.quality);
   if (!worlds.empty()) summary["worlds"] = WorldsJson(worlds);
   WriteFileAtomic((out / "summary.json").string(),
                   summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");

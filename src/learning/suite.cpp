@@ -165,11 +165,13 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
   return SuiteRunner(suite, config).Run(controller, seed);
 }
 
-SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed)
+SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std::uint64_t seed,
+                               ValidationQuality quality)
     : suite_(suite),
       runner_(suite, config),
       actions_(config.actions),
       seed_(seed),
+      quality_(quality),
       deterministic_(config.lidar.noise_stddev == 0.0 && config.lidar.dropout == 0.0 &&
                      config.v_noise == 0.0 && config.w_noise == 0.0),
       last_(runner_.tasks()) {}
@@ -218,7 +220,8 @@ ValidationScore SuiteValidator::Check(const QTable& q, int check, int needed) {
       ++run;
       s.passed += r.success ? 1 : 0;
       failed += r.success ? 0 : 1;
-      s.quality += r.good_fraction;
+      s.quality += quality_ == ValidationQuality::kSpeed ? (r.success ? r.mean_speed_mps() : 0.0)
+                                                         : r.good_fraction;
     }
   }
   s.complete = run == total;
@@ -273,7 +276,12 @@ TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const Tr
                     int batch, int threads, TrainOptions options) {
   std::unique_ptr<SuiteValidator> validator;
   if (train.validation.every > 0) {
-    validator = std::make_unique<SuiteValidator>(worlds.validation, env, train.seed);
+    EnvConfig checks = env;
+    if (train.validation.noise_stddev > 0)
+      checks.lidar.noise_stddev = train.validation.noise_stddev;
+    if (train.validation.dropout > 0) checks.lidar.dropout = train.validation.dropout;
+    validator = std::make_unique<SuiteValidator>(worlds.validation, checks, train.seed,
+                                                 train.validation.quality);
     options.validator = validator.get();
   }
   if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);

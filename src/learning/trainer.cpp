@@ -158,6 +158,16 @@ const char* FallbackName(UnvisitedFallback f) {
   return f == UnvisitedFallback::kNearest ? "nearest" : "none";
 }
 
+ValidationQuality ParseValidationQuality(const std::string& name) {
+  if (name == "good") return ValidationQuality::kGood;
+  if (name == "speed") return ValidationQuality::kSpeed;
+  throw InputError("", "good or speed");
+}
+
+const char* ValidationQualityName(ValidationQuality q) {
+  return q == ValidationQuality::kSpeed ? "speed" : "good";
+}
+
 const char* OutcomeName(Outcome o) {
   switch (o) {
     case Outcome::kCollision:

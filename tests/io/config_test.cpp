@@ -169,6 +169,24 @@ TEST(Config, EligibilityTracesOnlyForQAndSarsa) {
             std::string::npos);
 }
 
+TEST(Config, ValidationTieBreakAndNoiseAreChecked) {
+  Config c;
+  EXPECT_EQ(c.train.validation.quality, ValidationQuality::kGood);
+  ApplySetting(c, "validate.quality=speed");
+  ApplySetting(c, "validate.noise_stddev=0.02");
+  ApplySetting(c, "validate.dropout=0.05");
+  EXPECT_EQ(c.train.validation.quality, ValidationQuality::kSpeed);
+  EXPECT_EQ(c.train.validation.noise_stddev, 0.02);
+  EXPECT_EQ(c.train.validation.dropout, 0.05);
+  ValidateConfig(c);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "validate.quality=fast"); }).find("good or speed"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "validate.dropout=1.5"); }).find("[0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ApplySetting(c, "validate.noise_stddev=-1"); }).find("non-negative"),
+            std::string::npos);
+}
+
 TEST(Config, FrontPenaltyAndStreakCapAreNonNegative) {
   Config c;
   ApplySetting(c, "reward.front_penalty=300");

@@ -311,6 +311,48 @@ bool SameScore(const ValidationScore& a, const ValidationScore& b) {
          a.complete == b.complete;
 }
 
+TEST(Suite, SpeedQualityIsTheMeanForwardSpeedWithFailedCoursesAtZero) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const QTable q = TrainOn(*worlds, c.env, c.train, 1, 1, {}).q;
+  const ValidationScore good = SuiteValidator(worlds->validation, c.env, 1).Check(q, 0, 0);
+  const ValidationScore speed =
+      SuiteValidator(worlds->validation, c.env, 1, ValidationQuality::kSpeed).Check(q, 0, 0);
+  ASSERT_GT(good.passed, 0);
+  ASSERT_LT(good.passed, good.total);  // a failed course, to show it counts 0
+  EXPECT_EQ(speed.passed, good.passed);
+  double sum = 0;
+  for (const TaskResult& r :
+       EvaluateSuite(worlds->validation, c.env, GreedyController(q, c.env.actions), 1)) {
+    sum += r.success ? r.mean_speed_mps() : 0.0;
+  }
+  EXPECT_NEAR(speed.quality, sum / speed.total, 1e-12);
+  EXPECT_NE(speed.quality, good.quality);
+}
+
+TEST(Suite, ValidationNoiseRunsOnlyTheChecksWithNoisyRanges) {
+  Config c = SmallRecipe();
+  c.train.max_total_steps = 8000;
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const TrainResult clean = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  c.train.validation.noise_stddev = 0.05;
+  c.train.validation.dropout = 0.2;
+  const TrainResult noisy = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  ASSERT_FALSE(noisy.checks.empty());
+  // The first check's table is the same (training itself is noise-free); its score is not.
+  bool differs = false;
+  for (size_t k = 0; k < std::min(clean.checks.size(), noisy.checks.size()); ++k) {
+    differs = differs || !SameScore(clean.checks[k].score, noisy.checks[k].score);
+  }
+  EXPECT_TRUE(differs);
+  // Seeded per check: the same run with the checks overlapped on a second thread.
+  const TrainResult overlapped = TrainOn(*worlds, c.env, c.train, 1, 2, {});
+  EXPECT_EQ(overlapped.q.values, noisy.q.values);
+  EXPECT_EQ(overlapped.kept_check, noisy.kept_check);
+}
+
 TEST(Suite, ValidationRecallsRunsWhoseGreedyActionsDidNotChange) {
   const Config c = SmallRecipe();
   const auto worlds =
