@@ -22,9 +22,11 @@ right wall reaches; every course is checked solvable by the classical PD wall fo
 
 Options:
   --out DIR            folder for the files (created)
-  --suite gen:N[:SEED] N courses with seeds SEED, SEED+1, ... and families in turn [gen:9:900000]
+  --suite gen:N[:SEED] N courses with seeds SEED, SEED+1, ... and families in turn [gen:9:900000];
+                       bld:N[:SEED] N building courses
   --family NAME        only this family (inside_corner, outside_corner, wall_end, dead_end, pillar,
-                       zigzag, curve, doorway, slam_grid), N courses of it
+                       zigzag, curve, doorway, slam_grid, pillar_wall, nook, clutter, or building:
+                       SLAM-like building pieces with up to four tasks each), N courses of it
   --building M         instead, one SLAM-like building of M x M meters (10 to 500) at 5 cm (the bench's
                        slam60 scene is --building 60): building.yaml and building.pgm, no task
   --resolution R       the building's meters per cell (0.01 to 0.2) [0.05]
@@ -37,9 +39,11 @@ int FamilyIndex(const std::string& name) {
   for (int k = 0; k < wf::kNumCourseFamilies; ++k) {
     if (name == wf::kCourseFamilies[k]) return k;
   }
+  if (name == wf::kBuildingFamily) return wf::kBuildingFamilyIndex;
   throw wf::InputError("--family",
                        "one of inside_corner, outside_corner, wall_end, dead_end, "
-                       "pillar, zigzag, curve, doorway, slam_grid; got '" +
+                       "pillar, zigzag, curve, doorway, slam_grid, pillar_wall, nook, clutter, "
+                       "building; got '" +
                            name + "'");
 }
 
@@ -113,7 +117,7 @@ int Run(int argc, char** argv) {
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
   if (building > 0) return WriteBuilding(out_dir, building, resolution, degrees);
   const auto gen = wf::ParseGenSpec(spec, "--suite");
-  if (!gen) throw wf::InputError("--suite", "gen:N[:SEED], got '" + spec + "'");
+  if (!gen) throw wf::InputError("--suite", "gen:N[:SEED] or bld:N[:SEED], got '" + spec + "'");
   if (gen->scale != 1.0) {
     throw wf::InputError(
         "--suite", "no SCALE: the files are written at the report's scale, got '" + spec + "'");
@@ -121,7 +125,9 @@ int Run(int argc, char** argv) {
   wf::CreateFolder(out_dir);
   int unsolved = 0;
   for (int k = 0; k < gen->count; ++k) {
-    const int f = family >= 0 ? family : k % wf::kNumCourseFamilies;
+    const int f = family >= 0        ? family
+                  : gen->family >= 0 ? gen->family
+                                     : k % wf::kNumCourseFamilies;
     const wf::GeneratedCourse c =
         wf::GenerateCourse(f, gen->first_seed + static_cast<std::uint64_t>(k));
     const std::string path = wf::WriteCourse(c, out_dir);

@@ -24,6 +24,11 @@ constexpr const char* kCourseFamilies[] = {
     "clutter",         // a wall with legs, boxes and shelves against it
 };
 constexpr int kNumCourseFamilies = sizeof(kCourseFamilies) / sizeof(kCourseFamilies[0]);
+// A family outside the twelve that gen: suites take in turn (so that their courses stay the
+// same): SLAM-like pieces of buildings (GenerateSlamRoomImage) with up to four starts 0.75 m from a
+// wall and a task from each, its goal where the PD controller got after 20 s. Suites "bld:N:SEED".
+constexpr const char* kBuildingFamily = "building";
+constexpr int kBuildingFamilyIndex = kNumCourseFamilies;
 
 // One generated course: an ordinary map file's text (and image, for occupancy grids).
 struct GeneratedCourse {
@@ -38,7 +43,8 @@ struct GeneratedCourse {
   std::vector<std::uint8_t> gray;  // 8-bit PGM pixels, row 0 at the top
 };
 
-// Generates the course of `family` (an index into kCourseFamilies) from `seed`. Drafts are drawn
+// Generates the course of `family` (an index into kCourseFamilies, or kBuildingFamilyIndex) from
+// `seed`. Drafts are drawn
 // from DeriveSeed(seed, attempt) until the classical PD controller reaches the goal (at most 32;
 // the last draft is kept otherwise, and `attempts` says so). Deterministic in (family, seed).
 GeneratedCourse GenerateCourse(int family, std::uint64_t seed);

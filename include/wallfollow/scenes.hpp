@@ -28,6 +28,15 @@ Map GenerateBenchScene(const std::string& name);
 std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolution,
                                             std::uint64_t seed, double rotation = 0.0);
 
+// A SLAM-like piece of a building for the generated "building" courses, `cells` x `cells` of
+// `resolution` meters in map_server gray values, turned by an angle drawn from `seed` (every wall a
+// staircase of cells): a rectangle of outer walls with side rooms off it through 0.7-1.2 m doors,
+// inside it a room whose 4-7 corners range from acute to reflex, its walls broken by 0.6-1.5 m
+// doorways and gaps, stub walls into the corridor round it, furniture against walls and pillars
+// 0.6-1.2 m from them, speckle and rough wall faces.
+// Deterministic in `seed`.
+std::vector<std::uint8_t> GenerateSlamRoomImage(int cells, double resolution, std::uint64_t seed);
+
 // Writes GenerateSlamImage(cells, cells, resolution, seed, rotation) as map_server files
 // DIR/NAME.pgm and DIR/NAME.yaml (created or replaced atomically); returns the YAML's path.
 std::string WriteSlamBuilding(const std::string& dir, const std::string& name, int cells,

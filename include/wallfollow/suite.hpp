@@ -19,20 +19,27 @@ namespace wallfollow {
 
 // A generated suite "gen:N[:SEED[:SCALE]]": N courses with seeds SEED, SEED+1, ..., families in
 // turn, every length multiplied by SCALE (for a robot smaller than the report's; see ScaledMap).
+// "bld:N[:SEED[:SCALE]]" is the same with N courses of the building family (course_gen.hpp).
 struct GenSpec {
+  int family = -1;  // -1: the twelve families in turn; kBuildingFamilyIndex for bld:
   int count = 0;
   std::uint64_t first_seed = 900000;  // the default is the test suite's range
   double scale = 1.0;                 // factor on every length of the courses
 };
-// Parses "gen:N[:SEED[:SCALE]]"; std::nullopt if `spec` does not start with "gen:". Throws
-// InputError naming `where` for a malformed one.
+// Parses "gen:N[:SEED[:SCALE]]" or "bld:N[:SEED[:SCALE]]"; std::nullopt if `spec` starts with
+// neither. Throws InputError naming `where` for a malformed one.
 std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where);
+// The parts of a spec of suites joined by '+' ("gen:90:100000+bld:30:300000"), in order.
+std::vector<std::string> SplitSuiteSpec(const std::string& spec);
+// Whether every '+' part of `spec` is generated (gen: or bld:). Throws like ParseGenSpec.
+bool IsGeneratedSuite(const std::string& spec, const std::string& where);
 
 // A set of maps loaded once and shared read-only (maps with their wall indices).
 class Suite {
  public:
   Suite() = default;
-  // Loads `spec`: "gen:N[:SEED[:SCALE]]", a folder of map YAML files (in name order) or a
+  // Loads `spec`: several specs joined by '+', one after the other, or one of them:
+  // "gen:N[:SEED[:SCALE]]", "bld:N[:SEED[:SCALE]]", a folder of map YAML files (in name order) or a
   // comma-separated list of map files. Throws InputError naming `where`. Once `*stop` is true it
   // returns after the current map, with the maps loaded so far (Ctrl-C during a long suite).
   static Suite Load(const std::string& spec, const std::string& where,

@@ -278,6 +278,149 @@ std::vector<std::uint8_t> GenerateSlamImage(int width, int height, double resolu
 
 namespace {
 
+struct Segment {
+  double ax, ay, bx, by;  // meters
+  double length() const { return std::hypot(bx - ax, by - ay); }
+};
+
+// A wall piece along s, `t` meters thick.
+void WallPiece(Canvas& img, const Segment& s, double t) {
+  const double len = s.length(), mx = 0.5 * (s.ax + s.bx), my = 0.5 * (s.ay + s.by);
+  img.Rect(mx - 0.5 * len, my - 0.5 * t, mx + 0.5 * len, my + 0.5 * t, kWall,
+           std::atan2(s.by - s.ay, s.bx - s.ax));
+}
+
+// Side rooms off the four outer walls (counter-clockwise, the inside on their left) through
+// 0.7-1.2 m doors, as rooms open off a corridor.
+void DrawSideRooms(Canvas& img, Rng& rng, const std::vector<Segment>& outer) {
+  // The rectangle [u0, u1] x [v0, v1] along outer wall k: u along it, v outwards from its face.
+  const auto rect = [&](int k, double u0, double v0, double u1, double v1, std::uint8_t v) {
+    const Segment& w = outer[k];
+    const double ux = (w.bx - w.ax) / w.length(), uy = (w.by - w.ay) / w.length();
+    const double xa = w.ax + u0 * ux + v0 * uy, ya = w.ay + u0 * uy - v0 * ux;
+    const double xb = w.ax + u1 * ux + v1 * uy, yb = w.ay + u1 * uy - v1 * ux;
+    img.Rect(std::min(xa, xb), std::min(ya, yb), std::max(xa, xb), std::max(ya, yb), v);
+  };
+  for (int k = 0; k < 4; ++k) {
+    if (rng.Below(5) < 2) continue;
+    const double l = outer[k].length(), door = rng.Uniform(0.7, 1.2);
+    const double width = door + rng.Uniform(0.6, 2.5), depth = rng.Uniform(1.0, 1.4);
+    const double u0 = rng.Uniform(0.3, std::max(0.3, l - width - 0.3));
+    const double u1 = std::min(l, u0 + width);
+    const double d0 = rng.Uniform(u0, std::max(u0, u1 - door));
+    rect(k, u0 - 0.15, 0.15, u1 + 0.15, depth + 0.3, kWall);
+    rect(k, u0, 0.15, u1, depth + 0.15, kFree);
+    rect(k, d0, -0.01, std::min(u1, d0 + door), 0.16, kFree);
+  }
+}
+
+// An inner room about (cx, cy): a star-shaped polygon whose corners range from acute to reflex,
+// its walls broken by doorways and gaps. Adds its walls to `walls`.
+void DrawInnerRoom(Canvas& img, Rng& rng, double cx, double cy, double most,
+                   std::vector<Segment>& walls) {
+  const int n = 4 + static_cast<int>(rng.Below(4));
+  const double ox = rng.Uniform(-0.5, 0.5), oy = rng.Uniform(-0.5, 0.5);
+  std::vector<double> px(n), py(n);
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * kPi * (k + rng.Uniform(-0.3, 0.3)) / n;
+    const double r = rng.Uniform(1.5, most);
+    px[k] = cx + ox + r * std::cos(a);
+    py[k] = cy + oy + r * std::sin(a);
+  }
+  const double t = rng.Uniform(0.1, 0.2);
+  for (int k = 0; k < n; ++k) {
+    const Segment w{px[k], py[k], px[(k + 1) % n], py[(k + 1) % n]};
+    const double len = w.length(), dx = w.bx - w.ax, dy = w.by - w.ay;
+    walls.push_back(w);
+    const double gap = rng.Uniform(0.6, 1.5);
+    if (rng.Below(2) == 0 && len > gap + 1.0) {
+      const double s = rng.Uniform(0.5, len - gap - 0.5) / len, e = s + gap / len;
+      WallPiece(img, {w.ax, w.ay, w.ax + s * dx, w.ay + s * dy}, t);
+      WallPiece(img, {w.ax + e * dx, w.ay + e * dy, w.bx, w.by}, t);
+    } else {
+      WallPiece(img, w, t);
+    }
+    img.Disc(w.ax, w.ay, 0.5 * t, kWall);  // a closed corner
+  }
+}
+
+// Furniture against walls (desks, shelves, some turned) and pillars 0.6-1.2 m from them: inside
+// the first four (outer) walls, on either side of the others.
+void DrawFurniture(Canvas& img, Rng& rng, const std::vector<Segment>& walls) {
+  const int items = 3 + static_cast<int>(rng.Below(5));
+  for (int k = 0; k < items; ++k) {
+    const std::uint32_t which = rng.Below(static_cast<std::uint32_t>(walls.size()));
+    const Segment& w = walls[which];
+    const double l = w.length(), s = rng.Uniform(0.15, 0.85);
+    const double nx = -(w.by - w.ay) / l, ny = (w.bx - w.ax) / l;
+    const double side = which < 4 || rng.Below(2) == 0 ? 1.0 : -1.0;
+    const double x = w.ax + s * (w.bx - w.ax), y = w.ay + s * (w.by - w.ay);
+    if (rng.Below(3) == 0) {
+      const double radius = rng.Uniform(0.1, 0.3), off = rng.Uniform(0.6, 1.2) + radius;
+      img.Disc(x + side * off * nx, y + side * off * ny, radius, kWall);
+    } else {
+      const double fw = rng.Uniform(0.3, 1.2), fh = rng.Uniform(0.2, 0.6);
+      const double off = rng.Uniform(0.0, 0.3) + 0.5 * fh + 0.1;
+      const double fx = x + side * off * nx, fy = y + side * off * ny;
+      img.Rect(fx - 0.5 * fw, fy - 0.5 * fh, fx + 0.5 * fw, fy + 0.5 * fh, kWall,
+               std::atan2(w.by - w.ay, w.bx - w.ax) + rng.Uniform(-0.3, 0.3));
+    }
+  }
+}
+
+// Sensor noise as GenerateSlamImage draws it (single-cell speckle here): speckle and rough faces.
+void AddScanNoise(Canvas& img, Rng& rng) {
+  const int w = img.width(), h = img.height();
+  for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(w * h) / kSpeckleEvery; ++k) {
+    const int x = static_cast<int>(rng.Below(static_cast<std::uint32_t>(w)));
+    const int y = static_cast<int>(rng.Below(static_cast<std::uint32_t>(h)));
+    if (img.at(x, y) == kFree) img.at(x, y) = kWall;
+  }
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const bool edge =
+          img.at(x, y) == kFree && (img.at(x - 1, y) == kWall || img.at(x + 1, y) == kWall ||
+                                    img.at(x, y - 1) == kWall || img.at(x, y + 1) == kWall);
+      if (edge && rng.Below(kBumpEvery) == 0) img.at(x, y) = 1;  // a bump, made solid below
+    }
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (img.at(x, y) == 1) img.at(x, y) = kWall;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> GenerateSlamRoomImage(int cells, double resolution, std::uint64_t seed) {
+  Rng rng(seed);
+  Canvas img(cells, cells, resolution, kUnknown, rng.Uniform(0.0, kPi / 2));
+  const double c = 0.5 * cells * resolution;  // meters, the canvas centre
+  // The outer walls: a rectangle that, with its side rooms, still fits the canvas when turned.
+  const double most = std::min(5.0, c / std::numbers::sqrt2 - 1.8);
+  const double hx = rng.Uniform(3.5, most), hy = rng.Uniform(3.5, most);
+  img.Rect(c - hx - 0.15, c - hy - 0.15, c + hx + 0.15, c + hy + 0.15, kWall);
+  img.Rect(c - hx, c - hy, c + hx, c + hy, kFree);
+  std::vector<Segment> walls = {{c - hx, c - hy, c + hx, c - hy},
+                                {c + hx, c - hy, c + hx, c + hy},
+                                {c + hx, c + hy, c - hx, c + hy},
+                                {c - hx, c + hy, c - hx, c - hy}};
+  DrawSideRooms(img, rng, walls);
+  DrawInnerRoom(img, rng, c, c, std::min(hx, hy) - 1.2, walls);
+  // Stub walls from the outer walls into the corridor: free wall ends and nooks.
+  const int stubs = static_cast<int>(rng.Below(3));
+  for (int k = 0; k < stubs; ++k) {
+    const Segment& w = walls[rng.Below(4)];
+    const double s = rng.Uniform(0.2, 0.8), len = rng.Uniform(0.6, 1.6), l = w.length();
+    const double x = w.ax + s * (w.bx - w.ax), y = w.ay + s * (w.by - w.ay);
+    WallPiece(img, {x, y, x - len * (w.by - w.ay) / l, y + len * (w.bx - w.ax) / l}, 0.1);
+  }
+  DrawFurniture(img, rng, walls);
+  AddScanNoise(img, rng);
+  return img.TopDown();
+}
+
+namespace {
+
 // The 60 m x 60 m SLAM-like building at 5 cm, through the ROS importer.
 Map SlamGrid() {
   constexpr int kSize = 1200;

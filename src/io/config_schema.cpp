@@ -45,7 +45,8 @@ std::vector<Row> TrainRows() {
        Ref<std::uint64_t>{&At<&Config::train, &TrainConfig::max_total_steps>}},
       {"train.convergence_window", "episodes",
        Ref<int>{&At<&Config::train, &TrainConfig::convergence_window>, R::kPositive}},
-      {"train.suite", "generated training courses gen:N:SEED, or empty",
+      {"train.suite",
+       "generated training courses gen:N:SEED, bld:N:SEED or both joined by +, or empty",
        Ref<std::string>{&At<&Config::train, &TrainConfig::suite>}},
       {"train.map_weight", "share of episodes on the --map worlds when train.suite is set",
        Ref<double>{&At<&Config::train, &TrainConfig::map_weight>, R::kProbability}},
@@ -65,7 +66,7 @@ std::vector<Row> TrainRows() {
       {"validate.patience", "checks in a row passing every course to stop",
        Ref<int>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::patience>,
                 R::kPositive}},
-      {"validate.suite", "validation courses gen:N:SEED",
+      {"validate.suite", "validation courses gen:N:SEED, bld:N:SEED or both joined by +",
        Ref<std::string>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::suite>}},
       {"validate.quality", "good|speed, the tie-break between checks passing as many courses",
        Choice{[](const Config& c) {

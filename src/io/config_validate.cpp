@@ -130,11 +130,12 @@ void ValidateConfig(const Config& c) {
   }
   // Checked whether or not validation runs (validate.every 0): a bad spec is not left to wait.
   if ((c.train.validation.every > 0 || !c.train.validation.suite.empty()) &&
-      !ParseGenSpec(c.train.validation.suite, "validate.suite")) {
+      !IsGeneratedSuite(c.train.validation.suite, "validate.suite")) {
     fail("validate.suite",
-         "generated courses gen:N[:SEED[:SCALE]], got '" + c.train.validation.suite + "'");
+         "generated courses gen:N[:SEED[:SCALE]] or bld:N[:SEED[:SCALE]], joined by '+', got '" +
+             c.train.validation.suite + "'");
   }
-  if (!c.train.suite.empty()) ParseGenSpec(c.train.suite, "train.suite");
+  if (!c.train.suite.empty()) IsGeneratedSuite(c.train.suite, "train.suite");
 }
 
 }  // namespace wallfollow

@@ -68,10 +68,17 @@ const RobotProfile& FindRobot(const std::string& name, const std::string& where)
 }
 
 std::string ScaledSuiteSpec(const std::string& spec, double scale) {
+  if (spec.find('+') != std::string::npos) {
+    std::string out;
+    for (const std::string& part : SplitSuiteSpec(spec)) {
+      out += (out.empty() ? "" : "+") + ScaledSuiteSpec(part, scale);
+    }
+    return out;
+  }
   const auto gen = ParseGenSpec(spec, "suite");
   if (!gen || scale == 1.0 || gen->scale != 1.0) return spec;
-  return "gen:" + std::to_string(gen->count) + ":" + std::to_string(gen->first_seed) + ":" +
-         FormatDouble(scale);
+  return spec.substr(0, 4) + std::to_string(gen->count) + ":" + std::to_string(gen->first_seed) +
+         ":" + FormatDouble(scale);
 }
 
 void ApplyRobot(Config& config, const std::string& name, const std::string& where) {

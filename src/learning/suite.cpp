@@ -17,17 +17,21 @@ constexpr std::uint64_t kValidationStream = 0x5641'4C00'0000'0000ull;
 }  // namespace
 
 std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where) {
-  if (spec.rfind("gen:", 0) != 0) return std::nullopt;
+  const bool buildings = spec.rfind("bld:", 0) == 0;
+  if (spec.rfind("gen:", 0) != 0 && !buildings) return std::nullopt;
   const std::vector<std::string> parts = Split(spec.substr(4), ':');
   const auto bad = [&] {
-    return InputError(
-        where, "expected gen:N[:SEED[:SCALE]] with 1 <= N <= " + std::to_string(kMaxGenerated) +
-                   ", SEED + N - 1 <= 18446744073709551615 and 0.01 <= SCALE <= 100, got '" + spec +
-                   "'");
+    return InputError(where,
+                      std::string("expected ") + (buildings ? "bld" : "gen") +
+                          ":N[:SEED[:SCALE]] with 1 <= N <= " + std::to_string(kMaxGenerated) +
+                          ", SEED + N - 1 <= 18446744073709551615 and 0.01 <= SCALE <= "
+                          "100, got '" +
+                          spec + "'");
   };
   // Split drops a trailing empty part: "gen:1:" would read as gen:1.
   if (parts.empty() || parts.size() > 3 || spec.back() == ':') throw bad();
   GenSpec g;
+  if (buildings) g.family = kBuildingFamilyIndex;
   const std::optional<std::int64_t> n = ParseInteger(parts[0], 1, kMaxGenerated);
   if (!n) throw bad();
   g.count = static_cast<int>(*n);
@@ -47,6 +51,25 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
     g.scale = *scale;
   }
   return g;
+}
+
+std::vector<std::string> SplitSuiteSpec(const std::string& spec) {
+  std::vector<std::string> parts;
+  size_t from = 0;
+  for (size_t plus = spec.find('+'); plus != std::string::npos; plus = spec.find('+', from)) {
+    parts.push_back(spec.substr(from, plus - from));
+    from = plus + 1;
+  }
+  parts.push_back(spec.substr(from));
+  return parts;
+}
+
+bool IsGeneratedSuite(const std::string& spec, const std::string& where) {
+  bool generated = true;
+  for (const std::string& part : SplitSuiteSpec(spec)) {
+    generated = ParseGenSpec(part, where).has_value() && generated;
+  }
+  return generated;
 }
 
 void Suite::Add(Map map, const WallIndexConfig& index) {
@@ -76,14 +99,34 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
                   const std::atomic<bool>* stop) {
   Suite s;
   const auto stopped = [&] { return stop != nullptr && stop->load(); };
+  // Joined suites are generated ones ("gen:...+bld:..."): a path may hold a '+'.
+  if ((spec.rfind("gen:", 0) == 0 || spec.rfind("bld:", 0) == 0) &&
+      spec.find('+') != std::string::npos) {
+    const std::vector<std::string> parts = SplitSuiteSpec(spec);
+    for (const std::string& part : parts) {
+      if (!ParseGenSpec(part, where)) {
+        throw InputError(where, "generated suites joined by '+' (gen:... or bld:...), got '" +
+                                    part + "' in '" + spec + "'");
+      }
+    }
+    for (const std::string& part : parts) {
+      Suite one = Load(part, where, index, stop);
+      for (size_t k = 0; k < one.size(); ++k) {
+        s.maps_.push_back(std::move(one.maps_[k]));
+        s.indices_.push_back(std::move(one.indices_[k]));
+      }
+    }
+    return s;
+  }
   if (const auto gen = ParseGenSpec(spec, where)) {
     // Generated courses are small and each is driven briefly: building their visible sets costs
     // more than the sets save (the scans are the same either way).
     WallIndexConfig courses = index;
     courses.visible_sets_from = 0;
     for (int k = 0; k < gen->count && !stopped(); ++k) {
+      const int family = gen->family >= 0 ? gen->family : k % kNumCourseFamilies;
       const GeneratedCourse c =
-          GenerateCourse(k % kNumCourseFamilies, gen->first_seed + static_cast<std::uint64_t>(k));
+          GenerateCourse(family, gen->first_seed + static_cast<std::uint64_t>(k));
       // Solved at the report's scale, then scaled: the same drafts for every robot.
       s.Add(gen->scale == 1.0 ? CourseMap(c) : ScaledMap(CourseMap(c), gen->scale), courses);
     }
@@ -249,7 +292,7 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
     }
   }
   if (train.validation.every > 0) {
-    if (!ParseGenSpec(train.validation.suite, "validate.suite")) {
+    if (!IsGeneratedSuite(train.validation.suite, "validate.suite")) {
       throw InputError(
           "validate.suite",
           "generated courses gen:N[:SEED[:SCALE]] (validation never uses evaluation maps), got '" +

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <wallfollow/config.hpp>
@@ -53,6 +54,32 @@ TEST(CourseGen, ReferenceControllerFailsWhenTheGoalIsMoved) {
   Env env(index, EnvConfig{});
   const TaskResult r = EvaluateTask(env, PdController(), m.tasks[0], 0, false);
   EXPECT_FALSE(r.success);
+}
+
+TEST(CourseGen, BuildingCoursesAreTurnedGridsWithSeveralSolvableTasks) {
+  const GeneratedCourse a = GenerateCourse(kBuildingFamilyIndex, 300000);
+  EXPECT_EQ(a.yaml, GenerateCourse(kBuildingFamilyIndex, 300000).yaml);
+  EXPECT_EQ(a.gray, GenerateCourse(kBuildingFamilyIndex, 300000).gray);
+  EXPECT_NE(a.gray, GenerateCourse(kBuildingFamilyIndex, 300001).gray);
+  EXPECT_EQ(a.family, kBuildingFamily);
+  EXPECT_EQ(a.name, "building-300000");
+  EXPECT_TRUE(a.solved);
+  const Map m = CourseMap(a);
+  ASSERT_GE(m.tasks.size(), 2u);
+  EXPECT_EQ(m.starts.size(), m.tasks.size());
+  EXPECT_EQ(m.tasks[0].name, "building-300000-0");
+  // Every task is one the PD controller drives to its goal.
+  const WallIndex index(m);
+  Env env(index, EnvConfig{});
+  for (const Task& t : m.tasks) {
+    EXPECT_TRUE(EvaluateTask(env, PdController(), t, 0, false).success) << t.name;
+  }
+  // Turned: the walls' surfaces are not all parallel to the grid (a staircase simplified).
+  const bool slanted = std::any_of(m.surfaces.begin(), m.surfaces.end(), [](const Surface& s) {
+    const double dx = std::abs(s.b.x - s.a.x), dy = std::abs(s.b.y - s.a.y);
+    return std::min(dx, dy) > 0.2;
+  });
+  EXPECT_TRUE(slanted);
 }
 
 TEST(PdConfigFor, TheReportsRobotGetsTheReportsController) {
@@ -132,6 +159,25 @@ TEST(Suite, GenSpecsParseAndRejectNonsense) {
                           "gen:3:4:500", "gen:3:4:0.5:1", "gen:1000001"}) {
     EXPECT_THROW(ParseGenSpec(bad, "x"), InputError) << bad;
   }
+}
+
+TEST(Suite, BuildingSpecsAndSuitesJoinedByPlusLoadInOrder) {
+  EXPECT_EQ(ParseGenSpec("bld:3:7", "x")->family, kBuildingFamilyIndex);
+  EXPECT_EQ(ParseGenSpec("gen:3:7", "x")->family, -1);
+  EXPECT_THROW(ParseGenSpec("bld:0", "x"), InputError);
+  EXPECT_EQ(SplitSuiteSpec("gen:2:5+bld:1:9"), (std::vector<std::string>{"gen:2:5", "bld:1:9"}));
+  EXPECT_TRUE(IsGeneratedSuite("gen:2:5+bld:1:9", "x"));
+  EXPECT_FALSE(IsGeneratedSuite("gen:2:5+maps", "x"));
+  const Suite s = Suite::Load("gen:2:5+bld:1:300000", "x");
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s.map(0).name, "inside_corner-5");
+  EXPECT_EQ(s.map(1).name, "outside_corner-6");
+  EXPECT_EQ(s.map(2).name, "building-300000");
+  for (const char* bad : {"gen:2:5+", "gen:2:5++bld:1", "gen:2:5+maps", "bld:1+gen:x"}) {
+    EXPECT_THROW(Suite::Load(bad, "x"), InputError) << bad;
+  }
+  // A robot's scale goes to every part.
+  EXPECT_EQ(ScaledSuiteSpec("gen:2:5+bld:1:9", 0.5), "gen:2:5:0.5+bld:1:9:0.5");
 }
 
 TEST(Suite, AGenSpecWhoseSeedsWouldWrapAroundOrWithAnEmptyPartIsRefused) {
@@ -250,6 +296,14 @@ TEST(Suite, ValidationUsesOnlyGeneratedCoursesApartFromTraining) {
     EXPECT_LT(seed, 200009u) << name;
   }
   EXPECT_EQ(worlds->worlds.indices.size(), 10u);  // largemaze and nine training courses
+  // Building courses may join it; evaluation maps cannot.
+  c.train.validation.suite = "gen:2:200000+bld:1:400000";
+  EXPECT_EQ(PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index)
+                ->validation.size(),
+            3u);
+  c.train.validation.suite = "gen:2:200000+" + testing::SourcePath("maps");
+  EXPECT_THROW(PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index),
+               InputError);
   // Evaluation maps cannot be made the validation set.
   c.train.validation.suite = testing::SourcePath("maps");
   EXPECT_THROW(PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index),
