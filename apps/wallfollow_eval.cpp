@@ -151,7 +151,8 @@ void CheckOptions(const Options& o) {
   }
   std::vector<std::string> inputs = {o.qtable_path, o.config_path, o.map_path};
   // The maps of a suite folder or list are inputs too (--json onto one of them destroyed it).
-  if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0) {
+  if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0 &&
+      o.suite_spec.rfind("bld:", 0) != 0) {
     std::error_code ec;
     if (std::filesystem::is_directory(o.suite_spec, ec)) {
       for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {

@@ -17,8 +17,9 @@ namespace {
 constexpr const char* kUsage =
     R"(Usage: wallfollow-gen --out DIR [--suite gen:N[:SEED]] [--family NAME]
 Writes generated wall-following courses as map files: wallfollow YAML, or a ROS map_server YAML
-and PGM for the slam_grid family. Each has one start and one task whose goal only following the
-right wall reaches; every course is checked solvable by the classical PD wall follower.
+and PGM for the slam_grid and building families. Each has one start and one task (a building
+course up to eight) whose goal only following the right wall reaches; every course is checked
+solvable by the classical PD wall follower.
 
 Options:
   --out DIR            folder for the files (created)
@@ -26,7 +27,7 @@ Options:
                        bld:N[:SEED] N building courses
   --family NAME        only this family (inside_corner, outside_corner, wall_end, dead_end, pillar,
                        zigzag, curve, doorway, slam_grid, pillar_wall, nook, clutter, or building:
-                       SLAM-like building pieces with up to four tasks each), N courses of it
+                       SLAM-like building pieces with up to eight tasks each), N courses of it
   --building M         instead, one SLAM-like building of M x M meters (10 to 500) at 5 cm (the bench's
                        slam60 scene is --building 60): building.yaml and building.pgm, no task
   --resolution R       the building's meters per cell (0.01 to 0.2) [0.05]

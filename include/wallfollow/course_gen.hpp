@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 #include <wallfollow/map.hpp>
@@ -41,6 +42,8 @@ struct GeneratedCourse {
   std::string image;               // the image file name the ROS YAML refers to ("<name>.pgm")
   int width = 0, height = 0;       // cells
   std::vector<std::uint8_t> gray;  // 8-bit PGM pixels, row 0 at the top
+  // A building course's map as parsing `yaml` and `gray` gives it (imported once, when drawn).
+  std::shared_ptr<const Map> map;
 };
 
 // Generates the course of `family` (an index into kCourseFamilies, or kBuildingFamilyIndex) from

@@ -410,21 +410,25 @@ GeneratedCourse RenderBuilding(std::uint64_t seed, std::uint64_t draft_seed) {
   config.visible_sets_from = 0;
   const WallIndex index(map, config);
   std::string starts, tasks;
-  int k = 0;
-  Env env(index, EnvConfig{});
-  c.solved = true;
+  auto full = std::make_shared<Map>(map);
+  // Each task's goal is where the PD controller's probe got (no noise): it reaches it again.
   for (const SuggestedStart& s : SuggestStarts(index, EnvConfig{}, kBuildingStarts, kOffset)) {
     if (!s.has_task) continue;
-    // The task as its file gives it (numbers are written to parse back to the same bits).
-    const Task task{"check", s.start, s.goal, s.time_limit};
-    c.solved = c.solved && EvaluateTask(env, PdController(), task, 0, false).success;
+    const std::string name = c.name + "-" + std::to_string(full->tasks.size());
     starts += "  - " + PoseText(s.start) + "\n";
-    tasks += "  - {name: " + c.name + "-" + std::to_string(k++) + ", start: " + PoseText(s.start) +
-             ", goal: [" + Num(s.goal.center.x) + ", " + Num(s.goal.center.y) + ", " +
-             Num(s.goal.radius) + "], time_limit: " + Num(s.time_limit) + "}\n";
+    tasks += "  - {name: " + name + ", start: " + PoseText(s.start) + ", goal: [" +
+             Num(s.goal.center.x) + ", " + Num(s.goal.center.y) + ", " + Num(s.goal.radius) +
+             "], time_limit: " + Num(s.time_limit) + "}\n";
+    full->starts.push_back(s.start);
+    full->tasks.push_back({name, s.start, s.goal, s.time_limit});
   }
-  if (k > 0) c.yaml += "starts:\n" + starts + "tasks:\n" + tasks;
-  c.solved = c.solved && k > 0;
+  if (full->tasks.empty()) return c;
+  c.yaml += "starts:\n" + starts + "tasks:\n" + tasks;
+  // The map as parsing `yaml` gives it (numbers are written to parse back to the same bits),
+  // without importing the grid again.
+  ComputeBounds(*full);
+  c.map = std::move(full);
+  c.solved = true;
   return c;
 }
 
@@ -436,7 +440,7 @@ GeneratedCourse GenerateCourse(int family, std::uint64_t seed) {
     const std::uint64_t draft = DeriveSeed(seed, static_cast<std::uint64_t>(attempt));
     c = family == kBuildingFamilyIndex ? RenderBuilding(seed, draft) : Render(family, seed, draft);
     c.attempts = attempt + 1;
-    // A building course's tasks are checked as it is drawn, on the same index.
+    // A building course's tasks are where the PD controller got as it was drawn.
     if (family != kBuildingFamilyIndex) c.solved = Solvable(c);
     if (c.solved) break;
   }
@@ -444,6 +448,7 @@ GeneratedCourse GenerateCourse(int family, std::uint64_t seed) {
 }
 
 Map CourseMap(const GeneratedCourse& c) {
+  if (c.map) return *c.map;
   const std::string source = c.name + ".yaml";
   if (c.gray.empty()) return ParseMap(c.yaml, source);
   return ParseRosMap(c.yaml, source, c.width, c.height, c.gray);

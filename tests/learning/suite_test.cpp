@@ -34,7 +34,7 @@ TEST(CourseGen, IsDeterministicAndEveryCourseIsSolvable) {
 
 TEST(CourseGen, WrittenFilesLoadAsTheSameMap) {
   testing::TempDir dir;
-  for (int f = 0; f < kNumCourseFamilies; ++f) {
+  for (int f = 0; f <= kBuildingFamilyIndex; ++f) {
     const GeneratedCourse c = GenerateCourse(f, 77);
     const Map written = LoadMap(WriteCourse(c, dir.path().string()));
     const Map memory = CourseMap(c);
@@ -42,6 +42,22 @@ TEST(CourseGen, WrittenFilesLoadAsTheSameMap) {
     EXPECT_EQ(written.boxes.size(), memory.boxes.size()) << c.name;
     EXPECT_EQ(written.circles.size(), memory.circles.size()) << c.name;
     EXPECT_DOUBLE_EQ(written.tasks[0].goal.center.x, memory.tasks[0].goal.center.x) << c.name;
+    // A building course keeps the map it imported when drawn: the same as its files give.
+    ASSERT_EQ(written.tasks.size(), memory.tasks.size()) << c.name;
+    ASSERT_EQ(written.starts.size(), memory.starts.size()) << c.name;
+    for (size_t k = 0; k < written.tasks.size(); ++k) {
+      EXPECT_EQ(written.tasks[k].name, memory.tasks[k].name);
+      EXPECT_EQ(written.tasks[k].start.yaw, memory.tasks[k].start.yaw);
+      EXPECT_EQ(written.tasks[k].goal.center.y, memory.tasks[k].goal.center.y);
+      EXPECT_EQ(written.tasks[k].time_limit, memory.tasks[k].time_limit);
+      EXPECT_EQ(written.starts[k].x, memory.starts[k].x);
+    }
+    for (size_t k = 0; k < written.surfaces.size() && k < memory.surfaces.size(); ++k) {
+      EXPECT_EQ(written.surfaces[k].a.x, memory.surfaces[k].a.x) << c.name;
+      EXPECT_EQ(written.surfaces[k].b.y, memory.surfaces[k].b.y) << c.name;
+    }
+    EXPECT_EQ(written.lower.x, memory.lower.x) << c.name;
+    EXPECT_EQ(written.upper.y, memory.upper.y) << c.name;
   }
 }
 
