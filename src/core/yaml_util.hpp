@@ -15,10 +15,12 @@ namespace wallfollow {
 
 // Walks a document's parse events before it is loaded, refusing what yaml-cpp accepts silently:
 // a key twice in one mapping (the later block would be dropped) and aliases (*name), which let a
-// small file expand to any size. Our files have no use for either.
+// small file expand to any size. Our files have no use for either. It also refuses a quoted
+// scalar that the file ends inside: yaml-cpp reads it as closed at the end of the file.
 class YamlShapeCheck : public YAML::EventHandler {
  public:
-  explicit YamlShapeCheck(const std::string& source) : source_(source) {}
+  YamlShapeCheck(const std::string& source, const std::string& text)
+      : source_(source), text_(text) {}
 
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
@@ -27,8 +29,9 @@ class YamlShapeCheck : public YAML::EventHandler {
     throw InputError(source_, mark.line + 1,
                      "no YAML aliases (*name): write the value out where it is used");
   }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
                 const std::string& value) override {
+    if (tag == "!") CheckQuoteClosed(mark);  // "!": a quoted (or block) scalar, not a plain one
     Node(&value, mark);
   }
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
@@ -51,6 +54,31 @@ class YamlShapeCheck : public YAML::EventHandler {
     std::set<std::string> keys;
   };
 
+  // A scalar starting with a quote must have its closing quote before the end of the text
+  // ('' in single quotes and \" in double quotes do not close it).
+  void CheckQuoteClosed(const YAML::Mark& mark) const {
+    // yaml-cpp counts positions after a UTF-8 byte-order mark; UTF-16 and UTF-32 text it
+    // converts first, so its positions are not offsets into `text_`.
+    const bool bom = text_.rfind("\xEF\xBB\xBF", 0) == 0;
+    const bool wide = text_.size() >= 2 && (text_[0] == '\0' || text_[1] == '\0' ||
+                                            static_cast<unsigned char>(text_[0]) >= 0xFE);
+    const size_t at = static_cast<size_t>(mark.pos) + (bom ? 3 : 0);
+    if (wide || mark.pos < 0 || at >= text_.size()) return;
+    const char quote = text_[at];
+    if (quote != '"' && quote != '\'') return;
+    for (size_t i = at + 1; i < text_.size(); ++i) {
+      if (quote == '"' && text_[i] == '\\') {
+        ++i;
+      } else if (text_[i] == quote) {
+        if (quote == '"' || i + 1 >= text_.size() || text_[i + 1] != '\'') return;
+        ++i;
+      }
+    }
+    throw InputError(source_, mark.line + 1,
+                     std::string("a closing ") + quote + " for the quoted value that starts here "
+                     "(the file ends inside it)");
+  }
+
   // One node in the innermost collection: in a mapping, keys and values alternate.
   void Node(const std::string* scalar, const YAML::Mark& mark = YAML::Mark::null_mark()) {
     if (frames_.empty() || !frames_.back().is_map) return;
@@ -63,6 +91,7 @@ class YamlShapeCheck : public YAML::EventHandler {
   }
 
   const std::string& source_;
+  const std::string& text_;
   std::vector<Frame> frames_;
 };
 
@@ -89,10 +118,10 @@ inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    YamlShapeCheck check(source);
+    YamlShapeCheck check(source, text);
     parser.HandleNextDocument(check);
     // A second document ("---" and more) would be dropped silently by YAML::Load.
-    YamlShapeCheck rest(source);
+    YamlShapeCheck rest(source, text);
     if (parser.HandleNextDocument(rest)) {
       throw InputError(source, LineOfSecondDocument(text),
                        "one YAML document, but the file holds another after it ('---')");

@@ -130,6 +130,23 @@ TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
       std::string::npos);
 }
 
+TEST(Config, AQuoteTheFileEndsInsideIsRefusedWithItsLine) {
+  Config c;
+  // yaml-cpp would read both as closed at the end of the file: rule 'q' and a run that trains.
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "train:\n  rule: \"q\n", "run.yaml"); }),
+            "run.yaml:2: a closing \" for the quoted value that starts here (the file ends "
+            "inside it)");
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "train:\n  rule: 'q''\n", "run.yaml"); })
+                .rfind("run.yaml:2: a closing '", 0),
+            0u);
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "\xEF\xBB\xBFtrain:\n  rule: \"q\\\"\n", "b.yaml"); })
+                .rfind("b.yaml:2: a closing \"", 0),
+            0u);
+  // Escaped and doubled quotes inside closed values, keys and flow mappings are fine.
+  EXPECT_NO_THROW(ParseConfigYaml(c, "train:\n  rule: 'q'\n  \"seed\": 3\n", "ok.yaml"));
+  EXPECT_NO_THROW(ParseConfigYaml(c, "\xEF\xBB\xBFtrain: {\"rule\": \"q\"}\n", "ok.yaml"));
+}
+
 TEST(Config, ResolvedYamlRoundTrips) {
   Config c;
   ApplySetting(c, "train.alpha=0.123456789");
