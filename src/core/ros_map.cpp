@@ -161,7 +161,12 @@ Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& pa
   if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
   int width = 0, height = 0;
   std::vector<std::uint8_t> gray;
-  ReadGrayImage(image.string(), width, height, gray);
+  try {
+    ReadGrayImage(image.string(), width, height, gray);
+  } catch (const InputError& e) {
+    // The image's own error names the image; the YAML line says which map asked for it.
+    throw InputError(path, root["image"].Mark().line + 1, "image: " + std::string(e.what()));
+  }
   return RosMapFromNode(root, r, info, width, height, gray, path);
 }
 

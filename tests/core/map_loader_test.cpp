@@ -228,6 +228,24 @@ TEST(RosMap, RejectsAnImageThatIsNeitherPgmNorPng) {
   }
 }
 
+TEST(RosMap, AnImageThatCannotBeReadNamesTheYamlsImageLine) {
+  testing::TempDir dir;
+  std::ofstream(dir / "m.yaml") << "resolution: 0.05\norigin: [0, 0, 0]\nimage: gone.pgm\n";
+  const std::string e = testing::ErrorOf([&] { LoadMap(dir / "m.yaml"); });
+  EXPECT_EQ(e.rfind(dir / "m.yaml" + ":3: image: ", 0), 0u) << e;
+  EXPECT_NE(e.find("gone.pgm: a readable file"), std::string::npos) << e;
+  // A corrupt image, too.
+  std::ofstream(dir / "gone.pgm", std::ios::binary) << "P5\n10 10\n255\n";
+  const std::string t = testing::ErrorOf([&] { LoadMap(dir / "m.yaml"); });
+  EXPECT_EQ(t.rfind(dir / "m.yaml" + ":3: image: ", 0), 0u) << t;
+}
+
+TEST(MapLoader, AQuoteTheFileEndsInsideIsRefusedWithItsLine) {
+  EXPECT_EQ(ErrorOf("walls:\n  - points: [[0, 0], [4, 0]]\nname: \"room\n"),
+            "m.yaml:3: a closing \" for the quoted value that starts here (the file ends "
+            "inside it)");
+}
+
 TEST(RosMap, RejectsTruncatedAndHugeImages) {
   testing::TempDir dir;
   std::ofstream(dir / "m.yaml") << "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
