@@ -66,7 +66,8 @@ struct SweepSetup {
 // holds runs is refused. Throws InputError for either problem.
 // Holds an exclusive lock on a folder's ".wallfollow.lock" for the life of the object, so that two
 // programs never write one output folder at once, and removes the ".staging-*" folders a killed
-// writer left in it (and in its run-*/ folders). Throws InputError if another holds it.
+// writer left in it (and in its run-*/ folders). Throws InputError if another holds it. The
+// file is removed when the lock is let go: only a killed program leaves it (empty and harmless).
 // The name of one run-*/ folder of a sweep in `dir`, or "" if it holds none.
 std::string FirstRunFolder(const std::string& dir);
 
@@ -86,6 +87,7 @@ class FolderLock {
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
+  std::string path_;  // DIR/.wallfollow.lock
   int fd_ = -1;
 };
 

@@ -1,5 +1,6 @@
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -81,18 +82,32 @@ void RemoveStaleStaging(const std::filesystem::path& dir) {
 
 }  // namespace
 
-FolderLock::FolderLock(const std::string& dir) {
-  const std::string path = (std::filesystem::path(dir) / ".wallfollow.lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw OutputError(path, std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+FolderLock::FolderLock(const std::string& dir)
+    : path_((std::filesystem::path(dir) / ".wallfollow.lock").string()) {
+  // The holder removes the file before it lets go, so a lock taken on a file that has since been
+  // removed (or replaced) is not the folder's lock: take the new one. Bounded, as a holder may
+  // come and go between our open and flock only so often.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputError(path_, std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir,
+                       "an output folder no other program is writing, but another "
+                       "wallfollow-train holds its lock (.wallfollow.lock)");
+    }
+    struct stat held {}, named {};
+    if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      RemoveStaleStaging(dir);
+      return;
+    }
     ::close(fd_);
     fd_ = -1;
-    throw InputError(dir,
-                     "an output folder no other program is writing, but another "
-                     "wallfollow-train holds its lock (.wallfollow.lock)");
   }
-  RemoveStaleStaging(dir);
+  throw InputError(dir, "an output folder no other program is writing, but its lock "
+                        "(.wallfollow.lock) keeps being replaced");
 }
 
 std::string FirstRunFolder(const std::string& dir) {
@@ -130,7 +145,11 @@ void RefuseOtherKind(const std::string& dir, bool sweep) {
 }
 
 FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  // Removed while still held, so that no empty lock file is left in a results folder; a program
+  // waiting on this file sees it gone and takes a new one.
+  ::unlink(path_.c_str());
+  ::close(fd_);
 }
 
 namespace {

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <wallfollow/error.hpp>
+#include <wallfollow/experiment.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/run_store.hpp>
 
@@ -13,6 +16,23 @@ struct LargeMaze {
   Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
   WallIndex index{map};
 };
+
+TEST(FolderLock, HeldOnceAtATimeAndLeavesNoFileBehind) {
+  testing::TempDir dir;
+  const std::filesystem::path lock_file = dir.path() / ".wallfollow.lock";
+  {
+    const FolderLock held(dir.path().string());
+    EXPECT_TRUE(std::filesystem::exists(lock_file));
+    EXPECT_NE(testing::ErrorOf([&] { FolderLock second(dir.path().string()); }).find("holds its lock"),
+              std::string::npos);
+  }
+  // An empty lock file left in a results folder read as part of the results.
+  EXPECT_FALSE(std::filesystem::exists(lock_file));
+  // A file a killed writer left behind (flock is released with it) is taken over and removed.
+  std::ofstream(lock_file.string()).put('\0');
+  { const FolderLock again(dir.path().string()); }
+  EXPECT_FALSE(std::filesystem::exists(lock_file));
+}
 
 TEST(RunStore, RunFolderRoundTripsItsRecord) {
   LargeMaze m;
