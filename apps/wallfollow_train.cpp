@@ -457,8 +457,12 @@ std::string Ending(const wf::TrainResult& r) {
   return s;
 }
 
-// Said once the inputs are known to be good, just before training starts.
-void WarnImplicitMap(const Options& o) {
+// Said once the inputs are known to be good, just before training starts: a map whose random
+// spawns crowd into a tiny region, and the course world trained on when no --map is given.
+void WarnBeforeTraining(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds) {
+  for (const std::string& line : wf::WarnTinySpawnRegions(worlds.maps, config.env)) {
+    std::fprintf(stderr, "wallfollow-train: warning: %s\n", line.c_str());
+  }
   if (!o.implicit_map || o.quiet) return;
   std::fprintf(stderr,
                "wallfollow-train: no --map given: training on %s, the robot's course world\n",
@@ -467,7 +471,7 @@ void WarnImplicitMap(const Options& o) {
 
 int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,
                 const wf::EvaluationSets& eval, const wf::QTable* initial, bool show) {
-  WarnImplicitMap(o);
+  WarnBeforeTraining(o, config, worlds);
   const wf::Map& map = worlds.maps.map(0);
   Progress progress(config.train);
   wf::FigureRecorder recorder(map);
@@ -527,6 +531,9 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   if (!results.empty()) std::printf("; eval passed %d/%zu", passed, results.size());
   std::printf("; wrote %s/\n", out.string().c_str());
   for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
+  for (const std::string& line : wf::WarnCollidingWorlds(tallies)) {
+    std::fprintf(stderr, "wallfollow-train: warning: %s\n", line.c_str());
+  }
   if (eval_cut) {
     std::fprintf(stderr,
                  "wallfollow-train: interrupted during the evaluation; the trained "
@@ -546,7 +553,7 @@ int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& 
   for (auto& s : wf::PlanSweep(config, o.grid, static_cast<int>(o.runs))) {
     if (s.run % o.shard_count == o.shard_index) specs.push_back(std::move(s));
   }
-  WarnImplicitMap(o);
+  WarnBeforeTraining(o, config, worlds);
   wf::SweepSetup setup;
   setup.worlds = &worlds;
   setup.eval = o.eval ? &eval : nullptr;

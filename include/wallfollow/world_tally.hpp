@@ -41,4 +41,29 @@ void ScoreMapTasks(std::vector<WorldTally>& tallies, const TrainingWorlds& world
 // return 1234; kept table passes 1/1 of its tasks".
 std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies);
 
+// A warning for each --map whose episodes in the second half of training collided nearly always
+// (kCollidingFraction of at least kCollidingEpisodes): the table learned little there, which the
+// per-map line alone does not say. Empty if none.
+std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies);
+constexpr double kCollidingFraction = 0.9;
+constexpr int kCollidingEpisodes = 10;
+
+// Where a random spawn can put the robot on a map, against the free space it could drive in:
+// square meters at least spawn_clearance from every wall, and more than collision_distance.
+struct SpawnRegion {
+  double spawn_area = 0;  // m^2
+  double free_area = 0;   // m^2
+};
+// Sampled on a grid of at most kSpawnSamples points over the map's bounds (bounded in time); both
+// 0 (not measured) when spawn_clearance is beyond the index's exact clearance margin.
+SpawnRegion MeasureSpawnRegion(const WallIndex& index, const EnvConfig& config);
+constexpr double kSpawnSamples = 40000;
+
+// A warning for each --map that spawns at random (no starts, or env.spawn random) in a region
+// smaller than kTinySpawnArea or kTinySpawnFraction of its free space: its episodes all begin in
+// a few spots, mostly far from the walls to follow. Empty if none.
+std::vector<std::string> WarnTinySpawnRegions(const Suite& maps, const EnvConfig& config);
+constexpr double kTinySpawnArea = 1.0;       // m^2
+constexpr double kTinySpawnFraction = 0.05;  // of the free area
+
 }  // namespace wallfollow

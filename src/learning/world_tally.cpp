@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/text.hpp>
 #include <wallfollow/world_tally.hpp>
 
 namespace wallfollow {
@@ -80,6 +82,67 @@ std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies) 
     lines.push_back(s);
   }
   return lines;
+}
+
+std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies) {
+  std::vector<std::string> out;
+  for (const WorldTally& t : tallies) {
+    if (t.generated || t.late_episodes < kCollidingEpisodes) continue;
+    if (t.late_collisions < kCollidingFraction * t.late_episodes) continue;
+    out.push_back(t.name + ": " + std::to_string(t.late_collisions) + " of its " +
+                  std::to_string(t.late_episodes) +
+                  " episodes in the second half of training collided: the table learned little "
+                  "there (check the map's resolution, give it starts: away from the walls' "
+                  "corners, or see its spawn region with wallfollow-map)");
+  }
+  return out;
+}
+
+SpawnRegion MeasureSpawnRegion(const WallIndex& index, const EnvConfig& config) {
+  const Map& m = index.map();
+  const double w = m.upper.x - m.lower.x, h = m.upper.y - m.lower.y;
+  SpawnRegion r;
+  // Beyond the index's exact margin only a distance to every wall would say (slow on big maps).
+  if (!(w > 0 && h > 0) || config.spawn_clearance > index.clearance_margin()) return r;
+  const double step = std::sqrt(w * h / kSpawnSamples);
+  const auto cols = static_cast<int>(std::ceil(w / step)), rows = static_cast<int>(std::ceil(h / step));
+  int spawn = 0, free = 0;
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < cols; ++i) {
+      const Vec2 p{m.lower.x + (i + 0.5) * step, m.lower.y + (j + 0.5) * step};
+      if (!InArea(m, p) || index.ClearanceBelow(p, config.collision_distance)) continue;
+      // Exact: the clearances asked for are within the index's margin.
+      const double c = index.Clearance(p);
+      if (c <= config.collision_distance) continue;
+      ++free;
+      spawn += !index.ClearanceBelow(p, config.spawn_clearance) && c >= config.spawn_clearance;
+    }
+  }
+  r.spawn_area = spawn * step * step;
+  r.free_area = free * step * step;
+  return r;
+}
+
+std::vector<std::string> WarnTinySpawnRegions(const Suite& maps, const EnvConfig& config) {
+  std::vector<std::string> out;
+  for (size_t k = 0; k < maps.size(); ++k) {
+    const Map& m = maps.map(k);
+    const bool random = config.spawn == SpawnMode::kRandom ||
+                        (config.spawn == SpawnMode::kStarts && m.starts.empty());
+    if (!random) continue;
+    const SpawnRegion r = MeasureSpawnRegion(maps.index(k), config);
+    if (r.free_area <= 0) continue;  // not measured
+    if (r.spawn_area >= kTinySpawnArea && r.spawn_area >= kTinySpawnFraction * r.free_area) continue;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s: episodes spawn at random %s m or more from every wall, in %.2f m^2 of its "
+                  "%.1f m^2 of free space (%.0f%%): they all begin in a few spots; give the map "
+                  "starts: (wallfollow-map --suggest N prints some) or lower env.spawn_clearance",
+                  m.name.c_str(), FormatRounded(config.spawn_clearance).c_str(), r.spawn_area,
+                  r.free_area, r.free_area > 0 ? 100.0 * r.spawn_area / r.free_area : 0.0);
+    out.emplace_back(line);
+  }
+  return out;
 }
 
 }  // namespace wallfollow

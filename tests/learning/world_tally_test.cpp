@@ -4,6 +4,7 @@
 #include <wallfollow/config.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/start_suggest.hpp>
+#include <wallfollow/suite.hpp>
 #include <wallfollow/wall_index.hpp>
 #include <wallfollow/world_tally.hpp>
 
@@ -18,6 +19,51 @@ EpisodeRecord Episode(int world, Outcome outcome, double ret) {
   e.outcome = outcome;
   e.episode_return = ret;
   return e;
+}
+
+TEST(WorldTally, AMapWhoseLateEpisodesNearlyAllCollideIsWarnedAbout) {
+  WorldTally map;
+  map.name = "olin";
+  map.late_episodes = 20;
+  map.late_collisions = 18;
+  WorldTally generated = map;
+  generated.generated = true;
+  const auto w = WarnCollidingWorlds({map, generated});
+  ASSERT_EQ(w.size(), 1u);  // the generated courses are not a map the user gave
+  EXPECT_EQ(w[0].rfind("olin: 18 of its 20 episodes in the second half of training collided", 0),
+            0u);
+  map.late_collisions = 17;  // 85%: hard, but learning
+  EXPECT_TRUE(WarnCollidingWorlds({map}).empty());
+  map.late_episodes = 9;  // too few to say
+  map.late_collisions = 9;
+  EXPECT_TRUE(WarnCollidingWorlds({map}).empty());
+}
+
+TEST(WorldTally, ARandomSpawnRegionThatIsTinyIsWarnedAbout) {
+  // A corridor 1.3 m wide between walls 0.1 m thick: 0.6 m from both leaves nearly nothing.
+  Suite maps;
+  maps.Add(ParseMap("name: narrow\nwalls:\n  - points: [[0, 0], [20, 0]]\n"
+                    "  - points: [[0, 1.3], [20, 1.3]]\n",
+                    "narrow.yaml"));
+  maps.Add(ParseMap("name: room\nwalls:\n  - points: [[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]]\n",
+                    "room.yaml"));
+  EnvConfig env;
+  const SpawnRegion narrow = MeasureSpawnRegion(maps.index(0), env);
+  EXPECT_GT(narrow.free_area, 20 * (1.2 - 2 * env.collision_distance));
+  EXPECT_LT(narrow.spawn_area, 1.0);
+  const SpawnRegion room = MeasureSpawnRegion(maps.index(1), env);
+  EXPECT_NEAR(room.spawn_area, (5.9 - 1.2) * (5.9 - 1.2), 0.5);
+  const auto w = WarnTinySpawnRegions(maps, env);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("narrow: episodes spawn at random 0.6 m or more from every wall", 0), 0u)
+      << w[0];
+  // With starts the spawn region does not matter.
+  env.spawn = SpawnMode::kStarts;
+  Suite with_starts;
+  with_starts.Add(ParseMap("walls:\n  - points: [[0, 0], [20, 0]]\n  - points: [[0, 1.3], "
+                           "[20, 1.3]]\nstarts:\n  - [1, 0.65, 0]\n",
+                           "s.yaml"));
+  EXPECT_TRUE(WarnTinySpawnRegions(with_starts, env).empty());
 }
 
 TEST(WorldTally, CountsEpisodesCollisionsAndReturnsPerMapAndForTheGeneratedCourses) {
