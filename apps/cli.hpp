@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/error.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/text.hpp>
 
 namespace wallfollow::cli {
@@ -373,6 +374,7 @@ inline char interrupted_line[128] = "interrupted\n";
 // graceful stop of its own (wallfollow-train installs one once its outputs exist). Every output
 // is written by a rename, so a file is the old one or the new one.
 extern "C" inline void ExitInterrupted(int) {
+  RemovePendingFiles();  // the temporary being written, a held folder lock
   const ssize_t ignored = ::write(STDERR_FILENO, interrupted_line, std::strlen(interrupted_line));
   (void)ignored;
   ::_exit(130);
@@ -383,6 +385,11 @@ inline int Main(const char* program, int (*run)(int, char**), int argc, char** a
   std::snprintf(interrupted_line, sizeof interrupted_line, "%s: interrupted\n", program);
   std::signal(SIGINT, ExitInterrupted);
   std::signal(SIGTERM, ExitInterrupted);
+  std::signal(SIGHUP, ExitInterrupted);  // the terminal closed
+  // A write beyond the file-size limit (ulimit -f) or into a closed pipe fails with EFBIG or
+  // EPIPE, reported in one line, instead of killing the program mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);
   return FlushStdout(program, [&] { return RunGuarded(program, run, argc, argv); }());
 }
 

@@ -729,6 +729,7 @@ int Run(int argc, char** argv) {
   if (o.runs == 0) wf::RefuseOtherKind(o.out_dir, false);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  std::signal(SIGHUP, OnSignal);
   const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));
   o.implicit_map = implicit_map;
   const wf::QTable* initial = o.init_path.empty() ? nullptr : &table;

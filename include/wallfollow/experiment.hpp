@@ -3,10 +3,12 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include <wallfollow/config.hpp>
 #include <wallfollow/evaluate.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/run_store.hpp>
 #include <wallfollow/suite.hpp>
 #include <wallfollow/sweep.hpp>
@@ -88,6 +90,7 @@ class FolderLock {
 
  private:
   std::string path_;  // DIR/.wallfollow.lock
+  std::unique_ptr<PendingFile> pending_;  // path_ while held
   int fd_ = -1;
 };
 

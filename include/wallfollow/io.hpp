@@ -10,6 +10,26 @@ namespace wallfollow {
 // Throws OutputError if the file cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
+// A file a signal handler removes before the program ends (RemovePendingFiles): the temporary
+// WriteFileAtomic is writing, an output folder's lock file. Registered for the object's life; at
+// most kPendingFiles at once of paths shorter than kPendingPathBytes (others are not tracked).
+class PendingFile {
+ public:
+  explicit PendingFile(const std::string& path);
+  ~PendingFile();  // unregisters it; the file stays
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+
+ private:
+  int slot_ = -1;
+};
+constexpr int kPendingFiles = 64;
+constexpr int kPendingPathBytes = 4096;
+
+// Unlinks every registered PendingFile. Async-signal-safe: for a handler that ends the program
+// with _exit, so that an interrupted write leaves no temporary behind.
+void RemovePendingFiles();
+
 // Reads a whole regular file of at most 1 GiB. Throws InputError naming the resolved path and the
 // reason otherwise (missing, a folder, a device or pipe, too large, unreadable).
 std::string ReadFile(const std::string& path);

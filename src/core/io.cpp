@@ -1,5 +1,7 @@
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -17,20 +19,73 @@ constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;  // 1 GiB
 
 namespace {
 
+// The registered paths: a slot is free (0), being filled (1) or holds a path (2).
+std::atomic<int> pending_state[kPendingFiles];
+char pending_path[kPendingFiles][kPendingPathBytes];
+
+}  // namespace
+
+PendingFile::PendingFile(const std::string& path) {
+  if (path.size() + 1 > static_cast<size_t>(kPendingPathBytes)) return;
+  for (int k = 0; k < kPendingFiles; ++k) {
+    int expected = 0;
+    if (!pending_state[k].compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(pending_path[k], path.c_str(), path.size() + 1);
+    pending_state[k].store(2);
+    slot_ = k;
+    return;
+  }
+}
+
+PendingFile::~PendingFile() {
+  if (slot_ >= 0) pending_state[slot_].store(0);
+}
+
+void RemovePendingFiles() {
+  for (int k = 0; k < kPendingFiles; ++k) {
+    if (pending_state[k].load() == 2) ::unlink(pending_path[k]);
+  }
+}
+
+namespace {
+
 // Writes `content` into an existing non-regular file (a device such as /dev/stdout or /dev/null, a
 // FIFO): there is nothing to replace atomically, and replacing it would destroy it.
 void WriteInPlace(const std::string& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw OutputError(path, std::strerror(errno));
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.flush();
-  if (!out) throw OutputError(path, "the write failed (a full device?)");
+  // Non-blocking open: a FIFO nobody reads would otherwise wait for a reader for ever.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw OutputError(path, errno == ENXIO ? std::string("a pipe that nobody reads")
+                                           : std::string(std::strerror(errno)));
+  }
+  // Written blocking from here on (a slow reader of a pipe is waited for).
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = errno;
+      ::close(fd);
+      throw OutputError(path, std::strerror(error));
+    }
+    done += static_cast<size_t>(n);
+  }
+  ::close(fd);
 }
 
 }  // namespace
 
 void WriteFileAtomic(const std::string& requested, const std::string& content) {
   std::error_code ec;
+  // A device or pipe, also through a link the kernel resolves but a path walk cannot
+  // (/dev/stdout -> /proc/self/fd/1 -> "pipe:[...]").
+  const auto resolved = std::filesystem::status(requested, ec);
+  if (std::filesystem::exists(resolved) && !std::filesystem::is_regular_file(resolved) &&
+      !std::filesystem::is_directory(resolved)) {
+    WriteInPlace(requested, content);
+    return;
+  }
   // A symlink stays a symlink: its target is what gets replaced.
   std::string path = requested;
   if (std::filesystem::is_symlink(requested, ec)) {
@@ -54,14 +109,19 @@ void WriteFileAtomic(const std::string& requested, const std::string& content) {
     return;
   }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const PendingFile pending(tmp);  // removed if a signal ends the program mid-write
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw OutputError(requested, std::strerror(errno));
+    errno = 0;
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
+      // EFBIG: beyond the file-size limit (ulimit -f); ENOSPC: a full disk.
+      const int error = errno;
       std::remove(tmp.c_str());
-      throw OutputError(requested, "the disk is full or the write failed");
+      throw OutputError(requested, error != 0 ? std::strerror(error)
+                                              : "the disk is full or the write failed");
     }
   }
   std::filesystem::rename(tmp, path, ec);

@@ -7,12 +7,14 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <vector>
 #include <wallfollow/error.hpp>
 #include <wallfollow/experiment.hpp>
+#include <wallfollow/io.hpp>
 #include <wallfollow/parallel.hpp>
 
 namespace wallfollow {
@@ -100,6 +102,7 @@ FolderLock::FolderLock(const std::string& dir)
     struct stat held {}, named {};
     if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 &&
         held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      pending_ = std::make_unique<PendingFile>(path_);  // a signal's _exit removes it too
       RemoveStaleStaging(dir);
       return;
     }
@@ -149,6 +152,7 @@ FolderLock::~FolderLock() {
   // Removed while still held, so that no empty lock file is left in a results folder; a program
   // waiting on this file sees it gone and takes a new one.
   ::unlink(path_.c_str());
+  pending_.reset();
   ::close(fd_);
 }
 

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <wallfollow/error.hpp>
@@ -149,6 +150,31 @@ TEST(Io, AtomicWriteLeavesNoTemporaryFile) {
     files += e.is_regular_file();
   EXPECT_EQ(files, 1);
   EXPECT_THROW(WriteFileAtomic(dir / "no/such/dir/a.txt", "x"), OutputError);
+}
+
+TEST(Io, AFifoNobodyReadsIsRefusedAtOnceNotWaitedOn) {
+  testing::TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "f.json").c_str(), 0644), 0);
+  // Opening it to write would block until a reader came, for ever.
+  try {
+    WriteFileAtomic(dir / "f.json", "{}");
+    FAIL() << "expected an OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a pipe that nobody reads"), std::string::npos);
+  }
+}
+
+TEST(Io, PendingFilesAreWhatASignalHandlerRemoves) {
+  testing::TempDir dir;
+  std::ofstream(dir / "tmp") << "half";
+  std::ofstream(dir / "done") << "whole";
+  {
+    const PendingFile pending(dir / "tmp");
+    { const PendingFile finished(dir / "done"); }  // let go: no longer removed
+    RemovePendingFiles();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "done"));
 }
 
 }  // namespace

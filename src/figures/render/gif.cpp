@@ -55,6 +55,7 @@ void Check(int status, GifFileType* gif, const std::string& path) {
 GifWriter::GifWriter(const std::string& path, int width, int height)
     : path_(path),
       tmp_(path + ".tmp." + std::to_string(::getpid())),
+      pending_(tmp_),
       width_(width),
       height_(height),
       row_(static_cast<size_t>(width)) {

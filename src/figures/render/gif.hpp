@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/image.hpp>
+#include <wallfollow/io.hpp>
 
 namespace wallfollow::render {
 
@@ -25,6 +26,7 @@ class GifWriter {
  private:
   void Discard();
   std::string path_, tmp_;
+  PendingFile pending_;  // tmp_, removed if a signal ends the program while it is written
   int width_, height_;
   void* gif_ = nullptr;      // GifFileType*, open until Commit() or Discard()
   void* palette_ = nullptr;  // ColorMapObject*
