@@ -275,7 +275,19 @@ int Run(int argc, char** argv) {
                   : std::vector<wf::Pose>{};
   if (!out.empty()) {
     const wf::UnknownCells unknown = ReadUnknownCells(path, map);
-    wf::WriteMapFigure(out, map, unknown.width > 0 ? &unknown : nullptr, suggested);
+    try {
+      wf::WriteMapFigure(out, map, unknown.width > 0 ? &unknown : nullptr, suggested);
+    } catch (const wf::OutputError&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      // The renderer could not run (no OSMesa, WALLFOLLOW_OSMESA naming something else): the
+      // machine's failure, not the map's, and not an internal error.
+      std::fprintf(stderr, "wallfollow-map: %s not drawn (%s)\n", out.c_str(),
+                   wf::cli::OneLine(e.what()).c_str());
+      return wf::cli::kExitFailure;
+    }
     std::printf("wrote %s\n", out.c_str());
   }
   return 0;

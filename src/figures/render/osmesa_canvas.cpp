@@ -59,6 +59,16 @@ void Resolve(void* lib, const char* name, F& fn, std::string& error) {
 const Gl& LoadGl() {
   static const Gl gl = [] {
     Gl g;
+    // OSMesa renders in software only: another Gallium driver (zink, swrast, a typo) makes it
+    // crash when the context is made (Mesa 22), so it is refused here with its name.
+    if (const char* driver = std::getenv("GALLIUM_DRIVER"); driver != nullptr && *driver) {
+      const std::string d = driver;
+      if (d != "llvmpipe" && d != "softpipe") {
+        g.error = "GALLIUM_DRIVER=" + d.substr(0, 64) +
+                  ": OSMesa renders with llvmpipe or softpipe only (unset it)";
+        return g;
+      }
+    }
     void* lib = nullptr;
     // WALLFOLLOW_OSMESA names another OSMesa build to load instead.
     if (const char* chosen = std::getenv("WALLFOLLOW_OSMESA"); chosen != nullptr && *chosen) {
