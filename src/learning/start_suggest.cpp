@@ -17,6 +17,7 @@ constexpr double kMinGoalGap = 2.0;     // meters from start to goal for a task 
 constexpr double kGoalRadius = 0.5;     // meters
 constexpr double kTimeFactor = 3.0;     // the task's time limit over the PD controller's time
 constexpr double kMinSpread = 0.5;      // meters: no two suggestions nearer than this
+constexpr double kMaxSamples = 4e6;     // candidate positions: coarser on maps over 200 m wide
 
 // Positions `distance` from the nearest wall, heading so that the wall is on the right, where the
 // wall goes on (at about the same distance) for kAhead. The nearest wall's direction is the
@@ -25,8 +26,11 @@ std::vector<Pose> Candidates(const WallIndex& index, double distance) {
   std::vector<Pose> out;
   const Map& m = index.map();
   const auto clearance = [&](double x, double y) { return index.Clearance({x, y}); };
-  for (double y = m.lower.y + kSampleStep / 2; y < m.upper.y; y += kSampleStep) {
-    for (double x = m.lower.x + kSampleStep / 2; x < m.upper.x; x += kSampleStep) {
+  // Bounded in time whatever the map's extent (walls kilometres apart).
+  const double w = m.upper.x - m.lower.x, h = m.upper.y - m.lower.y;
+  const double step = std::max(kSampleStep, std::sqrt(w * h / kMaxSamples));
+  for (double y = m.lower.y + step / 2; y < m.upper.y; y += step) {
+    for (double x = m.lower.x + step / 2; x < m.upper.x; x += step) {
       if (std::abs(clearance(x, y) - distance) > kTolerance) continue;
       const double gx = clearance(x + kGradientStep, y) - clearance(x - kGradientStep, y);
       const double gy = clearance(x, y + kGradientStep) - clearance(x, y - kGradientStep);
