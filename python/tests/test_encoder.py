@@ -133,6 +133,21 @@ def test_qtable_loading_is_as_strict_as_the_trainers(tmp_path, loader):
     for name in ("nan.csv", "nan.npy", "ints.npy", "wide.npy"):
         with pytest.raises(ValueError, match=name):
             load(str(tmp_path / name))
+    # Notations float() takes but the trainer does not, and NPY headers numpy's parser refuses
+    # with TypeError, OverflowError or a tokenizer error: ValueError naming the file, as the rest.
+    for k, cell in enumerate(("1_000", "infinity", "0x1p3")):
+        with open(tmp_path / "ok.csv") as f:
+            lines = f.read().splitlines(True)
+        lines[1] = lines[1].rsplit(",", 1)[0] + "," + cell + "\n"
+        (tmp_path / f"cell{k}.csv").write_text("".join(lines))
+        with pytest.raises(ValueError, match=f"cell{k}.csv:2"):
+            load(str(tmp_path / f"cell{k}.csv"))
+    for k, shape in enumerate(("(True, 9)", "(99999999999999999999999, 9)")):
+        header = ("{'descr': '<f8', 'fortran_order': False, 'shape': %s, }" % shape).encode()
+        header += b" " * (63 - (10 + len(header)) % 64) + b"\n"
+        (tmp_path / f"head{k}.npy").write_bytes(b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header)
+        with pytest.raises(ValueError, match=f"head{k}.npy"):
+            load(str(tmp_path / f"head{k}.npy"))
     # Another action set: refused for the default actions, accepted when named.
     other = (0.1, 0.5, 0.8)
     header = "state," + ",".join("v%.3g_w%+.3f" % (other[a // 3], ACTIONS_ANGULAR[a % 3]) for a in range(9)) + "\n"

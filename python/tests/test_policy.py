@@ -66,6 +66,8 @@ def test_a_table_that_does_not_fit_its_settings_is_refused():
         (lambda j: j.update({"comment": "hi"}), "comment: not a policy field"),
         (lambda j: j["settings"].update({"lidar.num_beams": 10}), "the front_right .* sector holds none"),
         (lambda j: j["settings"].update({"lidar.range_max": 0.5}), "lidar.range_max: expected at least"),
+        # True == 1 in Python; the C++ reader wants the integer 1.
+        (lambda j: j.update({"version": True}), "version: expected 1, found True"),
     ]
     for edit, message in cases:
         j = json.loads(json.dumps(good))

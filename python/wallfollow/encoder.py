@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Iterable, List, Optional, Sequence, Tuple
 
@@ -317,14 +318,19 @@ def _action_name(linear, angular, action: int) -> str:
     return "v%.3g_w%+.3f" % (linear[action // 3], angular[action % 3])
 
 
+_DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
+
+
 def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
     """The trainer's checks without the C++ module: shape, state order, action header, finite."""
     path = str(path)
     if path.endswith(".npy"):
         try:
             q = np.load(path, allow_pickle=False)
-        except (OSError, ValueError) as e:
-            raise ValueError(f"{path}: expected an NPY table ({e})") from None
+        except MemoryError:
+            raise
+        except Exception as e:  # numpy's header parser also raises TypeError, OverflowError, TokenError
+            raise ValueError(f"{path}: expected an NPY table ({type(e).__name__}: {e})") from None
         if q.dtype not in (np.float64, np.float32):
             raise ValueError(f"{path}: header field descr: '<f8' or '<f4', found {q.dtype}")
         if q.shape != (NUM_STATES, NUM_ACTIONS):
@@ -355,6 +361,9 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
             for a in range(NUM_ACTIONS):
                 cell = row[1 + a].strip()
                 try:
+                    # The C++ reader's decimal notation: float() alone also takes 1_000 and 'infinity'.
+                    if not _DECIMAL.match(cell):
+                        raise ValueError(cell)
                     q[s, a] = float(cell)
                 except ValueError:
                     raise ValueError(f"{path}:{n}: a finite number in column {a + 2}, found '{cell}'") from None

@@ -164,7 +164,8 @@ def parse_policy(text: str, source: str = "policy.json") -> Policy:
         raise _fail(source, "a JSON policy file (nested too deeply)") from None
     if not isinstance(root, dict) or root.get("format") != POLICY_FORMAT:
         raise _fail(source, f'a wallfollow policy: an object with "format": "{POLICY_FORMAT}"')
-    if root.get("version") != POLICY_VERSION:
+    # type(): True == 1 in Python, and the C++ reader wants the integer.
+    if type(root.get("version")) is not int or root.get("version") != POLICY_VERSION:
         raise _fail(source, f"version: expected {POLICY_VERSION}, found {root.get('version')!r}")
     for key in ("robot", "settings", "states", "actions", "qtable"):
         if key not in root:
