@@ -676,6 +676,40 @@ PY
     grep -q "warning: reward.png not written (cannot load libOSMesa" "$tmp/err" || fail "no warning: $(cat "$tmp/err")"
     [ -s "$tmp/f/qtable.npy" ] && [ -s "$tmp/f/summary.json" ] || fail "results missing"
     [ ! -e "$tmp/f/reward.png" ] || fail "a figure was written" ;;
+  hostile_round4)
+    map="$src/maps/u_turn.yaml"
+    # A file-size limit (ulimit -f) fails the write with EFBIG, in one line and exit 1, without
+    # SIGXFSZ killing the program mid-write; no temporary or staging folder is left.
+    (ulimit -f 2; exec "$train" --map "$map" --max-episodes 3 --out "$tmp/fs" --quiet) 2>"$tmp/err"
+    [ $? -eq 1 ] || fail "train under ulimit -f: not exit 1: $(cat "$tmp/err")"
+    one_line_error "File too large"
+    (ulimit -f 1; exec "$eval" --controller pd --suite gen:9 --json "$tmp/fs.json") >/dev/null 2>"$tmp/err"
+    [ $? -eq 1 ] || fail "eval under ulimit -f: not exit 1: $(cat "$tmp/err")"
+    one_line_error "File too large"
+    [ -z "$(find "$tmp" -name '*.tmp.*' -o -name '.staging-*')" ] || fail "temporaries left"
+    # No lock file is left in a results folder.
+    expect_exit 0 "$train" --map "$map" --max-episodes 3 --out "$tmp/lk" --quiet --no-figures
+    [ ! -e "$tmp/lk/.wallfollow.lock" ] || fail ".wallfollow.lock left behind"
+    # A FIFO nobody reads is refused at once; /dev/stdout through a pipe is written.
+    mkfifo "$tmp/fifo.json"
+    expect_exit 1 timeout 20 "$eval" --controller pd --map "$map" --json "$tmp/fifo.json"
+    one_line_error "nobody reads"
+    "$eval" --controller pd --map "$map" --json /dev/stdout 2>"$tmp/err" | grep -q '"passed": 1' ||
+      fail "--json /dev/stdout into a pipe: $(cat "$tmp/err")"
+    # SIGHUP (the terminal closed) ends a program as SIGTERM does: exit 130, one line, no output.
+    "$eval" --controller pd --suite gen:2000 --json "$tmp/h.json" >/dev/null 2>"$tmp/err" &
+    pid=$!
+    sleep 1; kill -HUP "$pid"; wait "$pid"; rc=$?
+    [ "$rc" -eq 130 ] || fail "eval: exit $rc after SIGHUP (wanted 130)"
+    one_line_error "wallfollow-eval: interrupted"
+    [ ! -e "$tmp/h.json" ] || fail "eval wrote its JSON although hung up"
+    # A renderer that cannot run is the machine's failure in one line, not an internal error (a
+    # GALLIUM_DRIVER other than OSMesa's software ones crashed Mesa).
+    GALLIUM_DRIVER=zink expect_exit 1 "$bin/wallfollow-map" "$map" --out "$tmp/m.png"
+    one_line_error "GALLIUM_DRIVER=zink"
+    WALLFOLLOW_OSMESA=libnonexistent-osmesa.so expect_exit 1 "$bin/wallfollow-map" "$map" --out "$tmp/m.png"
+    one_line_error "not drawn (cannot load libOSMesa"
+    [ ! -e "$tmp/m.png" ] || fail "a preview was written" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"
