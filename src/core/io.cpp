@@ -1,4 +1,5 @@
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -8,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 
@@ -120,8 +120,8 @@ void WriteFileAtomic(const std::string& requested, const std::string& content) {
       // EFBIG: beyond the file-size limit (ulimit -f); ENOSPC: a full disk.
       const int error = errno;
       std::remove(tmp.c_str());
-      throw OutputError(requested, error != 0 ? std::strerror(error)
-                                              : "the disk is full or the write failed");
+      throw OutputError(requested,
+                        error != 0 ? std::strerror(error) : "the disk is full or the write failed");
     }
   }
   std::filesystem::rename(tmp, path, ec);
@@ -146,13 +146,39 @@ std::string ReadFile(const std::string& path) {
     throw InputError(path, "a file of at most " + std::to_string(kMaxInputBytes >> 20) +
                                " MiB, but it has " + std::to_string(size >> 20) + " MiB");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // Non-blocking, and checked again on what was opened: a file swapped for a FIFO after the
+  // checks above would block the open, or the reads, for ever.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
     throw InputError(path, "a readable file (" + absolute + ": " + std::strerror(errno) + ")");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(path, "a regular file, but " + absolute + " is not one");
+  }
+  // Read to the end, but never past the cap: a file that grows while it is read (a log being
+  // appended to) would otherwise be read without bound.
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw InputError(path, "a readable file (" + absolute + ": " + std::strerror(error) + ")");
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<size_t>(n));
+    if (text.size() > kMaxInputBytes) {
+      ::close(fd);
+      throw InputError(path, "a file of at most " + std::to_string(kMaxInputBytes >> 20) +
+                                 " MiB, but it grew beyond that while it was read");
+    }
+  }
+  ::close(fd);
+  return text;
 }
 
 std::string FormatDouble(double v) {

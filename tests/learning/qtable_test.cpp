@@ -164,6 +164,12 @@ TEST(Io, AFifoNobodyReadsIsRefusedAtOnceNotWaitedOn) {
   }
 }
 
+TEST(Io, AFileIsReadToItsEndNotToTheSizeItReports) {
+  // /proc files report 0 bytes; the reads, capped, decide (a file appended to while it is read
+  // stops at the cap instead of being read for ever).
+  EXPECT_NE(ReadFile("/proc/self/status").find("Name:"), std::string::npos);
+}
+
 TEST(Io, PendingFilesAreWhatASignalHandlerRemoves) {
   testing::TempDir dir;
   std::ofstream(dir / "tmp") << "half";
