@@ -459,7 +459,8 @@ std::string Ending(const wf::TrainResult& r) {
 
 // Said once the inputs are known to be good, just before training starts: a map whose random
 // spawns crowd into a tiny region, and the course world trained on when no --map is given.
-void WarnBeforeTraining(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds) {
+void WarnBeforeTraining(const Options& o, const wf::Config& config,
+                        const wf::TrainingWorlds& worlds) {
   for (const std::string& line : wf::WarnTinySpawnRegions(worlds.maps, config.env)) {
     std::fprintf(stderr, "wallfollow-train: warning: %s\n", line.c_str());
   }

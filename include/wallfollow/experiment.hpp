@@ -89,7 +89,7 @@ class FolderLock {
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
-  std::string path_;  // DIR/.wallfollow.lock
+  std::string path_;                      // DIR/.wallfollow.lock
   std::unique_ptr<PendingFile> pending_;  // path_ while held
   int fd_ = -1;
 };

@@ -42,10 +42,13 @@ void ScoreMapTasks(std::vector<WorldTally>& tallies, const TrainingWorlds& world
 std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies);
 
 // A warning for each --map whose episodes in the second half of training collided nearly always
-// (kCollidingFraction of at least kCollidingEpisodes): the table learned little there, which the
-// per-map line alone does not say. Empty if none.
+// (kCollidingFraction of at least kCollidingEpisodes) while the generated courses' collided
+// kCollidingMargin less often: the table learned little there, which the per-map line alone does
+// not say. Empty if none, and without generated courses to compare with (the report's recipe
+// collides in nearly every episode on any map).
 std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies);
 constexpr double kCollidingFraction = 0.9;
+constexpr double kCollidingMargin = 0.3;
 constexpr int kCollidingEpisodes = 10;
 
 // Where a random spawn can put the robot on a map, against the free space it could drive in:

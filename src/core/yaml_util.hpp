@@ -75,8 +75,9 @@ class YamlShapeCheck : public YAML::EventHandler {
       }
     }
     throw InputError(source_, mark.line + 1,
-                     std::string("a closing ") + quote + " for the quoted value that starts here "
-                     "(the file ends inside it)");
+                     std::string("a closing ") + quote +
+                         " for the quoted value that starts here "
+                         "(the file ends inside it)");
   }
 
   // One node in the innermost collection: in a mapping, keys and values alternate.

@@ -99,7 +99,8 @@ FolderLock::FolderLock(const std::string& dir)
                        "an output folder no other program is writing, but another "
                        "wallfollow-train holds its lock (.wallfollow.lock)");
     }
-    struct stat held {}, named {};
+    struct stat held {
+    }, named{};
     if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 &&
         held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
       pending_ = std::make_unique<PendingFile>(path_);  // a signal's _exit removes it too
@@ -109,8 +110,9 @@ FolderLock::FolderLock(const std::string& dir)
     ::close(fd_);
     fd_ = -1;
   }
-  throw InputError(dir, "an output folder no other program is writing, but its lock "
-                        "(.wallfollow.lock) keeps being replaced");
+  throw InputError(dir,
+                   "an output folder no other program is writing, but its lock "
+                   "(.wallfollow.lock) keeps being replaced");
 }
 
 std::string FirstRunFolder(const std::string& dir) {

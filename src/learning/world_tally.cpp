@@ -86,14 +86,30 @@ std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies) 
 
 std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies) {
   std::vector<std::string> out;
+  const auto late_fraction = [](const WorldTally& t) {
+    return static_cast<double>(t.late_collisions) / t.late_episodes;
+  };
+  // Beside the generated courses, which tell what this recipe manages where starts are good; the
+  // report's recipe alone collides in nearly every episode everywhere.
+  const WorldTally* generated = nullptr;
+  for (const WorldTally& t : tallies) {
+    if (t.generated && t.late_episodes >= kCollidingEpisodes) generated = &t;
+  }
+  if (generated == nullptr) return out;
   for (const WorldTally& t : tallies) {
     if (t.generated || t.late_episodes < kCollidingEpisodes) continue;
-    if (t.late_collisions < kCollidingFraction * t.late_episodes) continue;
-    out.push_back(t.name + ": " + std::to_string(t.late_collisions) + " of its " +
-                  std::to_string(t.late_episodes) +
-                  " episodes in the second half of training collided: the table learned little "
-                  "there (check the map's resolution, give it starts: away from the walls' "
-                  "corners, or see its spawn region with wallfollow-map)");
+    if (late_fraction(t) < kCollidingFraction ||
+        late_fraction(t) - late_fraction(*generated) < kCollidingMargin) {
+      continue;
+    }
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s: %d of its %d episodes in the second half of training collided (the "
+                  "generated courses: %.0f%%): the table learned little there; check the map's "
+                  "resolution and its spawn region (wallfollow-map), or give it starts:",
+                  t.name.c_str(), t.late_collisions, t.late_episodes,
+                  100.0 * late_fraction(*generated));
+    out.emplace_back(line);
   }
   return out;
 }
@@ -105,7 +121,8 @@ SpawnRegion MeasureSpawnRegion(const WallIndex& index, const EnvConfig& config) 
   // Beyond the index's exact margin only a distance to every wall would say (slow on big maps).
   if (!(w > 0 && h > 0) || config.spawn_clearance > index.clearance_margin()) return r;
   const double step = std::sqrt(w * h / kSpawnSamples);
-  const auto cols = static_cast<int>(std::ceil(w / step)), rows = static_cast<int>(std::ceil(h / step));
+  const auto cols = static_cast<int>(std::ceil(w / step)),
+             rows = static_cast<int>(std::ceil(h / step));
   int spawn = 0, free = 0;
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < cols; ++i) {
@@ -132,7 +149,8 @@ std::vector<std::string> WarnTinySpawnRegions(const Suite& maps, const EnvConfig
     if (!random) continue;
     const SpawnRegion r = MeasureSpawnRegion(maps.index(k), config);
     if (r.free_area <= 0) continue;  // not measured
-    if (r.spawn_area >= kTinySpawnArea && r.spawn_area >= kTinySpawnFraction * r.free_area) continue;
+    if (r.spawn_area >= kTinySpawnArea && r.spawn_area >= kTinySpawnFraction * r.free_area)
+      continue;
     char line[512];
     std::snprintf(line, sizeof line,
                   "%s: episodes spawn at random %s m or more from every wall, in %.2f m^2 of its "

@@ -136,11 +136,13 @@ TEST(Config, AQuoteTheFileEndsInsideIsRefusedWithItsLine) {
   EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "train:\n  rule: \"q\n", "run.yaml"); }),
             "run.yaml:2: a closing \" for the quoted value that starts here (the file ends "
             "inside it)");
-  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "train:\n  rule: 'q''\n", "run.yaml"); })
-                .rfind("run.yaml:2: a closing '", 0),
+  EXPECT_EQ(ErrorOf([&] {
+              ParseConfigYaml(c, "train:\n  rule: 'q''\n", "run.yaml");
+            }).rfind("run.yaml:2: a closing '", 0),
             0u);
-  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "\xEF\xBB\xBFtrain:\n  rule: \"q\\\"\n", "b.yaml"); })
-                .rfind("b.yaml:2: a closing \"", 0),
+  EXPECT_EQ(ErrorOf([&] {
+              ParseConfigYaml(c, "\xEF\xBB\xBFtrain:\n  rule: \"q\\\"\n", "b.yaml");
+            }).rfind("b.yaml:2: a closing \"", 0),
             0u);
   // Escaped and doubled quotes inside closed values, keys and flow mappings are fine.
   EXPECT_NO_THROW(ParseConfigYaml(c, "train:\n  rule: 'q'\n  \"seed\": 3\n", "ok.yaml"));

@@ -23,8 +23,9 @@ TEST(FolderLock, HeldOnceAtATimeAndLeavesNoFileBehind) {
   {
     const FolderLock held(dir.path().string());
     EXPECT_TRUE(std::filesystem::exists(lock_file));
-    EXPECT_NE(testing::ErrorOf([&] { FolderLock second(dir.path().string()); }).find("holds its lock"),
-              std::string::npos);
+    EXPECT_NE(
+        testing::ErrorOf([&] { FolderLock second(dir.path().string()); }).find("holds its lock"),
+        std::string::npos);
   }
   // An empty lock file left in a results folder read as part of the results.
   EXPECT_FALSE(std::filesystem::exists(lock_file));

@@ -21,30 +21,42 @@ EpisodeRecord Episode(int world, Outcome outcome, double ret) {
   return e;
 }
 
-TEST(WorldTally, AMapWhoseLateEpisodesNearlyAllCollideIsWarnedAbout) {
+TEST(WorldTally, AMapWhoseLateEpisodesCollideFarMoreThanTheGeneratedCoursesIsWarnedAbout) {
   WorldTally map;
   map.name = "olin";
   map.late_episodes = 20;
   map.late_collisions = 18;
-  WorldTally generated = map;
+  WorldTally generated;
   generated.generated = true;
+  generated.late_episodes = 100;
+  generated.late_collisions = 35;
   const auto w = WarnCollidingWorlds({map, generated});
-  ASSERT_EQ(w.size(), 1u);  // the generated courses are not a map the user gave
-  EXPECT_EQ(w[0].rfind("olin: 18 of its 20 episodes in the second half of training collided", 0),
-            0u);
-  map.late_collisions = 17;  // 85%: hard, but learning
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("olin: 18 of its 20 episodes in the second half of training collided (the "
+                       "generated courses: 35%)",
+                       0),
+            0u)
+      << w[0];
+  // Without generated courses there is nothing to compare with (the report's recipe collides in
+  // nearly every episode), and where they collide about as often the map is not the problem.
   EXPECT_TRUE(WarnCollidingWorlds({map}).empty());
+  generated.late_collisions = 70;
+  EXPECT_TRUE(WarnCollidingWorlds({map, generated}).empty());
+  generated.late_collisions = 35;
+  map.late_collisions = 17;  // 85%: hard, but learning
+  EXPECT_TRUE(WarnCollidingWorlds({map, generated}).empty());
   map.late_episodes = 9;  // too few to say
   map.late_collisions = 9;
-  EXPECT_TRUE(WarnCollidingWorlds({map}).empty());
+  EXPECT_TRUE(WarnCollidingWorlds({map, generated}).empty());
 }
 
 TEST(WorldTally, ARandomSpawnRegionThatIsTinyIsWarnedAbout) {
   // A corridor 1.3 m wide between walls 0.1 m thick: 0.6 m from both leaves nearly nothing.
   Suite maps;
-  maps.Add(ParseMap("name: narrow\nwalls:\n  - points: [[0, 0], [20, 0]]\n"
-                    "  - points: [[0, 1.3], [20, 1.3]]\n",
-                    "narrow.yaml"));
+  maps.Add(
+      ParseMap("name: narrow\nwalls:\n  - points: [[0, 0], [20, 0]]\n"
+               "  - points: [[0, 1.3], [20, 1.3]]\n",
+               "narrow.yaml"));
   maps.Add(ParseMap("name: room\nwalls:\n  - points: [[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]]\n",
                     "room.yaml"));
   EnvConfig env;
@@ -60,9 +72,10 @@ TEST(WorldTally, ARandomSpawnRegionThatIsTinyIsWarnedAbout) {
   // With starts the spawn region does not matter.
   env.spawn = SpawnMode::kStarts;
   Suite with_starts;
-  with_starts.Add(ParseMap("walls:\n  - points: [[0, 0], [20, 0]]\n  - points: [[0, 1.3], "
-                           "[20, 1.3]]\nstarts:\n  - [1, 0.65, 0]\n",
-                           "s.yaml"));
+  with_starts.Add(
+      ParseMap("walls:\n  - points: [[0, 0], [20, 0]]\n  - points: [[0, 1.3], "
+               "[20, 1.3]]\nstarts:\n  - [1, 0.65, 0]\n",
+               "s.yaml"));
   EXPECT_TRUE(WarnTinySpawnRegions(with_starts, env).empty());
 }
 
