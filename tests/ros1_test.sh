@@ -83,6 +83,16 @@ if grep -q "safety_stop\|control_period" <<<"$params" || ! grep -q "safety_stop:
 else
   echo "PASS wallfollow.launch leaves safety_stop and control_period to the policy"
 fi
+# A command-line parameter that is not YAML ends the node at start-up in one line, exit 2 (it was
+# rospy's traceback, exit 1).
+timeout 30 "$py" "$src/ros/wallfollow_ros1/scripts/wallfollow_node" __name:=badparam "_speed_scale:={a:" \
+  >"$tmp/badparam.out" 2>"$tmp/badparam.err"
+rc=$?
+if [ "$rc" -ne 2 ] || grep -q Traceback "$tmp/badparam.err" || ! grep -q "^wallfollow: invalid command-line parameters" "$tmp/badparam.err"; then
+  echo "FAIL a malformed parameter: exit $rc: $(cat "$tmp/badparam.err")"; fail=1
+else
+  echo "PASS a malformed parameter is one line, exit 2"
+fi
 # The six courses of the report's robot.
 "$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
 for name in i_turn inside_corner largemaze outside_corner straight u_turn; do
