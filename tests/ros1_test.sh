@@ -85,9 +85,9 @@ else
 fi
 # A command-line parameter that is not YAML ends the node at start-up in one line, exit 2 (it was
 # rospy's traceback, exit 1).
+rc=0
 timeout 30 "$py" "$src/ros/wallfollow_ros1/scripts/wallfollow_node" __name:=badparam "_speed_scale:={a:" \
-  >"$tmp/badparam.out" 2>"$tmp/badparam.err"
-rc=$?
+  >"$tmp/badparam.out" 2>"$tmp/badparam.err" || rc=$?
 if [ "$rc" -ne 2 ] || grep -q Traceback "$tmp/badparam.err" || ! grep -q "^wallfollow: invalid command-line parameters" "$tmp/badparam.err"; then
   echo "FAIL a malformed parameter: exit $rc: $(cat "$tmp/badparam.err")"; fail=1
 else
