@@ -189,6 +189,17 @@ QTable ParseQTableNpy(const std::string& bytes, const std::string& source) {
     throw InputError(source, "header field shape: (81, 9) (81 states x 9 actions), found " +
                                  (shape.empty() ? std::string("none") : shape));
   }
+  // numpy refuses a header with any other key ("Header does not contain the correct keys").
+  int entries = 0, depth = 0;
+  for (size_t k = 0; k < compact.size(); ++k) {
+    const char c = compact[k];
+    depth += (c == '(' || c == '{' || c == '[') - (c == ')' || c == '}' || c == ']');
+    if (c == ':' && depth == 1) ++entries;
+  }
+  if (entries != 3) {
+    throw InputError(source, "header fields descr, fortran_order and shape only, found " +
+                                 std::to_string(entries) + " fields");
+  }
   const size_t data = start + len;
   const size_t width = descr == "'<f4'" ? sizeof(float) : sizeof(double);
   if (bytes.size() != data + width * kNumStates * kNumActions) {

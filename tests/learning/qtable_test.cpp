@@ -128,6 +128,13 @@ TEST(QTable, NpyRejectsWrongShapeAndType) {
   EXPECT_THROW(ParseQTableNpy(type, "q.npy"), InputError);
   EXPECT_THROW(ParseQTableNpy(npy.substr(0, npy.size() - 8), "q.npy"), InputError);
   EXPECT_THROW(ParseQTableNpy("hello", "q.npy"), InputError);
+  // A key numpy does not write, in the header's padding (same length): numpy refuses the file.
+  std::string extra = npy;
+  const size_t pad = extra.find("}");
+  extra.replace(pad, 9, "'x': 1, }");
+  EXPECT_NE(testing::ErrorOf([&] { ParseQTableNpy(extra, "x.npy"); })
+                .find("x.npy: header fields descr, fortran_order and shape only, found 4"),
+            std::string::npos);
 }
 
 TEST(QTable, LoadPicksTheFormatByExtension) {
