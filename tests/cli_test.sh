@@ -709,7 +709,12 @@ PY
     one_line_error "GALLIUM_DRIVER=zink"
     WALLFOLLOW_OSMESA=libnonexistent-osmesa.so expect_exit 1 "$bin/wallfollow-map" "$map" --out "$tmp/m.png"
     one_line_error "not drawn (cannot load libOSMesa"
-    [ ! -e "$tmp/m.png" ] || fail "a preview was written" ;;
+    [ ! -e "$tmp/m.png" ] || fail "a preview was written"
+    # wallfollow-bench --json onto its own --map is refused before the work, the map kept.
+    cp "$map" "$tmp/bm.yaml"
+    expect_exit 2 "$bin/wallfollow-bench" --quick --map "$tmp/bm.yaml" --json "$tmp/bm.yaml"
+    one_line_error "would be overwritten"
+    cmp -s "$map" "$tmp/bm.yaml" || fail "bench overwrote its --map" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"
