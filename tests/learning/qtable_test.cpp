@@ -132,8 +132,9 @@ TEST(QTable, NpyRejectsWrongShapeAndType) {
   std::string extra = npy;
   const size_t pad = extra.find("}");
   extra.replace(pad, 9, "'x': 1, }");
-  EXPECT_NE(testing::ErrorOf([&] { ParseQTableNpy(extra, "x.npy"); })
-                .find("x.npy: header fields descr, fortran_order and shape only, found 4"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              ParseQTableNpy(extra, "x.npy");
+            }).find("x.npy: header fields descr, fortran_order and shape only, found 4"),
             std::string::npos);
 }
 
