@@ -6,6 +6,8 @@
 
 namespace wallfollow {
 
+struct BoxFrame;  // a box with its rotation computed once (private, src/core/box_frame.hpp)
+
 // The automatic visible-set cell (WallIndexConfig::visible_set_cell = 0): the smallest of
 // kMinAutoVisibleSetCell, then sqrt(2) times larger up to kMaxAutoVisibleSetCell, whose grid's
 // estimated build fits a budget and keeps within 64 cells per item (a 20 m x 20 m SLAM map at
@@ -67,6 +69,9 @@ class WallIndex {
 
   // `map` must outlive the index.
   explicit WallIndex(const Map& map, WallIndexConfig config = {});
+  ~WallIndex();
+  WallIndex(const WallIndex&) = delete;
+  WallIndex& operator=(const WallIndex&) = delete;
 
   // One surface in single precision, its start relative to float_origin().
   struct FloatEdge {
@@ -151,11 +156,7 @@ class WallIndex {
   std::vector<Node> nodes_;
   std::vector<std::int32_t> items_;
   int depth_ = 1;
-  // A box with its rotation precomputed, for Clearance().
-  struct BoxFrame {
-    double cx, cy, cos, sin, half_length, half_width;
-  };
-  std::vector<BoxFrame> box_frames_;
+  std::vector<BoxFrame> box_frames_;  // map().boxes with their rotations, for Clearance()
   // The clearance grid: solids (boxes >= 0, circles ~index) near each cell.
   double margin_ = 1.0;
   int list_cast_up_to_ = 0;

@@ -3,6 +3,8 @@
 #include <limits>
 #include <wallfollow/map.hpp>
 
+#include "box_frame.hpp"
+
 namespace wallfollow {
 
 std::array<Vec2, 4> BoxCorners(const Box& box) {
@@ -89,14 +91,7 @@ Map ScaledMap(const Map& map, double scale) {
   return m;
 }
 
-double DistanceToBox(const Box& box, Vec2 p) {
-  const double c = std::cos(box.angle), s = std::sin(box.angle);
-  const double dx = p.x - box.center.x, dy = p.y - box.center.y;
-  const double qu = std::abs(c * dx + s * dy) - box.half_length;
-  const double qw = std::abs(-s * dx + c * dy) - box.half_width;
-  const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
-  return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
-}
+double DistanceToBox(const Box& box, Vec2 p) { return BoxFrame::Of(box).Distance(p); }
 
 double ClearanceBruteForce(const Map& map, Vec2 p) {
   double best = std::numeric_limits<double>::infinity();

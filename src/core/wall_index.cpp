@@ -6,6 +6,8 @@
 #include <tuple>
 #include <wallfollow/wall_index.hpp>
 
+#include "box_frame.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -24,22 +26,6 @@ constexpr double kCoverCell = 0.25;  // meters
 
 struct Aabb {
   double x0, y0, x1, y1;
-};
-
-// A box with its rotation computed once: Distance is DistanceToBox's signed distance, the same
-// arithmetic bit for bit.
-struct CoverBox {
-  Vec2 center;                     // meters
-  double cos, sin;                 // of the box's angle
-  double half_length, half_width;  // meters
-
-  double Distance(Vec2 p) const {
-    const double dx = p.x - center.x, dy = p.y - center.y;
-    const double qu = std::abs(cos * dx + sin * dy) - half_length;
-    const double qw = std::abs(-sin * dx + cos * dy) - half_width;
-    const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
-    return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
-  }
 };
 
 // The region an item is listed for in a cell table: the points within `radius` of the segment
@@ -188,12 +174,12 @@ std::vector<Surface> VisibleSurfaces(const Map& map, std::int64_t max_tests) {
   const int rows = std::max(1, static_cast<int>(std::ceil(height / cell)));
   std::vector<Footprint> prints;
   std::vector<std::int32_t> ids;
-  std::vector<CoverBox> frames;
+  std::vector<BoxFrame> frames;
   for (size_t n = 0; n < map.boxes.size(); ++n) {
     const Box& b = map.boxes[n];
     prints.push_back(BoxFootprint(b, 0.0));
     ids.push_back(static_cast<std::int32_t>(n));
-    frames.push_back({b.center, std::cos(b.angle), std::sin(b.angle), b.half_length, b.half_width});
+    frames.push_back(BoxFrame::Of(b));
   }
   std::vector<std::int32_t> start, items;
   BuildCsr(prints, ids, origin, cell, cols, rows, start, items);
@@ -210,7 +196,7 @@ std::vector<Surface> VisibleSurfaces(const Map& map, std::int64_t max_tests) {
     // corners of their boxes on purpose).
     const bool covered = map.import.width == 0 && tests <= max_tests &&
                          std::any_of(first, last, [&](std::int32_t id) {
-                           const CoverBox& b = frames[id];
+                           const BoxFrame& b = frames[id];
                            return b.Distance(mid) < -kOnSurface && b.Distance(s.a) <= kOnSurface &&
                                   b.Distance(s.b) <= kOnSurface;
                          });
@@ -292,10 +278,7 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
     ids.push_back(~static_cast<std::int32_t>(n));
   }
   depth_ = TreeBuilder(boxes, ids, std::max(1, config.leaf_size), nodes_, items_).Run();
-  for (const Box& b : map.boxes) {
-    box_frames_.push_back({b.center.x, b.center.y, std::cos(b.angle), std::sin(b.angle),
-                           b.half_length, b.half_width});
-  }
+  for (const Box& b : map.boxes) box_frames_.push_back(BoxFrame::Of(b));
   // Clearance grid: each solid is listed in every cell within `margin` of it, then each cell's
   // list is pruned to the solids that can be nearest to one of its points.
   margin_ = config.clearance_margin;
@@ -322,6 +305,8 @@ WallIndex::WallIndex(const Map& map, WallIndexConfig config) : map_(map) {
   BuildVisibleSets(config);
 }
 
+WallIndex::~WallIndex() = default;
+
 std::vector<std::int32_t> WallIndex::AllItems() const {
   std::vector<std::int32_t> all;
   all.reserve(map_.circles.size() + edges_.size());
@@ -340,15 +325,7 @@ std::size_t WallIndex::MemoryBytes() const {
 }
 
 double WallIndex::SolidDistance(std::int32_t id, Vec2 p) const {
-  if (id >= 0) {
-    // DistanceToBox with the rotation precomputed.
-    const BoxFrame& b = box_frames_[id];
-    const double dx = p.x - b.cx, dy = p.y - b.cy;
-    const double qu = std::abs(b.cos * dx + b.sin * dy) - b.half_length;
-    const double qw = std::abs(-b.sin * dx + b.cos * dy) - b.half_width;
-    const double ou = std::max(qu, 0.0), ow = std::max(qw, 0.0);
-    return std::sqrt(ou * ou + ow * ow) + std::min(std::max(qu, qw), 0.0);
-  }
+  if (id >= 0) return box_frames_[id].Distance(p);
   const Circle& c = map_.circles[~id];
   return std::hypot(p.x - c.center.x, p.y - c.center.y) - c.radius;
 }
