@@ -41,6 +41,9 @@ struct WallIndexConfig {
   // all its items instead of by the tree walk (the same ranges bit for bit; the walk costs more
   // there, see src/core/lidar.cpp); 0: always the walk.
   int list_cast_up_to = 1024;
+  // Items: a visible-set cell whose set holds more is split in four, and a quarter that still
+  // does again, within a build budget (see src/core/visible_sets.cpp); 0: never.
+  int visible_set_split_from = 100;
 };
 
 // Box tests VisibleSurfaces spends on finding hidden surfaces by default (about 0.2 s).
@@ -105,9 +108,10 @@ class WallIndex {
   // Bytes held by the index's own tables (not counting the Map).
   std::size_t MemoryBytes() const;
 
-  // The potentially visible set of the grid cell holding `p`: every surface or circle (items()
-  // encoding) that can be the first return of a beam of at most visible_set_range() meters from
-  // any point of the cell whose clearance is at least `range_min`. Conservative by construction
+  // The potentially visible set of the grid cell holding `p` (or of the quarter holding it, where
+  // a cell with a large set was split): every surface or circle (items() encoding) that can be
+  // the first return of a beam of at most visible_set_range() meters from any point of the cell
+  // whose clearance is at least `range_min`. Conservative by construction
   // (see docs/internals.md "Big maps"), so a scan cast against it equals the full tree walk bit
   // for bit. Sorted: circles (negative) first, then surfaces in memory order. Returns false when
   // there is none for `p` (sets off, `p` off the grid, or `p` nearer than `range_min` to a solid);
@@ -119,8 +123,8 @@ class WallIndex {
   int visible_set_cells() const { return set_cols_ * set_rows_; }
   double visible_set_cell() const { return set_cell_; }        // meters, the side of a cell
   double visible_set_build_s() const { return set_build_s_; }  // seconds it took to build them
-  // Mean set size over the cells that have one.
-  double MeanVisibleSetSize() const;
+  // Mean set size over the free cells, per unit area (a split cell's quarters weigh a quarter).
+  double MeanVisibleSetSize() const { return mean_set_size_; }
   int max_visible_set_size() const { return max_set_size_; }  // entries of the largest set
 
   // Signed distance from `p` to the nearest solid, meters (negative inside). Exact when it is
@@ -165,8 +169,9 @@ class WallIndex {
   int solid_cols_ = 1, solid_rows_ = 1;
   std::vector<std::int32_t> solid_start_, solid_items_;
   std::vector<float> solid_upper_;  // meters, per cell; +infinity: at least the margin
-  // The visible sets: a grid of cells, each with a CSR list of items and a lower bound on the
-  // clearance of its points (meters; -infinity where the cell lies inside a solid).
+  // The visible sets: a grid of cells, then the quarters of split cells, each slot with a CSR
+  // list of items, a lower bound on the clearance of its points (meters; -infinity where the
+  // slot lies inside a solid) and the first of its four quarters (-1: not split).
   double set_cell_ = 0.5, set_range_ = 0.0, set_build_s_ = 0.0;
   int max_set_size_ = 0;
   Vec2 set_origin_;
@@ -174,6 +179,8 @@ class WallIndex {
   std::vector<std::int32_t> set_start_;
   std::vector<std::int32_t> set_items_;
   std::vector<float> set_clearance_;
+  std::vector<std::int32_t> set_split_;
+  double mean_set_size_ = 0;  // items, MeanVisibleSetSize
 };
 
 }  // namespace wallfollow

@@ -55,6 +55,18 @@ constexpr int kBlockCells = 4;
 // smallest of a ladder whose estimate fits; a map on which none does gets no sets.
 constexpr double kMaxEstimate = 8e6;
 constexpr double kCellLadderStep = std::numbers::sqrt2;  // each rung's cell over the previous
+// Cells whose sets hold more than WallIndexConfig::visible_set_split_from items are split in four,
+// each quarter's set culled from its parent's with its parent's set as the occluders (every first
+// return from a point of the quarter is in it), down to kMaxSplitLevels halvings and quarters of at
+// least kMinSplitSide and two grid cells. Largest sets first, while the build's work stays within
+// kMaxSplitBuild (a quarter's estimated as its depth buffer plus twice its parent's set).
+constexpr int kMaxSplitLevels = 2;      // halvings of a cell
+constexpr double kMinSplitSide = 0.02;  // meters
+// Work (CellBuilder::Build's units) of the whole build up to which cells are split, about 0.7 s
+// of one core of the development machine: the first pass of the 60 m building alone takes 45
+// million (it splits nothing), olin_ac109's 6.4 million and its quarters about 19 million, the
+// 100 m building's 16 million and its quarters the 9 million left (it would take 125 million).
+constexpr std::size_t kMaxSplitBuild = std::size_t{24} << 20;
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
@@ -134,11 +146,20 @@ class CellBuilder {
   // the tree) or, given `pool`, from those: the set of a cell that contains this one; returns the
   // candidates looked at.
   std::size_t Build(Vec2 o, std::vector<std::int32_t>& out,
-                    const std::vector<std::int32_t>* pool = nullptr) {
+                    const std::vector<std::int32_t>* pool = nullptr, bool pool_occludes = false) {
     o_ = o;
     ++stamp_;
     pool_ = pool;
-    Gather();
+    if (pool_occludes) {
+      // Every first return from a point of a part of the pool's cell is in the pool.
+      candidates_.clear();
+      for (const std::int32_t id : *pool) {
+        candidates_.push_back(id);
+        if (id >= 0) in_range_[id] = stamp_;
+      }
+    } else {
+      Gather();
+    }
     // Nothing within range: an empty set, without the fixed cost of a depth buffer.
     if (candidates_.empty()) return 1;
     pieces_.clear();
@@ -529,6 +550,115 @@ double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Ed
   return 0.0;
 }
 
+// The geometry of a grid of visible sets, for SplitCells.
+struct SetGrid {
+  Vec2 origin;      // meters, the lower left corner of cell 0
+  int cols;         // cells per row
+  double cell;      // meters, the side of a cell
+  double range;     // meters, visible_set_range
+  double min_side;  // meters, the smallest quarter
+  int split_from;   // items, visible_set_split_from
+  double simplify;  // meters, the import's simplification tolerance
+};
+
+// Splits the cells of `sets` whose sets hold more than grid.split_from items into quarters within
+// `budget` work: a split slot's set is emptied, its `split` entry names the first of its four
+// quarters (lower left, lower right, upper left, upper right), appended to `sets`, `clearance` and
+// `split` (filled with -1 for the cells). Returns the mean set size over the free slots, per unit
+// area.
+double SplitCells(const WallIndex& index, const Links& links, const SetGrid& grid, int threads,
+                  std::size_t budget, std::vector<std::vector<std::int32_t>>& sets,
+                  std::vector<float>& clearance, std::vector<std::int32_t>& split) {
+  const auto cells = static_cast<std::int32_t>(sets.size());
+  split.assign(cells, -1);
+  std::vector<Vec2> centres(cells);
+  for (std::int32_t k = 0; k < cells; ++k) {
+    const int col = k % grid.cols, row = k / grid.cols;
+    centres[k] = {grid.origin.x + (col + 0.5) * grid.cell, grid.origin.y + (row + 0.5) * grid.cell};
+  }
+  std::vector<double> area(cells, 1.0);  // in whole cells
+  std::vector<std::int32_t> candidates;
+  const auto large = [&](std::size_t slot) {
+    return grid.split_from > 0 && sets[slot].size() > static_cast<std::size_t>(grid.split_from);
+  };
+  for (std::int32_t k = 0; k < cells; ++k) {
+    if (large(k)) candidates.push_back(k);
+  }
+  double side = grid.cell;
+  for (int level = 1; level <= kMaxSplitLevels && !candidates.empty(); ++level) {
+    side *= 0.5;
+    if (side < grid.min_side) break;
+    // Largest sets first (then by slot), so that the choice does not depend on threads.
+    std::stable_sort(candidates.begin(), candidates.end(), [&](std::int32_t a, std::int32_t b) {
+      return sets[a].size() > sets[b].size();
+    });
+    std::vector<std::int32_t> parents;
+    for (const std::int32_t k : candidates) {
+      const std::size_t cost = 4 * (kBins + 2 * sets[k].size());
+      if (cost > budget) continue;
+      budget -= cost;
+      parents.push_back(k);
+    }
+    if (parents.empty()) break;
+    std::sort(parents.begin(), parents.end());
+    const auto first = static_cast<std::int32_t>(sets.size());
+    const std::size_t children = 4 * parents.size(), slots = sets.size() + children;
+    sets.resize(slots);
+    clearance.resize(slots, -std::numeric_limits<float>::infinity());
+    split.resize(slots, -1);
+    centres.resize(slots);
+    area.resize(slots);
+    for (std::size_t n = 0; n < children; ++n) {
+      const std::int32_t k = parents[n / 4];
+      const int q = static_cast<int>(n % 4);
+      split[k] = first + static_cast<std::int32_t>(n - q);
+      centres[first + n] = {centres[k].x + ((q & 1) ? 0.5 : -0.5) * side,
+                            centres[k].y + ((q & 2) ? 0.5 : -0.5) * side};
+      area[first + n] = 0.25 * area[k];
+    }
+    const double rho = side * std::numbers::sqrt2 / 2 + kNear;
+    std::atomic<std::size_t> next{0};
+    OnThreads(static_cast<int>(std::min<std::size_t>(threads, children)), [&](int) {
+      CellBuilder builder(index, links, rho, grid.range);
+      for (std::size_t n = next++; n < children; n = next++) {
+        const std::size_t c = first + n;
+        const double free = index.Clearance(centres[c]);
+        if (free < -rho) continue;  // inside a solid
+        clearance[c] = static_cast<float>(free - rho - grid.simplify);
+        builder.Build(centres[c], sets[c], &sets[parents[n / 4]], true);
+      }
+    });
+    candidates.clear();
+    for (const std::int32_t k : parents) {
+      std::vector<std::int32_t>().swap(sets[k]);
+      for (std::int32_t c = split[k]; c < split[k] + 4; ++c) {
+        if (large(c)) candidates.push_back(c);
+      }
+    }
+  }
+  double items = 0, free_area = 0;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    if (split[k] >= 0 || !(clearance[k] > -std::numeric_limits<float>::infinity())) continue;
+    items += area[k] * static_cast<double>(sets[k].size());
+    free_area += area[k];
+  }
+  return free_area > 0 ? items / free_area : 0.0;
+}
+
+// Concatenates `sets` into a CSR list (`start` of one more entry than sets); returns the size of
+// the largest.
+int Flatten(const std::vector<std::vector<std::int32_t>>& sets, std::vector<std::int32_t>& start,
+            std::vector<std::int32_t>& items) {
+  int largest = 0;
+  start.assign(1, 0);
+  for (const auto& s : sets) {
+    items.insert(items.end(), s.begin(), s.end());
+    largest = std::max(largest, static_cast<int>(s.size()));
+    start.push_back(static_cast<std::int32_t>(items.size()));
+  }
+  return largest;
+}
+
 }  // namespace
 
 void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
@@ -598,12 +728,17 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
     set_cols_ = set_rows_ = 0;
     return;
   }
-  set_start_.assign(1, 0);
-  for (const auto& s : sets) {
-    set_items_.insert(set_items_.end(), s.begin(), s.end());
-    max_set_size_ = std::max(max_set_size_, static_cast<int>(s.size()));
-    set_start_.push_back(static_cast<std::int32_t>(set_items_.size()));
-  }
+  const SetGrid grid{set_origin_,
+                     set_cols_,
+                     set_cell_,
+                     set_range_,
+                     std::max(kMinSplitSide, 2 * map_.import.resolution),
+                     config.visible_set_split_from,
+                     map_.import.simplify};
+  const std::size_t budget = work < kMaxSplitBuild ? kMaxSplitBuild - work : 0;
+  mean_set_size_ =
+      SplitCells(*this, links, grid, threads, budget, sets, set_clearance_, set_split_);
+  max_set_size_ = Flatten(sets, set_start_, set_items_);
   set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -613,13 +748,22 @@ bool WallIndex::VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first
   const double fx = (p.x - set_origin_.x) / set_cell_, fy = (p.y - set_origin_.y) / set_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < set_cols_ && fy < set_rows_)) return false;
   const int col = static_cast<int>(fx), row = static_cast<int>(fy);
-  const int k = row * set_cols_ + col;
+  int k = row * set_cols_ + col;
+  // Down the split cells to the quarter holding p; (cx, cy) its centre, `side` its side, in cells.
+  double cx = col + 0.5, cy = row + 0.5, side = 1.0;
+  while (set_split_[k] >= 0) {
+    const int qx = fx >= cx ? 1 : 0, qy = fy >= cy ? 1 : 0;
+    side *= 0.5;
+    cx += (qx - 0.5) * side;
+    cy += (qy - 0.5) * side;
+    k = set_split_[k] + 2 * qy + qx;
+  }
   if (set_clearance_[k] < range_min) {
     // The cell's bound holds for its farthest point. Clearance is 1-Lipschitz, so at p it is at
     // least the centre's less p's distance from the centre: a point near the centre passes
     // without computing its own (on a map with narrow passages, 3 % of a scan's instructions).
-    const double rho = set_cell_ * std::numbers::sqrt2 / 2 + kNear;
-    const double dx = fx - (col + 0.5), dy = fy - (row + 0.5);
+    const double rho = side * set_cell_ * std::numbers::sqrt2 / 2 + kNear;
+    const double dx = fx - cx, dy = fy - cy;
     const double from_centre = std::sqrt(dx * dx + dy * dy) * set_cell_;
     if (set_clearance_[k] + rho - from_centre < range_min &&
         Clearance(p) - map_.import.simplify < range_min) {
@@ -629,12 +773,6 @@ bool WallIndex::VisibleFrom(Vec2 p, double range_min, const std::int32_t*& first
   first = set_items_.data() + set_start_[k];
   last = set_items_.data() + set_start_[k + 1];
   return true;
-}
-
-double WallIndex::MeanVisibleSetSize() const {
-  int cells = 0;
-  for (float c : set_clearance_) cells += c > -std::numeric_limits<float>::infinity() ? 1 : 0;
-  return cells > 0 ? static_cast<double>(set_items_.size()) / cells : 0.0;
 }
 
 }  // namespace wallfollow

@@ -318,7 +318,8 @@ std::vector<std::int32_t> WallIndex::AllItems() const {
 std::size_t WallIndex::MemoryBytes() const {
   return edges_.size() * sizeof(Edge) + float_edges_.size() * sizeof(FloatEdge) +
          nodes_.size() * sizeof(Node) +
-         (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size()) *
+         (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size() +
+          set_split_.size()) *
              sizeof(std::int32_t) +
          solid_upper_.size() * sizeof(float) + set_items_.size() * sizeof(std::int32_t) +
          set_clearance_.size() * sizeof(float) + box_frames_.size() * sizeof(BoxFrame);

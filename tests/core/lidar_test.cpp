@@ -275,6 +275,37 @@ TEST(VisibleSets, ScansEqualTheTreeWalkOnASlamLikeMap) {
   ExpectSetsEqualTreeWalk(SlamLikeMap("simplify: 0.025\n"), 0.5, 0.2);
 }
 
+TEST(VisibleSets, SplitCellsCastFewerItemsAndScanLikeTheTreeWalk) {
+  // 1.1 m cells on the 20 m building, split in quarters (and those again) where their sets hold
+  // more than 40 items: smaller sets where a scan looks them up, the tree walk's ranges bit for
+  // bit.
+  const Map m = SlamLikeMap();
+  WallIndexConfig walk, whole, split;
+  walk.visible_sets_from = 0;
+  walk.list_cast_up_to = 0;
+  whole.visible_sets_from = split.visible_sets_from = 1;
+  whole.visible_set_cell = split.visible_set_cell = 1.1;
+  whole.visible_set_split_from = 0;
+  split.visible_set_split_from = 40;
+  const WallIndex tree(m, walk), a_index(m, whole), b_index(m, split);
+  EXPECT_LT(b_index.MeanVisibleSetSize(), 0.9 * a_index.MeanVisibleSetSize());
+  EXPECT_LT(b_index.max_visible_set_size(), a_index.max_visible_set_size());
+  Lidar t(tree, LidarConfig{}), a(a_index, LidarConfig{}), b(b_index, LidarConfig{});
+  std::vector<float> st(360), sa(360), sb(360);
+  long long differing = 0, whole_items = 0, split_items = 0;
+  for (const Pose& p : FreePoses(m, tree, 1500, 0.2, 12)) {
+    t.Scan(p, st);
+    a.Scan(p, sa);
+    b.Scan(p, sb);
+    whole_items += a.last_work().items;
+    split_items += b.last_work().items;
+    differing += std::memcmp(st.data(), sb.data(), sizeof(float) * 360) != 0;
+    differing += std::memcmp(st.data(), sa.data(), sizeof(float) * 360) != 0;
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_LT(split_items, 0.9 * whole_items);
+}
+
 TEST(VisibleSets, ScansEqualTheTreeWalkInDoublePrecisionOnAMapTooBigForFloats) {
   // A 160 m x 160 m building at 0.4 m: its surfaces reach past kFloatFrameExtent from the centre,
   // so both casts work in double precision.
