@@ -136,6 +136,10 @@ class WallIndex {
   // cell of the clearance grid, without computing it; false says nothing. A cheap first test
   // for rejection sampling on maps with little free space.
   bool ClearanceBelow(Vec2 p, double clearance) const;
+  // True when Clearance(p) is known to be at least `clearance` (meters) from a bound stored per
+  // cell of the clearance grid, without computing it; false says nothing. A cheap first test
+  // for collisions away from the walls.
+  bool ClearanceAtLeast(Vec2 p, double clearance) const;
   // The clearance cells that ClearanceBelow(., clearance) does not rule out, ascending: every
   // point of the grid with a clearance of at least `clearance` lies in one of them.
   std::vector<std::int32_t> CellsNotBelow(double clearance) const;
@@ -169,6 +173,7 @@ class WallIndex {
   int solid_cols_ = 1, solid_rows_ = 1;
   std::vector<std::int32_t> solid_start_, solid_items_;
   std::vector<float> solid_upper_;  // meters, per cell; +infinity: at least the margin
+  std::vector<float> solid_lower_;  // meters, per cell: Clearance() of its points is at least this
   // The visible sets: a grid of cells, then the quarters of split cells, each slot with a CSR
   // list of items, a lower bound on the clearance of its points (meters; -infinity where the
   // slot lies inside a solid) and the first of its four quarters (-1: not split).

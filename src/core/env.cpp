@@ -40,7 +40,11 @@ Env::Env(const WallIndex& index, const EnvConfig& config)
   if (index.map().import.width > 0) spawn_cells_ = index.CellsNotBelow(config.spawn_clearance);
 }
 
-bool Env::Collides(Vec2 p) const { return index_.Clearance(p) < config_.collision_distance; }
+bool Env::Collides(Vec2 p) const {
+  // Most steps are far enough from every wall for the cell's bound to say so (the same decision).
+  return !index_.ClearanceAtLeast(p, config_.collision_distance) &&
+         index_.Clearance(p) < config_.collision_distance;
+}
 
 Pose Env::RandomFreePose(Rng& rng) const {
   const Map& m = index_.map();

@@ -321,8 +321,9 @@ std::size_t WallIndex::MemoryBytes() const {
          (items_.size() + solid_start_.size() + solid_items_.size() + set_start_.size() +
           set_split_.size()) *
              sizeof(std::int32_t) +
-         solid_upper_.size() * sizeof(float) + set_items_.size() * sizeof(std::int32_t) +
-         set_clearance_.size() * sizeof(float) + box_frames_.size() * sizeof(BoxFrame);
+         (solid_upper_.size() + solid_lower_.size()) * sizeof(float) +
+         set_items_.size() * sizeof(std::int32_t) + set_clearance_.size() * sizeof(float) +
+         box_frames_.size() * sizeof(BoxFrame);
 }
 
 double WallIndex::SolidDistance(std::int32_t id, Vec2 p) const {
@@ -338,6 +339,7 @@ void WallIndex::PruneClearanceLists() {
   // upper bounds (`reach`), so a solid whose lower bound exceeds it never decides a clearance.
   const double half = 0.5 * solid_cell_, half_diagonal = half * std::numbers::sqrt2;
   solid_upper_.assign(solid_start_.size() - 1, std::numeric_limits<float>::infinity());
+  solid_lower_.assign(solid_start_.size() - 1, 0.0f);
   std::int32_t out = 0;
   for (int j = 0; j < solid_rows_; ++j) {
     for (int i = 0; i < solid_cols_; ++i) {
@@ -356,12 +358,18 @@ void WallIndex::PruneClearanceLists() {
         reach = std::min(reach, upper);
       }
       solid_start_[k] = out;
+      double lower = margin_;
       for (std::int32_t n = first; n < last; ++n) {
         const std::int32_t id = solid_items_[n];
-        if (SolidDistance(id, o) - half_diagonal <= reach + kClearanceSlack) {
+        const double least = SolidDistance(id, o) - half_diagonal;
+        if (least <= reach + kClearanceSlack) {
           solid_items_[out++] = id;
+          lower = std::min(lower, least);
         }
       }
+      // Rounded down: "every point of the cell is at least this far from the solids it lists".
+      solid_lower_[k] = std::nextafter(static_cast<float>(lower - kClearanceSlack),
+                                       -std::numeric_limits<float>::infinity());
       // Rounded up, so that "every point of the cell is nearer a solid than this" holds.
       if (reach < margin_) {
         solid_upper_[k] = std::nextafter(static_cast<float>(reach + kClearanceSlack),
@@ -384,6 +392,11 @@ int WallIndex::SolidCell(Vec2 p) const {
 bool WallIndex::ClearanceBelow(Vec2 p, double clearance) const {
   const int k = SolidCell(p);
   return k >= 0 && solid_upper_[k] < clearance;
+}
+
+bool WallIndex::ClearanceAtLeast(Vec2 p, double clearance) const {
+  const int k = SolidCell(p);
+  return k >= 0 && solid_lower_[k] >= clearance;
 }
 
 std::vector<std::int32_t> WallIndex::CellsNotBelow(double clearance) const {

@@ -11,14 +11,15 @@ namespace wallfollow {
 namespace {
 
 // Clearance() is the brute-force distance wherever that is below the margin, and at least the
-// margin elsewhere; ClearanceBelow() never claims a point nearer than it is. Points all over the
+// margin elsewhere; ClearanceBelow() never claims a point nearer than it is, nor
+// ClearanceAtLeast() one farther, and the latter often speaks. Points all over the
 // map's bounds and beyond, inside solids, on their faces and in free space.
 void ExpectClearanceExact(const Map& map, int points, std::uint64_t seed) {
   const WallIndex index(map);
   const double margin = index.clearance_margin();
   Rng rng(seed);
   const double pad = 1.5;
-  int near = 0, inside = 0;
+  int near = 0, inside = 0, far_known = 0;
   for (int k = 0; k < points; ++k) {
     const Vec2 p{rng.Uniform(map.lower.x - pad, map.upper.x + pad),
                  rng.Uniform(map.lower.y - pad, map.upper.y + pad)};
@@ -35,11 +36,17 @@ void ExpectClearanceExact(const Map& map, int points, std::uint64_t seed) {
       if (index.ClearanceBelow(p, c)) {
         ASSERT_LT(exact, c) << p.x << ", " << p.y << " " << c;
       }
+      if (index.ClearanceAtLeast(p, c)) {
+        ASSERT_GE(fast, c) << p.x << ", " << p.y << " " << c;
+        ASSERT_GE(exact, c) << p.x << ", " << p.y << " " << c;
+        far_known += c == 0.3;
+      }
     }
   }
   // The points test something: many near a solid, some inside one.
   EXPECT_GT(near, points / 10);
   EXPECT_GT(inside, 0);
+  EXPECT_GT(far_known, points / 20);
 }
 
 TEST(WallIndex, ClearanceIsExactWithinTheMarginOnAGrid) {
