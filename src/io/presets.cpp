@@ -18,8 +18,9 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
     throw InputError(where, "expected a preset name (report or default), got '" + name + "'");
   }
   // The default recipe (docs/training.md): the report's state and action definitions and its
-  // reward plus a progress term, trained on generated courses with validation-based selection
-  // (docs/learning-study.md measures each choice).
+  // reward plus progress and front-penalty terms, trained on generated courses with count-based
+  // exploration and validation-based selection under noisy ranges (docs/learning-study.md
+  // measures each choice).
   Config c;
   c.train.suite = "gen:90:100000";
   c.train.map_weight = 0.2;
@@ -32,7 +33,14 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   c.train.validation.every = 50;
   c.train.validation.patience = 3;
   c.train.validation.suite = "gen:36:200000";
-  c.env.reward.progress = 100;
+  c.train.validation.quality = ValidationQuality::kSpeed;
+  c.train.validation.noise_stddev = 0.02;
+  c.train.validation.dropout = 0.05;
+  c.train.min_tries = 10;
+  c.train.learner.alpha_start = 1;
+  c.env.reward.progress = 300;
+  c.env.reward.front_penalty = 3000;
+  c.env.reward.streak_cap = 20;
   c.env.spawn = SpawnMode::kStarts;
   c.env.start_jitter = 0.15;
   c.env.start_jitter_yaw = 0.3;
