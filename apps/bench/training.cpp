@@ -1,5 +1,6 @@
 // wallfollow-bench: training throughput, and (largemaze) a training run to convergence.
 #include <atomic>
+#include <cassert>
 #include <optional>
 #include <wallfollow/env.hpp>
 #include <wallfollow/figures.hpp>
@@ -117,8 +118,11 @@ RecipeRun RunRecipe(const std::string& map_path, const Config& config, int threa
   const auto worlds = PrepareTraining({map_path}, config.train, config.index);
   run.load_s = Seconds(t0);
   FigureRecorder recorder(worlds->maps.map(0));
-  SuiteValidator validator(worlds->validation, config.env, config.train.seed);
-  TimedValidator timed(validator);
+  // The checks wallfollow-train makes: the recipe's validation noise, dropout and tie-break.
+  const std::unique_ptr<SuiteValidator> validator =
+      MakeSuiteValidator(*worlds, config.env, config.train);
+  assert(validator != nullptr);  // the default recipe validates
+  TimedValidator timed(*validator);
   TrainOptions options;
   options.hooks = &recorder;
   options.validator = &timed;
@@ -128,8 +132,8 @@ RecipeRun RunRecipe(const std::string& map_path, const Config& config, int threa
   run.result = Train(envs, &worlds->worlds, config.train, options);
   run.wall_s = Seconds(t1);
   run.validation_s = timed.seconds;
-  run.runs = validator.runs();
-  run.recalled = validator.recalled();
+  run.runs = validator->runs();
+  run.recalled = validator->recalled();
   return run;
 }
 

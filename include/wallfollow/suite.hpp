@@ -135,6 +135,13 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
                                                 const WallIndexConfig& index = {},
                                                 const std::atomic<bool>* stop = nullptr);
 
+// The validator that `TrainOn` checks `train`'s tables with: greedy runs on `worlds.validation`
+// under `env` with validate.noise_stddev and validate.dropout in place of the LiDAR's own, ranked
+// by validate.quality. Null when validation is off (validate.every 0). The validator refers to
+// `worlds`, which must outlive it.
+std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
+                                                   const EnvConfig& env, const TrainConfig& train);
+
 // Trains one learner of `config` on `worlds` (serially, or batched over threads when batch > 1),
 // with validation when configured. `options.validator` is filled in here; with threads >= 2 a
 // serial run's checks run on a second thread, overlapped with training (the same result).

@@ -315,18 +315,20 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
   return w;
 }
 
+std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
+                                                   const EnvConfig& env, const TrainConfig& train) {
+  if (train.validation.every <= 0) return nullptr;
+  EnvConfig checks = env;
+  if (train.validation.noise_stddev > 0) checks.lidar.noise_stddev = train.validation.noise_stddev;
+  if (train.validation.dropout > 0) checks.lidar.dropout = train.validation.dropout;
+  return std::make_unique<SuiteValidator>(worlds.validation, checks, train.seed,
+                                          train.validation.quality);
+}
+
 TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
                     int batch, int threads, TrainOptions options) {
-  std::unique_ptr<SuiteValidator> validator;
-  if (train.validation.every > 0) {
-    EnvConfig checks = env;
-    if (train.validation.noise_stddev > 0)
-      checks.lidar.noise_stddev = train.validation.noise_stddev;
-    if (train.validation.dropout > 0) checks.lidar.dropout = train.validation.dropout;
-    validator = std::make_unique<SuiteValidator>(worlds.validation, checks, train.seed,
-                                                 train.validation.quality);
-    options.validator = validator.get();
-  }
+  const std::unique_ptr<SuiteValidator> validator = MakeSuiteValidator(worlds, env, train);
+  if (validator) options.validator = validator.get();
   if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);
   // A second thread runs each check while the next episodes train: the same result.
   options.overlap_validation = threads >= 2;
