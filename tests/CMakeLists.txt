@@ -140,4 +140,18 @@ if(NOT WALLFOLLOW_SANITIZE)
   set_tests_properties(python.pip_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS pip)
 endif()
 
+# The long tests first: on a fresh clone ctest has no timings of its own and would start them in
+# the order above, leaving the 2-minute pip build to run alone at the end. COST is their Release time
+# in seconds from a CI run (ctest starts the costliest first).
+foreach(slow IN ITEMS python.pip_install:120 python.encoder:52 ros1.sim:41 ros2.colcon:20
+                      docs.quoted_outputs:12 bench.smoke:12 ros1.turtlebot3:10
+                      cli.resume_after_kill:9 cli.default_recipe:5 cli.figures:5 cli.interrupts:4)
+  string(REPLACE ":" ";" slow "${slow}")
+  list(GET slow 0 name)
+  list(GET slow 1 cost)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${cost})
+  endif()
+endforeach()
+
 add_subdirectory(fuzz)
