@@ -339,7 +339,7 @@ void PrintSpeed(const std::vector<wf::TaskResult>& results, const std::vector<wf
   }
   std::printf(
       "PD controller passed %d/%zu; the table passed %d of those; on the %d both pass: mean speed "
-      "%.3f m/s against PD's %.3f (ratio %.2f), time to goal %.1f s against %.1f s\n",
+      "%.3f m/s against PD's %.3f (ratio %.2f), total time to goal %.1f s against %.1f s\n",
       pd_passed, results.size(), also, c.both_passed,
       c.both_passed > 0 ? c.speed_sum / c.both_passed : 0.0,
       c.both_passed > 0 ? c.reference_sum / c.both_passed : 0.0, c.ratio(), c.time_sum,

@@ -320,7 +320,10 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     [ "$rows" -eq 6 ] && [ "$pass" -lt 6 ] || fail "expected 6 rows, some failing: $(cat "$tmp/out")"
     grep -q "^passed $pass/6 courses$" "$tmp/out" || fail "count is not the table's ($pass): $(cat "$tmp/out")"
     grep -q "^wrote" "$tmp/out" && fail "eval's wrote line in the table: $(cat "$tmp/out")"
-    grep -q "^  policy         $tmp/run/train/policy.json" "$tmp/out" || fail "no policy line: $(cat "$tmp/out")" ;;
+    grep -q "^  policy         $tmp/run/train/policy.json" "$tmp/out" || fail "no policy line: $(cat "$tmp/out")"
+    # The PD line's times are sums over the tasks both pass, and say so.
+    expect_exit 0 "$eval" --qtable "$tmp/run/train/qtable.npy" --suite "$src/maps/straight.yaml,$src/maps/u_turn.yaml"
+    grep -q "^PD controller passed [0-9]*/2; .*, total time to goal " "$tmp/out" || fail "PD line: $(cat "$tmp/out")" ;;
   per_world)
     # With --map and generated courses, the end line and summary.json say how each world went.
     small=(--set train.suite=gen:3:100000 --set validate.suite=gen:3:200000 --set train.max_total_steps=20000)
