@@ -470,6 +470,23 @@ void WarnBeforeTraining(const Options& o, const wf::Config& config,
                o.map_paths.front().c_str());
 }
 
+// The end line's lines per world, the hint for a map whose tasks the kept table fails (`hint`:
+// not for an interrupted run) and the warnings for a map it learned little on.
+void PrintWorlds(const Options& o, const std::vector<wf::WorldTally>& tallies,
+                 const std::filesystem::path& out, bool hint) {
+  for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
+  if (hint) {
+    for (const std::string& line :
+         wf::HintFailedTasks(tallies, o.map_paths, (out / "qtable.npy").string(),
+                             (out / "eval").string(), o.validate_on_map)) {
+      std::printf("  %s\n", line.c_str());
+    }
+  }
+  for (const std::string& line : wf::WarnCollidingWorlds(tallies)) {
+    std::fprintf(stderr, "wallfollow-train: warning: %s\n", line.c_str());
+  }
+}
+
 int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,
                 const wf::EvaluationSets& eval, const wf::QTable* initial, bool show) {
   WarnBeforeTraining(o, config, worlds);
@@ -531,10 +548,7 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
               wall > 0 ? static_cast<double>(result.total_steps) / wall : 0.0);
   if (!results.empty()) std::printf("; eval passed %d/%zu", passed, results.size());
   std::printf("; wrote %s/\n", out.string().c_str());
-  for (const std::string& line : wf::DescribeWorlds(tallies)) std::printf("  %s\n", line.c_str());
-  for (const std::string& line : wf::WarnCollidingWorlds(tallies)) {
-    std::fprintf(stderr, "wallfollow-train: warning: %s\n", line.c_str());
-  }
+  PrintWorlds(o, tallies, out, !result.interrupted);
   if (eval_cut) {
     std::fprintf(stderr,
                  "wallfollow-train: interrupted during the evaluation; the trained "

@@ -47,6 +47,14 @@ std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies);
 // not say. Empty if none, and without generated courses to compare with (the report's recipe
 // collides in nearly every episode on any map).
 std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies);
+// A line for each --map whose tasks the kept table does not all pass, saying how to see its runs
+// (wallfollow-eval with `qtable` on the map's file, from `map_paths`, the --map files in order,
+// drawing into `eval_dir`) and, unless the tasks already chose the table (`validated_on_maps`),
+// that --validate-on-map makes them do so. Empty when every map's tasks pass.
+std::vector<std::string> HintFailedTasks(const std::vector<WorldTally>& tallies,
+                                         const std::vector<std::string>& map_paths,
+                                         const std::string& qtable, const std::string& eval_dir,
+                                         bool validated_on_maps);
 constexpr double kCollidingFraction = 0.9;
 constexpr double kCollidingMargin = 0.3;
 constexpr int kCollidingEpisodes = 10;

@@ -84,6 +84,28 @@ std::vector<std::string> DescribeWorlds(const std::vector<WorldTally>& tallies) 
   return lines;
 }
 
+std::vector<std::string> HintFailedTasks(const std::vector<WorldTally>& tallies,
+                                         const std::vector<std::string>& map_paths,
+                                         const std::string& qtable, const std::string& eval_dir,
+                                         bool validated_on_maps) {
+  std::vector<std::string> out;
+  size_t map_index = 0;
+  for (const WorldTally& t : tallies) {
+    if (t.generated) continue;
+    const size_t k = map_index++;
+    if (t.tasks_passed >= t.tasks_total || k >= map_paths.size()) continue;
+    std::string s = t.name + ": the kept table fails " +
+                    std::to_string(t.tasks_total - t.tasks_passed) + " of its " +
+                    std::to_string(t.tasks_total) + " tasks; wallfollow-eval --qtable " + qtable +
+                    " --map " + map_paths[k] + " --out " + eval_dir + " draws its runs";
+    // Choosing the table on the map's tasks is the README's next step; once taken, more seeds.
+    s += validated_on_maps ? "; another --seed may pass more"
+                           : "; --validate-on-map also chooses the table on them";
+    out.push_back(s);
+  }
+  return out;
+}
+
 std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tallies) {
   std::vector<std::string> out;
   const auto late_fraction = [](const WorldTally& t) {

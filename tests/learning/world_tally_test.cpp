@@ -50,6 +50,36 @@ TEST(WorldTally, AMapWhoseLateEpisodesCollideFarMoreThanTheGeneratedCoursesIsWar
   EXPECT_TRUE(WarnCollidingWorlds({map, generated}).empty());
 }
 
+TEST(WorldTally, AMapWhoseTasksTheKeptTableFailsGetsAHintNamingItsFiles) {
+  WorldTally passes;
+  passes.name = "lab";
+  passes.tasks_total = passes.tasks_passed = 2;
+  WorldTally fails;
+  fails.name = "office";
+  fails.tasks_total = 5;
+  fails.tasks_passed = 1;
+  WorldTally generated;
+  generated.generated = true;
+  const std::vector<std::string> paths = {"lab.yaml", "office.yaml"};
+  const auto h =
+      HintFailedTasks({passes, fails, generated}, paths, "r/qtable.npy", "r/eval", false);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0],
+            "office: the kept table fails 4 of its 5 tasks; wallfollow-eval --qtable r/qtable.npy "
+            "--map office.yaml --out r/eval draws its runs; --validate-on-map also chooses the "
+            "table on them");
+  // Once the tasks chose the table, the next thing to try is another seed.
+  const auto v = HintFailedTasks({passes, fails, generated}, paths, "r/qtable.npy", "r/eval", true);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NE(v[0].find("another --seed"), std::string::npos) << v[0];
+  EXPECT_EQ(v[0].find("--validate-on-map"), std::string::npos) << v[0];
+  // Every task passed, or a map without tasks: nothing to say.
+  fails.tasks_passed = 5;
+  WorldTally no_tasks;
+  no_tasks.name = "bare";
+  EXPECT_TRUE(HintFailedTasks({no_tasks, fails}, paths, "q", "e", false).empty());
+}
+
 TEST(WorldTally, ARandomSpawnRegionThatIsTinyIsWarnedAbout) {
   // A corridor 1.3 m wide between walls 0.1 m thick: 0.6 m from both leaves nearly nothing.
   Suite maps;
