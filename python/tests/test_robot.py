@@ -2,6 +2,9 @@
 
 import json
 import math
+import os
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -237,3 +240,22 @@ def test_a_serialised_sensor_msgs_laserscan_gives_the_trainers_state():
     c.command(got)
     assert c.last_state == StateEncoder().state(np.asarray(r, dtype=np.float32))
     assert state_name(c.last_state).startswith("Close/")
+
+
+ROS1_SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir,
+                            "ros", "wallfollow_ros1", "scripts")
+
+
+@pytest.mark.parametrize("node", ["wallfollow_node", "wallfollow_sim"])
+def test_a_ros1_node_without_rospy_says_in_one_line_what_to_do(node):
+    # -S leaves out site-packages and Debian's dist-packages, where rospy lives.
+    script = os.path.join(ROS1_SCRIPTS, node)
+    if not os.path.exists(script):
+        pytest.skip("the ROS 1 scripts are not beside these tests")
+    run = subprocess.run([sys.executable, "-S", script], capture_output=True, text=True,
+                         timeout=60, check=False)
+    assert run.returncode == 1
+    lines = run.stderr.splitlines()
+    assert len(lines) == 1, run.stderr
+    assert lines[0].startswith(f"{node}: no Python module 'rospy': "), lines[0]
+    assert lines[0].endswith("(docs/ros.md)"), lines[0]
