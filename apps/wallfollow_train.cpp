@@ -433,7 +433,8 @@ std::vector<std::string> WriteRunFigures(const std::string& dir, const wf::Confi
     drawn.emplace_back("qtable_evolution.png");
   }
   if (TryFigure("heatmap.png", [&] {
-        wf::WriteHeatmapFigure((out / "heatmap.png").string(), map, recorder.grid());
+        wf::WriteHeatmapFigure((out / "heatmap.png").string(), map, recorder.grid(),
+                               wf::HeatmapCaption(tallies));
       })) {
     drawn.emplace_back("heatmap.png");
   }

@@ -103,8 +103,14 @@ void WriteRewardFigure(const std::string& path, const std::vector<EpisodeRecord>
 // column is labelled "kept" with its episode.
 void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnapshot>& snapshots,
                                 const ActionSet& actions);
-// Fig. 6: the walls and the visit density (log colour scale, with a colour bar).
-void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid);
+// Fig. 6: the walls and the visit density (log colour scale, with a colour bar), titled with the
+// map's name and, under the title, `caption` (see HeatmapCaption).
+void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid,
+                        const std::string& caption = "");
+// The heatmap's caption when training also ran elsewhere (`tallies`: the first --map's first):
+// how many of the episodes the heatmap counts ("330 of the 1725 episodes ran on this map ...");
+// empty when every episode ran on the first map.
+std::string HeatmapCaption(const std::vector<WorldTally>& tallies);
 // Where a trajectory figure puts world points: pixel = (ox + (x - lower.x) * scale,
 // oy - (y - lower.y) * scale), in an image of width x height pixels (row 0 at the top).
 struct PixelFrame {

@@ -2,6 +2,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <wallfollow/figures.hpp>
 
 #include "plot.hpp"
@@ -10,7 +12,16 @@ namespace wallfollow {
 
 using namespace plot;
 
-void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid) {
+std::string HeatmapCaption(const std::vector<WorldTally>& tallies) {
+  int total = 0;
+  for (const WorldTally& t : tallies) total += t.episodes;
+  if (tallies.empty() || tallies.front().episodes == total) return "";
+  return std::to_string(tallies.front().episodes) + " of the " + std::to_string(total) +
+         " episodes ran on this map; the others' positions are not counted";
+}
+
+void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid& grid,
+                        const std::string& caption) {
   constexpr int kPlot = kHeatmapPlot;
   auto c = render::MakeCanvas(kPlot + 280, kPlot + 110);
   c->Clear(kWhite);
@@ -40,7 +51,16 @@ void WriteHeatmapFigure(const std::string& path, const Map& map, const VisitGrid
   plot.Grid(*c, {70, 70, 80});
   DrawWalls(*c, map, v, {150, 150, 150});
   plot.Finish(*c);
-  Title(*c, "Robot positions during training (visits, log scale)");
+  // The map's name when it fits: a SLAM map's heatmap is not the largemaze's.
+  const std::string named =
+      "Robot positions on " + map.name + " during training (visits, log scale)";
+  Title(*c, !map.name.empty() && render::TextWidth(named, kFont) < c->width() - 20
+                ? named
+                : "Robot positions during training (visits, log scale)");
+  if (!caption.empty()) {
+    c->Text(c->width() / 2.0f - render::TextWidth(caption, kSmallFont) / 2, 36, caption, kSmallFont,
+            kAxis);
+  }
   // Colour bar with log ticks, right of the plot.
   const float bx = plot.right + 40, by0 = plot.top + 30, by1 = plot.bottom - 20;
   for (int k = 0; k < 200; ++k) {

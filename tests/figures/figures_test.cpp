@@ -195,7 +195,11 @@ TEST_F(Figures, TheKeptTableIsTheLastColumnUnderItsOwnEpisode) {
   kept.at(40, 6) = 1;     // the kept one, from episode 12, turns right
   FigureRecorder rec(map);
   rec.OnStep({0, 1, 0}, 40);
-  for (int e = 0; e < 25; ++e) rec.OnEpisode(EpisodeRecord{e}, e < 13 ? kept : learner);
+  EpisodeRecord record;
+  for (int e = 0; e < 25; ++e) {
+    record.episode = e;
+    rec.OnEpisode(record, e < 13 ? kept : learner);
+  }
   rec.Finish(24, kept, 12);
   ASSERT_EQ(rec.snapshots().size(), 4u);  // episodes 0, 10, 20, then the kept table
   const QSnapshot& last = rec.snapshots().back();
@@ -206,7 +210,10 @@ TEST_F(Figures, TheKeptTableIsTheLastColumnUnderItsOwnEpisode) {
   EXPECT_FALSE(rec.snapshots()[2].kept);
   // Without a kept table the last episode's table closes the figure, as before.
   FigureRecorder plain(map);
-  for (int e = 0; e < 25; ++e) plain.OnEpisode(EpisodeRecord{e}, learner);
+  for (int e = 0; e < 25; ++e) {
+    record.episode = e;
+    plain.OnEpisode(record, learner);
+  }
   plain.Finish(24, learner);
   EXPECT_EQ(plain.snapshots().back().episode, 24);
   EXPECT_FALSE(plain.snapshots().back().kept);
@@ -311,6 +318,18 @@ TEST_F(Figures, MapPreviewShowsStartsAndTasks) {
   }
   EXPECT_GT(green, 8 * 30);  // eight start triangles and the task's start
   EXPECT_GT(blue, 100);      // the goal circle and its label
+}
+
+TEST(HeatmapCaption, SaysHowManyEpisodesTheHeatmapCountsWhenTrainingRanElsewhereToo) {
+  WorldTally map;
+  map.episodes = 330;
+  WorldTally generated;
+  generated.generated = true;
+  generated.episodes = 1395;
+  EXPECT_EQ(HeatmapCaption({map, generated}),
+            "330 of the 1725 episodes ran on this map; the others' positions are not counted");
+  // The report's recipe trains on the map alone: every episode is counted.
+  EXPECT_EQ(HeatmapCaption({map}), "");
 }
 
 TEST_F(Figures, HeatmapVisitsAtTheMapEdgeStayVisibleBesideTheColourBar) {
