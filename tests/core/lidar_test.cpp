@@ -303,7 +303,7 @@ TEST(VisibleSets, SplitCellsCastFewerItemsAndScanLikeTheTreeWalk) {
     differing += std::memcmp(st.data(), sa.data(), sizeof(float) * 360) != 0;
   }
   EXPECT_EQ(differing, 0);
-  EXPECT_LT(split_items, 0.9 * whole_items);
+  EXPECT_LT(static_cast<double>(split_items), 0.9 * static_cast<double>(whole_items));
 }
 
 TEST(VisibleSets, ScansEqualTheTreeWalkInDoublePrecisionOnAMapTooBigForFloats) {
