@@ -163,9 +163,10 @@ void PrintSuggestHeader(const wf::Map& map, size_t found, int count, double dist
 }
 
 // --suggest: YAML lines to paste into the map file. A list left empty is not printed (an empty
-// key does not load); a start without a task says why.
+// key does not load); a start without a task says why. Returns the starts; `tasks` gets the
+// suggested tasks, for the preview.
 std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, double distance,
-                                       bool distance_given) {
+                                       bool distance_given, std::vector<wf::Task>& tasks_out) {
   const auto found = wf::SuggestStarts(index, wf::EnvConfig{}, count, distance);
   std::vector<wf::Pose> poses;
   const auto pose = [](const wf::Pose& p) {
@@ -188,6 +189,7 @@ std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, do
   for (size_t k = 0; k < found.size(); ++k) {
     const auto& s = found[k];
     if (!s.has_task) continue;
+    tasks_out.push_back({"suggested_" + std::to_string(k), s.start, s.goal, s.time_limit});
     std::printf("  - {name: suggested_%zu, start: %s, goal: [%s, %s, %s], time_limit: %s}\n", k,
                 pose(s.start).c_str(), wf::FormatRounded(s.goal.center.x).c_str(),
                 wf::FormatRounded(s.goal.center.y).c_str(),
@@ -270,13 +272,16 @@ int Run(int argc, char** argv) {
                 index.visible_set_build_s());
   }
   PrintPoses(map);
+  std::vector<wf::Task> suggested_tasks;
   const std::vector<wf::Pose> suggested =
-      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance, distance_given)
+      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance, distance_given,
+                                     suggested_tasks)
                   : std::vector<wf::Pose>{};
   if (!out.empty()) {
     const wf::UnknownCells unknown = ReadUnknownCells(path, map);
     try {
-      wf::WriteMapFigure(out, map, unknown.width > 0 ? &unknown : nullptr, suggested);
+      wf::WriteMapFigure(out, map, unknown.width > 0 ? &unknown : nullptr, suggested,
+                         suggested_tasks);
     } catch (const wf::OutputError&) {
       throw;
     } catch (const std::bad_alloc&) {

@@ -175,8 +175,11 @@ struct UnknownCells {
 // space and unknown cells in three colours, the starts (numbered s0, s1, ...), the tasks (start,
 // goal and name) and `suggested` starts (numbered 0, 1, ...), markers at a visible size, and a
 // legend.
+// `suggested_tasks` (wallfollow-map --suggest's tasks) get their goal circles, labelled with
+// their names in the suggestions' colour, so a pasted task's goal can be checked before pasting.
 void WriteMapFigure(const std::string& path, const Map& map, const UnknownCells* unknown = nullptr,
-                    const std::vector<Pose>& suggested = {});
+                    const std::vector<Pose>& suggested = {},
+                    const std::vector<Task>& suggested_tasks = {});
 // A sweep's mean return per episode with its 95 % confidence band.
 void WriteCurveFigure(const std::string& path, const std::vector<CurvePoint>& curve,
                       double threshold);

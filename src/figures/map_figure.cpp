@@ -113,7 +113,7 @@ double GridStep(Vec2 lo, Vec2 hi) {
 }  // namespace
 
 void WriteMapFigure(const std::string& path, const Map& map, const UnknownCells* unknown,
-                    const std::vector<Pose>& suggested) {
+                    const std::vector<Pose>& suggested, const std::vector<Task>& suggested_tasks) {
   auto c =
       render::MakeCanvas(static_cast<int>(kLeft + kPlot + 40), static_cast<int>(kTop + kPlot + 80));
   c->Clear(kWhite);
@@ -135,11 +135,18 @@ void WriteMapFigure(const std::string& path, const Map& map, const UnknownCells*
     const Point p = v(suggested[k].x, suggested[k].y);
     c->Text(p.x + 8, p.y + 6, std::to_string(k), kSmallFont, {170, 80, 0});
   }
-  for (const Task& t : map.tasks) {
+  // A goal's name right of it, or left of it where it would run past the plot.
+  const auto goal = [&](const Task& t, Rgb color) {
     DrawGoal(*c, v, t.goal, 5);
-    DrawStart(*c, v, t.start, kMarker);
     const Point p = v(t.goal.center.x, t.goal.center.y);
-    c->Text(p.x + 8, p.y - 20, t.name, kSmallFont, kGoal);
+    const float width = render::TextWidth(t.name, kSmallFont);
+    c->Text(p.x + 8 + width > plot.right ? p.x - 8 - width : p.x + 8, p.y - 20, t.name, kSmallFont,
+            color);
+  };
+  for (const Task& t : suggested_tasks) goal(t, {170, 80, 0});
+  for (const Task& t : map.tasks) {
+    goal(t, kGoal);
+    DrawStart(*c, v, t.start, kMarker);
   }
   plot.Finish(*c);
   Title(*c, map.name + ": walls, starts and tasks (grid lines " +

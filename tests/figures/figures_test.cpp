@@ -320,6 +320,26 @@ TEST_F(Figures, MapPreviewShowsStartsAndTasks) {
   EXPECT_GT(blue, 100);      // the goal circle and its label
 }
 
+TEST_F(Figures, MapPreviewDrawsTheSuggestedTasksGoals) {
+  const Map map = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  const auto blue_in = [](const RgbImage& img) {
+    int blue = 0;
+    for (int y = 0; y < img.height; ++y) {
+      for (int x = 0; x < img.width; ++x) {
+        const std::uint8_t* p = img.at(x, y);
+        blue += p[0] == 31 && p[1] == 119 && p[2] == 180 ? 1 : 0;
+      }
+    }
+    return blue;
+  };
+  const Pose start{-3.25, -2.5, 1.57};
+  WriteMapFigure(dir_ / "plain.png", map, nullptr, {start});
+  WriteMapFigure(dir_ / "goal.png", map, nullptr, {start},
+                 {Task{"suggested_0", start, Circle{{-3.25, 1.0}, 0.5}, 60}});
+  // A goal circle of 0.5 m is over 50 pixels of blue ring more than the preview without it.
+  EXPECT_GT(blue_in(ReadPng(dir_ / "goal.png")), blue_in(ReadPng(dir_ / "plain.png")) + 50);
+}
+
 TEST(HeatmapCaption, SaysHowManyEpisodesTheHeatmapCountsWhenTrainingRanElsewhereToo) {
   WorldTally map;
   map.episodes = 330;
