@@ -140,6 +140,10 @@ class WallIndex {
   // cell of the clearance grid, without computing it; false says nothing. A cheap first test
   // for collisions away from the walls.
   bool ClearanceAtLeast(Vec2 p, double clearance) const;
+  // Whether Clearance(p) < `clearance` (meters), as `!ClearanceAtLeast(p, clearance) &&
+  // Clearance(p) < clearance` decides it, with one look-up of the cell for both: the collision
+  // test.
+  bool ClearanceLess(Vec2 p, double clearance) const;
   // The clearance cells that ClearanceBelow(., clearance) does not rule out, ascending: every
   // point of the grid with a clearance of at least `clearance` lies in one of them.
   std::vector<std::int32_t> CellsNotBelow(double clearance) const;
@@ -155,7 +159,8 @@ class WallIndex {
   void PruneClearanceLists();
   // The signed distance from `p` to solid `id` (a box >= 0, a circle ~index), meters.
   double SolidDistance(std::int32_t id, Vec2 p) const;
-  int SolidCell(Vec2 p) const;  // the clearance cell holding p, or -1 off the grid
+  int SolidCell(Vec2 p) const;                  // the clearance cell holding p, or -1 off the grid
+  double ClearanceInCell(int k, Vec2 p) const;  // Clearance(p) for k = SolidCell(p)
 
   const Map& map_;
   std::vector<Edge> edges_;

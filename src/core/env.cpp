@@ -42,8 +42,7 @@ Env::Env(const WallIndex& index, const EnvConfig& config)
 
 bool Env::Collides(Vec2 p) const {
   // Most steps are far enough from every wall for the cell's bound to say so (the same decision).
-  return !index_.ClearanceAtLeast(p, config_.collision_distance) &&
-         index_.Clearance(p) < config_.collision_distance;
+  return index_.ClearanceLess(p, config_.collision_distance);
 }
 
 Pose Env::RandomFreePose(Rng& rng) const {

@@ -341,27 +341,40 @@ void WallIndex::PruneClearanceLists() {
   solid_upper_.assign(solid_start_.size() - 1, std::numeric_limits<float>::infinity());
   solid_lower_.assign(solid_start_.size() - 1, 0.0f);
   std::int32_t out = 0;
+  std::vector<double> centre;  // each listed solid's distance from the cell's centre
   for (int j = 0; j < solid_rows_; ++j) {
     for (int i = 0; i < solid_cols_; ++i) {
       const int k = j * solid_cols_ + i;
       const Vec2 o{solid_origin_.x + (i + 0.5) * solid_cell_,
                    solid_origin_.y + (j + 0.5) * solid_cell_};
       const std::int32_t first = solid_start_[k], last = solid_start_[k + 1];
-      double reach = margin_;
+      centre.resize(static_cast<std::size_t>(last - first));
+      std::int32_t nearest = first;
       for (std::int32_t n = first; n < last; ++n) {
-        double upper = -std::numeric_limits<double>::infinity();
+        centre[n - first] = SolidDistance(solid_items_[n], o);
+        if (centre[n - first] < centre[nearest - first]) nearest = n;
+      }
+      const auto upper = [&](std::int32_t n) {
+        double most = -std::numeric_limits<double>::infinity();
         for (const double sx : {-half, half}) {
           for (const double sy : {-half, half}) {
-            upper = std::max(upper, SolidDistance(solid_items_[n], {o.x + sx, o.y + sy}));
+            most = std::max(most, SolidDistance(solid_items_[n], {o.x + sx, o.y + sy}));
           }
         }
-        reach = std::min(reach, upper);
+        return most;
+      };
+      // A solid's largest corner value is at least its centre's (convexity; by half a cell's side
+      // at least, as its gradient has length 1), so only a solid whose centre is nearer than the
+      // best bound so far can lower it: the same bound, from about a fifth of the distances.
+      double reach = first < last ? std::min(margin_, upper(nearest)) : margin_;
+      for (std::int32_t n = first; n < last; ++n) {
+        if (centre[n - first] < reach) reach = std::min(reach, upper(n));
       }
       solid_start_[k] = out;
       double lower = margin_;
       for (std::int32_t n = first; n < last; ++n) {
         const std::int32_t id = solid_items_[n];
-        const double least = SolidDistance(id, o) - half_diagonal;
+        const double least = centre[n - first] - half_diagonal;
         if (least <= reach + kClearanceSlack) {
           solid_items_[out++] = id;
           lower = std::min(lower, least);
@@ -412,8 +425,15 @@ Vec2 WallIndex::ClearanceCellCorner(std::int32_t k) const {
   return {solid_origin_.x + col * solid_cell_, solid_origin_.y + row * solid_cell_};
 }
 
-double WallIndex::Clearance(Vec2 p) const {
+double WallIndex::Clearance(Vec2 p) const { return ClearanceInCell(SolidCell(p), p); }
+
+bool WallIndex::ClearanceLess(Vec2 p, double clearance) const {
   const int k = SolidCell(p);
+  // The cell's stored bound clears most points away from the walls without a distance.
+  return !(k >= 0 && solid_lower_[k] >= clearance) && ClearanceInCell(k, p) < clearance;
+}
+
+double WallIndex::ClearanceInCell(int k, Vec2 p) const {
   if (k < 0) {
     // Outside the grid: nothing is within the margin unless the point is near its edge.
     const double fx = (p.x - solid_origin_.x) / solid_cell_;

@@ -12,7 +12,8 @@ namespace {
 
 // Clearance() is the brute-force distance wherever that is below the margin, and at least the
 // margin elsewhere; ClearanceBelow() never claims a point nearer than it is, nor
-// ClearanceAtLeast() one farther, and the latter often speaks. Points all over the
+// ClearanceAtLeast() one farther, and the latter often speaks; ClearanceLess() is Clearance()'s
+// comparison. Points all over the
 // map's bounds and beyond, inside solids, on their faces and in free space.
 void ExpectClearanceExact(const Map& map, int points, std::uint64_t seed) {
   const WallIndex index(map);
@@ -41,6 +42,7 @@ void ExpectClearanceExact(const Map& map, int points, std::uint64_t seed) {
         ASSERT_GE(exact, c) << p.x << ", " << p.y << " " << c;
         far_known += c == 0.3;
       }
+      ASSERT_EQ(index.ClearanceLess(p, c), fast < c) << p.x << ", " << p.y << " " << c;
     }
   }
   // The points test something: many near a solid, some inside one.
