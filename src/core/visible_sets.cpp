@@ -22,13 +22,15 @@
 #include <wallfollow/parallel.hpp>
 #include <wallfollow/wall_index.hpp>
 
+#include "beam_math.hpp"
+
 namespace wallfollow {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kBins = 1024;  // angular bins of a cell's depth buffer
 constexpr double kBinWidth = kTwoPi / kBins;
-constexpr int kBlock = 32;            // bins per block of the range-maximum table
+constexpr int kFine = 8;              // bins per fine block of the range-maximum tables
+constexpr int kCoarse = 64;           // bins per coarse block
 constexpr int kDepthBuckets = 512;    // depths are rounded up to these steps for painting
 constexpr double kAngleSlack = 3e-5;  // radians, covers TableAtan2 (1e-5) and rounding
 constexpr double kDepthSlack = 1e-3;  // meters, covers the kernels' float rounding
@@ -58,15 +60,25 @@ constexpr double kCellLadderStep = std::numbers::sqrt2;  // each rung's cell ove
 // Cells whose sets hold more than WallIndexConfig::visible_set_split_from items are split in four,
 // each quarter's set culled from its parent's with its parent's set as the occluders (every first
 // return from a point of the quarter is in it), down to kMaxSplitLevels halvings and quarters of at
-// least kMinSplitSide and two grid cells. Largest sets first, while the build's work stays within
-// kMaxSplitBuild (a quarter's estimated as its depth buffer plus twice its parent's set).
-constexpr int kMaxSplitLevels = 2;      // halvings of a cell
+// least kMinSplitSide and one grid cell, when they are expected to save kMinSplitGain of its set.
+// Largest sets first, while the start-up's work stays within kStartupWork (a quarter's estimated
+// as its depth buffer plus twice its parent's set).
+constexpr int kMaxSplitLevels = 3;  // halvings of a cell
+// Least expected share of a set that a split must save (a small room whose cells all see most of
+// it splits for a few per cent at several times its build).
+constexpr double kMinSplitGain = 0.05;
 constexpr double kMinSplitSide = 0.02;  // meters
-// Work (CellBuilder::Build's units) of the whole build up to which cells are split, about 0.7 s
-// of one core of the development machine: the first pass of the 60 m building alone takes 45
-// million (it splits nothing), olin_ac109's 6.4 million and its quarters about 19 million, the
-// 100 m building's 16 million and its quarters the 9 million left (it would take 125 million).
-constexpr std::size_t kMaxSplitBuild = std::size_t{24} << 20;
+// Work of the whole start-up up to which cells are split: an imported grid's cells at
+// kImportWorkPerGridCell each, then the sets' first pass (CellBuilder::Build's units), then the
+// quarters (estimated). Counted, never timed, so that the sets are the same on every machine and
+// for any number of threads. Calibrated by instruction counts (callgrind): reading, classifying,
+// despeckling and tracing a grid cell takes 430-480 instructions, a unit of the first pass
+// 200-280 and one of a quarter's estimate 110-130. The first pass of the 60 m building alone
+// takes 45 million (it splits nothing), olin_ac109's 6.4 million and its quarters about 19
+// million, the 100 m building (4 million grid cells) 16 million and its quarters the 9.5 million
+// left: about 0.85 s of start-up on the two cores of the development machine.
+constexpr std::size_t kStartupWork = std::size_t{32} << 20;
+constexpr std::size_t kImportWorkPerGridCell = 2;
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
@@ -85,7 +97,8 @@ double Wrap(double x) {
   return x;
 }
 
-double Angle(double y, double x) { return TableAtan2(y, x); }
+// TableAtan2, inline (a call from another translation unit cost a tenth of a build).
+double Angle(double y, double x) { return TableAngle(y, x); }
 
 Links LinkEdges(const std::vector<WallIndex::Edge>& edges) {
   const auto key = [](double x, double y) {
@@ -136,7 +149,12 @@ Piece Merge(const Piece& a, const Piece& b) {
 class CellBuilder {
  public:
   CellBuilder(const WallIndex& index, const Links& links, double rho, double range)
-      : index_(index), links_(links), rho_(rho), range_(range) {
+      : index_(index),
+        links_(links),
+        rho_(rho),
+        range_(range),
+        step_((range + rho) / kDepthBuckets),
+        per_step_(1.0 / step_) {
     const size_t n = index.edges().size();
     in_range_.assign(n, 0);
     visited_.assign(n, 0);
@@ -163,10 +181,11 @@ class CellBuilder {
     // Nothing within range: an empty set, without the fixed cost of a depth buffer.
     if (candidates_.empty()) return 1;
     pieces_.clear();
+    emitted_ = 0;
     Runs();
     Paint();
     Cull(out);
-    return candidates_.size() + pieces_.size() + kBins;
+    return candidates_.size() + emitted_ + kBins;
   }
 
  private:
@@ -247,7 +266,7 @@ class CellBuilder {
       // short where depth changes fast: a long wall seen from nearby blocks at its near part's
       // depth, not at its far end's.
       const double step = std::clamp(kStepPerMeter * near, kMinStep, kMaxStep);
-      const int parts = static_cast<int>(std::ceil(1.0 / (g.inv_length * step)));
+      const int parts = CeilInt(1.0 / (g.inv_length * step));
       for (int k = 1; k < parts; ++k) {
         const double t = static_cast<double>(k) / parts;
         vertex({g.a.x + t * g.e.x, g.a.y + t * g.e.y});
@@ -288,11 +307,21 @@ class CellBuilder {
     }
   }
 
+  // Keeps a piece that covers a whole bin, as its depth bucket and its bins (Paint's input).
   void Emit(const Piece& p) {
     if (p.hi <= p.lo) return;
     const double depth = p.depth + rho_ + kDepthSlack;
     if (depth >= range_ + rho_) return;
-    pieces_.push_back({p.lo, p.hi, depth});
+    ++emitted_;
+    long long k0 = CeilInt(p.lo / kBinWidth);
+    long long k1 = FloorInt(p.hi / kBinWidth) - 1;
+    if (p.hi - p.lo >= kTwoPi) k0 = 0, k1 = kBins - 1;
+    if (k1 < k0) return;  // covers no bin whole: paints nothing
+    // Depths round up to whole steps (kept below range + rho: at most kDepthBuckets steps).
+    const int bucket = std::min(kDepthBuckets, CeilInt(depth * per_step_) + 1);
+    const auto count = static_cast<int>(std::min<long long>(k1 - k0 + 1, kBins));
+    const auto b0 = static_cast<int>(((k0 % kBins) + kBins) % kBins);
+    pieces_.push_back({bucket, b0, count});
   }
 
   int Find(int k) {
@@ -305,18 +334,12 @@ class CellBuilder {
 
   // The depth buffer: each bin takes the smallest depth of a piece covering it whole.
   void Paint() {
-    const double step = (range_ + rho_) / kDepthBuckets, per_step = 1.0 / step;
-    // Depths round up to whole steps (Emit keeps depths below range + rho: at most
-    // kDepthBuckets steps).
-    const auto bucket = [&](double depth) {
-      return std::min(kDepthBuckets, static_cast<int>(std::ceil(depth * per_step)) + 1);
-    };
     bucket_count_.assign(kDepthBuckets + 2, 0);
-    for (const Piece& p : pieces_) ++bucket_count_[bucket(p.depth) + 1];
+    for (const Painted& p : pieces_) ++bucket_count_[p.bucket + 1];
     for (int b = 0; b <= kDepthBuckets; ++b) bucket_count_[b + 1] += bucket_count_[b];
     order_.resize(pieces_.size());
     for (size_t n = 0; n < pieces_.size(); ++n) {
-      order_[bucket_count_[bucket(pieces_[n].depth)]++] = static_cast<std::int32_t>(n);
+      order_[bucket_count_[pieces_[n].bucket]++] = static_cast<std::int32_t>(n);
     }
     depth_.assign(kBins, kInf);
     parent_.resize(kBins + 1);
@@ -324,14 +347,8 @@ class CellBuilder {
     int painted = 0;
     for (const std::int32_t n : order_) {
       if (painted == kBins) break;
-      const Piece& p = pieces_[n];
-      const double depth = bucket(p.depth) * step;
-      long long k0 = static_cast<long long>(std::ceil(p.lo / kBinWidth));
-      long long k1 = static_cast<long long>(std::floor(p.hi / kBinWidth)) - 1;
-      if (p.hi - p.lo >= kTwoPi) k0 = 0, k1 = kBins - 1;
-      if (k1 < k0) continue;
-      const long long count = std::min<long long>(k1 - k0 + 1, kBins);
-      const int b0 = static_cast<int>(((k0 % kBins) + kBins) % kBins);
+      const Painted& p = pieces_[n];
+      const double depth = p.bucket * step_;
       const auto paint = [&](int from, int to) {  // bins [from, to)
         for (int k = Find(from); k < to; k = Find(k + 1)) {
           depth_[k] = depth;
@@ -339,38 +356,45 @@ class CellBuilder {
           ++painted;
         }
       };
-      if (b0 + count <= kBins) {
-        paint(b0, static_cast<int>(b0 + count));
+      if (p.b0 + p.count <= kBins) {
+        paint(p.b0, p.b0 + p.count);
       } else {
-        paint(b0, kBins);
-        paint(0, static_cast<int>(b0 + count - kBins));
+        paint(p.b0, kBins);
+        paint(0, p.b0 + p.count - kBins);
       }
     }
-    for (int b = 0; b < kBins / kBlock; ++b) {
-      block_[b] = *std::max_element(depth_.begin() + b * kBlock, depth_.begin() + (b + 1) * kBlock);
+    for (int b = 0; b < kBins / kFine; ++b) {
+      fine_[b] = *std::max_element(depth_.begin() + b * kFine, depth_.begin() + (b + 1) * kFine);
     }
+    for (int b = 0; b < kBins / kCoarse; ++b) {
+      const int per = kCoarse / kFine;
+      coarse_[b] = *std::max_element(fine_ + b * per, fine_ + (b + 1) * per);
+    }
+    whole_ = *std::max_element(coarse_, coarse_ + kBins / kCoarse);
+  }
+
+  // The largest blocked depth over bins [a, b): single bins up to whole fine blocks, fine blocks
+  // up to whole coarse ones, then coarse blocks.
+  double RangeMax(int a, int b) const {
+    double most = 0;
+    while (a < b && a % kFine != 0) most = std::max(most, depth_[a++]);
+    while (b > a && b % kFine != 0) most = std::max(most, depth_[--b]);
+    a /= kFine, b /= kFine;
+    constexpr int kPer = kCoarse / kFine;
+    while (a < b && a % kPer != 0) most = std::max(most, fine_[a++]);
+    while (b > a && b % kPer != 0) most = std::max(most, fine_[--b]);
+    for (a /= kPer, b /= kPer; a < b; ++a) most = std::max(most, coarse_[a]);
+    return most;
   }
 
   // The largest blocked depth over the bins an unwrapped window [lo, hi] touches.
   double MaxDepth(double lo, double hi) const {
-    long long k0 = static_cast<long long>(std::floor(lo / kBinWidth));
-    const long long k1 = static_cast<long long>(std::floor(hi / kBinWidth));
-    if (k1 - k0 + 1 >= kBins) return *std::max_element(block_, block_ + kBins / kBlock);
-    int k = static_cast<int>(((k0 % kBins) + kBins) % kBins);
-    double most = 0;
-    for (long long left = k1 - k0 + 1; left > 0;) {
-      if (k % kBlock == 0 && left >= kBlock) {
-        most = std::max(most, block_[k / kBlock]);
-        left -= kBlock;
-        k = (k + kBlock) % kBins;
-      } else {
-        most = std::max(most, depth_[k]);
-        --left;
-        k = (k + 1) % kBins;
-      }
-      if (most == kInf) return kInf;
-    }
-    return most;
+    const long long k0 = FloorInt(lo / kBinWidth), k1 = FloorInt(hi / kBinWidth);
+    if (k1 - k0 + 1 >= kBins) return whole_;
+    const auto a = static_cast<int>(((k0 % kBins) + kBins) % kBins);
+    const auto count = static_cast<int>(k1 - k0 + 1);
+    if (a + count <= kBins) return RangeMax(a, a + count);
+    return std::max(RangeMax(a, kBins), RangeMax(0, a + count - kBins));
   }
 
   // Whether something at `dist` meters from o, seen from o within [lo, hi], may be a first
@@ -475,9 +499,16 @@ class CellBuilder {
   std::vector<std::int32_t> candidates_, chain_, stack_, order_, bucket_count_, parent_;
   std::vector<Vertex> verts_;
   double last_raw_ = 0;
-  std::vector<Piece> level_, next_level_, pieces_;
+  std::vector<Piece> level_, next_level_;
+  // A piece that paints: its depth bucket and its bins [b0, b0 + count), wrapping.
+  struct Painted {
+    int bucket, b0, count;
+  };
+  std::vector<Painted> pieces_;
+  std::size_t emitted_ = 0;       // pieces within range, painting or not
+  const double step_, per_step_;  // meters per depth bucket, and buckets per meter
   std::vector<double> depth_;
-  double block_[kBins / kBlock] = {};
+  double fine_[kBins / kFine] = {}, coarse_[kBins / kCoarse] = {}, whole_ = 0;
 };
 
 // The candidates the build would weigh, summed over the cells: for each block of kBlockCells x
@@ -558,8 +589,43 @@ struct SetGrid {
   double range;     // meters, visible_set_range
   double min_side;  // meters, the smallest quarter
   int split_from;   // items, visible_set_split_from
+  // Meters: only slots holding a point this far from every solid are split (the default
+  // LiDAR's range_min: a scan from nearer than its range_min walks the tree, so a split slot
+  // there serves none; on olin_ac109 four in five of the cells with large sets are such).
+  double split_clearance;
   double simplify;  // meters, the import's simplification tolerance
 };
+
+// Whether a slot of `size` items, clearance bound `clearance` (meters) and `area` cells is worth
+// splitting, its quarters expected to keep `ratio` of its set.
+bool Splittable(const SetGrid& grid, std::size_t size, double ratio, float clearance, double area) {
+  // No point of a slot is farther from the solids than its bound plus its diagonal: a slot
+  // without one at split_clearance serves no scan of a LiDAR with that range_min.
+  const double diagonal = grid.cell * std::sqrt(area) * std::numbers::sqrt2;
+  return grid.split_from > 0 && size > static_cast<std::size_t>(grid.split_from) &&
+         ratio <= 1.0 - kMinSplitGain && clearance + diagonal >= grid.split_clearance;
+}
+
+// What the import of a grid of `import`'s size and the first pass (`work`) left of kStartupWork.
+std::size_t SplitBudget(std::size_t work, const ImportInfo& import) {
+  const std::size_t used = work + kImportWorkPerGridCell *
+                                      static_cast<std::size_t>(std::max(import.width, 0)) *
+                                      static_cast<std::size_t>(std::max(import.height, 0));
+  return used < kStartupWork ? kStartupWork - used : 0;
+}
+
+// The mean set size over the free slots that are not split, per unit area (`area` in cells).
+double MeanSetSize(const std::vector<std::vector<std::int32_t>>& sets,
+                   const std::vector<float>& clearance, const std::vector<std::int32_t>& split,
+                   const std::vector<double>& area) {
+  double items = 0, free_area = 0;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    if (split[k] >= 0 || !(clearance[k] > -std::numeric_limits<float>::infinity())) continue;
+    items += area[k] * static_cast<double>(sets[k].size());
+    free_area += area[k];
+  }
+  return free_area > 0 ? items / free_area : 0.0;
+}
 
 // Splits the cells of `sets` whose sets hold more than grid.split_from items into quarters within
 // `budget` work: a split slot's set is emptied, its `split` entry names the first of its four
@@ -567,8 +633,9 @@ struct SetGrid {
 // `split` (filled with -1 for the cells). Returns the mean set size over the free slots, per unit
 // area.
 double SplitCells(const WallIndex& index, const Links& links, const SetGrid& grid, int threads,
-                  std::size_t budget, std::vector<std::vector<std::int32_t>>& sets,
-                  std::vector<float>& clearance, std::vector<std::int32_t>& split) {
+                  std::size_t budget, std::vector<double> ratio,
+                  std::vector<std::vector<std::int32_t>>& sets, std::vector<float>& clearance,
+                  std::vector<std::int32_t>& split) {
   const auto cells = static_cast<std::int32_t>(sets.size());
   split.assign(cells, -1);
   std::vector<Vec2> centres(cells);
@@ -578,9 +645,12 @@ double SplitCells(const WallIndex& index, const Links& links, const SetGrid& gri
   }
   std::vector<double> area(cells, 1.0);  // in whole cells
   std::vector<std::int32_t> candidates;
+  // A slot is worth splitting when its set is large and its quarters are expected to hold
+  // noticeably fewer items (the ratio predicts a quarter's set over its parent's).
   const auto large = [&](std::size_t slot) {
-    return grid.split_from > 0 && sets[slot].size() > static_cast<std::size_t>(grid.split_from);
+    return Splittable(grid, sets[slot].size(), ratio[slot], clearance[slot], area[slot]);
   };
+  const auto cost = [&](std::size_t slot) { return 4 * (kBins + 2 * sets[slot].size()); };
   for (std::int32_t k = 0; k < cells; ++k) {
     if (large(k)) candidates.push_back(k);
   }
@@ -588,15 +658,16 @@ double SplitCells(const WallIndex& index, const Links& links, const SetGrid& gri
   for (int level = 1; level <= kMaxSplitLevels && !candidates.empty(); ++level) {
     side *= 0.5;
     if (side < grid.min_side) break;
-    // Largest sets first (then by slot), so that the choice does not depend on threads.
+    // Largest sets first (then by slot), so that the choice does not depend on threads. (First
+    // by the expected gain per unit of work was worse on both maps that split most: the
+    // prediction from the blocks is rough.)
     std::stable_sort(candidates.begin(), candidates.end(), [&](std::int32_t a, std::int32_t b) {
       return sets[a].size() > sets[b].size();
     });
     std::vector<std::int32_t> parents;
     for (const std::int32_t k : candidates) {
-      const std::size_t cost = 4 * (kBins + 2 * sets[k].size());
-      if (cost > budget) continue;
-      budget -= cost;
+      if (cost(k) > budget) continue;
+      budget -= cost(k);
       parents.push_back(k);
     }
     if (parents.empty()) break;
@@ -608,6 +679,7 @@ double SplitCells(const WallIndex& index, const Links& links, const SetGrid& gri
     split.resize(slots, -1);
     centres.resize(slots);
     area.resize(slots);
+    ratio.resize(slots, 1.0);
     for (std::size_t n = 0; n < children; ++n) {
       const std::int32_t k = parents[n / 4];
       const int q = static_cast<int>(n % 4);
@@ -630,19 +702,35 @@ double SplitCells(const WallIndex& index, const Links& links, const SetGrid& gri
     });
     candidates.clear();
     for (const std::int32_t k : parents) {
+      const double parent = static_cast<double>(std::max<std::size_t>(sets[k].size(), 1));
       std::vector<std::int32_t>().swap(sets[k]);
       for (std::int32_t c = split[k]; c < split[k] + 4; ++c) {
+        // A quarter's next halving is expected to shrink its set as this one did.
+        ratio[c] = static_cast<double>(sets[c].size()) / parent;
         if (large(c)) candidates.push_back(c);
       }
     }
   }
-  double items = 0, free_area = 0;
+  return MeanSetSize(sets, clearance, split, area);
+}
+
+// Per cell, the share of its set that a quarter is expected to keep: a cell's set over its
+// block's spans two halvings of the side, so the square root of that share (a room whose cells
+// see all of it: about 1).
+std::vector<double> BlockRatios(const std::vector<std::vector<std::int32_t>>& sets,
+                                const std::vector<std::vector<std::int32_t>>& pools,
+                                const std::vector<char>& pooled, int cols) {
+  const int block_cols = (cols + kBlockCells - 1) / kBlockCells;
+  std::vector<double> ratio(sets.size(), 1.0);
   for (std::size_t k = 0; k < sets.size(); ++k) {
-    if (split[k] >= 0 || !(clearance[k] > -std::numeric_limits<float>::infinity())) continue;
-    items += area[k] * static_cast<double>(sets[k].size());
-    free_area += area[k];
+    const std::size_t row = k / cols, col = k % cols;
+    const std::size_t b = row / kBlockCells * block_cols + col / kBlockCells;
+    if (pooled[b] && !pools[b].empty()) {
+      ratio[k] =
+          std::sqrt(static_cast<double>(sets[k].size()) / static_cast<double>(pools[b].size()));
+    }
   }
-  return free_area > 0 ? items / free_area : 0.0;
+  return ratio;
 }
 
 // Concatenates `sets` into a CSR list (`start` of one more entry than sets); returns the size of
@@ -732,12 +820,13 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
                      set_cols_,
                      set_cell_,
                      set_range_,
-                     std::max(kMinSplitSide, 2 * map_.import.resolution),
+                     std::max(kMinSplitSide, map_.import.resolution),
                      config.visible_set_split_from,
+                     LidarConfig{}.range_min,
                      map_.import.simplify};
-  const std::size_t budget = work < kMaxSplitBuild ? kMaxSplitBuild - work : 0;
   mean_set_size_ =
-      SplitCells(*this, links, grid, threads, budget, sets, set_clearance_, set_split_);
+      SplitCells(*this, links, grid, threads, SplitBudget(work, map_.import),
+                 BlockRatios(sets, pools, pooled, set_cols_), sets, set_clearance_, set_split_);
   max_set_size_ = Flatten(sets, set_start_, set_items_);
   set_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
