@@ -88,6 +88,10 @@ std::vector<TaskResult> EvaluateSuite(const Suite& suite, const EnvConfig& confi
 // (state, action) pairs, and a later table that picks the same action in every one of them gets
 // that result again without simulating it: the same score bit for bit, at a fraction of the cost
 // late in training, when a check's table differs from the last one in a few states.
+//
+// A check runs the courses that failed most recently first (then in suite order), so that a
+// table that cannot reach the best check stops sooner; a complete check's score is the same in
+// any order (its quality is summed in suite order).
 class SuiteValidator : public Validator {
  public:
   // `suite` must outlive the validator.
@@ -107,17 +111,24 @@ class SuiteValidator : public Validator {
     std::array<std::int16_t, kNumStates> action{};
     TaskResult result;
   };
-  // Task `k` (counted over the suite) of map `m` under `q`: recalled or run.
-  const TaskResult& RunOrRecall(const QTable& q, size_t m, const Task& task, size_t k,
-                                std::uint64_t seed);
+  // Task `k` (counted over the suite) under `q`: recalled or run.
+  const TaskResult& RunOrRecall(const QTable& q, size_t k, std::uint64_t seed);
 
+  struct Course {
+    size_t map;
+    const Task* task;
+  };
   const Suite& suite_;
   SuiteRunner runner_;
   ActionSet actions_;
   std::uint64_t seed_;
   ValidationQuality quality_;
-  bool deterministic_ = false;  // no noise: a run depends only on the table's greedy actions
-  std::vector<LastRun> last_;   // one per task
+  bool deterministic_ = false;    // no noise: a run depends only on the table's greedy actions
+  std::vector<Course> courses_;   // every task of the suite, in order
+  std::vector<LastRun> last_;     // one per task
+  std::vector<int> last_failed_;  // per task: the last check it failed in, -1: none
+  std::vector<size_t> order_;     // the order of the next check's runs
+  std::vector<double> value_;     // per task: its quality term in the current check
   std::int64_t runs_ = 0, recalled_ = 0;
 };
 

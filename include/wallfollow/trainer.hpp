@@ -147,9 +147,10 @@ struct ValidationScore {
 class Validator {
  public:
   virtual ~Validator() = default;
-  // Runs check number `check` of `q`. Must depend only on (q, check, needed). It may stop early,
-  // once fewer than `needed` courses can still pass (the score is then not `complete`): the
-  // trainer keeps only a table that passes at least as many as the best before.
+  // Runs check number `check` of `q`. A complete score must depend only on (q, check). It may
+  // stop early, once fewer than `needed` courses can still pass (the score is then not
+  // `complete`, and may depend on the checks before): the trainer keeps only a table that
+  // passes at least as many as the best before.
   virtual ValidationScore Check(const QTable& q, int check, int needed) = 0;
 };
 

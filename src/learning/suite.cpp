@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <numeric>
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -216,11 +217,19 @@ SuiteValidator::SuiteValidator(const Suite& suite, const EnvConfig& config, std:
       seed_(seed),
       quality_(quality),
       deterministic_(config.lidar.noise_stddev == 0.0 && config.lidar.dropout == 0.0 &&
-                     config.v_noise == 0.0 && config.w_noise == 0.0),
-      last_(runner_.tasks()) {}
+                     config.v_noise == 0.0 && config.w_noise == 0.0) {
+  for (size_t m = 0; m < suite_.size(); ++m) {
+    for (const Task& t : suite_.map(m).tasks) courses_.push_back({m, &t});
+  }
+  const size_t n = courses_.size();
+  last_.resize(n);
+  last_failed_.assign(n, -1);
+  value_.assign(n, 0.0);
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), size_t{0});
+}
 
-const TaskResult& SuiteValidator::RunOrRecall(const QTable& q, size_t m, const Task& task, size_t k,
-                                              std::uint64_t seed) {
+const TaskResult& SuiteValidator::RunOrRecall(const QTable& q, size_t k, std::uint64_t seed) {
   LastRun& last = last_[k];
   if (deterministic_ && last.valid) {
     bool same = true;
@@ -240,35 +249,40 @@ const TaskResult& SuiteValidator::RunOrRecall(const QTable& q, size_t m, const T
     last.action[static_cast<size_t>(s)] = static_cast<std::int16_t>(a);
     return Command{actions_.v(a), actions_.w(a)};
   };
-  last.result = EvaluateTask(runner_.env(m), greedy, task, seed, false);
+  last.result = EvaluateTask(runner_.env(courses_[k].map), greedy, *courses_[k].task, seed, false);
   last.valid = true;
   ++runs_;
   return last.result;
 }
 
 ValidationScore SuiteValidator::Check(const QTable& q, int check, int needed) {
-  const int total = static_cast<int>(last_.size());
+  const int total = static_cast<int>(courses_.size());
   const std::uint64_t seed =
       DeriveSeed(seed_, kValidationStream + static_cast<std::uint64_t>(check));
   ValidationScore s;
   s.total = total;
   int failed = 0, run = 0;
-  size_t k = 0;
-  for (size_t m = 0; m < suite_.size(); ++m) {
-    for (const Task& t : suite_.map(m).tasks) {
-      // A table that can no longer pass `needed` courses would not be kept: its check stops.
-      if (total - failed < needed) break;
-      const TaskResult& r = RunOrRecall(q, m, t, k, DeriveSeed(seed, k));
-      ++k;
-      ++run;
-      s.passed += r.success ? 1 : 0;
-      failed += r.success ? 0 : 1;
-      s.quality += quality_ == ValidationQuality::kSpeed ? (r.success ? r.mean_speed_mps() : 0.0)
-                                                         : r.good_fraction;
-    }
+  std::fill(value_.begin(), value_.end(), 0.0);
+  for (const size_t k : order_) {
+    // A table that can no longer pass `needed` courses would not be kept: its check stops.
+    if (total - failed < needed) break;
+    const TaskResult& r = RunOrRecall(q, k, DeriveSeed(seed, k));
+    ++run;
+    s.passed += r.success ? 1 : 0;
+    failed += r.success ? 0 : 1;
+    if (!r.success) last_failed_[k] = check;
+    value_[k] = quality_ == ValidationQuality::kSpeed ? (r.success ? r.mean_speed_mps() : 0.0)
+                                                      : r.good_fraction;
   }
+  // Summed in suite order: a complete check's score does not depend on the order of its runs.
+  for (const double v : value_) s.quality += v;
   s.complete = run == total;
   if (s.total > 0) s.quality /= s.total;
+  // The next check runs the most recent failures first: a table that cannot reach the best
+  // check then stops sooner.
+  std::iota(order_.begin(), order_.end(), size_t{0});
+  std::stable_sort(order_.begin(), order_.end(),
+                   [this](size_t a, size_t b) { return last_failed_[a] > last_failed_[b]; });
   return s;
 }
 

@@ -504,6 +504,36 @@ class CallLog : public TrainHooks {
 // Validation overlapped on a second thread (TrainOn with two threads) gives the serial run's
 // result and hook calls bit for bit: when the run ends at the step budget, and when a check stops
 // it (the episodes trained while that check ran are undone).
+TEST(Suite, ValidationRunsTheLastFailuresFirstAndKeepsCompleteScores) {
+  const Config c = SmallRecipe();
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const QTable q = TrainOn(*worlds, c.env, c.train, 1, 1, {}).q;
+  const std::vector<TaskResult> results =
+      EvaluateSuite(worlds->validation, c.env, GreedyController(q, c.env.actions), 1);
+  const auto first_failure =
+      std::find_if(results.begin(), results.end(), [](const TaskResult& r) { return !r.success; });
+  ASSERT_NE(first_failure, results.end());
+  ASSERT_NE(first_failure, results.begin());  // suite order would run a pass first
+  SuiteValidator validator(worlds->validation, c.env, 1);
+  const ValidationScore full = validator.Check(q, 0, 0);
+  ASSERT_TRUE(full.complete);
+  // Needing every course, the next check runs a course that failed first and stops there.
+  const std::int64_t before = validator.runs() + validator.recalled();
+  const ValidationScore cut = validator.Check(q, 1, full.total);
+  EXPECT_FALSE(cut.complete);
+  EXPECT_EQ(cut.passed, 0);
+  EXPECT_EQ(validator.runs() + validator.recalled(), before + 1);
+  // In another order a complete check gives the score of a validator with no history.
+  EXPECT_TRUE(SameScore(validator.Check(q, 2, 0), full));
+  EnvConfig noisy = c.env;
+  noisy.lidar.noise_stddev = 0.02;
+  SuiteValidator fresh(worlds->validation, noisy, 1), used(worlds->validation, noisy, 1);
+  used.Check(q, 0, 0);
+  used.Check(q, 1, full.total);
+  EXPECT_TRUE(SameScore(used.Check(q, 2, 0), fresh.Check(q, 2, 0)));
+}
+
 TEST(Suite, OverlappedValidationGivesTheSerialRun) {
   Config budget = SmallRecipe();
   Config validated = SmallRecipe();
