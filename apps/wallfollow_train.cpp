@@ -234,7 +234,11 @@ void WriteCurveFigures(const std::string& dir, const std::vector<wf::RunRecord>&
     std::filesystem::remove_all(stage, ec);
     for (const std::string& name : planned)
       std::filesystem::remove(std::filesystem::path(dir) / name, ec);
-    throw;
+    try {
+      throw;
+    } catch (const wf::OutputError& e) {
+      throw wf::ForFinalPath(e, stage.string(), dir);
+    }
   }
   std::filesystem::remove_all(stage, ec);
   RemoveOtherCurveFigures(dir, written);

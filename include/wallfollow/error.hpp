@@ -24,6 +24,13 @@ class InputError : public std::runtime_error {
 class OutputError : public std::runtime_error {
  public:
   OutputError(const std::string& path, const std::string& reason);
+
+  const std::string& path() const { return path_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string path_;
+  std::string reason_;
 };
 
 }  // namespace wallfollow

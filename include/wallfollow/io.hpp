@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <wallfollow/error.hpp>
 
 namespace wallfollow {
 
@@ -9,6 +10,11 @@ namespace wallfollow {
 // device or FIFO (/dev/stdout, /dev/null) is written in place, never replaced by a regular file.
 // Throws OutputError if the file cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);
+
+// `e` naming the file that a file of the staging folder `stage` stands for in `out`, the folder
+// the user named (a staging folder is ours: "out/.staging-12/qtable.npy: File too large" names
+// a path nobody can look at); `e` itself if it names no path under `stage`.
+OutputError ForFinalPath(const OutputError& e, const std::string& stage, const std::string& out);
 
 // A file a signal handler removes before the program ends (RemovePendingFiles): the temporary
 // WriteFileAtomic is writing, an output folder's lock file. Registered for the object's life; at

@@ -9,6 +9,6 @@ InputError::InputError(const std::string& file, int line, const std::string& exp
     : InputError(line > 0 ? file + ":" + std::to_string(line) : file, expectation) {}
 
 OutputError::OutputError(const std::string& path, const std::string& reason)
-    : std::runtime_error(path + ": cannot write (" + reason + ")") {}
+    : std::runtime_error(path + ": cannot write (" + reason + ")"), path_(path), reason_(reason) {}
 
 }  // namespace wallfollow

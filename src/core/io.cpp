@@ -205,4 +205,11 @@ void CreateFolder(const std::string& path) {
   throw OutputError(path, "creating the folder: " + ec.message());
 }
 
+OutputError ForFinalPath(const OutputError& e, const std::string& stage, const std::string& out) {
+  const std::string prefix = (std::filesystem::path(stage) / "").string();
+  if (e.path().rfind(prefix, 0) != 0) return e;
+  return OutputError((std::filesystem::path(out) / e.path().substr(prefix.size())).string(),
+                     e.reason());
+}
+
 }  // namespace wallfollow

@@ -83,7 +83,11 @@ void WriteRunFolder(const std::string& dir, const Config& config, const Map& map
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove_all(stage, ec);
-    throw;
+    try {
+      throw;
+    } catch (const OutputError& e) {
+      throw ForFinalPath(e, stage.string(), dir);
+    }
   }
 }
 

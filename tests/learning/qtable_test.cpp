@@ -160,6 +160,16 @@ TEST(Io, AtomicWriteLeavesNoTemporaryFile) {
   EXPECT_THROW(WriteFileAtomic(dir / "no/such/dir/a.txt", "x"), OutputError);
 }
 
+// Under ulimit -f the error named "out/.staging-12/qtable.npy", a path nobody can look at.
+TEST(Io, AnErrorInAStagingFolderNamesTheFileItStandsFor) {
+  const OutputError staged("out/.staging-12/qtable.npy", "File too large");
+  EXPECT_STREQ(ForFinalPath(staged, "out/.staging-12", "out").what(),
+               "out/qtable.npy: cannot write (File too large)");
+  const OutputError elsewhere("other/qtable.npy", "File too large");
+  EXPECT_STREQ(ForFinalPath(elsewhere, "out/.staging-12", "out").what(), elsewhere.what());
+  EXPECT_STREQ(ForFinalPath(staged, "out/.staging-1", "out").what(), staged.what());
+}
+
 TEST(Io, AFifoNobodyReadsIsRefusedAtOnceNotWaitedOn) {
   testing::TempDir dir;
   ASSERT_EQ(::mkfifo((dir / "f.json").c_str(), 0644), 0);
