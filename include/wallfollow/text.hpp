@@ -12,8 +12,21 @@ namespace wallfollow {
 // `s` without leading and trailing white space (spaces, tabs, CR, LF, VT, FF).
 std::string Trim(const std::string& s);
 
-// `s` split at every `sep` (an empty string gives no items; "a," gives "a").
-std::vector<std::string> Split(const std::string& s, char sep);
+// What Split makes of items left empty between separators.
+enum class EmptyItems {
+  kDropTrailing,  // "a,,b" gives a, "", b; "a," gives a; "" gives no items
+  kKeep,          // every item: "a," gives a and ""; "" gives one empty item
+};
+
+// `s` split at every `sep`. Lists a user types (map lists, suites, grid values, CSV cells) keep
+// empty items, so "a.yaml," or "gen:1+" is refused rather than read as one item.
+std::vector<std::string> Split(const std::string& s, char sep,
+                               EmptyItems empty = EmptyItems::kDropTrailing);
+
+// Why `text` cannot be read as UTF-8 text, or "" if it can: UTF-16 or UTF-32 (a byte-order mark,
+// or NUL bytes among the first four, as YAML detects an encoding; `line` 0) or a NUL byte
+// elsewhere (its 1-based line in `line`). yaml-cpp converts UTF-16 silently; our files are UTF-8.
+std::string TextEncodingProblem(const std::string& text, int& line);
 
 // The one reading of a number every parser shares (flags, --set, config and map YAML, CSV tables,
 // run records, specs): surrounding white space is ignored, then the whole text must be a decimal

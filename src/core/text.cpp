@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <sstream>
 #include <wallfollow/error.hpp>
 #include <wallfollow/text.hpp>
@@ -18,12 +19,35 @@ std::string Trim(const std::string& s) {
   return s.substr(a, s.find_last_not_of(kSpace) - a + 1);
 }
 
-std::vector<std::string> Split(const std::string& s, char sep) {
+std::vector<std::string> Split(const std::string& s, char sep, EmptyItems empty) {
   std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(s);
-  while (std::getline(in, item, sep)) out.push_back(item);
+  size_t from = 0;
+  for (size_t at = s.find(sep); at != std::string::npos; at = s.find(sep, from)) {
+    out.push_back(s.substr(from, at - from));
+    from = at + 1;
+  }
+  // getline's reading: nothing after the last separator is no item.
+  if (empty == EmptyItems::kKeep || from < s.size()) out.push_back(s.substr(from));
   return out;
+}
+
+std::string TextEncodingProblem(const std::string& text, int& line) {
+  line = 0;
+  const auto starts = [&](std::initializer_list<char> bytes) {
+    return text.size() >= bytes.size() && std::equal(bytes.begin(), bytes.end(), text.begin());
+  };
+  const bool wide_bom =
+      starts({'\xFF', '\xFE'}) || starts({'\xFE', '\xFF'}) || starts({'\0', '\0', '\xFE', '\xFF'});
+  const size_t head = std::min<size_t>(text.size(), 4);
+  if (wide_bom || text.find('\0') < head) {
+    return "UTF-8 text, but the file is UTF-16 or UTF-32 (convert it, e.g. iconv -f UTF-16 -t "
+           "UTF-8)";
+  }
+  const size_t nul = text.find('\0');
+  if (nul == std::string::npos) return "";
+  line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+  return "text without NUL bytes, but one is at byte " + std::to_string(nul);
 }
 
 namespace {

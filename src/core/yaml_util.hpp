@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/error.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 
@@ -113,9 +114,27 @@ inline int LineOfSecondDocument(const std::string& text) {
   return 0;
 }
 
+// The 1-based number of the first line of `text` starting with `prefix`, or 0.
+inline int LineStartingWith(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.rfind(prefix, 0) == 0) return n;
+  }
+  return 0;
+}
+
 // Parses YAML text; a syntax error, a duplicate key or an alias is an InputError naming `source`
 // and the line.
 inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
+  int line = 0;
+  const std::string encoding = TextEncodingProblem(text, line);
+  if (!encoding.empty()) throw InputError(source, line, encoding);
+  // yaml-cpp expands a %TAG handle's tags and then ignores them: a directive that changes nothing
+  // the file means is a mistake.
+  if (const int tag = LineStartingWith(text, "%TAG"); tag > 0) {
+    throw InputError(source, tag, "no %TAG directive (tags mean nothing in a wallfollow file)");
+  }
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/error.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 
@@ -16,6 +17,9 @@ namespace wallfollow {
 template <class JsonT>
 JsonT ParseJsonUniqueKeys(const std::string& text, const std::string& source,
                           const std::string& what) {
+  int line = 0;
+  const std::string encoding = TextEncodingProblem(text, line);
+  if (!encoding.empty()) throw InputError(source, line, encoding);
   std::vector<std::set<std::string>> objects;
   std::string duplicate;
   const auto check = [&](int, typename JsonT::parse_event_t event, JsonT& parsed) {

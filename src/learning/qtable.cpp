@@ -15,15 +15,6 @@ namespace {
 constexpr char kNpyMagic[] = "\x93NUMPY";
 constexpr char kNpyHeader[] = "{'descr': '<f8', 'fortran_order': False, 'shape': (81, 9), }";
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 // The value of 'key' in a compacted NPY header dict ("{'descr':'<f8','shape':(81,9),}"), or "".
 std::string HeaderField(const std::string& header, const std::string& key) {
   const std::string quoted = "'" + key + "':";
@@ -107,6 +98,9 @@ void CheckCsvHeader(const std::vector<std::string>& cells, const ActionSet& acti
 QTable ParseQTableCsv(const std::string& raw, const std::string& source, const ActionSet& actions) {
   // A UTF-8 byte order mark (spreadsheets write one) is not part of the header.
   const std::string text = raw.rfind("\xEF\xBB\xBF", 0) == 0 ? raw.substr(3) : raw;
+  int bad_line = 0;
+  const std::string encoding = TextEncodingProblem(text, bad_line);
+  if (!encoding.empty()) throw InputError(source, bad_line, encoding);
   QTable q;
   std::istringstream in(text);
   std::string line;
@@ -115,7 +109,7 @@ QTable ParseQTableCsv(const std::string& raw, const std::string& source, const A
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (Trim(line).empty()) continue;
-    const auto cells = SplitCsv(line);
+    const auto cells = Split(line, ',', EmptyItems::kKeep);
     if (row == -1) {
       CheckCsvHeader(cells, actions, source, line_no);
       row = 0;

@@ -44,5 +44,35 @@ TEST(Text, IntegersHaveNoFractionExponentOrOtherBase) {
   }
 }
 
+// Lists users type keep an item left empty, so "gen:1+" or "a.yaml," is refused rather than
+// read as one item; the default reads as getline does.
+TEST(Text, SplitKeepsEmptyItemsWhenAskedAndDropsOnlyATrailingOneOtherwise) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(Split("a,,b,", ',', EmptyItems::kKeep), (V{"a", "", "b", ""}));
+  EXPECT_EQ(Split(",", ',', EmptyItems::kKeep), (V{"", ""}));
+  EXPECT_EQ(Split("", ',', EmptyItems::kKeep), (V{""}));
+  EXPECT_EQ(Split("a,,b,", ','), (V{"a", "", "b"}));
+  EXPECT_EQ(Split("", ','), V{});
+  EXPECT_EQ(Split("gen:2:5+bld:1:9", '+'), (V{"gen:2:5", "bld:1:9"}));
+}
+
+TEST(Text, UtfSixteenAndThirtyTwoAndNulBytesAreNotUtf8Text) {
+  int line = -1;
+  EXPECT_EQ(TextEncodingProblem("a: 1\n\xEF\xBB\xBF", line), "");
+  EXPECT_EQ(TextEncodingProblem("", line), "");
+  for (const std::string& wide :
+       {std::string("\xFF\xFE"
+                    "a\0:\0",
+                    6),
+        std::string("\xFE\xFF\0a\0:", 6), std::string("a\0:\0 \0", 6), std::string("\0a\0:", 4),
+        std::string("\xFF\xFE\0\0a\0\0\0", 8), std::string("\0\0\xFE\xFF", 4)}) {
+    EXPECT_NE(TextEncodingProblem(wide, line).find("UTF-16 or UTF-32"), std::string::npos);
+    EXPECT_EQ(line, 0);
+  }
+  EXPECT_NE(TextEncodingProblem(std::string("a: 1\nb: 2\0\n", 11), line).find("NUL"),
+            std::string::npos);
+  EXPECT_EQ(line, 2);
+}
+
 }  // namespace
 }  // namespace wallfollow

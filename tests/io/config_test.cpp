@@ -130,6 +130,43 @@ TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {
       std::string::npos);
 }
 
+// yaml-cpp converts UTF-16 and expands %TAG handles silently; neither is a wallfollow file.
+TEST(Config, UtfSixteenNulBytesAndTagDirectivesAreRefusedInOneLine) {
+  Config c;
+  const std::string text = "train:\n  alpha: 0.3\n";
+  std::string utf16 = "\xFF\xFE";
+  for (char ch : text) utf16 += std::string{ch, '\0'};
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, utf16, "w.yaml"); }),
+            "w.yaml: UTF-8 text, but the file is UTF-16 or UTF-32 (convert it, e.g. iconv -f "
+            "UTF-16 -t UTF-8)");
+  EXPECT_EQ(
+      ErrorOf([&] { ParseConfigYaml(c, utf16.substr(2), "w.yaml"); }).rfind("w.yaml: UTF-8", 0),
+      0u);
+  EXPECT_EQ(ErrorOf([&] {
+              ParseConfigYaml(c, text + std::string(1, '\0'), "n.yaml");
+            }).rfind("n.yaml:3: text without NUL bytes", 0),
+            0u);
+  EXPECT_EQ(
+      ErrorOf([&] { ParseConfigYaml(c, "%TAG !e! tag:x.org,2000:\n---\n" + text, "t.yaml"); }),
+      "t.yaml:1: no %TAG directive (tags mean nothing in a wallfollow file)");
+  EXPECT_NO_THROW(ParseConfigYaml(c, "%YAML 1.2\n---\n" + text, "ok.yaml"));
+}
+
+// A trailing or doubled comma is an item left out, not a shorter list.
+TEST(Config, ListsWithAnEmptyItemAndTheSuiteFormsInErrors) {
+  ConfigSources s;
+  for (const char* bad : {"actions.linear=0.2,0.5,0.8,", "actions.linear=[0.2,0.5,0.8,]",
+                          "actions.linear=0.2,,0.5"}) {
+    s.sets = {bad};
+    EXPECT_NE(ErrorOf([&] { ResolveConfig(s); }).find("actions.linear: expected a finite number"),
+              std::string::npos)
+        << bad;
+  }
+  s.sets = {"validate.suite=maps"};
+  EXPECT_NE(ErrorOf([&] { ResolveConfig(s); }).find("bld:N[:SEED[:SCALE]], several joined by '+'"),
+            std::string::npos);
+}
+
 TEST(Config, AQuoteTheFileEndsInsideIsRefusedWithItsLine) {
   Config c;
   // yaml-cpp would read both as closed at the end of the file: rule 'q' and a run that trains.
