@@ -26,11 +26,13 @@ struct GenSpec {
   std::uint64_t first_seed = 900000;  // the default is the test suite's range
   double scale = 1.0;                 // factor on every length of the courses
 };
+// The generated-suite forms every message that asks for one names.
+inline constexpr char kGeneratedSuiteForms[] =
+    "generated courses gen:N[:SEED[:SCALE]] or bld:N[:SEED[:SCALE]], several joined by '+'";
+
 // Parses "gen:N[:SEED[:SCALE]]" or "bld:N[:SEED[:SCALE]]"; std::nullopt if `spec` starts with
 // neither. Throws InputError naming `where` for a malformed one.
 std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& where);
-// The parts of a spec of suites joined by '+' ("gen:90:100000+bld:30:300000"), in order.
-std::vector<std::string> SplitSuiteSpec(const std::string& spec);
 // Whether every '+' part of `spec` is generated (gen: or bld:). Throws like ParseGenSpec.
 bool IsGeneratedSuite(const std::string& spec, const std::string& where);
 

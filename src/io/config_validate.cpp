@@ -132,8 +132,7 @@ void ValidateConfig(const Config& c) {
   if ((c.train.validation.every > 0 || !c.train.validation.suite.empty()) &&
       !IsGeneratedSuite(c.train.validation.suite, "validate.suite")) {
     fail("validate.suite",
-         "generated courses gen:N[:SEED[:SCALE]] or bld:N[:SEED[:SCALE]], joined by '+', got '" +
-             c.train.validation.suite + "'");
+         std::string(kGeneratedSuiteForms) + ", got '" + c.train.validation.suite + "'");
   }
   if (!c.train.suite.empty()) IsGeneratedSuite(c.train.suite, "train.suite");
 }

@@ -54,7 +54,7 @@ struct Setter {
       list = list.substr(1, list.size() - 2);
     }
     std::vector<double> v;
-    for (const std::string& item : Split(list, ','))
+    for (const std::string& item : Split(list, ',', EmptyItems::kKeep))
       v.push_back(ParseFinite(Trim(item), where, key));
     if (v.size() != 3) {
       throw InputError(where,

@@ -69,9 +69,12 @@ const RobotProfile& FindRobot(const std::string& name, const std::string& where)
 
 std::string ScaledSuiteSpec(const std::string& spec, double scale) {
   if (spec.find('+') != std::string::npos) {
+    // Every part kept, an empty one too: "+gen:1" must stay refusable, not become "gen:1".
     std::string out;
-    for (const std::string& part : SplitSuiteSpec(spec)) {
-      out += (out.empty() ? "" : "+") + ScaledSuiteSpec(part, scale);
+    bool first = true;
+    for (const std::string& part : Split(spec, '+', EmptyItems::kKeep)) {
+      out += (first ? "" : "+") + ScaledSuiteSpec(part, scale);
+      first = false;
     }
     return out;
   }

@@ -49,7 +49,7 @@ std::vector<std::vector<std::pair<std::string, std::string>>> ExpandGrid(
           "--grid", key + ": given twice; list all its values in one --grid " + key + "=v1,v2,...");
     }
     keys.push_back(key);
-    const auto values = Split(flag.substr(eq + 1), ',');
+    const auto values = Split(flag.substr(eq + 1), ',', EmptyItems::kKeep);
     std::set<std::string> seen;
     for (const auto& v : values) {
       if (!seen.insert(Trim(v)).second) {

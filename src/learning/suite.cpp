@@ -54,20 +54,9 @@ std::optional<GenSpec> ParseGenSpec(const std::string& spec, const std::string& 
   return g;
 }
 
-std::vector<std::string> SplitSuiteSpec(const std::string& spec) {
-  std::vector<std::string> parts;
-  size_t from = 0;
-  for (size_t plus = spec.find('+'); plus != std::string::npos; plus = spec.find('+', from)) {
-    parts.push_back(spec.substr(from, plus - from));
-    from = plus + 1;
-  }
-  parts.push_back(spec.substr(from));
-  return parts;
-}
-
 bool IsGeneratedSuite(const std::string& spec, const std::string& where) {
   bool generated = true;
-  for (const std::string& part : SplitSuiteSpec(spec)) {
+  for (const std::string& part : Split(spec, '+', EmptyItems::kKeep)) {
     generated = ParseGenSpec(part, where).has_value() && generated;
   }
   return generated;
@@ -103,7 +92,7 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
   // Joined suites are generated ones ("gen:...+bld:..."): a path may hold a '+'.
   if ((spec.rfind("gen:", 0) == 0 || spec.rfind("bld:", 0) == 0) &&
       spec.find('+') != std::string::npos) {
-    const std::vector<std::string> parts = SplitSuiteSpec(spec);
+    const std::vector<std::string> parts = Split(spec, '+', EmptyItems::kKeep);
     for (const std::string& part : parts) {
       if (!ParseGenSpec(part, where)) {
         throw InputError(where, "generated suites joined by '+' (gen:... or bld:...), got '" +
@@ -142,14 +131,13 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     std::sort(paths.begin(), paths.end());
     if (paths.empty()) throw InputError(where, "a folder holding map .yaml files: " + spec);
   } else {
-    for (const std::string& p : Split(spec, ',')) paths.push_back(Trim(p));
+    for (const std::string& p : Split(spec, ',', EmptyItems::kKeep)) paths.push_back(Trim(p));
     // "a.yaml,,b.yaml" or "a.yaml,": a name left out, not a list of two.
-    if (paths.empty() || spec.back() == ',' ||
-        std::find(paths.begin(), paths.end(), "") != paths.end()) {
-      throw InputError(where,
-                       "gen:N[:SEED[:SCALE]], a folder of maps or map files F,F,... "
-                       "without empty entries, got '" +
-                           spec + "'");
+    if (std::find(paths.begin(), paths.end(), "") != paths.end()) {
+      throw InputError(where, std::string(kGeneratedSuiteForms) +
+                                  ", a folder of maps or map files F,F,... "
+                                  "without empty entries, got '" +
+                                  spec + "'");
     }
   }
   RefuseRepeatedFiles(paths, where);
@@ -307,10 +295,9 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
   }
   if (train.validation.every > 0) {
     if (!IsGeneratedSuite(train.validation.suite, "validate.suite")) {
-      throw InputError(
-          "validate.suite",
-          "generated courses gen:N[:SEED[:SCALE]] (validation never uses evaluation maps), got '" +
-              train.validation.suite + "'");
+      throw InputError("validate.suite", std::string(kGeneratedSuiteForms) +
+                                             " (validation never uses evaluation maps), got '" +
+                                             train.validation.suite + "'");
     }
     w->validation = Suite::Load(train.validation.suite, "validate.suite", index, stop);
   }

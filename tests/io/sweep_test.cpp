@@ -41,6 +41,10 @@ TEST(Sweep, AKeyOrValueTwiceAndOversizedSweepsAreRefusedUpFront) {
   const Config base;
   EXPECT_THROW(ExpandGrid({"train.alpha=0.1,0.2", "train.alpha=0.3"}, base), InputError);
   EXPECT_THROW(ExpandGrid({"train.alpha=0.1,0.1"}, base), InputError);
+  // A trailing comma is a value left out, not a grid of one value fewer.
+  for (const char* left_out : {"train.alpha=0.1,", "train.alpha=,0.1", "train.alpha=0.1,,0.2"}) {
+    EXPECT_THROW(ExpandGrid({left_out}, base), InputError) << left_out;
+  }
   // 1000 x 1000 x 2 combinations are refused before they are expanded.
   std::string thousand;
   for (int k = 0; k < 1000; ++k) thousand += (k ? "," : "") + std::to_string(k + 1);

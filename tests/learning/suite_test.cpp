@@ -181,7 +181,6 @@ TEST(Suite, BuildingSpecsAndSuitesJoinedByPlusLoadInOrder) {
   EXPECT_EQ(ParseGenSpec("bld:3:7", "x")->family, kBuildingFamilyIndex);
   EXPECT_EQ(ParseGenSpec("gen:3:7", "x")->family, -1);
   EXPECT_THROW(ParseGenSpec("bld:0", "x"), InputError);
-  EXPECT_EQ(SplitSuiteSpec("gen:2:5+bld:1:9"), (std::vector<std::string>{"gen:2:5", "bld:1:9"}));
   EXPECT_TRUE(IsGeneratedSuite("gen:2:5+bld:1:9", "x"));
   EXPECT_FALSE(IsGeneratedSuite("gen:2:5+maps", "x"));
   const Suite s = Suite::Load("gen:2:5+bld:1:300000", "x");
@@ -194,6 +193,8 @@ TEST(Suite, BuildingSpecsAndSuitesJoinedByPlusLoadInOrder) {
   }
   // A robot's scale goes to every part.
   EXPECT_EQ(ScaledSuiteSpec("gen:2:5+bld:1:9", 0.5), "gen:2:5:0.5+bld:1:9:0.5");
+  // An empty part stays, to be refused where the suite is loaded.
+  EXPECT_EQ(ScaledSuiteSpec("+gen:2:5", 0.5), "+gen:2:5:0.5");
 }
 
 TEST(Suite, AGenSpecWhoseSeedsWouldWrapAroundOrWithAnEmptyPartIsRefused) {
