@@ -180,7 +180,9 @@ Policy ParsePolicyJson(const std::string& text, const std::string& source) {
                                    "settings, states, actions and qtable)");
     }
   }
-  if (Field(root, "version", source) != kPolicyVersion) {
+  // 1.0 is not the version 1 (the Python loader, where 1.0 == 1 too, refuses it as well).
+  if (const Json& v = Field(root, "version", source);
+      !v.is_number_integer() || v != kPolicyVersion) {
     throw InputError(source, "version: expected " + std::to_string(kPolicyVersion) + ", found " +
                                  root["version"].dump());
   }

@@ -153,6 +153,10 @@ TEST(Policy, MalformedFilesNameTheField) {
             std::string::npos);
   EXPECT_NE(ErrorOf([] { Edited([](auto& j) { j["version"] = 2; }); }).find("version: expected 1"),
             std::string::npos);
+  // 1.0 == 1 to nlohmann and to Python; the Python loader refuses it, so this one does too.
+  EXPECT_NE(
+      ErrorOf([] { Edited([](auto& j) { j["version"] = 1.0; }); }).find("version: expected 1"),
+      std::string::npos);
   EXPECT_NE(ErrorOf([] {
               Edited([](auto& j) { j["settings"].erase("lidar.range_min"); });
             }).find("settings.lidar.range_min: missing"),
