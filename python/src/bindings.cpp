@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <span>
+#include <string_view>
 #include <thread>
 #include <tuple>
 #include <wallfollow/config.hpp>
@@ -31,6 +32,32 @@
 
 namespace py = pybind11;
 namespace wf = wallfollow;
+
+// A number argument that refuses a bool: True is an int to Python, and pybind11's int and float
+// casters take it (Env.step(True) was action 1, Env.command(True, 0) drove at 1 m/s, a seed of
+// True was seed 1). numpy's bool_ is refused too; anything else is converted as T would be.
+template <class T>
+struct NotBool {
+  T value;
+};
+
+namespace pybind11::detail {
+template <class T>
+struct type_caster<NotBool<T>> {
+  PYBIND11_TYPE_CASTER(NotBool<T>, make_caster<T>::name);
+  bool load(handle src, bool convert) {
+    const std::string_view type = Py_TYPE(src.ptr())->tp_name;
+    if (PyBool_Check(src.ptr()) || type == "numpy.bool_" || type == "numpy.bool") return false;
+    make_caster<T> inner;
+    if (!inner.load(src, convert)) return false;
+    value.value = cast_op<T>(inner);
+    return true;
+  }
+  static handle cast(const NotBool<T>& v, return_value_policy policy, handle parent) {
+    return make_caster<T>::cast(v.value, policy, parent);
+  }
+};
+}  // namespace pybind11::detail
 
 namespace {
 
@@ -138,20 +165,20 @@ py::dict Info(const wf::Env& env, int state) {
 class PyEnv {
  public:
   PyEnv(std::shared_ptr<MapHandle> map, const py::dict& settings, const std::string& preset,
-        std::uint64_t seed, const std::string& observation, const std::string& robot)
+        NotBool<std::uint64_t> seed, const std::string& observation, const std::string& robot)
       : map_(std::move(map)),
         config_(MakeConfig(preset, settings, robot)),
         env_(map_->suite.index(0), config_.env),
-        seed_(seed),
+        seed_(seed.value),
         state_obs_(observation == "state") {
     if (observation != "state" && observation != "ranges") {
       throw wf::InputError("observation", "ranges or state, got '" + observation + "'");
     }
   }
 
-  py::tuple Reset(std::optional<std::uint64_t> seed) {
+  py::tuple Reset(std::optional<NotBool<std::uint64_t>> seed) {
     if (seed) {
-      seed_ = *seed;
+      seed_ = seed->value;
       episode_ = 0;
     }
     wf::Rng rng(wf::DeriveSeed(seed_, episode_++));
@@ -160,7 +187,8 @@ class PyEnv {
     return py::make_tuple(Obs(state), Info(env_, state));
   }
 
-  py::tuple Step(int action) {
+  py::tuple Step(NotBool<int> given) {
+    const int action = given.value;
     if (!started_) throw py::value_error("Env.step: call reset() first");
     if (action < 0 || action >= wf::kNumActions) {
       throw py::value_error("Env.step: an action in 0..8, got " + std::to_string(action));
@@ -173,7 +201,9 @@ class PyEnv {
 
   // Places the robot at a pose (a new episode, as wallfollow-eval starts a task); `noise_seed`
   // seeds the range noise. For simulators that place the robot themselves.
-  py::tuple ResetTo(double x, double y, double yaw, std::uint64_t noise_seed) {
+  py::tuple ResetTo(NotBool<double> given_x, NotBool<double> given_y, NotBool<double> given_yaw,
+                    NotBool<std::uint64_t> noise_seed) {
+    const double x = given_x.value, y = given_y.value, yaw = given_yaw.value;
     if (!wf::PoseRepresentable({x, y, yaw})) {
       throw py::value_error("Env.reset_to: a pose of finite numbers within +-" +
                             wf::FormatDouble(wf::kMaxPoseValue) + " (meters, radians)");
@@ -183,13 +213,14 @@ class PyEnv {
       throw py::value_error("Env.reset_to: a pose in free space, but (" + wf::FormatDouble(x) +
                             ", " + wf::FormatDouble(y) + ") is inside a wall");
     }
-    const int state = env_.ResetTo({x, y, yaw}, noise_seed).state();
+    const int state = env_.ResetTo({x, y, yaw}, noise_seed.value).state();
     started_ = true;
     return py::make_tuple(Obs(state), Info(env_, state));
   }
 
   // Applies a command (v m/s, w rad/s) for one control period: (obs, collided, info).
-  py::tuple Command(double v, double w) {
+  py::tuple Command(NotBool<double> given_v, NotBool<double> given_w) {
+    const double v = given_v.value, w = given_w.value;
     if (!started_) throw py::value_error("Env.command: call reset() or reset_to() first");
     if (!(std::abs(v) <= kMaxCommand) || !(std::abs(w) <= kMaxCommand)) {
       throw py::value_error(
@@ -267,9 +298,12 @@ std::vector<std::int32_t> CheckedActions(const py::array& a, py::ssize_t n) {
 // n environments stepped in C++ threads per call (see wallfollow::VecEnv), batched numpy outputs.
 class PyVecEnv {
  public:
-  PyVecEnv(int n, std::shared_ptr<MapHandle> map, const py::dict& settings,
-           const std::string& preset, std::uint64_t seed, int threads, const std::string& robot)
+  PyVecEnv(NotBool<int> given_n, std::shared_ptr<MapHandle> map, const py::dict& settings,
+           const std::string& preset, NotBool<std::uint64_t> seed, NotBool<int> given_threads,
+           const std::string& robot)
       : map_(std::move(map)), config_(MakeConfig(preset, settings, robot)) {
+    const int n = given_n.value;
+    int threads = given_threads.value;
     if (n < 1 || n > kMaxVecEnvs) {
       throw py::value_error("VecEnv: n in 1.." + std::to_string(kMaxVecEnvs) + ", got " +
                             std::to_string(n));
@@ -281,11 +315,12 @@ class PyVecEnv {
     // More threads than environments would only wait.
     threads = std::min(threads, n);
     worlds_.indices.push_back(&map_->suite.index(0));
-    vec_ = std::make_unique<wf::VecEnv>(worlds_, config_.env, n, seed, threads,
+    vec_ = std::make_unique<wf::VecEnv>(worlds_, config_.env, n, seed.value, threads,
                                         config_.train.max_steps);
   }
 
-  py::tuple Reset(std::optional<std::uint64_t> seed) {
+  py::tuple Reset(std::optional<NotBool<std::uint64_t>> given_seed) {
+    const std::uint64_t seed = given_seed ? given_seed->value : 0;
     const auto n = static_cast<py::ssize_t>(vec_->size());
     py::array_t<float> obs({n, static_cast<py::ssize_t>(vec_->num_beams())});
     py::array_t<std::int32_t> state(n);
@@ -296,7 +331,7 @@ class PyVecEnv {
       // of the same environments (taken after the release, so the two locks never deadlock).
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(busy_);
-      vec_->Reset(seed.value_or(0), obs_out, state_out);
+      vec_->Reset(seed, obs_out, state_out);
       started_ = true;
     }
     py::dict info;
@@ -375,10 +410,10 @@ wf::QTable TableFrom(const py::array& given) {
 }
 
 // wallfollow-train for one learner: the same worlds, recipe and seeds.
-py::dict Train(const std::vector<std::string>& maps, const std::string& preset, std::uint64_t seed,
-               const py::dict& settings, const std::string& robot) {
+py::dict Train(const std::vector<std::string>& maps, const std::string& preset,
+               NotBool<std::uint64_t> seed, const py::dict& settings, const std::string& robot) {
   wf::Config config = MakeConfig(preset, settings, robot);
-  config.train.seed = seed;
+  config.train.seed = seed.value;
   for (const std::string& m : maps) CheckedPath(m, "train: maps");
   // Preparing the courses (train.suite, validate.suite) and training run on a worker thread: a
   // KeyboardInterrupt stops the preparation after the current course and training within one
@@ -408,7 +443,7 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset, 
 // wallfollow-eval on a map's tasks: the greedy policy of `qtable`, task k seeded DeriveSeed(seed,
 // k).
 py::list Evaluate(const py::object& qtable, const std::string& map, const std::string& preset,
-                  std::uint64_t seed, const py::dict& settings, const std::string& robot) {
+                  NotBool<std::uint64_t> seed, const py::dict& settings, const std::string& robot) {
   const wf::Config config = MakeConfig(preset, settings, robot);
   const wf::QTable q = TableFrom(py::array::ensure(qtable));
   const wf::Map m = wf::LoadMap(CheckedPath(map, "evaluate: map"));
@@ -429,7 +464,8 @@ py::list Evaluate(const py::object& qtable, const std::string& map, const std::s
     std::vector<wf::TaskResult> done;
     try {
       for (size_t k = 0; k < m.tasks.size(); ++k) {
-        done.push_back(wf::EvaluateTask(env, controller, m.tasks[k], wf::DeriveSeed(seed, k)));
+        done.push_back(
+            wf::EvaluateTask(env, controller, m.tasks[k], wf::DeriveSeed(seed.value, k)));
       }
     } catch (const EvaluationStopped&) {
       done.clear();  // interrupted: the caller raises KeyboardInterrupt
@@ -579,8 +615,8 @@ PYBIND11_MODULE(_core, m) {
       });
   m.def("load_map", &LoadMapHandle, py::arg("path"), "Loads a wallfollow or ROS map YAML file.");
   py::class_<PyEnv>(m, "Env")
-      .def(py::init<std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, std::string,
-                    std::string>(),
+      .def(py::init<std::shared_ptr<MapHandle>, py::dict, std::string, NotBool<std::uint64_t>,
+                    std::string, std::string>(),
            // none(false): pybind11 passes None as an empty holder, which the constructor would
            // dereference (a crash, not a TypeError).
            py::arg("map").none(false), py::arg("settings") = py::dict(),
@@ -598,8 +634,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("range_max", &PyEnv::range_max)
       .def_property_readonly("state_observation", &PyEnv::state_observation);
   py::class_<PyVecEnv>(m, "VecEnv")
-      .def(py::init<int, std::shared_ptr<MapHandle>, py::dict, std::string, std::uint64_t, int,
-                    std::string>(),
+      .def(py::init<NotBool<int>, std::shared_ptr<MapHandle>, py::dict, std::string,
+                    NotBool<std::uint64_t>, NotBool<int>, std::string>(),
            py::arg("n"), py::arg("map").none(false), py::arg("settings") = py::dict(),
            py::arg("preset") = "report", py::arg("seed") = 0, py::arg("threads") = 2,
            py::arg("robot") = "")

@@ -378,3 +378,50 @@ def test_env_places_the_robot_in_free_space_and_takes_commands_within_the_action
     x0, y0 = m.bounds[0], m.bounds[1]  # a corner of the walls' bounding box: inside a wall
     with pytest.raises(ValueError, match="inside a wall"):
         env.reset_to(x0 + 0.01, y0 + 0.01, 0.0)
+
+
+def test_bools_are_not_numbers_to_any_binding():
+    # True is an int to Python: step(True) was action 1, command(True, 0) 1 m/s, seed=True seed 1.
+    m = wallfollow.load_map(UTURN)
+    env = wallfollow.Env(m)
+    env.reset()
+    for call in (lambda: env.step(True), lambda: env.step(np.True_), lambda: env.command(True, 0.0),
+                 lambda: env.command(0.1, np.False_), lambda: env.reset(seed=True),
+                 lambda: env.reset_to(True, 1.0, 0.0), lambda: wallfollow.Env(m, seed=True),
+                 lambda: wallfollow.VecEnv(True, m), lambda: wallfollow.VecEnv(2, m, threads=True),
+                 lambda: wallfollow.VecEnv(2, m).reset(seed=True),
+                 lambda: wallfollow.evaluate(np.zeros((81, 9)), UTURN, seed=True)):
+        with pytest.raises(TypeError):
+            call()
+    # numpy integers and floats are still numbers.
+    env.step(np.int64(3))
+    env.command(np.float32(0.1), 0)
+
+
+def test_the_python_policy_loader_refuses_what_the_cpp_configuration_refuses():
+    # Every policy setting at edge values: parse_policy (the ROS nodes' pure-Python loader) and the
+    # C++ configuration (resolve_config, as the C++ loader validates a policy's settings) must agree.
+    from wallfollow.policy import REPORT_SETTINGS
+
+    values = [0, -0.0, -1, 5e-324, 1e-300, 1e-4, 0.5, 1.5, 11, 360.0, 1001, 1e308, True]
+    disagree = []
+    for key, default in REPORT_SETTINGS.items():
+        tried = [[v, v, v] for v in values] + [[0.2, -0.5, 0.8]] if isinstance(default, list) else values
+        for v in tried:
+            settings = dict(REPORT_SETTINGS, **{key: v})
+            policy = {"format": "wallfollow-policy", "version": 1, "robot": "custom", "settings": settings,
+                      "states": [], "actions": [], "qtable": []}
+            try:
+                wallfollow.parse_policy(json.dumps(policy))
+                py_ok = True
+            except ValueError as e:
+                py_ok = "settings" not in str(e)  # refused later, for the empty names: settings passed
+            text = {k: json.dumps(x).replace("[", "").replace("]", "") for k, x in settings.items()}
+            try:
+                wallfollow.resolve_config("default", "", text)
+                cpp_ok = True
+            except (ValueError, wallfollow.InputError):
+                cpp_ok = False
+            if py_ok != cpp_ok:
+                disagree.append((key, v, "Python" if py_ok else "C++", "accepts"))
+    assert disagree == []

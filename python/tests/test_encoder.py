@@ -258,3 +258,31 @@ def test_random_hostile_layouts_are_refused_in_one_line_or_encode_every_scan():
                           size=enc.num_beams)
         assert 0 <= enc.state(scan) < 81
     assert 40 <= accepted <= 360  # both branches exercised
+
+
+def test_indices_are_integers_in_range_never_bools_or_counted_from_the_end():
+    # Python's list[-1] is the last action: action_command(-1) drove at 0.8 m/s, turning right.
+    from wallfollow import action_command, greedy_command, policy_from_table, state_name
+
+    q = np.zeros((81, 9))
+    for call, error in ((lambda: action_command(-1), ValueError), (lambda: action_command(9), ValueError),
+                        (lambda: action_command(True), TypeError), (lambda: action_command(2.0), TypeError),
+                        (lambda: greedy_command(q, -1), ValueError), (lambda: greedy_command(q, np.True_), TypeError),
+                        (lambda: state_name(81), ValueError), (lambda: policy_from_table(q).command(-1), ValueError)):
+        with pytest.raises(error):
+            call()
+    assert action_command(np.int64(4)) == action_command(4)
+    assert state_name(np.int32(80)) == state_name(80)
+
+
+def test_text_files_that_are_not_utf8_are_refused_naming_the_file(tmp_path):
+    from wallfollow.encoder import read_text
+
+    p = tmp_path / "q.csv"
+    for data, message in ((b"\xff\xfes\x00", "UTF-16 or UTF-32"), (b"s\x00t\x00", "UTF-16 or UTF-32"),
+                          (b"state\n\x00", "q.csv:2: text without NUL"), (b"state\n\xe9", "q.csv:2: UTF-8 text")):
+        p.write_bytes(data)
+        with pytest.raises(ValueError, match=message):
+            read_text(str(p))
+    p.write_bytes(b"\xef\xbb\xbfstate\r\n")
+    assert read_text(str(p)) == "state\r\n"

@@ -12,8 +12,10 @@ than the trained one is read at the trained beams' directions (``StateEncoder``'
 from __future__ import annotations
 
 import csv
+import io
 import math
 import re
+import sys
 from dataclasses import dataclass, field
 from typing import Iterable, List, Optional, Sequence, Tuple
 
@@ -66,8 +68,19 @@ class Observation:
         return ((self.front_bin * 3 + self.front_right_bin) * 3 + self.right_bin) * 3 + self.orientation
 
 
+def _index(what: str, value, count: int) -> int:
+    """``value`` as an index 0..count-1: an int (numpy's too), not a bool (True is 1 to Python)
+    nor a float, and never negative (Python would count -1 from the end: the last action)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{what}: an integer 0..{count - 1}, got {value!r}")
+    if not 0 <= value < count:
+        raise ValueError(f"{what}: an integer 0..{count - 1}, got {value!r}")
+    return int(value)
+
+
 def state_name(state: int) -> str:
     """``front/front_right/right/orientation``, e.g. ``Close/Good/Far/aligned``."""
+    state = _index("state", state, NUM_STATES)
     return "/".join(
         (_BINS[state // 27], _BINS[state // 9 % 3], _BINS[state // 3 % 3], _ORIENTATIONS[state % 3])
     )
@@ -305,12 +318,13 @@ class StateEncoder:
 
 def action_command(action: int, linear=ACTIONS_LINEAR, angular=ACTIONS_ANGULAR) -> Tuple[float, float]:
     """(v m/s, w rad/s) of action 0..8 (index 3 * iv + iw)."""
+    action = _index("action", action, NUM_ACTIONS)
     return linear[action // 3], angular[action % 3]
 
 
 def greedy_command(q: np.ndarray, state: int, linear=ACTIONS_LINEAR, angular=ACTIONS_ANGULAR) -> Tuple[float, float]:
     """The greedy action's command; ties go to the first action, as numpy's argmax."""
-    return action_command(int(np.argmax(q[state])), linear, angular)
+    return action_command(int(np.argmax(q[_index("state", state, NUM_STATES)])), linear, angular)
 
 
 def _action_name(linear, angular, action: int) -> str:
@@ -319,6 +333,37 @@ def _action_name(linear, angular, action: int) -> str:
 
 
 _DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
+
+
+def _double_holds(x: float) -> bool:
+    """As the C++ number reader (strtod's ERANGE): finite, and 0 or at least the smallest normal
+    double in magnitude (a denormal such as 5e-324 is refused there, so here too)."""
+    try:
+        x = float(x)
+    except OverflowError:  # an int beyond a double (JSON's 1e400 is inf, 10**400 an int)
+        return False
+    return math.isfinite(x) and (x == 0 or abs(x) >= sys.float_info.min)
+
+
+def read_text(path: str) -> str:
+    """A UTF-8 text file as the C++ readers take it (src/core/text.cpp, TextEncodingProblem): a
+    UTF-8 byte-order mark is dropped; UTF-16 or UTF-32 text, a NUL byte or bytes that are not
+    UTF-8 raise ValueError naming the file (not a UnicodeDecodeError from deep in a parser)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    if data[:2] in (b"\xff\xfe", b"\xfe\xff") or data[:4] == b"\x00\x00\xfe\xff" or b"\x00" in data[:4]:
+        raise ValueError(f"{path}: UTF-8 text, but the file is UTF-16 or UTF-32 (convert it, e.g. iconv -f UTF-16 -t UTF-8)")
+    nul = data.find(b"\x00")
+    if nul >= 0:
+        line = data[:nul].count(b"\n") + 1
+        raise ValueError(f"{path}:{line}: text without NUL bytes, but one is at byte {nul}")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise ValueError(f"{path}:{line}: UTF-8 text (byte {e.start} is not)") from None
 
 
 def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
@@ -337,8 +382,8 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
             raise ValueError(f"{path}: header field shape: (81, 9), found {q.shape}")
         q = q.astype(np.float64)
     elif path.endswith(".csv"):
-        with open(path, newline="", encoding="utf-8-sig") as f:
-            rows = [(n, r) for n, r in enumerate(csv.reader(f), 1) if any(c.strip() for c in r)]
+        text = read_text(path)
+        rows = [(n, r) for n, r in enumerate(csv.reader(io.StringIO(text, newline="")), 1) if any(c.strip() for c in r)]
         if not rows:
             raise ValueError(f"{path}:1: a header 'state' followed by 9 action columns")
         n, header = rows[0]
@@ -362,7 +407,7 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
                 cell = row[1 + a].strip()
                 try:
                     # The C++ reader's decimal notation: float() alone also takes 1_000 and 'infinity'.
-                    if not _DECIMAL.match(cell):
+                    if not _DECIMAL.match(cell) or not _double_holds(float(cell)):
                         raise ValueError(cell)
                     q[s, a] = float(cell)
                 except ValueError:

@@ -16,7 +16,8 @@ from typing import Dict, Optional, Tuple
 
 import numpy as np
 
-from .encoder import NUM_ACTIONS, NUM_STATES, PerceptionConfig, _beams_in, _check_layout, load_qtable, state_name
+from .encoder import (NUM_ACTIONS, NUM_STATES, PerceptionConfig, _beams_in, _check_layout, _double_holds, _index,
+                      load_qtable, read_text, state_name)
 
 POLICY_FORMAT = "wallfollow-policy"
 POLICY_VERSION = 1
@@ -91,6 +92,7 @@ class Policy:
 
     def command(self, action: int) -> Tuple[float, float]:
         """(v m/s, w rad/s) of action 0..8 (index 3 * iv + iw)."""
+        action = _index("action", action, NUM_ACTIONS)
         return self.actions_linear[action // 3], self.actions_angular[action % 3]
 
 
@@ -110,16 +112,18 @@ def _check_settings(settings: object, source: str) -> Dict[str, object]:
         v = settings[key]
         if isinstance(default, list):
             ok = isinstance(v, list) and len(v) == 3 and all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)
+                isinstance(x, (int, float)) and not isinstance(x, bool) and _double_holds(x) for x in v)
         else:
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and _double_holds(v)
         if not ok:
             raise _fail(source, f"settings.{key}: expected {'three numbers' if isinstance(default, list) else 'a number'}, found {v!r}")
-    # Counts are whole numbers in the C++ loader's range (1e300 beams would pass as "a number").
+    # Counts are JSON integers in the C++ loader's range (1e300 beams would pass as "a number";
+    # 360.0 is not an integer to the C++ parser).
     for key, hi in _COUNTS.items():
         v = settings[key]
-        if v != int(v) or not 1 <= v <= hi:
+        if type(v) is not int or not 1 <= v <= hi:
             raise _fail(source, f"settings.{key}: expected an integer from 1 to {hi}, found {v!r}")
+    _check_simulator_bounds(settings, source)
     # As the C++ configuration: the layout within bounds, a beam in every sector (a sector without
     # one never reads a wall), a range that reaches far_above.
     c = PerceptionConfig(**{f.name: settings[f"perception.{f.name}"] for f in fields(PerceptionConfig)})
@@ -138,6 +142,40 @@ def _check_settings(settings: object, source: str) -> Dict[str, object]:
         raise _fail(source, f"settings: lidar.range_max: expected at least perception.far_above ({c.far_above:g} m), "
                             f"got {settings['lidar.range_max']!r}")
     return dict(settings)
+
+
+def _check_simulator_bounds(s: Dict[str, object], source: str) -> None:
+    """What the C++ configuration refuses in the policy's fields (the schema's signs and
+    src/io/config_validate.cpp, with the other fields at their defaults: world.substeps 1,
+    index.clearance_margin 1 m), so that this loader refuses what the C++ one refuses."""
+    def fail(key: str, what: str, value: object = None) -> ValueError:
+        return _fail(source, f"settings: {key}: expected {what}, got {s[key] if value is None else value!r}")
+
+    def within(key: str, lo: float, hi: float, what: str) -> None:
+        if not lo <= s[key] <= hi:  # type: ignore[operator]
+            raise fail(key, f"{lo:g} to {hi:g} {what}")
+
+    within("world.robot_radius", 1e-3, 10, "meters")
+    within("world.control_period", 1e-4, 0.5, "seconds (one Box2D step, world.substeps 1, of at most 0.5 s)")
+    within("env.collision_distance", 0, 1, "meters (at most index.clearance_margin, 1 m)")
+    within("lidar.range_max", 1e-3, 1000, "meters")
+    for key in ("lidar.angle_increment", "perception.close_below", "perception.far_above",
+                "perception.fit_max_range", "perception.aligned_within"):
+        if not s[key] > 0:  # type: ignore[operator]
+            raise fail(key, "a positive value")
+    within("perception.aligned_within", 0, 90, "degrees")
+    if not s["lidar.range_min"] < s["lidar.range_max"]:  # type: ignore[operator]
+        raise fail("lidar.range_min", "less than lidar.range_max")
+    if not s["perception.close_below"] <= s["perception.far_above"]:  # type: ignore[operator]
+        raise fail("perception.close_below", "at most perception.far_above")
+    if not s["perception.fit_min_points"] <= s["lidar.num_beams"]:  # type: ignore[operator]
+        raise fail("perception.fit_min_points", "at most lidar.num_beams")
+    for v in s["actions.linear"]:  # type: ignore[union-attr]
+        if not 0 <= v <= 10:
+            raise fail("actions.linear", "speeds from 0 to 10 m/s", v)
+    for w in s["actions.angular"]:  # type: ignore[union-attr]
+        if not abs(w) <= 10:
+            raise fail("actions.angular", "turn rates within 10 rad/s", w)
 
 
 # The policy settings that count something, with their upper bounds (as the C++ configuration).
@@ -174,8 +212,10 @@ def parse_policy(text: str, source: str = "policy.json") -> Policy:
         if key not in ("format", "version", "robot", "settings", "states", "actions", "qtable"):
             raise _fail(source, f"{key}: not a policy field (expected format, version, robot, settings, states, "
                                 "actions and qtable)")
+    if not isinstance(root["robot"], str):
+        raise _fail(source, f"robot: expected a name, found {root['robot']!r}")
     settings = _check_settings(root["settings"], source)
-    policy = Policy(np.zeros((NUM_STATES, NUM_ACTIONS)), settings, str(root["robot"]), source)
+    policy = Policy(np.zeros((NUM_STATES, NUM_ACTIONS)), settings, root["robot"], source)
     states = [state_name(s) for s in range(NUM_STATES)]
     actions = [action_name(*policy.command(a)) for a in range(NUM_ACTIONS)]
     for name, expected, what in (("states", states, "state"), ("actions", actions, "action")):
@@ -206,12 +246,10 @@ def load_policy(path: str, warn: bool = True) -> Policy:
     warning (``warn=False`` silences it)."""
     path = os.fspath(path)
     if path.endswith(".json"):
-        with open(path) as f:
-            return parse_policy(f.read(), path)
+        return parse_policy(read_text(path), path)
     beside = os.path.join(os.path.dirname(path), POLICY_FILE)
     if os.path.isfile(beside):
-        with open(beside) as f:
-            policy = parse_policy(f.read(), beside)
+        policy = parse_policy(read_text(beside), beside)
         # A CSV header must name the actions the policy drives with.
         policy.q = load_qtable(path, policy.actions_linear, policy.actions_angular)
         policy.source = path
