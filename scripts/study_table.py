@@ -3,6 +3,7 @@
 import glob
 import json
 import os
+import re
 import sys
 
 out = sys.argv[1]
@@ -23,8 +24,18 @@ pd_held = by_name(load(os.path.join(out, "pd-heldout.json"))["tasks"])
 pd_all = {**pd_courses, **pd_held}
 
 
+# The routes through real maps are the tasks scripts/study copies into the held-out set from
+# scripts/study-tasks/*.tasks.yaml, listed there by name; every other held-out task is a generated
+# course (a name's trailing number says nothing: a real route may be "lab-1000").
+TASKS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "study-tasks")
+REAL_TASKS = set()
+for tasks_file in glob.glob(os.path.join(TASKS_DIR, "*.tasks.yaml")):
+    with open(tasks_file) as f:
+        REAL_TASKS.update(re.findall(r"\bname:\s*([^,}\s]+)", f.read()))
+
+
 def is_real(name):
-    return not name.rsplit("-", 1)[-1].isdigit() or int(name.rsplit("-", 1)[-1]) < 1000
+    return name in REAL_TASKS
 
 
 def runs_of(d):

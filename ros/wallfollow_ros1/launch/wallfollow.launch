@@ -11,7 +11,7 @@
   <arg name="control_period" default=""/>
   <arg name="min_valid_fraction" default="0.5"/>
   <arg name="scan_timeout" default="0.0"/>
-  <node pkg="wallfollow_ros1" type="wallfollow_node" name="wallfollow" output="screen">
+  <node pkg="wallfollow_ros1" type="wallfollow_node" name="wallfollow" output="screen" required="true">
     <param name="qtable" value="$(arg qtable)"/>
     <param name="scan_topic" value="$(arg scan_topic)"/>
     <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
