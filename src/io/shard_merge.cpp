@@ -1,3 +1,7 @@
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <wallfollow/error.hpp>
@@ -10,6 +14,16 @@ namespace {
 
 std::string BatchName(const RunRecord& r) {
   return r.batch_episodes > 0 ? std::to_string(r.batch_episodes) : "(not recorded)";
+}
+
+// Whether another program holds `dir`'s folder lock (a sweep or resume still writing it).
+bool BeingWritten(const std::string& dir) {
+  const std::string lock = (std::filesystem::path(dir) / ".wallfollow.lock").string();
+  const int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+  ::close(fd);
+  return held;
 }
 
 }  // namespace
@@ -28,6 +42,13 @@ std::vector<RunRecord> ReadShards(const std::vector<std::string>& dirs) {
       }
     }
     std::sort(runs.begin(), runs.end());
+    // Merged while a sweep or resume still writes it, a shard would give a smaller sweep's
+    // files without a word (a merge cannot know how many runs a shard will hold).
+    if (BeingWritten(dir)) {
+      throw InputError(dir,
+                       "a shard no program is writing, but a wallfollow-train holds its lock "
+                       "(.wallfollow.lock): merge once it has finished");
+    }
     for (const auto& r : runs) {
       records.push_back(ReadRunRecord(r));
       folders.push_back(r);

@@ -83,6 +83,17 @@ TEST(RunStore, ShardsMergeInRunOrderAndRefuseDuplicates) {
   EXPECT_EQ(RunFolderName(7), "run-007");
   EXPECT_THROW(ReadShards({a.path().string(), a.path().string()}), InputError);
   EXPECT_THROW(ReadShards({}), InputError);
+  // A shard a sweep or resume still writes (its lock held) would merge as a smaller sweep.
+  {
+    const FolderLock writing(b.path().string());
+    try {
+      ReadShards({a.path().string(), b.path().string()});
+      ADD_FAILURE() << "a shard being written was merged";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("holds its lock"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(ReadShards({a.path().string(), b.path().string()}).size(), 3u);
 }
 
 }  // namespace
