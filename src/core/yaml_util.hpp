@@ -58,13 +58,11 @@ class YamlShapeCheck : public YAML::EventHandler {
   // A scalar starting with a quote must have its closing quote before the end of the text
   // ('' in single quotes and \" in double quotes do not close it).
   void CheckQuoteClosed(const YAML::Mark& mark) const {
-    // yaml-cpp counts positions after a UTF-8 byte-order mark; UTF-16 and UTF-32 text it
-    // converts first, so its positions are not offsets into `text_`.
+    // yaml-cpp counts positions after a UTF-8 byte-order mark. UTF-16 and UTF-32 text (whose
+    // positions would not be offsets into `text_`) LoadYaml refuses before parsing.
     const bool bom = text_.rfind("\xEF\xBB\xBF", 0) == 0;
-    const bool wide = text_.size() >= 2 && (text_[0] == '\0' || text_[1] == '\0' ||
-                                            static_cast<unsigned char>(text_[0]) >= 0xFE);
     const size_t at = static_cast<size_t>(mark.pos) + (bom ? 3 : 0);
-    if (wide || mark.pos < 0 || at >= text_.size()) return;
+    if (mark.pos < 0 || at >= text_.size()) return;
     const char quote = text_[at];
     if (quote != '"' && quote != '\'') return;
     for (size_t i = at + 1; i < text_.size(); ++i) {
