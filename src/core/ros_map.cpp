@@ -83,12 +83,14 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
     const double v = gray[i];
     bool solid;
     if (info.mode == "raw") {
-      // Raw: the sample is the occupancy in percent; anything above 100 is unknown.
-      if (v > 100.0) {
+      // Raw: the sample is the occupancy in percent; anything above 100 is unknown. map_server
+      // negates the sample first in this mode too (image_loader.cpp), so negate: 1 is not ignored.
+      const double raw = info.negate ? 255.0 - v : v;
+      if (raw > 100.0) {
         solid = info.unknown_is_wall;
       } else {
-        solid = v / 100.0 > info.occupied_thresh ||
-                (v / 100.0 >= info.free_thresh && info.unknown_is_wall);
+        solid = raw / 100.0 > info.occupied_thresh ||
+                (raw / 100.0 >= info.free_thresh && info.unknown_is_wall);
       }
     } else {
       const double p = info.negate ? v / 255.0 : (255.0 - v) / 255.0;

@@ -185,6 +185,15 @@ TEST(RosMap, ImportsPgmByTheMapServerRule) {
       << "image: room.pgm\nresolution: 0.5\norigin: [-1.0, -2.0, 0.0]\n"
          "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nunknown: free\n";
   EXPECT_GT(ClearanceBruteForce(LoadMap(dir / "room.yaml"), {1.75, -0.75}), 0.0);
+  // Raw occupancy (0 free, 100 occupied, above unknown) is negated first, as map_server does:
+  // negate: 1 was ignored in raw mode, so an inverted raw image read as the plain one.
+  RosMapInfo raw;
+  raw.mode = "raw";
+  const std::vector<std::uint8_t> levels = {0, 100, 255, 155};
+  EXPECT_EQ(ClassifyOccupancy(raw, 4, 1, levels).cells, (std::vector<std::uint8_t>{0, 1, 1, 1}));
+  raw.negate = true;
+  raw.unknown_is_wall = false;
+  EXPECT_EQ(ClassifyOccupancy(raw, 4, 1, levels).cells, (std::vector<std::uint8_t>{0, 0, 0, 1}));
 }
 
 TEST(RosMap, Imports400x400PngToACompactSetOfSegments) {
