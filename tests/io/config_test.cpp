@@ -162,6 +162,21 @@ TEST(Config, ListsWithAnEmptyItemAndTheSuiteFormsInErrors) {
               std::string::npos)
         << bad;
   }
+  // In a file, a list is only for a three-value field, and each item is one number.
+  Config c;
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(c, "train:\n  alpha: [0.1]\n", "l.yaml"); }),
+            "l.yaml:2: train.alpha: expected one value, not a list");
+  for (const char* bad :
+       {"[\"\", 0.2, 0.5, 0.8]", "[\"0.2,0.5\", 0.8]", "[[0.2, 0.5, 0.8]]", "[0.2, , 0.8]"}) {
+    EXPECT_NE(ErrorOf([&] {
+                ParseConfigYaml(c, std::string("actions:\n  linear: ") + bad, "l.yaml");
+              }).rfind("l.yaml:2: actions.linear: expected", 0),
+              std::string::npos)
+        << bad;
+  }
+  EXPECT_NO_THROW(
+      ParseConfigYaml(c, "actions:\n  linear:\n    - 0.1\n    - 0.4\n    - 0.7\n", "l.yaml"));
+  EXPECT_DOUBLE_EQ(c.env.actions.linear[2], 0.7);
   s.sets = {"validate.suite=maps"};
   EXPECT_NE(ErrorOf([&] { ResolveConfig(s); }).find("bld:N[:SEED[:SCALE]], several joined by '+'"),
             std::string::npos);
@@ -197,6 +212,27 @@ TEST(Config, ResolvedYamlRoundTrips) {
   EXPECT_EQ(ConfigToYaml(back), ConfigToYaml(c));
   EXPECT_DOUBLE_EQ(back.train.learner.alpha, 0.123456789);
   EXPECT_EQ(back.env.spawn, SpawnMode::kRandom);
+  // A copy cut at any byte, at a line break too (a shorter valid YAML file), is refused with the
+  // line it ends on; one written before the end line (the old first line) still loads.
+  const std::string text = ConfigToYaml(c);
+  for (size_t cut = 40; cut < text.size() - 2; cut += 7) {
+    Config part;
+    const std::string error =
+        ErrorOf([&] { ParseConfigYaml(part, text.substr(0, cut), "r.yaml"); });
+    EXPECT_EQ(error.rfind("r.yaml:", 0), 0u) << cut << ": " << error;
+    EXPECT_NE(error.find("cut short"), std::string::npos) << cut << ": " << error;
+  }
+  const size_t break_at = text.find("\nlidar:") + 1;
+  EXPECT_EQ(ErrorOf([&] { ParseConfigYaml(back, text.substr(0, break_at), "r.yaml"); })
+                .rfind("r.yaml:" +
+                           std::to_string(std::count(text.begin(), text.begin() + break_at, '\n')) +
+                           ": its last line '# end'",
+                       0),
+            0u);
+  const std::string old_file =
+      "# wallfollow resolved configuration\ntrain:\n  alpha: 0.3  # learning rate\n";
+  EXPECT_NO_THROW(ParseConfigYaml(back, old_file, "old.yaml"));
+  EXPECT_DOUBLE_EQ(back.train.learner.alpha, 0.3);
 }
 
 TEST(Config, ValidateCatchesInconsistentRanges) {
