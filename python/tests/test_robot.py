@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from wallfollow import StateEncoder, state_name
-from wallfollow.robot import ControllerParams, ScanWatchdog, TableController
+from wallfollow.robot import ControllerParams, ScanWatchdog, TableController, read_sim_params
 
 
 def scan(ranges, angle_min=0.0, inc=math.pi / 180, range_min=0.2):
@@ -160,6 +160,29 @@ def test_a_qtable_parameter_that_is_not_a_path_is_refused_with_its_name():
     for value in (3, None, "", "  ", ["a.npy"], True):
         with pytest.raises(ValueError, match="qtable"):
             TableController(ControllerParams(qtable=value))
+
+
+def test_the_sim_nodes_parameters_are_checked_with_their_name(tmp_path):
+    # wallfollow_sim took float() and bool() of any parameter: lockstep:=off from a launch file
+    # (the text "off") switched lock-step on, max_sim_time NaN never ended a run, and a result_file
+    # in a missing folder was a traceback after the whole run (sixth hostile pass).
+    def get(**given):
+        given.setdefault("map", "m.yaml")
+        return lambda name, default=None: given.get(name[1:], default)
+
+    p = read_sim_params(get(real_time_factor=0, lockstep=1, result_file=str(tmp_path / "r.json")))
+    assert (p.real_time_factor, p.lockstep, p.wait_for_nodes, p.task) == (0.0, True, 10.0, None)
+    bad = [("real_time_factor", v) for v in ("abc", float("nan"), -1, True, "1.0", [1], 1e308)]
+    bad += [("lockstep_timeout", 0), ("max_sim_time", float("inf")), ("wait_for_nodes", -1)]
+    bad += [("lockstep", v) for v in ("off", "no", "false", 2, None)]
+    bad += [("quit_when_done", "no"), ("task", 5), ("model_name", ["a"]), ("scan_topic", ""),
+            ("map", 3), ("settings", [1, 2]), ("pose2d_linear", 1)]
+    bad += [("result_file", v) for v in (5, str(tmp_path), str(tmp_path / "no" / "r.json"))]
+    for name, value in bad:
+        with pytest.raises(ValueError, match="^~" + name + ": "):
+            read_sim_params(get(**{name: value}))
+    with pytest.raises(ValueError, match="^~map: "):
+        read_sim_params(lambda name, default=None: default)
 
 
 def test_float32_messages_read_the_sector_bounds():

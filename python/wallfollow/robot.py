@@ -41,6 +41,100 @@ def _bounded(name: str, value, lo: float, hi: float, unit: str) -> float:
     return v
 
 
+
+def _flag(name: str, value) -> bool:
+    """A yes/no parameter: true/false (or 0/1, as a launch file's value="1" arrives). bool() took
+    any text as true: lockstep:=off from a launch file switched lock-step on."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)) and value in (0, 1):
+        return bool(value)
+    raise ValueError(f"{name}: expected true or false, got {value!r}")
+
+
+def _text(name: str, value, empty_ok: bool = False) -> str:
+    """A parameter that is text (a name, a path or a topic), not a number or a list."""
+    if not isinstance(value, str) or (not empty_ok and not value.strip()):
+        kind = "a string" if empty_ok else "a non-empty string"
+        raise ValueError(f"{name}: expected {kind}, got {value!r}")
+    return value
+
+
+SIM_AXES = ("x", "y", "theta")
+
+
+@dataclass
+class SimParams:
+    """The ROS 1 simulator node's parameters (wallfollow_sim, docs/ros.md), each checked where it
+    is read: a wrong type, NaN, a negative time or an output that cannot be written is one line
+    naming the parameter before the simulation starts, not a traceback (or a run that never ends,
+    max_sim_time NaN) after it."""
+
+    map: str = ""  # [~map] wallfollow or ROS map_server YAML
+    preset: str = "report"  # [~preset]
+    settings: str = ""  # [~settings] "key=value key=value ..." as wallfollow-train's --set
+    robot: str = ""  # [~robot] a robot profile over the preset, "" for none
+    task: Optional[str] = None  # [~task] a task of the map; None: its first
+    model_name: str = "triton_lidar"  # [~model_name]
+    real_time_factor: float = 1.0  # [~real_time_factor] sim time per wall second; 0: unpaced
+    lockstep: bool = False  # [~lockstep] wait after each scan for a command
+    lockstep_timeout: float = 1.0  # [~lockstep_timeout] s, the longest wait for a command
+    wait_for_nodes: float = 0.0  # [~wait_for_nodes] s to wait for subscribers (10 with lockstep)
+    max_sim_time: float = 0.0  # [~max_sim_time] s of sim time; 0: no limit
+    quit_when_done: bool = False  # [~quit_when_done] at the goal, a collision or max_sim_time
+    result_file: str = ""  # [~result_file] JSON of the run, "" for none
+    odom_frame: str = "odom"  # [~odom_frame]
+    base_frame: str = "base_link"  # [~base_frame]
+    scan_frame: str = "base_scan"  # [~scan_frame]
+    pose2d_linear: str = "y"  # [~pose2d_linear] the Pose2D axis carrying the forward speed
+    pose2d_angular: str = "theta"  # [~pose2d_angular] the Pose2D axis carrying the turn rate
+    scan_topic: str = "/scan"  # [~scan_topic]
+    odom_topic: str = "/odom"  # [~odom_topic]
+    cmd_vel_topic: str = "/cmd_vel"  # [~cmd_vel_topic]
+    pose2d_topic: str = "/triton_lidar/vel_cmd"  # [~pose2d_topic]
+
+
+def read_sim_params(get) -> SimParams:
+    """SimParams from get(name, default) (rospy.get_param, names with "~"); ValueError names the
+    parameter. ~map is required; ~result_file's folder must exist and be writable."""
+    d = SimParams()
+    if get("~map", None) is None:
+        raise ValueError("~map: expected the map's YAML file (the parameter is not set)")
+    values = {}
+    for name in ("map", "preset", "model_name", "odom_frame", "base_frame", "scan_frame",
+                 "scan_topic", "odom_topic", "cmd_vel_topic", "pose2d_topic"):
+        values[name] = _text("~" + name, get("~" + name, getattr(d, name)))
+    for name in ("settings", "robot", "result_file"):
+        values[name] = _text("~" + name, get("~" + name, getattr(d, name)), empty_ok=True)
+    task = get("~task", None)
+    values["task"] = None if task is None else _text("~task", task)
+    for name in ("lockstep", "quit_when_done"):
+        values[name] = _flag("~" + name, get("~" + name, getattr(d, name)))
+    # Bounded so that every wait is one time.sleep or Condition.wait can take.
+    values["real_time_factor"] = _bounded("~real_time_factor", get("~real_time_factor", 1.0), 0.0,
+                                          1e6, "(0: unpaced)")
+    values["lockstep_timeout"] = _bounded("~lockstep_timeout", get("~lockstep_timeout", 1.0),
+                                          1e-3, 3600.0, "s")
+    values["wait_for_nodes"] = _bounded(
+        "~wait_for_nodes", get("~wait_for_nodes", 10.0 if values["lockstep"] else 0.0), 0.0,
+        3600.0, "s")
+    values["max_sim_time"] = _bounded("~max_sim_time", get("~max_sim_time", 0.0), 0.0, 1e9,
+                                      "s (0: no limit)")
+    for name in ("pose2d_linear", "pose2d_angular"):
+        axis = get("~" + name, getattr(d, name))
+        if axis not in SIM_AXES:
+            raise ValueError(f"~{name}: expected one of x, y, theta, got {axis!r}")
+        values[name] = axis
+    path = values["result_file"]
+    if path:
+        folder = os.path.dirname(os.path.abspath(path))
+        if os.path.isdir(path):
+            raise ValueError(f"~result_file: expected a file's path, but {path} is a folder")
+        if not os.path.isdir(folder) or not os.access(folder, os.W_OK | os.X_OK):
+            raise ValueError(f"~result_file: {path}: expected a file in a folder that exists and "
+                             "may be written")
+    return SimParams(**values)
+
 @dataclass
 class ControllerParams:
     """The node parameters (ROS parameter names in brackets)."""

@@ -20,21 +20,21 @@
   <arg name="qtable" default=""/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="wallfollow_ros1" type="wallfollow_sim" name="wallfollow_sim" output="screen" required="true">
-    <param name="map" value="$(arg map)"/>
-    <param name="task" value="$(arg task)" if="$(eval arg('task') != '')"/>
-    <param name="preset" value="$(arg preset)"/>
-    <param name="settings" value="$(arg settings)"/>
-    <param name="robot" value="$(arg robot)"/>
-    <param name="model_name" value="$(arg model_name)"/>
+    <param name="map" type="str" value="$(arg map)"/>
+    <param name="task" type="str" value="$(arg task)" if="$(eval arg('task') != '')"/>
+    <param name="preset" type="str" value="$(arg preset)"/>
+    <param name="settings" type="str" value="$(arg settings)"/>
+    <param name="robot" type="str" value="$(arg robot)"/>
+    <param name="model_name" type="str" value="$(arg model_name)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
     <param name="max_sim_time" value="$(arg max_sim_time)"/>
     <param name="quit_when_done" value="$(arg quit_when_done)"/>
-    <param name="result_file" value="$(arg result_file)"/>
-    <param name="pose2d_topic" value="$(arg pose2d_topic)"/>
-    <param name="pose2d_linear" value="$(arg pose2d_linear)"/>
-    <param name="pose2d_angular" value="$(arg pose2d_angular)"/>
+    <param name="result_file" type="str" value="$(arg result_file)"/>
+    <param name="pose2d_topic" type="str" value="$(arg pose2d_topic)"/>
+    <param name="pose2d_linear" type="str" value="$(arg pose2d_linear)"/>
+    <param name="pose2d_angular" type="str" value="$(arg pose2d_angular)"/>
   </node>
   <include file="$(find wallfollow_ros1)/launch/wallfollow.launch" if="$(eval arg('qtable') != '')">
     <arg name="qtable" value="$(arg qtable)"/>
