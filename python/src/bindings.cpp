@@ -59,6 +59,39 @@ struct type_caster<NotBool<T>> {
 };
 }  // namespace pybind11::detail
 
+// A file-system path argument: str, bytes or os.PathLike. load_map, train, evaluate and
+// load_qtable took only str (pathlib.Path was "incompatible function arguments"), and a str was
+// encoded as UTF-8, so a file name that is not UTF-8 (os.listdir gives it with surrogates) could
+// not be named at all: it is encoded as os.fsencode does, and given back as os.fsdecode does.
+struct FsPath {
+  std::string value;
+};
+
+namespace pybind11::detail {
+template <>
+struct type_caster<FsPath> {
+  PYBIND11_TYPE_CASTER(FsPath, const_name("os.PathLike"));
+  bool load(handle src, bool /*convert*/) {
+    object path = reinterpret_steal<object>(PyOS_FSPath(src.ptr()));
+    if (path && PyUnicode_Check(path.ptr())) {
+      path = reinterpret_steal<object>(PyUnicode_EncodeFSDefault(path.ptr()));
+    }
+    char* data = nullptr;
+    Py_ssize_t size = 0;
+    if (!path || PyBytes_AsStringAndSize(path.ptr(), &data, &size) != 0) {
+      PyErr_Clear();
+      return false;
+    }
+    value.value.assign(data, static_cast<size_t>(size));
+    return true;
+  }
+  static handle cast(const FsPath& p, return_value_policy /*policy*/, handle /*parent*/) {
+    return PyUnicode_DecodeFSDefaultAndSize(p.value.data(),
+                                            static_cast<Py_ssize_t>(p.value.size()));
+  }
+};
+}  // namespace pybind11::detail
+
 namespace {
 
 // The most environments and C++ threads one VecEnv may hold: beyond this a typo (n=10**9, or
@@ -117,10 +150,10 @@ struct MapHandle {
   const wf::Map& map() const { return suite.map(0); }
 };
 
-std::shared_ptr<MapHandle> LoadMapHandle(const std::string& path) {
+std::shared_ptr<MapHandle> LoadMapHandle(const FsPath& path) {
   auto h = std::make_shared<MapHandle>();
-  h->path = CheckedPath(path, "load_map");
-  h->suite.Add(wf::LoadMap(path));
+  h->path = CheckedPath(path.value, "load_map");
+  h->suite.Add(wf::LoadMap(h->path));
   return h;
 }
 
@@ -410,11 +443,12 @@ wf::QTable TableFrom(const py::array& given) {
 }
 
 // wallfollow-train for one learner: the same worlds, recipe and seeds.
-py::dict Train(const std::vector<std::string>& maps, const std::string& preset,
+py::dict Train(const std::vector<FsPath>& map_args, const std::string& preset,
                NotBool<std::uint64_t> seed, const py::dict& settings, const std::string& robot) {
   wf::Config config = MakeConfig(preset, settings, robot);
   config.train.seed = seed.value;
-  for (const std::string& m : maps) CheckedPath(m, "train: maps");
+  std::vector<std::string> maps;
+  for (const FsPath& m : map_args) maps.push_back(CheckedPath(m.value, "train: maps"));
   // Preparing the courses (train.suite, validate.suite) and training run on a worker thread: a
   // KeyboardInterrupt stops the preparation after the current course and training within one
   // episode's 1024 steps.
@@ -442,11 +476,12 @@ py::dict Train(const std::vector<std::string>& maps, const std::string& preset,
 
 // wallfollow-eval on a map's tasks: the greedy policy of `qtable`, task k seeded DeriveSeed(seed,
 // k).
-py::list Evaluate(const py::object& qtable, const std::string& map, const std::string& preset,
+py::list Evaluate(const py::object& qtable, const FsPath& map_arg, const std::string& preset,
                   NotBool<std::uint64_t> seed, const py::dict& settings, const std::string& robot) {
   const wf::Config config = MakeConfig(preset, settings, robot);
   const wf::QTable q = TableFrom(py::array::ensure(qtable));
-  const wf::Map m = wf::LoadMap(CheckedPath(map, "evaluate: map"));
+  const std::string& map = CheckedPath(map_arg.value, "evaluate: map");
+  const wf::Map m = wf::LoadMap(map);
   // As wallfollow-eval: no tasks is not "passed 0 of 0".
   if (m.tasks.empty()) {
     throw wf::InputError(map, "a map with at least one task (tasks:) to evaluate on");
@@ -516,9 +551,10 @@ py::dict RobotProfiles() {
 
 // The trainer's own loader: the same checks as wallfollow-eval --qtable (shape, state order,
 // finite values, a CSV header naming the configuration's actions in order).
-py::array_t<double> LoadTable(const std::string& path, const std::string& preset,
+py::array_t<double> LoadTable(const FsPath& path, const std::string& preset,
                               const py::dict& settings, const std::string& robot) {
-  return TableArray(wf::LoadQTable(path, MakeConfig(preset, settings, robot).env.actions));
+  return TableArray(wf::LoadQTable(CheckedPath(path.value, "load_qtable"),
+                                   MakeConfig(preset, settings, robot).env.actions));
 }
 
 // The bounds the Python encoder's StateEncoder puts on a layout (encoder.py, _check_layout):
@@ -575,14 +611,32 @@ py::dict Perceive(const py::array_t<float, py::array::c_style | py::array::force
   return d;
 }
 
+// Text from a file as a Python str, bytes that are not UTF-8 as U+FFFD (as the JSON outputs write
+// them): a map's name: in Latin-1 made Map.name raise UnicodeDecodeError.
+py::str Utf8Text(const std::string& s) {
+  return py::reinterpret_steal<py::str>(
+      PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "replace"));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "wallfollow's C++ simulator, vectorised environment, trainer and evaluator";
-  py::register_exception<wf::InputError>(m, "InputError", PyExc_ValueError);
+  // The message as os.fsdecode reads it: a path that is not UTF-8 in it made the message empty
+  // (register_exception's PyErr_SetString cannot decode it), so the error named nothing.
+  static py::exception<wf::InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const wf::InputError& e) {
+      const py::object text =
+          py::reinterpret_steal<py::object>(PyUnicode_DecodeFSDefault(e.what()));
+      PyErr_SetObject(input_error.ptr(), text.ptr());
+    }
+  });
   py::class_<MapHandle, std::shared_ptr<MapHandle>>(m, "Map")
-      .def_property_readonly("name", [](const MapHandle& h) { return h.map().name; })
-      .def_property_readonly("path", [](const MapHandle& h) { return h.path; })
+      .def_property_readonly("name", [](const MapHandle& h) { return Utf8Text(h.map().name); })
+      .def_property_readonly("path", [](const MapHandle& h) { return FsPath{h.path}; })
       .def_property_readonly("bounds",
                              [](const MapHandle& h) {
                                return py::make_tuple(h.map().lower.x, h.map().lower.y,

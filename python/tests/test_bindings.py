@@ -4,6 +4,7 @@ returning the CLIs' numbers. Skipped when the bindings are not built."""
 import json
 import math
 import os
+import pathlib
 import subprocess
 
 import numpy as np
@@ -314,6 +315,28 @@ def test_paths_with_nul_lists_as_settings_and_tables_of_other_kinds():
     wide = np.zeros((81, 18))
     wide[:, ::2] = np.arange(729).reshape(81, 9) % 7
     assert wallfollow.evaluate(wide[:, ::2], UTURN) == wallfollow.evaluate(wide[:, ::2].copy(), UTURN)
+
+
+def test_paths_are_path_like_and_any_bytes_and_errors_quote_them(tmp_path):
+    # pathlib.Path was "incompatible function arguments" to load_map, train, evaluate and
+    # load_qtable; a file name that is not UTF-8 (os.listdir gives it with surrogates) could not
+    # be named, an error quoting one had an empty message, and a Latin-1 map name made Map.name
+    # raise UnicodeDecodeError (sixth hostile pass).
+    path = pathlib.Path(UTURN)
+    assert wallfollow.load_map(path).path == UTURN
+    q = np.zeros((81, 9))
+    assert wallfollow.evaluate(q, path) == wallfollow.evaluate(q, UTURN)
+    odd = os.fsdecode(os.fsencode(tmp_path) + b"/caf\xe9.yaml")
+    with open(UTURN, "rb") as f:
+        text = f.read().replace(b"name: u_turn", b'name: "caf\xe9"', 1)
+    with open(odd, "wb") as f:
+        f.write(text)
+    m = wallfollow.load_map(odd)
+    assert m.path == odd and m.name == "caf\ufffd"
+    with pytest.raises(wallfollow.InputError, match="caf\udce9.yamlx: a readable file"):
+        wallfollow.load_map(odd + "x")
+    with pytest.raises(TypeError):
+        wallfollow.load_map(3)
 
 
 def test_perceive_refuses_layouts_it_cannot_read():
