@@ -178,6 +178,11 @@ target_sources(wallfollow-bench PRIVATE apps/bench/census.cpp apps/bench/lidar.c
                                         apps/bench/training.cpp)
 target_link_libraries(wallfollow-bench PRIVATE nlohmann_json::nlohmann_json)
 
+# A study tool, built beside the programs and not installed: whether any action sequence or table
+# can pass given courses (docs/learning-study.md, "Is the 1.5x speed set feasible?").
+add_executable(action-search tools/action_search.cpp)
+target_link_libraries(action-search PRIVATE wallfollow_io wallfollow_warnings)
+
 install(TARGETS wallfollow_core wallfollow_learning wallfollow_io wallfollow_figures
         EXPORT wallfollowTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -74,6 +74,13 @@ add_test(NAME bench.smoke
          COMMAND wallfollow-bench --repeats 1 --steps 2000 --poses 50 --threads 2)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "lidar_speedup")
 
+# The feasibility search finds (and replays) a table for the U-turn at the 1.5x speed set.
+add_test(NAME tools.action_search
+         COMMAND action-search --maps ${PROJECT_SOURCE_DIR}/maps/u_turn.yaml --beam 20 --table
+                 --set actions.linear=0.3,0.75,1.2)
+set_tests_properties(tools.action_search PROPERTIES
+                     PASS_REGULAR_EXPRESSION "u_turn, yes \\(replayed\\).*u_turn PASS")
+
 # cmake --install, find_package(wallfollow) from a downstream project, installed programs' maps.
 # (Not under the sanitizers: the installed libraries would need them in every downstream link.)
 if(NOT WALLFOLLOW_SANITIZE)
