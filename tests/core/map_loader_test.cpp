@@ -400,6 +400,71 @@ TEST(RosMap, DespeckleRemovesSpeckleAndHolesButKeepsObjects) {
   EXPECT_EQ(Rows(off)[1], ".#.");
 }
 
+// The first despeckle, a flood fill from every cell: the reference the run labelling must equal.
+void FloodFillDespeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hole_cells) {
+  const int w = grid.width, h = grid.height;
+  std::vector<std::uint8_t> seen(grid.cells.size(), 0);
+  const auto sweep = [&](std::uint8_t value, bool diagonal, int* changed) {
+    for (size_t start = 0; start < grid.cells.size(); ++start) {
+      if (seen[start] || grid.cells[start] != value) continue;
+      std::vector<size_t> stack{start}, blob;
+      seen[start] = 1;
+      bool border = false;
+      while (!stack.empty()) {
+        const size_t c = stack.back();
+        stack.pop_back();
+        blob.push_back(c);
+        const int x = static_cast<int>(c % w), y = static_cast<int>(c / w);
+        border = border || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if ((dx == 0 && dy == 0) || (!diagonal && dx != 0 && dy != 0)) continue;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+            const size_t n = static_cast<size_t>(ny) * w + nx;
+            if (!seen[n] && grid.cells[n] == value) {
+              seen[n] = 1;
+              stack.push_back(n);
+            }
+          }
+        }
+      }
+      if (static_cast<int>(blob.size()) < min_cells && (value == 1 || !border)) {
+        for (const size_t c : blob) grid.cells[c] = value == 1 ? 0 : 1;
+        *changed += static_cast<int>(blob.size());
+      }
+    }
+  };
+  sweep(1, true, speckle_cells);
+  std::fill(seen.begin(), seen.end(), 0);
+  sweep(0, false, hole_cells);
+}
+
+TEST(RosMap, DespeckleEqualsAFloodFillOnRandomSpeckle) {
+  Rng rng(24);
+  for (int trial = 0; trial < 300; ++trial) {
+    OccupancyImage g;
+    g.width = 1 + static_cast<int>(rng.Below(40));
+    g.height = 1 + static_cast<int>(rng.Below(30));
+    // Walls of a few long runs, then speckle and holes of every density.
+    const double density = rng.Uniform(0.02, 0.9);
+    for (int c = 0; c < g.width * g.height; ++c) g.cells.push_back(rng.Uniform() < density);
+    for (int wall = 0; wall < 3; ++wall) {
+      const int y = static_cast<int>(rng.Below(g.height));
+      const int x0 = static_cast<int>(rng.Below(g.width));
+      for (int x = x0; x < g.width && x < x0 + 20; ++x) g.cells[y * g.width + x] = 1;
+    }
+    const int min_cells = 2 + static_cast<int>(rng.Below(12));
+    OccupancyImage want = g;
+    int speckle = 0, holes = 0, want_speckle = 0, want_holes = 0;
+    Despeckle(g, min_cells, &speckle, &holes);
+    FloodFillDespeckle(want, min_cells, &want_speckle, &want_holes);
+    ASSERT_EQ(Rows(g), Rows(want)) << "trial " << trial << ", despeckle " << min_cells;
+    ASSERT_EQ(speckle, want_speckle) << "trial " << trial;
+    ASSERT_EQ(holes, want_holes) << "trial " << trial;
+  }
+}
+
 double DistanceToSurface(const Surface& s, Vec2 p) {
   const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y, len2 = ex * ex + ey * ey;
   const double u =
