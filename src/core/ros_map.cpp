@@ -3,8 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
@@ -78,9 +80,10 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
   OccupancyImage grid;
   grid.width = width;
   grid.height = height;
-  grid.cells.resize(gray.size());
-  for (size_t i = 0; i < gray.size(); ++i) {
-    const double v = gray[i];
+  // A cell's class depends on its sample alone, so the rule runs once per sample value.
+  std::array<std::uint8_t, 256> solid_of{};
+  for (int sample = 0; sample < 256; ++sample) {
+    const double v = sample;
     bool solid;
     if (info.mode == "raw") {
       // Raw: the sample is the occupancy in percent; anything above 100 is unknown. map_server
@@ -102,8 +105,10 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
         solid = info.unknown_is_wall;
       }
     }
-    grid.cells[i] = solid ? 1 : 0;
+    solid_of[sample] = solid ? 1 : 0;
   }
+  grid.cells.resize(gray.size());
+  for (size_t i = 0; i < gray.size(); ++i) grid.cells[i] = solid_of[gray[i]];
   return grid;
 }
 
