@@ -5,6 +5,8 @@
 #include <vector>
 #include <wallfollow/map_loader.hpp>
 
+#include "grid_boundary.hpp"
+
 namespace wallfollow {
 namespace {
 
@@ -16,9 +18,7 @@ constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
 int Scan(const std::uint8_t* row, int i, int end, std::uint8_t value, bool equal) {
   const std::uint64_t pattern = kOnes * value;
   while (i + 8 <= end) {
-    std::uint64_t word = 0;
-    std::memcpy(&word, row + i, 8);
-    const std::uint64_t x = word ^ pattern;  // a zero byte where the cell equals value
+    const std::uint64_t x = CellWord(row + i) ^ pattern;  // a zero byte where the cell equals value
     const bool any = equal ? ((x - kOnes) & ~x & kHighs) != 0 : x != 0;
     if (any) break;
     i += 8;

@@ -10,27 +10,59 @@
 
 namespace wallfollow {
 
-void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
-                 Map& map) {
-  const Cells cells(grid);
-  const int lines = flip ? grid.width : grid.height, length = flip ? grid.height : grid.width;
-  // solid(u, v): u along the line, v across it; `before` is the cell on the line's lower side.
-  const auto solid = [&](int u, int v) { return flip ? cells.solid(v, u) : cells.solid(u, v); };
+namespace {
+
+// The grid with i and j swapped: its horizontal lines are the vertical lines of `grid`.
+OccupancyImage Transposed(const OccupancyImage& grid) {
+  OccupancyImage t;
+  t.width = grid.height;
+  t.height = grid.width;
+  t.cells.resize(grid.cells.size());
+  // Cell (i, j) of t is cell (j, i) of grid; storage rows count from the top.
+  for (int j = 0; j < t.height; ++j) {
+    std::uint8_t* out = t.cells.data() + static_cast<std::ptrdiff_t>(t.height - 1 - j) * t.width;
+    const std::uint8_t* in = grid.cells.data() + j;
+    for (int i = 0; i < t.width; ++i) {
+      out[i] = in[static_cast<std::ptrdiff_t>(grid.height - 1 - i) * grid.width];
+    }
+  }
+  return t;
+}
+
+// The surfaces along the horizontal lines of `grid` (its transpose's vertical lines with `flip`),
+// line by line from the bottom and along each from the left.
+void AddLineBoundaries(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
+                       Map& map) {
+  const int lines = grid.height, length = grid.width;
   const auto add = [&](int u0, int u1, int v) {
     const auto corner = [&](int u) {
       return flip ? CellCorner(origin, resolution, v, u) : CellCorner(origin, resolution, u, v);
     };
     map.surfaces.push_back({corner(u0), corner(u1)});
   };
+  // Row j from the bottom, or free cells beyond the grid.
+  const std::vector<std::uint8_t> free(static_cast<size_t>(length), 0);
+  const auto row = [&](int j) {
+    return j < 0 || j >= lines
+               ? free.data()
+               : grid.cells.data() + static_cast<std::ptrdiff_t>(lines - 1 - j) * length;
+  };
   for (int v = 0; v <= lines; ++v) {
+    // `below` is the row on the line's lower side.
+    const std::uint8_t *below = row(v - 1), *above = row(v);
     for (int u = 0; u < length;) {
-      const bool before = solid(u, v - 1), after = solid(u, v);
+      // Eight equal cells on both sides hold no boundary: most of a grid.
+      if (u + 8 <= length && CellWord(below + u) == CellWord(above + u)) {
+        u += 8;
+        continue;
+      }
+      const bool before = below[u] != 0, after = above[u] != 0;
       if (before == after) {
         ++u;
         continue;
       }
       int k = u;
-      while (k < length && solid(k, v - 1) == before && solid(k, v) == after) ++k;
+      while (k < length && (below[k] != 0) == before && (above[k] != 0) == after) ++k;
       // Horizontal lines run +x when the solid is below; vertical ones run +y when it is right.
       if (before != flip) {
         add(u, k, v);
@@ -39,6 +71,17 @@ void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& orig
       }
       u = k;
     }
+  }
+}
+
+}  // namespace
+
+void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
+                 Map& map) {
+  if (flip) {
+    AddLineBoundaries(Transposed(grid), resolution, origin, true, map);
+  } else {
+    AddLineBoundaries(grid, resolution, origin, false, map);
   }
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 #include <wallfollow/map.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -15,6 +17,14 @@ inline Vec2 CellCorner(const Pose& origin, double res, double i, double j) {
   const double c = std::cos(origin.yaw), s = std::sin(origin.yaw);
   const double x = i * res, y = j * res;
   return {origin.x + c * x - s * y, origin.y + s * x + c * y};
+}
+
+// Eight consecutive cells of an occupancy image's row as one word (the scans of the import skip
+// runs of equal cells eight at a time).
+inline std::uint64_t CellWord(const std::uint8_t* cells) {
+  std::uint64_t word = 0;
+  std::memcpy(&word, cells, sizeof word);
+  return word;
 }
 
 // Cell (i, j) of an occupancy image, j counted from the bottom row; outside is free.

@@ -1,6 +1,7 @@
 // An occupancy grid turned into a map: solid boxes for the physics, boundary surfaces for the
 // LiDAR, and the line that says how.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,11 +13,12 @@
 namespace wallfollow {
 namespace {
 
+constexpr std::uint64_t kSolidWord = 0x0101010101010101ULL;  // eight cells of 1
+
 // Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
 // Runs of a row and the open rectangles are both sorted by their first cell, so one merge walk
 // per row pairs them.
 void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose& origin, Map& map) {
-  const Cells cells(grid);
   const int w = grid.width, h = grid.height;
   struct Run {
     int i0, i1, j0;  // cells [i0, i1), first row j0
@@ -34,13 +36,22 @@ void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose&
   };
   for (int j = 0; j <= h; ++j) {
     row.clear();
+    // Row j counts from the bottom; storage rows from the top.
+    const std::uint8_t* cells =
+        j < h ? grid.cells.data() + static_cast<std::ptrdiff_t>(h - 1 - j) * w : nullptr;
     for (int i = 0; i < w && j < h;) {
-      if (!cells.solid(i, j)) {
+      // Eight free (or eight solid) cells at a time: most of a row is long runs.
+      if (i + 8 <= w && CellWord(cells + i) == 0) {
+        i += 8;
+        continue;
+      }
+      if (cells[i] == 0) {
         ++i;
         continue;
       }
       int k = i;
-      while (k < w && cells.solid(k, j)) ++k;
+      while (k + 8 <= w && CellWord(cells + k) == kSolidWord) k += 8;
+      while (k < w && cells[k] != 0) ++k;
       row.push_back({i, k, j});
       i = k;
     }
