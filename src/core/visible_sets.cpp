@@ -72,13 +72,13 @@ constexpr double kMinSplitSide = 0.02;  // meters
 // kImportWorkPerGridCell each, then the sets' first pass (CellBuilder::Build's units), then the
 // quarters (estimated). Counted, never timed, so that the sets are the same on every machine and
 // for any number of threads. Calibrated by instruction counts (callgrind): reading, classifying,
-// despeckling and tracing a grid cell takes 430-480 instructions, a unit of the first pass
-// 200-280 and one of a quarter's estimate 110-130. The first pass of the 60 m building alone
-// takes 45 million (it splits nothing), olin_ac109's 6.4 million and its quarters about 19
-// million, the 100 m building (4 million grid cells) 16 million and its quarters the 9.5 million
-// left: about 0.85 s of start-up on the two cores of the development machine.
+// despeckling and tracing a grid cell takes about 110 instructions (430-480 before despeckling
+// labelled runs and the tracing scanned rows by words), a unit of the first pass 200-280 and one
+// of a quarter's estimate 110-130. The first pass of the 60 m building alone takes 45 million (it
+// splits nothing), olin_ac109's 6.4 million and its quarters about 19 million, the 100 m building
+// (4 million grid cells) 16 million and its quarters the 13.5 million left.
 constexpr std::size_t kStartupWork = std::size_t{32} << 20;
-constexpr std::size_t kImportWorkPerGridCell = 2;
+constexpr std::size_t kImportWorkPerGridCell = 1;
 
 // Links each surface to one surface that starts where it ends, and back.
 struct Links {
