@@ -39,9 +39,12 @@ if(WALLFOLLOW_SANITIZE OR WALLFOLLOW_FUZZ)
   target_link_options(wallfollow_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 # A sanitizer build compiles at -O1 with line tables only (after the build type's flags, so these
-# win): reports still name file:line, and the build takes about a third of -O2 -g's time.
+# win): reports still name file:line, and the build takes about a third of -O2 -g's time. Drivers
+# (the test programs and the CLIs, target property WALLFOLLOW_DRIVER) compile at -O0: they call into
+# the libraries, which do the work, and -O0 halves their build (the tests ran as fast).
 if(WALLFOLLOW_SANITIZE)
-  target_compile_options(wallfollow_warnings INTERFACE -O1 -g1)
+  target_compile_options(wallfollow_warnings
+                         INTERFACE $<IF:$<BOOL:$<TARGET_PROPERTY:WALLFOLLOW_DRIVER>>,-O0,-O1> -g1)
 endif()
 if(WALLFOLLOW_FUZZ)
   # Coverage for libFuzzer in every library; the targets link the fuzzer itself.
@@ -173,6 +176,7 @@ foreach(app IN LISTS WALLFOLLOW_PROGRAMS)
   target_link_libraries(wallfollow-${app} PRIVATE wallfollow_io wallfollow_figures
                                                   wallfollow_warnings)
   target_compile_definitions(wallfollow-${app} PRIVATE WALLFOLLOW_VERSION="${PROJECT_VERSION}")
+  set_target_properties(wallfollow-${app} PROPERTIES WALLFOLLOW_DRIVER ON)
 endforeach()
 target_sources(wallfollow-bench PRIVATE apps/bench/census.cpp apps/bench/lidar.cpp
                                         apps/bench/training.cpp)

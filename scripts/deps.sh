@@ -2,9 +2,11 @@
 WALLFOLLOW_PACKAGES=(cmake ninja-build g++ pkg-config libbox2d-dev libeigen3-dev libyaml-cpp-dev
   nlohmann-json3-dev libpng-dev libgtest-dev libgmock-dev libosmesa6-dev libstb-dev libgif-dev parallel
   python3)
-# Extra packages for scripts/test: a throw-away Slurm for the cluster test (tests "slurm.array").
+# Extra packages for scripts/test: a throw-away Slurm for the cluster test (tests "slurm.array"),
+# and ccache, which gives the pip test's build (python.pip_install) the libraries' objects of the
+# build it runs in instead of compiling them a second time.
 WALLFOLLOW_TEST_PACKAGES=(slurm-wlm munge python3-numpy python3-pytest python3-venv python3-dev
-  pybind11-dev)
+  pybind11-dev ccache)
 # ROS 1 (Debian 12 ships it) for the ROS test (tests "ros1.sim"): a rosmaster, roslaunch, rospy,
 # the message packages the nodes use, and genpy with the definitions gazebo_msgs is generated from.
 WALLFOLLOW_ROS_PACKAGES=(python3-rospy python3-rosmaster python3-roslaunch python3-rostopic
@@ -43,7 +45,12 @@ wallfollow_build() {
   local dir=$1
   local launcher=()
   # ccache, when the machine has it, shares compiled objects between build folders and worktrees.
-  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Its depend mode reads the compiler's own dependency file instead of running the preprocessor
+  # once more, so a miss costs next to nothing.
+  if command -v ccache >/dev/null; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    export CCACHE_DEPEND=${CCACHE_DEPEND:-true}
+  fi
   cmake -S "$WALLFOLLOW_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_EXPORT_COMPILE_COMMANDS=ON "${launcher[@]}" "${@:2}" >/dev/null
   cmake --build "$dir" --parallel "$(nproc)"

@@ -46,6 +46,7 @@ foreach(path IN LISTS WALLFOLLOW_UNIT_TESTS)
   target_link_libraries(${name}_test PRIVATE wallfollow_io wallfollow_figures wallfollow_warnings
                                              GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE WALLFOLLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name}_test PROPERTIES WALLFOLLOW_DRIVER ON)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${WALLFOLLOW_TEST_ENV}")
 endforeach()
 

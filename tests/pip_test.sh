@@ -23,8 +23,16 @@ if ! "${pip[@]}" download -q --no-deps -d "$tmp/probe" scikit-build-core >/dev/n
 fi
 version=$("$tmp/venv/bin/python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 echo "python $version: $python"
+# The compiler and launcher of the build this test runs in: with ccache (scripts/deps.sh) the
+# libraries' objects, compiled with the same flags, come from its cache.
+cmake_defines=()
+for var in CMAKE_CXX_COMPILER CMAKE_CXX_COMPILER_LAUNCHER; do
+  value=$(sed -n "s/^$var:[A-Z]*=//p" "$build/CMakeCache.txt" 2>/dev/null)
+  [ -n "$value" ] && cmake_defines+=("--config-settings=cmake.define.$var=$value")
+done
 start=$SECONDS
-"${pip[@]}" install -q --config-settings=build-dir="$build/pip-build-$version" "$src[test]" ||
+"${pip[@]}" install -q --config-settings=build-dir="$build/pip-build-$version" \
+  "${cmake_defines[@]}" "$src[test]" ||
   { echo "FAIL: pip install $src"; exit 1; }
 echo "pip install: $((SECONDS - start)) s"
 cd "$tmp"
