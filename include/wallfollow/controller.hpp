@@ -38,4 +38,14 @@ Command PdWallFollower(const PdConfig& c, const Observation& o);
 // perception and actions give PdConfig{} exactly.
 PdConfig PdConfigFor(const PerceptionConfig& perception, const ActionSet& actions);
 
+// The action of `actions` nearest to `cmd`: the nearest linear speed and the nearest turn rate,
+// each on its own axis (ties: the lower index).
+int NearestAction(const ActionSet& actions, const Command& cmd);
+
+// The PD wall follower as a policy over the learner's actions: its command for `o` snapped to the
+// nearest action (the demonstrator of train.guide).
+inline int PdAction(const PdConfig& c, const ActionSet& actions, const Observation& o) {
+  return NearestAction(actions, PdWallFollower(c, o));
+}
+
 }  // namespace wallfollow

@@ -28,6 +28,14 @@ enum class ValidationQuality {
 ValidationQuality ParseValidationQuality(const std::string& name);  // throws InputError("", ...)
 const char* ValidationQualityName(ValidationQuality q);
 
+// What a guided exploration's draw decides (train.guide_per).
+enum class GuideUnit {
+  kStep,     // each step takes the demonstrator's action with the guide probability
+  kEpisode,  // each episode is driven by the demonstrator throughout with that probability
+};
+GuideUnit ParseGuideUnit(const std::string& name);  // throws InputError("", expectation)
+const char* GuideUnitName(GuideUnit u);
+
 // Selection of the table to keep by greedy runs on validation courses during training.
 struct ValidationConfig {
   int every = 0;                        // episodes between checks (0: no validation)
@@ -64,6 +72,13 @@ struct TrainConfig {
   // Count-based exploration: in a state where an action has fewer than this many updates, the
   // behaviour takes the least tried one instead of the epsilon-greedy choice (0: off).
   int min_tries = 0;
+  // Guided exploration: with probability guide * guide_decay^k in episode k (per step or per
+  // episode, `guide_per`) the behaviour takes the demonstrator's action, the PD wall follower's
+  // command snapped to the nearest action, instead of its own choice. Q-learning is off-policy:
+  // the updates are the same, only what the learner experiences changes (0: off).
+  double guide = 0.0;        // probability at episode 0, 0..1
+  double guide_decay = 1.0;  // factor per episode, 0..1
+  GuideUnit guide_per = GuideUnit::kStep;
   UnvisitedFallback fallback = UnvisitedFallback::kNone;
   ValidationConfig validation;
   std::uint64_t seed = 1;  // fixes every random draw of the run
@@ -185,6 +200,9 @@ struct TrainResult {
   std::vector<ValidationCheck> checks;
   int kept_check = -1;  // index into checks of the kept table (-1: the final table)
 };
+
+// guide * guide_decay^k for episode k (0-based): the probability of the demonstrator's action.
+double GuideAt(const TrainConfig& c, int episode);
 
 // max(epsilon_min, epsilon0 * beta^k) for episode k (0-based). The pseudo-code's line 4
 // multiplies epsilon by beta^episode_count at every step; we read it as this per-episode schedule.

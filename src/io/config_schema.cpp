@@ -56,10 +56,26 @@ std::vector<Row> TrainRows() {
        Ref<double>{&At<&Config::train, &TrainConfig::explore_starts>, R::kProbability}},
       {"train.min_tries", "updates of every action of a state before epsilon-greedy, 0: off",
        Ref<int>{&At<&Config::train, &TrainConfig::min_tries>, R::kNonNegative}},
+      {"train.guide",
+       "probability of the demonstrator's (PD wall follower's) action at episode 0, 0: off",
+       Ref<double>{&At<&Config::train, &TrainConfig::guide>, R::kProbability}},
+      {"train.guide_decay", "factor per episode of train.guide",
+       Ref<double>{&At<&Config::train, &TrainConfig::guide_decay>, R::kProbability}},
+      {"train.guide_per", "step|episode, what one draw of train.guide decides",
+       Choice{[](const Config& c) { return std::string(GuideUnitName(c.train.guide_per)); },
+              [](Config& c, const std::string& v) { c.train.guide_per = ParseGuideUnit(v); },
+              "step or episode"}},
       {"train.fallback", "none|nearest, for states never visited",
        Choice{[](const Config& c) { return std::string(FallbackName(c.train.fallback)); },
               [](Config& c, const std::string& v) { c.train.fallback = ParseFallback(v); },
               "none or nearest"}},
+  };
+}
+
+// The selection of the kept table by validation checks.
+std::vector<Row> ValidateRows() {
+  using R = Range;
+  return {
       {"validate.every", "episodes between validation checks, 0: off",
        Ref<int>{&At<&Config::train, &TrainConfig::validation, &ValidationConfig::every>,
                 R::kNonNegative}},
@@ -227,7 +243,7 @@ std::vector<Row> IndexRows() {
 const std::vector<Row>& Rows() {
   static const std::vector<Row> rows = [] {
     std::vector<Row> all;
-    for (const auto& part : {TrainRows(), EnvRows(), SensorRows(), IndexRows()}) {
+    for (const auto& part : {TrainRows(), ValidateRows(), EnvRows(), SensorRows(), IndexRows()}) {
       all.insert(all.end(), part.begin(), part.end());
     }
     return all;

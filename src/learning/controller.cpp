@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <wallfollow/controller.hpp>
@@ -43,6 +44,23 @@ PdConfig PdConfigFor(const PerceptionConfig& perception, const ActionSet& action
   c.kd = report.kd * speed / length;
   c.kp = report.kp * speed / (length * length);
   return c;
+}
+
+namespace {
+
+// The index of the entry of `values` nearest to x (ties: the lower index).
+int Nearest(const std::array<double, 3>& values, double x) {
+  int best = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(values[k] - x) < std::abs(values[best] - x)) best = k;
+  }
+  return best;
+}
+
+}  // namespace
+
+int NearestAction(const ActionSet& actions, const Command& cmd) {
+  return (3 * Nearest(actions.linear, cmd.v)) + Nearest(actions.angular, cmd.w);
 }
 
 }  // namespace wallfollow

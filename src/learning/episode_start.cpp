@@ -43,4 +43,24 @@ int ChooseAction(const Learner& learner, const TrainConfig& c, int state, double
   return untried >= 0 ? untried : SelectAction(learner, c.learner.rule, state, epsilon, rng);
 }
 
+Behaviour::Behaviour(const Env& env, const TrainConfig& c, int episode, Rng& rng)
+    : c_(c),
+      pd_(PdConfigFor(env.config().perception, env.config().actions)),
+      actions_(env.config().actions) {
+  const double p = GuideAt(c, episode);
+  if (!(p > 0.0)) return;
+  if (c.guide_per == GuideUnit::kEpisode) {
+    guided_episode_ = rng.Uniform() < p;
+  } else {
+    p_step_ = p;
+  }
+}
+
+int Behaviour::Act(const Learner& learner, const Observation& o, double epsilon, Rng& rng) const {
+  if (guided_episode_ || (p_step_ > 0.0 && rng.Uniform() < p_step_)) {
+    return PdAction(pd_, actions_, o);
+  }
+  return ChooseAction(learner, c_, o.state(), epsilon, rng);
+}
+
 }  // namespace wallfollow

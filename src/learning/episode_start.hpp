@@ -1,5 +1,6 @@
 #pragma once
 
+#include <wallfollow/controller.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/learner.hpp>
 #include <wallfollow/rng.hpp>
@@ -29,6 +30,25 @@ EpisodeStart BeginEpisode(Env& env, Learner& learner, const TrainConfig& c, Rng&
 // The behaviour's action in `state`: the least tried one while c.min_tries asks for it, else
 // epsilon-greedy.
 int ChooseAction(const Learner& learner, const TrainConfig& c, int state, double epsilon, Rng& rng);
+
+// The behaviour policy of one episode: ChooseAction, or with train.guide the demonstrator's action
+// (the PD wall follower snapped to the nearest action) with the guide probability of the episode.
+// Its draws come from the episode's rng, and none at all while train.guide is 0.
+class Behaviour {
+ public:
+  // Draws whether the episode is guided when train.guide_per is episode.
+  Behaviour(const Env& env, const TrainConfig& c, int episode, Rng& rng);
+  // The action in the state of `o`, the current observation.
+  int Act(const Learner& learner, const Observation& o, double epsilon, Rng& rng) const;
+  bool guided_episode() const { return guided_episode_; }
+
+ private:
+  const TrainConfig& c_;
+  PdConfig pd_;
+  ActionSet actions_;
+  double p_step_ = 0;            // probability that a step takes the demonstrator's action
+  bool guided_episode_ = false;  // the demonstrator drives the whole episode
+};
 
 constexpr int kExploringCandidates = 64;   // poses drawn per exploring start
 constexpr double kExploringMargin = 0.05;  // meters beyond the collision distance

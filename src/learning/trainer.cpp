@@ -184,6 +184,19 @@ const char* OutcomeName(Outcome o) {
   return "?";
 }
 
+GuideUnit ParseGuideUnit(const std::string& name) {
+  if (name == "step") return GuideUnit::kStep;
+  if (name == "episode") return GuideUnit::kEpisode;
+  throw InputError("", "step or episode");
+}
+
+const char* GuideUnitName(GuideUnit u) { return u == GuideUnit::kEpisode ? "episode" : "step"; }
+
+double GuideAt(const TrainConfig& c, int episode) {
+  if (!(c.guide > 0.0)) return 0.0;
+  return c.guide * std::pow(c.guide_decay, episode);
+}
+
 double EpsilonAt(const TrainConfig& c, int episode) {
   return std::max(c.epsilon_min, c.epsilon0 * std::pow(c.beta, episode));
 }
@@ -254,13 +267,16 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
   if (hooks != nullptr) hooks->OnEpisodeBegin(episode, rec.world);
   auto [state, first] = BeginEpisode(env, l, c, rng);  // first: an exploring start's action
   rec.start = env.pose();
+  const Behaviour behaviour(env, c, episode, rng);
   // SARSA and the traced rules pick a' before their update, the others each action after the last
   // update (Algorithm 1's order, which the report preset's golden hash pins).
-  int action = first >= 0 ? first : picks_next ? ChooseAction(l, c, state, rec.epsilon, rng) : 0;
+  int action = first >= 0   ? first
+               : picks_next ? behaviour.Act(l, env.observation(), rec.epsilon, rng)
+                            : 0;
   int since_follow = 0;
   while (true) {
     if (!picks_next && (first < 0 || rec.steps > 0)) {
-      action = ChooseAction(l, c, state, rec.epsilon, rng);
+      action = behaviour.Act(l, env.observation(), rec.epsilon, rng);
     }
     const StepResult r = env.Step(action);
     TdStep t;
@@ -270,7 +286,7 @@ EpisodeRecord RunEpisodeIn(EnvSet& envs, Learner& l, const TrainConfig& c, int e
     t.s_next = r.observation->state();
     t.terminal = r.collided;
     t.epsilon = rec.epsilon;
-    if (picks_next && !r.collided) t.a_next = ChooseAction(l, c, t.s_next, rec.epsilon, rng);
+    if (picks_next && !r.collided) t.a_next = behaviour.Act(l, *r.observation, rec.epsilon, rng);
     if (rule == LearningRule::kDoubleQ) t.flip = rng.Uniform() < 0.5;
     Update(l, c.learner, t);
     state = t.s_next;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <wallfollow/config.hpp>
+#include <wallfollow/controller.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/trainer.hpp>
 
@@ -183,6 +184,8 @@ TrainConfig WithTracesAndExploration(std::uint64_t seed) {
   c.learner.alpha_start = 1.0;
   c.explore_starts = 0.5;
   c.min_tries = 2;
+  c.guide = 0.5;
+  c.guide_decay = 0.98;
   return c;
 }
 
@@ -207,7 +210,54 @@ TEST(Trainer, TracesAndExplorationKeepABatchOfOneSerialAndThreadsIrrelevant) {
     plain = c;
     plain.explore_starts = 0;
     EXPECT_NE(HashOf(Train(env, plain)), HashOf(serial));
+    plain = c;
+    plain.guide = 0;
+    EXPECT_NE(HashOf(Train(env, plain)), HashOf(serial));
+    plain.guide_per = GuideUnit::kEpisode;  // a guide of 0 draws nothing, per step or episode
+    plain.guide_decay = 0.5;
+    TrainConfig off = c;
+    off.guide = 0;
+    EXPECT_EQ(HashOf(Train(env, plain)), HashOf(Train(env, off)));
   }
+}
+
+TEST(Trainer, AGuideOfOneTakesTheDemonstratorsActionAtEveryStep) {
+  LargeMaze m;
+  EnvConfig env_config;
+  env_config.spawn = SpawnMode::kStarts;
+  Env env(m.index, env_config);
+  EnvSet envs(env);
+  const PdConfig pd = PdConfigFor(env_config.perception, env_config.actions);
+  for (const GuideUnit unit : {GuideUnit::kStep, GuideUnit::kEpisode}) {
+    TrainConfig c;
+    c.max_steps = 300;
+    c.return_threshold = 1e12;
+    c.min_tries = 5;  // the guide comes first, even where an action is still untried
+    c.guide = 1.0;
+    c.guide_per = unit;
+    Learner l;
+    std::vector<Transition> log;
+    Rng rng(DeriveSeed(5, 0));
+    const EpisodeRecord rec = RunEpisode(envs, l, c, 0, rng, nullptr, &log);
+    ASSERT_GT(log.size(), 100u);
+    // The same steps replayed from the start: each action is the PD command snapped.
+    const Observation* o = &env.ResetTo(rec.start);
+    int turns = 0;
+    for (const Transition& t : log) {
+      ASSERT_EQ(t.action, PdAction(pd, env_config.actions, *o));
+      turns += t.action % 3 != 1 ? 1 : 0;
+      o = env.Step(t.action).observation;
+    }
+    EXPECT_GT(turns, 0);
+  }
+}
+
+TEST(Trainer, NearestActionSnapsEachAxis) {
+  const ActionSet a;
+  EXPECT_EQ(NearestAction(a, {0.2, 0.0}), 1);
+  EXPECT_EQ(NearestAction(a, {0.36, 0.5}), 5);   // 0.5 m/s, left
+  EXPECT_EQ(NearestAction(a, {0.9, -0.7}), 6);   // 0.8 m/s, right
+  EXPECT_EQ(NearestAction(a, {0.34, -0.3}), 1);  // 0.2 m/s, straight
 }
 
 TEST(Trainer, ExploringStartsBeginWhereTheLearnerHasBeenLeast) {
