@@ -47,7 +47,7 @@ TEST(Alloc, CounterSeesAllocations) {
   EXPECT_GE(g_allocations.load(), 1);
 }
 
-// Every learning rule in turn; traces (q and sarsa), exploring starts and count-based
+// Every learning rule in turn; traces (q and sarsa), exploring starts, count-based and guided
 // exploration in every fourth episode.
 void SetOptions(TrainConfig& c, int k) {
   c.learner.rule = static_cast<LearningRule>(k % 4);
@@ -56,6 +56,7 @@ void SetOptions(TrainConfig& c, int k) {
   c.learner.alpha_start = options ? 1.0 : 0.0;
   c.explore_starts = options ? 0.5 : 0.0;
   c.min_tries = options ? 2 : 0;
+  c.guide = options ? 0.5 : 0.0;
 }
 
 TEST(Alloc, StepLoopDoesNotAllocate) {
