@@ -42,6 +42,12 @@ PdConfig PdConfigFor(const PerceptionConfig& perception, const ActionSet& action
 // each on its own axis (ties: the lower index).
 int NearestAction(const ActionSet& actions, const Command& cmd);
 
+// The hand-written rule of scripts/rule_table.py over the 81 states: its action index (speed
+// 0..2 times 3 plus turn 0 right, 1 straight, 2 left) in `state`. A wall close ahead or ahead on
+// the right: turn left slowly; right Close: away from the wall; front Good: start the left turn;
+// right Good: straight on, correcting the heading; nothing on the right: turn round the wall's end.
+int RuleAction(int state);
+
 // The PD wall follower as a policy over the learner's actions: its command for `o` snapped to the
 // nearest action (the demonstrator of train.guide).
 inline int PdAction(const PdConfig& c, const ActionSet& actions, const Observation& o) {

@@ -36,6 +36,14 @@ enum class GuideUnit {
 GuideUnit ParseGuideUnit(const std::string& name);  // throws InputError("", expectation)
 const char* GuideUnitName(GuideUnit u);
 
+// The demonstrator of guided exploration (train.guide_by).
+enum class GuideBy {
+  kPd,    // the PD wall follower's command snapped to the nearest action
+  kRule,  // the hand-written rule over the 81 states (RuleAction, scripts/rule_table.py)
+};
+GuideBy ParseGuideBy(const std::string& name);  // throws InputError("", expectation)
+const char* GuideByName(GuideBy g);
+
 // Selection of the table to keep by greedy runs on validation courses during training.
 struct ValidationConfig {
   int every = 0;                        // episodes between checks (0: no validation)
@@ -73,12 +81,14 @@ struct TrainConfig {
   // behaviour takes the least tried one instead of the epsilon-greedy choice (0: off).
   int min_tries = 0;
   // Guided exploration: with probability guide * guide_decay^k in episode k (per step or per
-  // episode, `guide_per`) the behaviour takes the demonstrator's action, the PD wall follower's
-  // command snapped to the nearest action, instead of its own choice. Q-learning is off-policy:
+  // episode, `guide_per`) the behaviour takes the demonstrator's action (`guide_by`: the PD wall
+  // follower's command snapped to the nearest action, or the hand-written rule) instead of its
+  // own choice. Q-learning is off-policy:
   // the updates are the same, only what the learner experiences changes (0: off).
   double guide = 0.0;        // probability at episode 0, 0..1
   double guide_decay = 1.0;  // factor per episode, 0..1
   GuideUnit guide_per = GuideUnit::kStep;
+  GuideBy guide_by = GuideBy::kPd;
   UnvisitedFallback fallback = UnvisitedFallback::kNone;
   ValidationConfig validation;
   std::uint64_t seed = 1;  // fixes every random draw of the run

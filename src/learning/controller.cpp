@@ -59,6 +59,26 @@ int Nearest(const std::array<double, 3>& values, double x) {
 
 }  // namespace
 
+int RuleAction(int state) {
+  constexpr int kClose = 0, kGood = 1, kFar = 2;  // distance bins
+  constexpr int kLeftBiased = 0, kAligned = 1, kRightBiased = 2;
+  const int front = state / 27, front_right = state / 9 % 3, right = state / 3 % 3;
+  const int orientation = state % 3;
+  const auto action = [](int speed, int turn) { return (3 * speed) + turn; };
+  if (front == kClose || front_right == kClose) return action(0, 2);
+  if (right == kClose) {  // away from the wall, unless already leaving it
+    if (orientation == kLeftBiased) return front == kFar ? action(1, 1) : action(0, 1);
+    return front == kFar ? action(1, 2) : action(0, 2);
+  }
+  if (front == kGood) return orientation == kRightBiased ? action(0, 2) : action(1, 2);
+  if (right == kGood) {
+    if (orientation == kAligned) return front_right == kFar ? action(2, 1) : action(1, 1);
+    return orientation == kRightBiased ? action(1, 2) : action(1, 0);
+  }
+  if (front_right == kGood) return orientation == kLeftBiased ? action(1, 0) : action(1, 1);
+  return front == kFar ? action(1, 0) : action(0, 0);  // the wall ended: turn round its end
+}
+
 int NearestAction(const ActionSet& actions, const Command& cmd) {
   return (3 * Nearest(actions.linear, cmd.v)) + Nearest(actions.angular, cmd.w);
 }

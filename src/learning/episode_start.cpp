@@ -58,7 +58,7 @@ Behaviour::Behaviour(const Env& env, const TrainConfig& c, int episode, Rng& rng
 
 int Behaviour::Act(const Learner& learner, const Observation& o, double epsilon, Rng& rng) const {
   if (guided_episode_ || (p_step_ > 0.0 && rng.Uniform() < p_step_)) {
-    return PdAction(pd_, actions_, o);
+    return c_.guide_by == GuideBy::kRule ? RuleAction(o.state()) : PdAction(pd_, actions_, o);
   }
   return ChooseAction(learner, c_, o.state(), epsilon, rng);
 }

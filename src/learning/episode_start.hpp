@@ -32,7 +32,8 @@ EpisodeStart BeginEpisode(Env& env, Learner& learner, const TrainConfig& c, Rng&
 int ChooseAction(const Learner& learner, const TrainConfig& c, int state, double epsilon, Rng& rng);
 
 // The behaviour policy of one episode: ChooseAction, or with train.guide the demonstrator's action
-// (the PD wall follower snapped to the nearest action) with the guide probability of the episode.
+// (train.guide_by: the PD wall follower snapped to the nearest action, or the rule) with the guide
+// probability of the episode.
 // Its draws come from the episode's rng, and none at all while train.guide is 0.
 class Behaviour {
  public:

@@ -192,6 +192,14 @@ GuideUnit ParseGuideUnit(const std::string& name) {
 
 const char* GuideUnitName(GuideUnit u) { return u == GuideUnit::kEpisode ? "episode" : "step"; }
 
+GuideBy ParseGuideBy(const std::string& name) {
+  if (name == "pd") return GuideBy::kPd;
+  if (name == "rule") return GuideBy::kRule;
+  throw InputError("", "pd or rule");
+}
+
+const char* GuideByName(GuideBy g) { return g == GuideBy::kRule ? "rule" : "pd"; }
+
 double GuideAt(const TrainConfig& c, int episode) {
   if (!(c.guide > 0.0)) return 0.0;
   return c.guide * std::pow(c.guide_decay, episode);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string_view>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -228,28 +229,38 @@ TEST(Trainer, AGuideOfOneTakesTheDemonstratorsActionAtEveryStep) {
   Env env(m.index, env_config);
   EnvSet envs(env);
   const PdConfig pd = PdConfigFor(env_config.perception, env_config.actions);
-  for (const GuideUnit unit : {GuideUnit::kStep, GuideUnit::kEpisode}) {
+  // The PD demonstrator per step and per episode, then the rule.
+  for (int k = 0; k < 3; ++k) {
     TrainConfig c;
     c.max_steps = 300;
     c.return_threshold = 1e12;
     c.min_tries = 5;  // the guide comes first, even where an action is still untried
     c.guide = 1.0;
-    c.guide_per = unit;
+    c.guide_per = k == 1 ? GuideUnit::kEpisode : GuideUnit::kStep;
+    c.guide_by = k == 2 ? GuideBy::kRule : GuideBy::kPd;
     Learner l;
     std::vector<Transition> log;
     Rng rng(DeriveSeed(5, 0));
     const EpisodeRecord rec = RunEpisode(envs, l, c, 0, rng, nullptr, &log);
     ASSERT_GT(log.size(), 100u);
-    // The same steps replayed from the start: each action is the PD command snapped.
+    // The same steps replayed from the start: each action is the demonstrator's.
     const Observation* o = &env.ResetTo(rec.start);
     int turns = 0;
     for (const Transition& t : log) {
-      ASSERT_EQ(t.action, PdAction(pd, env_config.actions, *o));
+      const int expected = k == 2 ? RuleAction(o->state()) : PdAction(pd, env_config.actions, *o);
+      ASSERT_EQ(t.action, expected) << k;
       turns += t.action % 3 != 1 ? 1 : 0;
       o = env.Step(t.action).observation;
     }
     EXPECT_GT(turns, 0);
   }
+}
+
+TEST(Trainer, RuleActionIsTheRuleTableOfTheStudy) {
+  // The actions scripts/rule_table.py writes for states 0..80.
+  constexpr std::string_view kRule =
+      "222222222222222222222222222222222222122552552122552552222222222455345344455375333";
+  for (int s = 0; s < kNumStates; ++s) EXPECT_EQ(RuleAction(s), kRule[s] - '0') << StateName(s);
 }
 
 TEST(Trainer, NearestActionSnapsEachAxis) {
