@@ -51,8 +51,8 @@ given maps on the clean simulator of the default recipe with the --set changes.
   --tasks N,...  only these tasks (names, e.g. dead_end-900015 of a generated suite)
 )";
 
-constexpr double kCell = 0.05;                            // meters, grid of the geodesic distance
-constexpr double kPad = 2.0;  // meters, the grid beyond the map's bounds (open maps)
+constexpr double kCell = 0.05;       // meters, grid of the geodesic distance
+constexpr double kPad = 2.0;         // meters, the grid beyond the map's bounds (open maps)
 constexpr double kMergeCell = 0.01;  // meters, position quantum of the merge key
 constexpr int kYawBuckets = 180;     // heading buckets of the merge key (2 degrees)
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -75,8 +75,8 @@ class Geodesic {
         const wf::Vec2 c{lower_.x + i * kCell, lower_.y + j * kCell};
         const int k = j * nx_ + i;
         free[k] = index.Clearance(c) >= clear - relax;
-        if (free[k] && std::hypot(c.x - task.goal.center.x, c.y - task.goal.center.y) <=
-                           task.goal.radius) {
+        if (free[k] &&
+            std::hypot(c.x - task.goal.center.x, c.y - task.goal.center.y) <= task.goal.radius) {
           dist_[k] = 0;
           open.push({0.0, k});
         }
@@ -386,8 +386,8 @@ int Run(int argc, char** argv) {
   const bool found = search.Run();
   std::printf("table search: %s after %lld simulated steps, %lld branches (deepest course %d)\n",
               found ? "found" : (search.exhausted() ? "budget spent" : "none exists"),
-              static_cast<long long>(search.simulated()),
-              static_cast<long long>(search.branches()), search.deepest_course() + 1);
+              static_cast<long long>(search.simulated()), static_cast<long long>(search.branches()),
+              search.deepest_course() + 1);
   if (!found) return 0;
   wf::QTable q = order;
   int assigned = 0;
