@@ -26,6 +26,16 @@ constexpr int StateIndex(DistanceBin front, DistanceBin front_right, DistanceBin
          static_cast<int>(orientation);
 }
 
+// The bins of a state index, the inverse of StateIndex.
+struct StateBins {
+  DistanceBin front, front_right, right;
+  Orientation orientation;
+};
+constexpr StateBins BinsOf(int state) {
+  return {static_cast<DistanceBin>(state / 27), static_cast<DistanceBin>(state / 9 % 3),
+          static_cast<DistanceBin>(state / 3 % 3), static_cast<Orientation>(state % 3)};
+}
+
 // The nine (v, w) commands. Action index 3 * iv + iw.
 struct ActionSet {
   std::array<double, 3> linear = {0.2, 0.5, 0.8};                                      // m/s

@@ -10,9 +10,10 @@ constexpr const char* kOrientationNames[] = {"left_biased", "aligned", "right_bi
 }  // namespace
 
 std::string StateName(int state) {
-  const int o = state % 3, r = state / 3 % 3, fr = state / 9 % 3, f = state / 27;
-  return std::string(kBinNames[f]) + "/" + kBinNames[fr] + "/" + kBinNames[r] + "/" +
-         kOrientationNames[o];
+  const StateBins b = BinsOf(state);
+  return std::string(kBinNames[static_cast<int>(b.front)]) + "/" +
+         kBinNames[static_cast<int>(b.front_right)] + "/" + kBinNames[static_cast<int>(b.right)] +
+         "/" + kOrientationNames[static_cast<int>(b.orientation)];
 }
 
 std::string ActionName(const ActionSet& actions, int action) {

@@ -42,8 +42,10 @@ void WriteQTableEvolutionFigure(const std::string& path, const std::vector<QSnap
   constexpr const char* kOri[] = {"left", "algn", "right"};
   for (int s = 0; s < kNumStates; ++s) {
     char label[48];
-    std::snprintf(label, sizeof label, "%2d %c/%c/%c/%s", s, kBins[s / 27], kBins[s / 9 % 3],
-                  kBins[s / 3 % 3], kOri[s % 3]);
+    const StateBins b = BinsOf(s);
+    std::snprintf(label, sizeof label, "%2d %c/%c/%c/%s", s, kBins[static_cast<int>(b.front)],
+                  kBins[static_cast<int>(b.front_right)], kBins[static_cast<int>(b.right)],
+                  kOri[static_cast<int>(b.orientation)]);
     c->Text(10, kTop + s * kRow + 1, label, 1.2f, kAxis);
   }
   for (size_t k = 0; k < cols.size(); ++k) {

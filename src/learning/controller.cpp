@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <wallfollow/controller.hpp>
+#include <wallfollow/spaces.hpp>
 
 namespace wallfollow {
 
@@ -60,10 +61,9 @@ int Nearest(const std::array<double, 3>& values, double x) {
 }  // namespace
 
 int RuleAction(int state) {
-  constexpr int kClose = 0, kGood = 1, kFar = 2;  // distance bins
-  constexpr int kLeftBiased = 0, kAligned = 1, kRightBiased = 2;
-  const int front = state / 27, front_right = state / 9 % 3, right = state / 3 % 3;
-  const int orientation = state % 3;
+  using enum DistanceBin;
+  using enum Orientation;
+  const auto [front, front_right, right, orientation] = BinsOf(state);
   const auto action = [](int speed, int turn) { return (3 * speed) + turn; };
   if (front == kClose || front_right == kClose) return action(0, 2);
   if (right == kClose) {  // away from the wall, unless already leaving it
