@@ -51,8 +51,9 @@ Options:
                      PD controller's outcome, mean speed and time to goal on it)
   --out DIR          write eval_<task>.png (walls, start, goal, trajectory) into DIR
   --log F            write every step as CSV to F: task, step, time, pose, sector minima, the
-                     fitted wall angle, state, command, reward and the ranges of every beam (the
-                     reference vectors of the Python encoder)
+                     fitted wall angle, state, the command of the step that led there (the one
+                     chosen in a row's state is on the next row; 0 on step 0), its reward and
+                     the ranges of every beam (the reference vectors of the Python encoder)
   --animate          with --out, also eval_<task>.gif: the run animated, with the robot, its
                      LiDAR beams, its state and its command (every second step, at most
                      1,000 frames)
@@ -336,6 +337,12 @@ void PrintSpeed(const std::vector<wf::TaskResult>& results, const std::vector<wf
   for (size_t k = 0; k < results.size(); ++k) {
     pd_passed += pd[k].success ? 1 : 0;
     also += pd[k].success && results[k].success ? 1 : 0;
+  }
+  if (c.both_passed == 0) {
+    // Nothing to compare: no "mean speed 0.000 against PD's 0.000".
+    std::printf("PD controller passed %d/%zu; the table passed %d of those: no speed comparison\n",
+                pd_passed, results.size(), also);
+    return;
   }
   std::printf(
       "PD controller passed %d/%zu; the table passed %d of those; on the %d both pass: mean speed "

@@ -165,8 +165,12 @@ std::string SweepOutcome(const wf::SweepResult& r, const wf::TrainConfig& c, boo
       }
       passing += all ? 1 : 0;
     }
-    s = std::to_string(passing) + " pass all " + std::to_string(tasks) + " " +
-        (set.empty() ? "courses" : set) + ", ";
+    const std::string name = set.empty() ? "courses" : set;
+    // "4 pass the 1 course" (--eval-maps with one task), not "4 pass all 1 courses".
+    s = std::to_string(passing) +
+        (tasks == 1 && name == "courses" ? " pass the 1 course"
+                                         : " pass all " + std::to_string(tasks) + " " + name) +
+        ", ";
   }
   if (c.validation.every > 0) return s + std::to_string(r.converged) + " validated early";
   return s + std::to_string(r.converged) + " converged";

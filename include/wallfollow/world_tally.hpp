@@ -13,9 +13,10 @@ namespace wallfollow {
 // together. Episodes on a map that collide far more often than on the generated courses point at
 // a hard map, bad starts or a wrong resolution.
 struct WorldTally {
-  std::string name;        // the map's name, or "generated courses"
-  bool generated = false;  // the generated training courses (train.suite)
-  int first_world = 0;     // the EnvSet world indices it covers: [first_world, end_world)
+  std::string name;         // the map's name, or "generated courses"
+  bool generated = false;   // the generated training courses (train.suite)
+  bool has_starts = false;  // a map with starts: (where its episodes start, env.spawn starts)
+  int first_world = 0;      // the EnvSet world indices it covers: [first_world, end_world)
   int end_world = 0;
   int episodes = 0;
   int collisions = 0;       // episodes that ended in a collision

@@ -13,7 +13,9 @@ std::vector<WorldTally> TallyWorlds(const TrainingWorlds& worlds,
   const int maps = static_cast<int>(worlds.maps.size());
   for (int k = 0; k < maps; ++k) {
     WorldTally t;
-    t.name = worlds.maps.map(static_cast<size_t>(k)).name;
+    const Map& map = worlds.maps.map(static_cast<size_t>(k));
+    t.name = map.name;
+    t.has_starts = !map.starts.empty();
     t.first_world = k;
     t.end_world = k + 1;
     out.push_back(t);
@@ -124,13 +126,20 @@ std::vector<std::string> WarnCollidingWorlds(const std::vector<WorldTally>& tall
         late_fraction(t) - late_fraction(*generated) < kCollidingMargin) {
       continue;
     }
-    char line[512];
+    // A map with starts has them already: whether they can be driven at all is what the PD
+    // controller's column of wallfollow-eval says.
+    const char* advice =
+        t.has_starts ? "check the map's resolution and its starts (wallfollow-map --out draws "
+                       "them; the pd column of wallfollow-eval says whether its tasks can be "
+                       "driven)"
+                     : "check the map's resolution and its spawn region (wallfollow-map), or give "
+                       "it starts:";
+    char line[640];
     std::snprintf(line, sizeof line,
                   "%s: %d of its %d episodes in the second half of training collided (the "
-                  "generated courses: %.0f%%): the table learned little there; check the map's "
-                  "resolution and its spawn region (wallfollow-map), or give it starts:",
+                  "generated courses: %.0f%%): the table learned little there; %s",
                   t.name.c_str(), t.late_collisions, t.late_episodes,
-                  100.0 * late_fraction(*generated));
+                  100.0 * late_fraction(*generated), advice);
     out.emplace_back(line);
   }
   return out;

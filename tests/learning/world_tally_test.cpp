@@ -37,6 +37,15 @@ TEST(WorldTally, AMapWhoseLateEpisodesCollideFarMoreThanTheGeneratedCoursesIsWar
                        0),
             0u)
       << w[0];
+  EXPECT_NE(w[0].find("or give it starts:"), std::string::npos) << w[0];
+  // A map with starts has them: the warning points at them and at the PD controller instead.
+  map.has_starts = true;
+  const auto with_starts = WarnCollidingWorlds({map, generated});
+  ASSERT_EQ(with_starts.size(), 1u);
+  EXPECT_EQ(with_starts[0].find("give it starts"), std::string::npos) << with_starts[0];
+  EXPECT_NE(with_starts[0].find("its starts (wallfollow-map --out draws them"), std::string::npos)
+      << with_starts[0];
+  map.has_starts = false;
   // Without generated courses there is nothing to compare with (the report's recipe collides in
   // nearly every episode), and where they collide about as often the map is not the problem.
   EXPECT_TRUE(WarnCollidingWorlds({map}).empty());
@@ -124,6 +133,7 @@ TEST(WorldTally, CountsEpisodesCollisionsAndReturnsPerMapAndForTheGeneratedCours
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0].name, "largemaze");
   EXPECT_FALSE(t[0].generated);
+  EXPECT_TRUE(t[0].has_starts);  // largemaze has starts:
   EXPECT_EQ(t[0].episodes, 3);
   EXPECT_EQ(t[0].collisions, 2);
   EXPECT_EQ(t[0].late_episodes, 1);

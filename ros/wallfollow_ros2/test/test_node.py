@@ -75,6 +75,11 @@ def test_scans_are_subscribed_best_effort_and_answered_at_once(table):
     callback(scan(np.full(360, np.nan)))  # cannot be trusted: stop
     assert published()[-1] == ("cmd_vel", 0.0, 0.0)
     assert any("cannot be trusted" in w for w in n.logger.warnings)
+    ahead = wall_right()
+    ahead[0] = 0.25  # straight ahead, nearer than the Triton's safety_stop 0.3 m
+    callback(scan(ahead))
+    assert published()[-1] == ("cmd_vel", 0.0, 0.0)
+    assert any("nearer than safety_stop 0.300 m" in w for w in n.logger.warnings)
 
 
 def test_a_stale_scan_stops_the_robot(table):

@@ -83,7 +83,12 @@ class WallFollowNode(Node):
         self.cmd = self.controller.command(msg)
         dated = self.watchdog.on_scan(self.now(), msg)
         reason = self.controller.stop_reason
-        if reason is not None and reason != "obstacle ahead":
+        if reason == "obstacle ahead":
+            # The safety stop, said so (a robot standing still for no visible reason).
+            self.get_logger().info(
+                f"stopping, a return within {self.params.safety_half_angle:.0f} degrees ahead is "
+                f"nearer than safety_stop {self.params.safety_stop:.3f} m", throttle_duration_sec=2.0)
+        elif reason is not None:
             self.get_logger().warn("stopping, the scan cannot be trusted: " + reason,
                                    throttle_duration_sec=2.0)
         self.send(self.cmd, dated)
