@@ -251,6 +251,14 @@ inline bool SameFile(const std::string& a, const std::string& b) {
   return WrittenPath(a) == WrittenPath(b);
 }
 
+// A path for an error line: very long ones are shortened in the middle.
+inline std::string ShortPath(const std::string& path) {
+  constexpr size_t kMax = 160;
+  if (path.size() <= kMax) return path;
+  return path.substr(0, kMax / 2) + "..." + path.substr(path.size() - kMax / 2) + " (" +
+         std::to_string(path.size()) + " characters)";
+}
+
 // Refuses, before any work, an output file that could never be written: a folder, or a path
 // (a symlink's target) whose folder does not exist. Found only at the end, it cost a whole
 // benchmark or evaluation.
@@ -265,6 +273,13 @@ inline void RefuseUnwritableFile(const std::string& flag, const std::string& pat
   if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
     throw InputError(flag, "a file in an existing folder, but " + folder.string() +
                                " is not one (" + path + ")");
+  }
+  // A name longer than the folder's file system takes (ENAMETOOLONG) failed only after the work.
+  const long name_max = pathconf(folder.empty() ? "." : folder.c_str(), _PC_NAME_MAX);
+  const std::string name = target.filename().string();
+  if (name_max > 0 && name.size() > static_cast<size_t>(name_max)) {
+    throw InputError(flag, "a file name of at most " + std::to_string(name_max) + " bytes, but " +
+                               ShortPath(path) + " has one of " + std::to_string(name.size()));
   }
 }
 
@@ -317,14 +332,6 @@ inline std::string OneLine(const std::string& text) {
     }
   }
   return out;
-}
-
-// A path for an error line: very long ones are shortened in the middle.
-inline std::string ShortPath(const std::string& path) {
-  constexpr size_t kMax = 160;
-  if (path.size() <= kMax) return path;
-  return path.substr(0, kMax / 2) + "..." + path.substr(path.size() - kMax / 2) + " (" +
-         std::to_string(path.size()) + " characters)";
 }
 
 // A filesystem error as the user sees it: the path and the reason, exit 1 when the machine failed

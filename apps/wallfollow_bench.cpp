@@ -245,6 +245,7 @@ int Run(int argc, char** argv) {
     const auto t0 = Clock::now();
     wf::Map map = wf::LoadMap(path);
     scenes.push_back({path, std::move(map), Seconds(t0)});
+    (void)wf::bench::RandomPoses(scenes.back().map, 1);  // no room for the poses: before any bench
     const std::string line = wf::ImportLine(scenes.back().map);
     if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
   }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <new>
+#include <utility>
 #include <wallfollow/config.hpp>
 #include <wallfollow/controller.hpp>
 #include <wallfollow/env.hpp>
@@ -169,6 +170,15 @@ void CheckOptions(const Options& o) {
     inputs.push_back((dir / wf::kPolicyFileName).string());
   }
   wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}, {"--log", o.log_path}}, inputs);
+  // --out is the folder of the figures: a --json or --log of its path failed after every task,
+  // the folder made in the file's place (exit 1).
+  const std::pair<const char*, std::string> files[] = {{"--json", o.json_path},
+                                                       {"--log", o.log_path}};
+  for (const auto& [flag, path] : files) {
+    if (!path.empty() && !o.out_dir.empty() && wf::cli::SameFile(path, o.out_dir)) {
+      throw wf::InputError(flag, std::string("a file other than the --out folder ") + o.out_dir);
+    }
+  }
 }
 
 bool EndsWith(const std::string& s, const std::string& end) {

@@ -571,12 +571,18 @@ int TrainSingle(const Options& o, const wf::Config& config, const wf::TrainingWo
   return result.interrupted || g_stop.load() ? 130 : 0;
 }
 
-int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,
-          const wf::EvaluationSets& eval, const wf::QTable* initial, bool show) {
+// The runs of this shard of the sweep, planned (and so the --grid checked) before any output.
+std::vector<wf::RunSpec> PlanShard(const Options& o, const wf::Config& config) {
   std::vector<wf::RunSpec> specs;
   for (auto& s : wf::PlanSweep(config, o.grid, static_cast<int>(o.runs))) {
     if (s.run % o.shard_count == o.shard_index) specs.push_back(std::move(s));
   }
+  return specs;
+}
+
+int Sweep(const Options& o, const wf::Config& config, const wf::TrainingWorlds& worlds,
+          const wf::EvaluationSets& eval, const wf::QTable* initial,
+          const std::vector<wf::RunSpec>& specs, bool show) {
   WarnBeforeTraining(o, config, worlds);
   wf::SweepSetup setup;
   setup.worlds = &worlds;
@@ -679,6 +685,32 @@ wf::QTable InitialTable(const std::string& path, const wf::Config& config) {
   return json ? policy.q : wf::LoadQTable(path, config.env.actions);
 }
 
+// The --map worlds and train.suite's courses, with the maps' warnings and import lines.
+std::unique_ptr<wf::TrainingWorlds> LoadWorlds(Options& o, const wf::Config& config) {
+  if (o.map_paths.empty()) {
+    o.map_paths.push_back(
+        "maps/" + wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot).map + ".yaml");
+  }
+  for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
+  RefuseMapsAmongOutputs(o);
+  std::unique_ptr<wf::TrainingWorlds> worlds;
+  try {
+    worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
+  } catch (const wf::InputError& e) {
+    // train.suite (a folder or a list of maps) is read only now: a bad one is named by its line
+    // of the --config file that gave it.
+    if (e.where() != "train.suite") throw;
+    throw wf::NamedByConfigFile(o.config, e);
+  }
+  for (size_t k = 0; k < worlds->maps.size(); ++k) WarnDegrees(worlds->maps.map(k));
+  if (o.validate_on_map) ValidateOnMaps(*worlds, config);
+  for (size_t k = 0; k < worlds->maps.size() && !o.quiet; ++k) {
+    const std::string line = wf::ImportLine(worlds->maps.map(k));
+    if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  return worlds;
+}
+
 int Run(int argc, char** argv) {
   const std::optional<Options> parsed = ParseOptions(argc, argv);
   if (!parsed) return 0;
@@ -726,20 +758,12 @@ int Run(int argc, char** argv) {
                                                     o.out_dir + ")"));
   }
   const wf::Config config = wf::ResolveConfig(o.config);
+  // A bad --grid is refused before any work and before the output folder exists (it was left
+  // behind, empty).
+  const std::vector<wf::RunSpec> specs =
+      o.runs > 0 ? PlanShard(o, config) : std::vector<wf::RunSpec>{};
   const bool implicit_map = o.map_paths.empty();
-  if (implicit_map) {
-    o.map_paths.push_back(
-        "maps/" + wf::FindRobot(o.config.robot.empty() ? "triton" : o.config.robot).map + ".yaml");
-  }
-  for (auto& p : o.map_paths) p = wf::cli::ResolveMapPath(p);
-  RefuseMapsAmongOutputs(o);
-  const auto worlds = wf::PrepareTraining(o.map_paths, config.train, config.index);
-  for (size_t k = 0; k < worlds->maps.size(); ++k) WarnDegrees(worlds->maps.map(k));
-  if (o.validate_on_map) ValidateOnMaps(*worlds, config);
-  for (size_t k = 0; k < worlds->maps.size() && !o.quiet; ++k) {
-    const std::string line = wf::ImportLine(worlds->maps.map(k));
-    if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
-  }
+  const auto worlds = LoadWorlds(o, config);
   const wf::QTable table = o.init_path.empty() ? wf::QTable{} : InitialTable(o.init_path, config);
   const wf::EvaluationSets eval = LoadEvaluation(o, config);
   // Fail on a map that cannot spawn before any output exists.
@@ -757,7 +781,7 @@ int Run(int argc, char** argv) {
   const bool show = !o.quiet && (o.progress || isatty(STDERR_FILENO));
   o.implicit_map = implicit_map;
   const wf::QTable* initial = o.init_path.empty() ? nullptr : &table;
-  return o.runs > 0 ? Sweep(o, config, *worlds, eval, initial, show)
+  return o.runs > 0 ? Sweep(o, config, *worlds, eval, initial, specs, show)
                     : TrainSingle(o, config, *worlds, eval, initial, show);
 }
 

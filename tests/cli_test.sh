@@ -718,6 +718,40 @@ PY
     expect_exit 2 "$bin/wallfollow-bench" --quick --map "$tmp/bm.yaml" --json "$tmp/bm.yaml"
     one_line_error "would be overwritten"
     cmp -s "$map" "$tmp/bm.yaml" || fail "bench overwrote its --map" ;;
+  hostile_round7)
+    map="$src/maps/u_turn.yaml"
+    # A configuration value checked late (train.suite, a folder read as training starts) or by
+    # range is named by the file's line.
+    printf 'train:\n  alpha: 0.3\n  suite: 5\n' >"$tmp/s.yaml"
+    expect_exit 2 "$train" --config "$tmp/s.yaml" --out "$tmp/o"
+    one_line_error "s.yaml:3: train.suite: 5: a readable file"
+    printf 'lidar:\n  num_beams: 1000000000\n' >"$tmp/s.yaml"
+    expect_exit 2 "$train" --config "$tmp/s.yaml" --out "$tmp/o"
+    one_line_error "s.yaml:2: lidar.num_beams: expected at most"
+    # A bad --grid leaves no (empty) --out folder.
+    expect_exit 2 "$train" --runs 1 --grid train.alpha= --out "$tmp/o"
+    one_line_error "--grid"
+    # An evaluation map without tasks is refused, as wallfollow-eval refuses it (it evaluated
+    # nothing, exit 0, no eval.json).
+    printf 'walls:\n  - points: [[0, 0], [5, 0]]\n' >"$tmp/lone.yaml"
+    expect_exit 2 "$train" --max-episodes 2 --eval-maps "$tmp/lone.yaml" --out "$tmp/o"
+    one_line_error "lone.yaml: tasks: a map to evaluate on needs tasks:"
+    [ ! -e "$tmp/o" ] || fail "a refused run left its --out folder"
+    # Outputs that could never be written are refused before the work: --json onto the --out
+    # folder, a file name longer than the file system takes (bench printed its table first).
+    expect_exit 2 "$eval" --controller pd --map "$map" --out "$tmp/r" --json "$tmp/r"
+    one_line_error "--json: a file other than the --out folder"
+    long=$(printf 'x%.0s' $(seq 300))
+    expect_exit 2 "$eval" --controller pd --map "$map" --json "$tmp/$long"
+    one_line_error "--json: a file name of at most"
+    [ ! -s "$tmp/out" ] || fail "eval ran before refusing its --json"
+    expect_exit 2 "$bin/wallfollow-bench" --quick --scene largemaze --no-import --json "$tmp/$long"
+    one_line_error "a file name of at most"
+    # A map with no room 0.3 m from its walls (a lone wall) drew the bench's poses for ever.
+    expect_exit 2 timeout 20 "$bin/wallfollow-bench" --quick --scene largemaze --no-import --map "$tmp/lone.yaml"
+    one_line_error "lone.yaml: a map with free space 0.3 m from every wall"
+    [ -z "$(ls "$tmp" | grep -v -e '\.yaml$' -e '^train-report$' -e '^out$' -e '^err$')" ] ||
+      fail "refused runs left files: $(ls "$tmp")" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
+#include <wallfollow/error.hpp>
 #include <wallfollow/reference_caster.hpp>
 #include <wallfollow/world.hpp>
 
@@ -33,10 +35,19 @@ double FastestPass(const Pass& pass, double per_pass) {
 std::vector<Pose> RandomPoses(const Map& map, int n) {
   Rng rng(99);
   std::vector<Pose> poses;
-  while (static_cast<int>(poses.size()) < n) {
+  // Bounded: a map with no point 0.3 m from its walls (a lone wall, whose bounds are the wall)
+  // drew for ever.
+  for (int tries = 0; static_cast<int>(poses.size()) < n && tries < 1000 * std::max(n, 1);
+       ++tries) {
     const Pose p{rng.Uniform(map.lower.x, map.upper.x), rng.Uniform(map.lower.y, map.upper.y),
                  rng.Uniform(-kPi, kPi)};
     if (ClearanceBruteForce(map, {p.x, p.y}) >= 0.3) poses.push_back(p);
+  }
+  if (poses.empty()) {
+    throw InputError(map.source.empty() ? map.name : map.source,
+                     "a map with free space 0.3 m from every wall for the LiDAR's poses, found "
+                     "none in " +
+                         std::to_string(1000 * std::max(n, 1)) + " draws");
   }
   return poses;
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 #include <wallfollow/env.hpp>
+#include <wallfollow/error.hpp>
 #include <wallfollow/trainer.hpp>
 #include <wallfollow/wall_index.hpp>
 
@@ -48,6 +49,11 @@ struct ConfigSources {
 };
 // The resolved and validated configuration. Throws InputError naming the source of a bad value.
 Config ResolveConfig(const ConfigSources& sources);
+// `e`, an error about a field ("config: KEY: ..." or one whose where() is the key, such as
+// train.suite's), named by the --config file and the line of the key when the file gave it and
+// --set did not ("c.yaml:2: train.suite: ..."); otherwise `e` itself. A value checked only after
+// the configuration is resolved (a train.suite folder read when training starts) is named so too.
+InputError NamedByConfigFile(const ConfigSources& sources, const InputError& e);
 
 // The fields `sources` set beyond the preset: every field a robot profile decides (when a robot is
 // named, whichever: naming one decides them all), those of the configuration file, --seed,
@@ -70,6 +76,8 @@ void ApplySetting(Config& config, const std::string& assignment,
 void LoadConfigFile(Config& config, const std::string& path);
 // The keys ("section.field") a configuration file sets, in file order.
 std::vector<std::string> ConfigFileKeys(const std::string& path);
+// The same with the line of each key (1-based).
+std::vector<std::pair<std::string, int>> ConfigFileKeyLines(const std::string& path);
 void ParseConfigYaml(Config& config, const std::string& text, const std::string& source);
 
 // The fully resolved configuration as YAML, loadable by LoadConfigFile.

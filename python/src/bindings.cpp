@@ -15,6 +15,8 @@
 #include <string_view>
 #include <thread>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <wallfollow/config.hpp>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
@@ -314,16 +316,24 @@ std::vector<std::int32_t> CheckedActions(const py::array& a, py::ssize_t n) {
   if (a.ndim() != 1 || a.shape(0) != n) {
     throw py::value_error("VecEnv.step: actions of shape (" + std::to_string(n) + ",)");
   }
-  const auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
   std::vector<std::int32_t> out(static_cast<size_t>(n));
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const std::int64_t v = wide.data()[i];
-    // A uint64 above 2^63 reads negative here, and is refused like any out-of-range value.
-    if (v < 0 || v >= wf::kNumActions) {
-      throw py::value_error("VecEnv.step: actions in 0..8, got " + std::to_string(v) +
-                            " at index " + std::to_string(i));
+  // Read in the array's own signedness: a uint64 above 2^63 read as int64 was refused with its
+  // value shown negative (-9223372036854775808 for 2^63).
+  const auto check = [&](auto wide) {
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const auto v = wide.data()[i];
+      if (std::cmp_less(v, 0) || std::cmp_greater_equal(v, wf::kNumActions)) {
+        throw py::value_error("VecEnv.step: actions in 0..8, got " + std::to_string(v) +
+                              " at index " + std::to_string(i));
+      }
+      out[static_cast<size_t>(i)] = static_cast<std::int32_t>(v);
     }
-    out[static_cast<size_t>(i)] = static_cast<std::int32_t>(v);
+  };
+  constexpr int kFlags = py::array::c_style | py::array::forcecast;
+  if (kind == 'u') {
+    check(py::array_t<std::uint64_t, kFlags>::ensure(a));
+  } else {
+    check(py::array_t<std::int64_t, kFlags>::ensure(a));
   }
   return out;
 }

@@ -149,6 +149,11 @@ def test_vecenv_refuses_float_and_out_of_range_actions_and_unbounded_sizes():
                 np.array([0, 1, 2, 2**63 + 5], dtype=np.uint64)):
         with pytest.raises(ValueError, match="actions in 0..8"):
             vec.step(bad)
+    # A uint64 is shown as given (2^63 read -9223372036854775808).
+    with pytest.raises(ValueError, match="got 9223372036854775808 at index 3"):
+        vec.step(np.array([0, 1, 2, 2**63], dtype=np.uint64))
+    with pytest.raises(TypeError, match="map_path: a shipped map's name"):
+        wallfollow.map_path(3)  # was an AttributeError
     vec.step(np.array([0, 1, 2, 8], dtype=np.uint8))  # any integer dtype in range is fine
     with pytest.raises(TypeError):
         wallfollow.Env(m).step(1.5)

@@ -32,6 +32,8 @@ MAPS_DIR = _os.path.join(_os.path.dirname(__file__), "maps")
 def map_path(name: str) -> str:
     """The path of a shipped map ("largemaze" or "largemaze.yaml"): installed with the package
     (wallfollow/maps), else in the checkout's maps/ folder."""
+    if not isinstance(name, str):  # map_path(3) was an AttributeError
+        raise TypeError(f"map_path: a shipped map's name (str), got {type(name).__name__}")
     file = name if name.endswith(".yaml") else name + ".yaml"
     for folder in (MAPS_DIR, _os.path.join(_os.path.dirname(__file__), "..", "..", "maps")):
         path = _os.path.normpath(_os.path.join(folder, file))

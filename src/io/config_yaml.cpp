@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <variant>
 #include <wallfollow/config.hpp>
 #include <wallfollow/error.hpp>
@@ -101,19 +102,26 @@ void LoadConfigFile(Config& config, const std::string& path) {
   ParseConfigYaml(config, ReadFile(path), path);
 }
 
-std::vector<std::string> ConfigFileKeys(const std::string& path) {
+std::vector<std::pair<std::string, int>> ConfigFileKeyLines(const std::string& path) {
   return GuardYaml(path, "a well-formed configuration", [&] {
-    std::vector<std::string> keys;
+    std::vector<std::pair<std::string, int>> keys;
     const YAML::Node root = LoadYaml(ReadFile(path), path);
     if (!root.IsMap()) return keys;
     for (const auto& section : root) {
       if (!section.second.IsMap()) continue;
       for (const auto& kv : section.second) {
-        keys.push_back(section.first.Scalar() + "." + kv.first.Scalar());
+        keys.emplace_back(section.first.Scalar() + "." + kv.first.Scalar(),
+                          kv.first.Mark().line + 1);
       }
     }
     return keys;
   });
+}
+
+std::vector<std::string> ConfigFileKeys(const std::string& path) {
+  std::vector<std::string> keys;
+  for (auto& [key, line] : ConfigFileKeyLines(path)) keys.push_back(std::move(key));
+  return keys;
 }
 
 std::string ConfigToYaml(const Config& config) {

@@ -33,6 +33,20 @@ EvaluationSets EvaluationSets::Load(const std::string& courses, const std::strin
   EvaluationSets e;
   if (!courses.empty()) e.courses = Suite::Load(courses, "--eval-maps", config.index);
   if (!suite.empty()) e.suite = Suite::Load(suite, "--eval-suite", config.index);
+  // A map without tasks evaluated nothing, without a word (no eval.json at all for --eval-maps
+  // of one such map), as wallfollow-eval refuses it.
+  for (size_t k = 0; k < e.courses.size(); ++k) {
+    if (e.courses.map(k).tasks.empty()) {
+      throw InputError(
+          "--eval-maps",
+          e.courses.map(k).source + ": tasks: a map to evaluate on needs tasks:, it has none");
+    }
+  }
+  size_t suite_tasks = 0;
+  for (size_t k = 0; k < e.suite.size(); ++k) suite_tasks += e.suite.map(k).tasks.size();
+  if (!suite.empty() && suite_tasks == 0) {
+    throw InputError("--eval-suite", suite + ": a suite with at least one task, found none");
+  }
   e.noisy = noisy;
   Config probe = config;
   for (const auto& s : noisy) ApplySetting(probe, s, "--eval-noisy");

@@ -22,7 +22,15 @@ JsonT ParseJsonUniqueKeys(const std::string& text, const std::string& source,
   if (!encoding.empty()) throw InputError(source, line, encoding);
   std::vector<std::set<std::string>> objects;
   std::string duplicate;
+  bool nul = false;
   const auto check = [&](int, typename JsonT::parse_event_t event, JsonT& parsed) {
+    // An escaped NUL (\u0000) in a key or text: C++ and the file system end the text there
+    // ("tri\u0000ton" read as the robot triton).
+    if ((event == JsonT::parse_event_t::key || event == JsonT::parse_event_t::value) &&
+        parsed.is_string() &&
+        parsed.template get_ref<const std::string&>().find('\0') != std::string::npos) {
+      nul = true;
+    }
     if (event == JsonT::parse_event_t::object_start) objects.emplace_back();
     if (event == JsonT::parse_event_t::object_end && !objects.empty()) objects.pop_back();
     if (event == JsonT::parse_event_t::key && !objects.empty() &&
@@ -38,6 +46,7 @@ JsonT ParseJsonUniqueKeys(const std::string& text, const std::string& source,
     // Not only syntax errors: a number beyond a double (1e400) is an out_of_range error.
     throw InputError(source, what + " (" + e.what() + ")");
   }
+  if (nul) throw InputError(source, what + " (a NUL character, \\u0000, in a text)");
   if (!duplicate.empty()) {
     throw InputError(source,
                      "each key once in a JSON object, but '" + duplicate + "' is given again");

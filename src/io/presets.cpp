@@ -68,22 +68,26 @@ Config ResolveConfig(const ConfigSources& sources) {
   try {
     ValidateConfig(config);
   } catch (const InputError& e) {
-    // Named by where the value came from: the --config file, unless --set gave it too.
-    if (sources.file.empty()) throw;
-    // "config: KEY: ..." or "KEY: ..." (train.suite's spec check).
-    const bool generic = e.where() == "config";
-    const std::string message =
-        generic ? std::string(e.what()).substr(e.where().size() + 2) : std::string(e.what());
-    const std::string field = generic ? message.substr(0, message.find_first_of(":/")) : e.where();
-    const auto names = [&](const std::string& k) { return k.rfind(field, 0) == 0; };
-    const std::vector<std::string> in_file = ConfigFileKeys(sources.file);
-    if (std::none_of(keys.begin(), keys.end(), names) &&
-        std::any_of(in_file.begin(), in_file.end(), names)) {
-      throw InputError(sources.file, message);
-    }
-    throw;
+    throw NamedByConfigFile(sources, e);
   }
   return config;
+}
+
+InputError NamedByConfigFile(const ConfigSources& sources, const InputError& e) {
+  if (sources.file.empty()) return e;
+  // "config: KEY: ..." or "KEY: ..." (train.suite's spec check).
+  const bool generic = e.where() == "config";
+  const std::string message =
+      generic ? std::string(e.what()).substr(e.where().size() + 2) : std::string(e.what());
+  const std::string field = generic ? message.substr(0, message.find_first_of(":/")) : e.where();
+  const auto names = [&](const std::string& k) { return k.rfind(field, 0) == 0; };
+  for (const std::string& s : sources.sets) {
+    if (names(Trim(s.substr(0, s.find('='))))) return e;
+  }
+  for (const auto& [key, line] : ConfigFileKeyLines(sources.file)) {
+    if (names(key)) return InputError(sources.file, line, message);
+  }
+  return e;
 }
 
 std::vector<std::string> GivenConfigKeys(const ConfigSources& sources) {

@@ -86,25 +86,34 @@ TEST(Config, YamlFileNamesTheLineOfABadValue) {
   EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
 }
 
-TEST(Config, AnOutOfRangeValueOfAConfigFileIsNamedByTheFile) {
+TEST(Config, AnOutOfRangeValueOfAConfigFileIsNamedByTheFileAndLine) {
   // Range checks run once every source is applied: a value the file gave is named by the file
-  // (not "config"), one --set gave by --set.
+  // and the key's line (not "config"; the line was missing), one --set gave by --set.
   testing::TempDir dir;
   std::ofstream(dir / "c.yaml") << "lidar:\n  num_beams: 1000000000\n";
   ConfigSources s;
   s.file = dir / "c.yaml";
-  EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": lidar.num_beams: ", 0), 0u)
+  EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ":2: lidar.num_beams: ", 0),
+            0u)
       << ErrorOf([&] { ResolveConfig(s); });
-  std::ofstream(dir / "c.yaml") << "perception:\n  front_from: 400\n";
+  std::ofstream(dir / "c.yaml") << "train:\n  alpha: 0.3\nperception:\n  front_from: 400\n";
   EXPECT_EQ(
-      ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": perception.front_from/_to", 0),
+      ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ":4: perception.front_from/_to", 0),
       0u);
   std::ofstream(dir / "c.yaml") << "train:\n  suite: gen:abc\n";
-  EXPECT_EQ(
-      ErrorOf([&] { ResolveConfig(s); }).rfind(dir / "c.yaml" + ": train.suite: expected gen:", 0),
-      0u);
+  EXPECT_EQ(ErrorOf([&] {
+              ResolveConfig(s);
+            }).rfind(dir / "c.yaml" + ":2: train.suite: expected gen:", 0),
+            0u);
+  // An error found after the configuration is resolved (a train.suite folder, read as training
+  // starts) is named so too.
+  std::ofstream(dir / "c.yaml") << "train:\n  alpha: 0.3\n  suite: 5\n";
+  EXPECT_STREQ(NamedByConfigFile(s, InputError("train.suite", "5: a readable file")).what(),
+               (dir / "c.yaml" + ":3: train.suite: 5: a readable file").c_str());
   s.sets = {"train.suite=gen:0"};
   EXPECT_EQ(ErrorOf([&] { ResolveConfig(s); }).rfind("train.suite: ", 0), 0u);
+  EXPECT_STREQ(NamedByConfigFile(s, InputError("train.suite", "5: a readable file")).what(),
+               "train.suite: 5: a readable file");
 }
 
 TEST(Config, DuplicateKeysAndAliasesAreRefusedWithTheirLine) {

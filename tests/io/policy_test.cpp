@@ -147,6 +147,13 @@ TEST(Policy, MalformedFilesNameTheField) {
   // nlohmann would keep the last of two keys silently.
   EXPECT_EQ(ErrorOf([] { ParsePolicyJson("{\"format\": 1, \"format\": 2}", "p.json"); }),
             "p.json: each key once in a JSON object, but 'format' is given again");
+  // An escaped NUL ended the text in C++: "tri\u0000ton" was the robot triton.
+  EXPECT_NE(ErrorOf([] {
+              ParsePolicyJson("{\"robot\": \"tri\\u0000ton\"}", "p.json");
+            }).find("p.json: a JSON policy file (a NUL character"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParsePolicyJson("{\"a\\u0000\": 1}", "p.json"); }).find("NUL"),
+            std::string::npos);
   EXPECT_NE(ErrorOf([] {
               ParsePolicyJson("{\"format\": \"x\"}", "p.json");
             }).find("\"format\": \"wallfollow-policy\""),
