@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from wallfollow import StateEncoder, state_name
-from wallfollow.robot import ControllerParams, ScanWatchdog, TableController, read_sim_params
+from wallfollow.robot import (ControllerParams, ScanWatchdog, TableController, read_sim_params,
+                              topic_name)
 
 
 def scan(ranges, angle_min=0.0, inc=math.pi / 180, range_min=0.2):
@@ -177,12 +178,19 @@ def test_the_sim_nodes_parameters_are_checked_with_their_name(tmp_path):
     bad += [("lockstep", v) for v in ("off", "no", "false", 2, None)]
     bad += [("quit_when_done", "no"), ("task", 5), ("model_name", ["a"]), ("scan_topic", ""),
             ("map", 3), ("settings", [1, 2]), ("pose2d_linear", 1)]
+    # A topic rospy refuses was its traceback once the node had started (seventh pass).
+    bad += [("odom_topic", v) for v in ("bad topic", "/a//b", "1scan", 3, ["/scan"])]
     bad += [("result_file", v) for v in (5, str(tmp_path), str(tmp_path / "no" / "r.json"))]
     for name, value in bad:
         with pytest.raises(ValueError, match="^~" + name + ": "):
             read_sim_params(get(**{name: value}))
     with pytest.raises(ValueError, match="^~map: "):
         read_sim_params(lambda name, default=None: default)
+    assert read_sim_params(get(scan_topic="~scan", odom_topic="robot_1/odom")).odom_topic == "robot_1/odom"
+    # The table node (wallfollow_node) checks its topics with the same rule.
+    assert topic_name("~scan_topic", "/scan") == "/scan"
+    with pytest.raises(ValueError, match="^~cmd_vel_topic: expected a topic name"):
+        topic_name("~cmd_vel_topic", 3)
 
 
 def test_float32_messages_read_the_sector_bounds():

@@ -209,6 +209,8 @@ def controller(config=None):
     (layout(360, 0.0, DEG, range_max=2.0), "range_max 2 m is below the 3 m"),
     (layout(360, 0.0, DEG, range_min=0.2, range_max=0.0), "range_max 0 m is not above range_min"),
     (layout(90, -135 * DEG, DEG), "does not cover the front sector"),
+    # Every beam straight ahead: each was "within half a step" of any direction, and it drove.
+    (layout(360, 0.0, 6.28), "more than one turn (360 beams 359.8"),
 ])
 def test_a_layout_that_cannot_read_the_trained_states_stops_with_a_reason(lay, reason):
     c = controller()

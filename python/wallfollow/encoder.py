@@ -140,6 +140,12 @@ def scan_layout_problem(num_beams: int, angle_min: float, angle_increment: float
     if range_max < needed:
         return (f"range_max {_g(range_max)} m is below the {_g(needed)} m the table's perception reads "
                 f"(far_above {_g(c.far_above)} m, fit_max_range {_g(c.fit_max_range)} m)")
+    # Beams over more than one turn (an angle_increment of 2 pi: every beam straight ahead) were
+    # each "within half a step" of any direction, and the robot drove by them.
+    span = abs(angle_increment) * (num_beams - 1)
+    if num_beams > 1 and span > 2 * math.pi + abs(angle_increment) / 2:
+        return (f"beams over {_g(span / _DEG)} degrees, more than one turn ({num_beams} beams "
+                f"{_g(abs(angle_increment) / _DEG)} degrees apart)")
     tol = sector_tolerance(t[2])
     for name, lo, hi in (("front", c.front_from, c.front_to),
                          ("front_right", c.front_right_from, c.front_right_to),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from dataclasses import dataclass, replace
 from typing import List, Optional, Tuple
 
@@ -60,6 +61,19 @@ def _text(name: str, value, empty_ok: bool = False) -> str:
     return value
 
 
+# A legal ROS graph name, as rosgraph.names.is_legal_name (without importing ROS).
+_ROS_NAME = re.compile(r"[~/A-Za-z][\w/]*")
+
+
+def topic_name(name: str, value) -> str:
+    """A topic parameter: a legal ROS name, not a number, a list, empty or with a space (rospy
+    raised on it once the node had started: a traceback, the node dead)."""
+    if not isinstance(value, str) or not _ROS_NAME.fullmatch(value) or "//" in value:
+        raise ValueError(f"{name}: expected a topic name (a letter, / or ~ first, then letters, "
+                         f"digits, _ and /), got {value!r}")
+    return value
+
+
 SIM_AXES = ("x", "y", "theta")
 
 
@@ -101,9 +115,10 @@ def read_sim_params(get) -> SimParams:
     if get("~map", None) is None:
         raise ValueError("~map: expected the map's YAML file (the parameter is not set)")
     values = {}
-    for name in ("map", "preset", "model_name", "odom_frame", "base_frame", "scan_frame",
-                 "scan_topic", "odom_topic", "cmd_vel_topic", "pose2d_topic"):
+    for name in ("map", "preset", "model_name", "odom_frame", "base_frame", "scan_frame"):
         values[name] = _text("~" + name, get("~" + name, getattr(d, name)))
+    for name in ("scan_topic", "odom_topic", "cmd_vel_topic", "pose2d_topic"):
+        values[name] = topic_name("~" + name, get("~" + name, getattr(d, name)))
     for name in ("settings", "robot", "result_file"):
         values[name] = _text("~" + name, get("~" + name, getattr(d, name)), empty_ok=True)
     task = get("~task", None)

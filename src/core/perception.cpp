@@ -205,6 +205,16 @@ std::string ScanLayoutProblem(const PerceptionConfig& config, const LidarConfig&
                   scan.range_max, needed, config.far_above, config.fit_max_range);
     return buf;
   }
+  // Beams over more than one turn (an angle_increment of 2 pi: every beam straight ahead) were
+  // each "within half a step" of any direction, and the robot drove by them.
+  const double step = std::abs(scan.angle_increment);
+  const double span = step * (scan.num_beams - 1);
+  if (scan.num_beams > 1 && span > 2 * std::numbers::pi + step / 2) {
+    std::snprintf(buf, sizeof buf,
+                  "beams over %g degrees, more than one turn (%d beams %g degrees apart)",
+                  span / kDegToRad, scan.num_beams, step / kDegToRad);
+    return buf;
+  }
   for (const auto& sector : Sectors(config, "orientation fit")) {
     const double tol = SectorTolerance(trained);
     for (int i : BeamsIn(trained, sector.from, sector.to)) {

@@ -209,6 +209,15 @@ TEST(Perception, LayoutsThatCannotReadTheTrainedStatesAreNamed) {
   EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, zero),
             "range_max 0 m is not above range_min 0.2 m");
   EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, trained), "");
+  // Every beam straight ahead (a step of one turn) was "within half a step" of any direction.
+  LidarConfig turns;
+  turns.angle_increment = 2 * kPi;
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, turns),
+            "beams over 129240 degrees, more than one turn (360 beams 360 degrees apart)");
+  LidarConfig closed;  // 361 beams from -180 to 180 degrees, both ends included: one turn
+  closed.num_beams = 361;
+  closed.angle_min = -kPi;
+  EXPECT_EQ(ScanLayoutProblem(PerceptionConfig{}, trained, closed), "");
   // Perceive stays safe on the uncovered beams (-105..-91 degrees): they read as no return.
   const Perception p(PerceptionConfig{}, trained, half);
   EXPECT_EQ(p.Perceive(std::vector<float>(181, 0.5f)).right, 0.5f);
