@@ -127,7 +127,8 @@ Map ParseMapNode(const YAML::Node& root, const MapReader& r, const std::string& 
     } else if (w["center"]) {
       const auto c = r.Tuple(w["center"], field + ".center", 2, "[x, y]");
       const double len = r.Length(w["length"], field + ".length");
-      const double ang = w["angle"] ? r.Number(w["angle"], field + ".angle") : 0.0;
+      // Bounded as a pose's yaw is: cos(1e300) is no orientation anyone typed.
+      const double ang = w["angle"] ? r.Angle(w["angle"], field + ".angle") : 0.0;
       const double hx = 0.5 * len * std::cos(ang), hy = 0.5 * len * std::sin(ang);
       pts = {{c[0] - hx, c[1] - hy}, {c[0] + hx, c[1] + hy}};
     } else {

@@ -72,6 +72,14 @@ class MapReader {
     return v;
   }
 
+  double Angle(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (std::abs(v) > kMaxCoordinate) {
+      Fail(node, field, "a value within +-" + FormatDouble(kMaxCoordinate) + " (radians)");
+    }
+    return v;
+  }
+
   Pose PoseOf(const YAML::Node& node, const std::string& field) const {
     const auto v = Tuple(node, field, 3, "[x, y, yaw] in meters and radians");
     return {v[0], v[1], v[2]};

@@ -117,6 +117,12 @@ TEST(MapLoader, AWallGivenBothAsPointsAndAsCentreIsRefused) {
             std::string::npos);
 }
 
+TEST(MapLoader, AWallsAngleIsBoundedAsAYawIs) {
+  // angle: 1e300 was taken (its cosine no orientation anyone typed), a start's yaw refused.
+  EXPECT_EQ(ErrorOf("walls:\n  - {center: [0, 0], length: 1,\n     angle: 1e300}\n"),
+            "m.yaml:3: walls[0].angle: expected a value within +-10000 (radians)");
+}
+
 TEST(MapLoader, UnknownKeyIsAnError) {
   const std::string e = ErrorOf("walls: []\nwal: 3\n");
   EXPECT_NE(e.find("m.yaml:2: wal: expected one of the keys"), std::string::npos) << e;
