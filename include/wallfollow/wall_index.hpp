@@ -141,8 +141,8 @@ class WallIndex {
   // for collisions away from the walls.
   bool ClearanceAtLeast(Vec2 p, double clearance) const;
   // Whether Clearance(p) < `clearance` (meters), as `!ClearanceAtLeast(p, clearance) &&
-  // Clearance(p) < clearance` decides it, with one look-up of the cell for both: the collision
-  // test.
+  // (ClearanceBelow(p, clearance) || Clearance(p) < clearance)` decides it, with one look-up of
+  // the cell for all three: the collision test, and a random spawn's.
   bool ClearanceLess(Vec2 p, double clearance) const;
   // The clearance cells that ClearanceBelow(., clearance) does not rule out, ascending: every
   // point of the grid with a clearance of at least `clearance` lies in one of them.

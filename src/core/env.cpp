@@ -64,15 +64,16 @@ Pose Env::RandomFreePose(Rng& rng) const {
     const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
     // A yawed grid map's bounding box holds corners outside its image: no map there.
     if (!InArea(m, p)) continue;
-    // Most tries of a map with little free space land near walls: their cell's bound rejects
-    // them without a distance (the same decision, so the same draws and poses).
-    if (index_.ClearanceBelow(p, config_.spawn_clearance)) continue;
     // The index is exact below its margin, which decides ">= spawn_clearance" exactly when the
-    // clearance asked for is within the margin.
-    const double clearance = config_.spawn_clearance <= index_.clearance_margin()
-                                 ? index_.Clearance(p)
-                                 : ClearanceBruteForce(m, p);
-    if (clearance >= config_.spawn_clearance) return {p.x, p.y, yaw};
+    // clearance asked for is within the margin: one look-up of the clearance cell, whose bounds
+    // reject most tries next to the walls of a map with little free space without a distance
+    // (the same decision, so the same draws and poses).
+    if (config_.spawn_clearance <= index_.clearance_margin()) {
+      if (!index_.ClearanceLess(p, config_.spawn_clearance)) return {p.x, p.y, yaw};
+      continue;
+    }
+    if (index_.ClearanceBelow(p, config_.spawn_clearance)) continue;
+    if (ClearanceBruteForce(m, p) >= config_.spawn_clearance) return {p.x, p.y, yaw};
   }
   throw InputError(m.source, "a map with free space at least " +
                                  FormatRounded(config_.spawn_clearance) +

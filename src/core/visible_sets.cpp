@@ -57,6 +57,15 @@ constexpr int kBlockCells = 4;
 // smallest of a ladder whose estimate fits; a map on which none does gets no sets.
 constexpr double kMaxEstimate = 8e6;
 constexpr double kCellLadderStep = std::numbers::sqrt2;  // each rung's cell over the previous
+// EstimateWork units that each cell of an automatic rung counts besides its candidates, if the
+// build would build it (its centre within half a diagonal of free space): its depth buffer, its
+// two tree walks and its set. Calibrated by instruction counts (callgrind of the whole index on
+// one thread): about 26,000 instructions a built cell and 780 an estimated candidate (a 99 m
+// outdoor pen at 0.35 m cells, 70,000 built cells and 5.6 million estimated, 6.2 G; a 57 m
+// office of real rooms, 23,000 and 5.0 million, 4.5 G). Without it a map with many free cells
+// and few items near each (an outdoor pen, a big open hall; the 60 m building) took the
+// smallest cell whose candidates fit, and about 1 s of start-up.
+constexpr double kEstimatePerBuiltCell = 34;
 // Cells whose sets hold more than WallIndexConfig::visible_set_split_from items are split in four,
 // each quarter's set culled from its parent's with its parent's set as the occluders (every first
 // return from a point of the quarter is in it), down to kMaxSplitLevels halvings and quarters of at
@@ -335,8 +344,12 @@ class CellBuilder {
   // The depth buffer: each bin takes the smallest depth of a piece covering it whole.
   void Paint() {
     bucket_count_.assign(kDepthBuckets + 2, 0);
-    for (const Painted& p : pieces_) ++bucket_count_[p.bucket + 1];
-    for (int b = 0; b <= kDepthBuckets; ++b) bucket_count_[b + 1] += bucket_count_[b];
+    int top = 0;  // the deepest bucket painted: the prefix sums past it are never read
+    for (const Painted& p : pieces_) {
+      ++bucket_count_[p.bucket + 1];
+      top = std::max(top, p.bucket);
+    }
+    for (int b = 0; b <= top; ++b) bucket_count_[b + 1] += bucket_count_[b];
     order_.resize(pieces_.size());
     for (size_t n = 0; n < pieces_.size(); ++n) {
       order_[bucket_count_[pieces_[n].bucket]++] = static_cast<std::int32_t>(n);
@@ -363,14 +376,16 @@ class CellBuilder {
         paint(0, p.b0 + p.count - kBins);
       }
     }
-    for (int b = 0; b < kBins / kFine; ++b) {
-      fine_[b] = *std::max_element(depth_.begin() + b * kFine, depth_.begin() + (b + 1) * kFine);
-    }
-    for (int b = 0; b < kBins / kCoarse; ++b) {
-      const int per = kCoarse / kFine;
-      coarse_[b] = *std::max_element(fine_ + b * per, fine_ + (b + 1) * per);
-    }
-    whole_ = *std::max_element(coarse_, coarse_ + kBins / kCoarse);
+    // Block maxima as plain loops (no NaN here), which the compiler vectorises.
+    const auto block_max = [](const double* d, int n) {
+      double most = d[0];
+      for (int j = 1; j < n; ++j) most = most < d[j] ? d[j] : most;
+      return most;
+    };
+    for (int b = 0; b < kBins / kFine; ++b) fine_[b] = block_max(depth_.data() + b * kFine, kFine);
+    constexpr int kPer = kCoarse / kFine;
+    for (int b = 0; b < kBins / kCoarse; ++b) coarse_[b] = block_max(fine_ + b * kPer, kPer);
+    whole_ = block_max(coarse_, kBins / kCoarse);
   }
 
   // The largest blocked depth over bins [a, b): single bins up to whole fine blocks, fine blocks
@@ -544,15 +559,36 @@ double EstimateWork(const std::vector<WallIndex::Edge>& edges, const std::vector
   return total;
 }
 
+// Cells of a grid of `cell`-meter cells over the map that the build would build: those whose
+// centre is at most half a diagonal inside a solid (BuildVisibleSets skips the others).
+double BuiltCells(const WallIndex& index, Vec2 origin, int cols, int rows, double cell) {
+  const double rho = cell * std::numbers::sqrt2 / 2 + kNear;
+  double built = 0;
+  for (int row = 0; row < rows; ++row) {
+    for (int col = 0; col < cols; ++col) {
+      built +=
+          index.Clearance({origin.x + (col + 0.5) * cell, origin.y + (row + 0.5) * cell}) >= -rho;
+    }
+  }
+  return built;
+}
+
 // Whether a grid of `cell`-meter cells over the map is worth building: not too many cells, not
-// too sparse a map for sets to pay, and an estimated build within budget.
+// too sparse a map for sets to pay, and an estimated build within budget. The automatic ladder
+// (`ladder`) also counts kEstimatePerBuiltCell for each cell the build would build.
 bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circle>& circles,
-              Vec2 origin, double width, double height, double cell, double range) {
+              const WallIndex& index, Vec2 origin, double width, double height, double cell,
+              double range, bool ladder) {
   const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
   const double items = static_cast<double>(edges.size() + circles.size());
-  return cols * rows <= kMaxCells && cols * rows <= std::max(kMinCellCap, kCellsPerItem * items) &&
-         EstimateWork(edges, circles, origin, cell, static_cast<int>(cols), static_cast<int>(rows),
-                      range) <= kMaxEstimate;
+  if (cols * rows > kMaxCells || cols * rows > std::max(kMinCellCap, kCellsPerItem * items)) {
+    return false;
+  }
+  const int c = static_cast<int>(cols), r = static_cast<int>(rows);
+  double estimate = EstimateWork(edges, circles, origin, cell, c, r, range);
+  if (estimate > kMaxEstimate) return false;
+  if (ladder) estimate += kEstimatePerBuiltCell * BuiltCells(index, origin, c, r, cell);
+  return estimate <= kMaxEstimate;
 }
 
 // Meters, the side of a visible-set cell: the configured one, or the smallest automatic cell
@@ -564,11 +600,12 @@ bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circl
 // sets are loose where single grid cells make its surfaces (measured, 0.18 m cells cut the sets of
 // a 2 cm map by 18 % and of 5 cm maps by 4-5 %, for twice to seven times the build).
 double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Edge>& edges,
-                  const std::vector<Circle>& circles, Vec2 origin, double width, double height,
-                  double resolution) {
+                  const std::vector<Circle>& circles, const WallIndex& index, Vec2 origin,
+                  double width, double height, double resolution) {
   const double range = config.visible_set_range;
   if (config.visible_set_cell > 0) {
-    return CellFits(edges, circles, origin, width, height, config.visible_set_cell, range)
+    return CellFits(edges, circles, index, origin, width, height, config.visible_set_cell, range,
+                    false)
                ? config.visible_set_cell
                : 0.0;
   }
@@ -576,7 +613,7 @@ double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Ed
   const double finest = std::max(kMinGridVisibleSetCell, kGridCellsPerVisibleSetCell * resolution);
   while (resolution > 0 && first / kCellLadderStep >= finest * (1 - 1e-9)) first /= kCellLadderStep;
   for (double cell = first; cell <= kMaxAutoVisibleSetCell * (1 + 1e-9); cell *= kCellLadderStep) {
-    if (CellFits(edges, circles, origin, width, height, cell, range)) return cell;
+    if (CellFits(edges, circles, index, origin, width, height, cell, range, true)) return cell;
   }
   return 0.0;
 }
@@ -754,8 +791,8 @@ void WallIndex::BuildVisibleSets(const WallIndexConfig& config) {
   const double items = static_cast<double>(edges_.size() + map_.circles.size());
   if (config.visible_sets_from <= 0 || items < config.visible_sets_from) return;
   const double width = map_.upper.x - map_.lower.x, height = map_.upper.y - map_.lower.y;
-  const double cell =
-      ChooseCell(config, edges_, map_.circles, map_.lower, width, height, map_.import.resolution);
+  const double cell = ChooseCell(config, edges_, map_.circles, *this, map_.lower, width, height,
+                                 map_.import.resolution);
   // No grid fits: the tree serves every scan.
   if (cell <= 0) return;
   const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);

@@ -429,8 +429,11 @@ double WallIndex::Clearance(Vec2 p) const { return ClearanceInCell(SolidCell(p),
 
 bool WallIndex::ClearanceLess(Vec2 p, double clearance) const {
   const int k = SolidCell(p);
-  // The cell's stored bound clears most points away from the walls without a distance.
-  return !(k >= 0 && solid_lower_[k] >= clearance) && ClearanceInCell(k, p) < clearance;
+  // The cell's stored bounds clear most points away from the walls, and reject most points
+  // next to them, without a distance.
+  if (k >= 0 && solid_lower_[k] >= clearance) return false;
+  if (k >= 0 && solid_upper_[k] < clearance) return true;
+  return ClearanceInCell(k, p) < clearance;
 }
 
 double WallIndex::ClearanceInCell(int k, Vec2 p) const {

@@ -467,14 +467,15 @@ TEST(VisibleSets, FallBackToTheTreeWhereTheyDoNotApply) {
 }
 
 TEST(VisibleSets, CellsAreTheSmallestWithinTheBuildBudget) {
-  // A 20 m x 20 m building: the smallest automatic cell; the 60 m one, too many items for that:
-  // one rung up the ladder (0.25 m, 0.35 m).
+  // A 20 m x 20 m building: the smallest automatic cell; the 60 m one, too many items for that
+  // and, at the next rung, too many free cells (each costs its depth buffer besides its
+  // candidates, kEstimatePerBuiltCell): two rungs up the ladder (0.25 m, 0.35 m, 0.5 m).
   const WallIndex small(SlamLikeMap());
   EXPECT_EQ(small.visible_set_cell(), kMinAutoVisibleSetCell);
   const Map big = GenerateBenchScene("slam60");
   const WallIndex large(big);
-  EXPECT_NEAR(large.visible_set_cell(), 0.25 * std::numbers::sqrt2, 0.01);
-  EXPECT_LE(large.visible_set_cells(), 28900 * 1.02);
+  EXPECT_NEAR(large.visible_set_cell(), 0.5, 0.01);
+  EXPECT_LE(large.visible_set_cells(), 14400 * 1.02);
   // An explicit cell is kept.
   WallIndexConfig config;
   config.visible_set_cell = 0.4;
