@@ -10,6 +10,7 @@
 #include <wallfollow/figures.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/robot_profile.hpp>
 #include <wallfollow/start_suggest.hpp>
 #include <wallfollow/text.hpp>
 #include <wallfollow/wall_index.hpp>
@@ -33,7 +34,11 @@ Options:
                   on the robot's right and heading along it, as YAML starts: and tasks: (each
                   goal is where the PD wall follower got to in 20 s) to paste into the map;
                   --out draws them
-  --distance D    meters from the wall for --suggest [0.75, the middle of the Good band]
+  --distance D    meters from the wall for --suggest [the middle of the robot's Good band: 0.75
+                  for triton, 0.3 for turtlebot3_burger]
+  --robot NAME    the robot the starts are for: triton (the report's) or turtlebot3_burger
+                  (its collision distance, Good band and speeds, for the clearances and
+                  --suggest's distance and PD runs) [triton]
   --help, --version
 )";
 
@@ -60,8 +65,8 @@ double FreeArea(const wf::Map& map, const wf::WallIndex& index) {
   return static_cast<double>(free) * step * step;
 }
 
-void PrintPoses(const wf::Map& map) {
-  const double collision = wf::EnvConfig{}.collision_distance;
+void PrintPoses(const wf::Map& map, const wf::EnvConfig& env) {
+  const double collision = env.collision_distance;
   const auto clearance = [&](const wf::Pose& p) {
     const double c = wf::ClearanceBruteForce(map, {p.x, p.y});
     return wf::FormatDouble(std::round(c * 1000) / 1000) +
@@ -149,9 +154,10 @@ wf::UnknownCells ReadUnknownCells(const std::string& path, const wf::Map& map) {
 
 // The provenance line of --suggest's YAML: what found it and where the lines go.
 void PrintSuggestHeader(const wf::Map& map, size_t found, int count, double distance,
-                        bool distance_given) {
+                        bool distance_given, const std::string& robot) {
   std::string command = "wallfollow-map --suggest " + std::to_string(count);
   if (distance_given) command += " --distance " + wf::FormatRounded(distance);
+  if (!robot.empty()) command += " --robot " + robot;
   // A key given twice is refused, so a map with its own lists takes the items, not the keys.
   const std::string where =
       map.starts.empty() && map.tasks.empty()
@@ -165,16 +171,17 @@ void PrintSuggestHeader(const wf::Map& map, size_t found, int count, double dist
 // --suggest: YAML lines to paste into the map file. A list left empty is not printed (an empty
 // key does not load); a start without a task says why. Returns the starts; `tasks` gets the
 // suggested tasks, for the preview.
-std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, double distance,
+std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, const wf::EnvConfig& env,
+                                       const std::string& robot, int count, double distance,
                                        bool distance_given, std::vector<wf::Task>& tasks_out) {
-  const auto found = wf::SuggestStarts(index, wf::EnvConfig{}, count, distance);
+  const auto found = wf::SuggestStarts(index, env, count, distance);
   std::vector<wf::Pose> poses;
   const auto pose = [](const wf::Pose& p) {
     return "[" + wf::FormatRounded(p.x) + ", " + wf::FormatRounded(p.y) + ", " +
            wf::FormatRounded(p.yaw) + "]";
   };
   if (!found.empty()) {
-    PrintSuggestHeader(index.map(), found.size(), count, distance, distance_given);
+    PrintSuggestHeader(index.map(), found.size(), count, distance, distance_given, robot);
     std::printf("starts:\n");
   }
   size_t tasks = 0;
@@ -201,12 +208,13 @@ std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, do
       if (!found[k].has_task) std::printf("%s %zu", n++ == 0 ? "" : ",", k);
     }
     std::printf(
-        ": the PD wall follower collided or ended within 2 m of the start in 20 s (give a goal "
-        "by hand; wallfollow-eval --controller pd --start X,Y,YAW --goal X,Y,R tries it)\n");
+        ": the PD wall follower collided or ended within %s m of the start in 20 s (give a goal "
+        "by hand; wallfollow-eval --controller pd --start X,Y,YAW --goal X,Y,R tries it)\n",
+        wf::FormatRounded(wf::SuggestMinGoalGap(env)).c_str());
   }
   if (found.size() < static_cast<size_t>(count)) {
     // Narrow rooms and corridors have starts nearer the wall, still in the Good band.
-    const double good_from = wf::PerceptionConfig{}.close_below;
+    const double good_from = env.perception.close_below;
     const std::string hint = distance > good_from ? " (a smaller --distance, down to " +
                                                         wf::FormatRounded(good_from) +
                                                         " where Good begins, fits narrower spaces)"
@@ -219,42 +227,8 @@ std::vector<wf::Pose> PrintSuggestions(const wf::WallIndex& index, int count, do
   return poses;
 }
 
-int Run(int argc, char** argv) {
-  std::string out;
-  long long suggest = 0;
-  double distance = wf::TargetWallDistance(wf::PerceptionConfig{});
-  bool distance_given = false;
-  const std::vector<wf::cli::Flag> flags = {
-      {"out", true, [&](const std::string& v) { out = v; }},
-      {"suggest", true,
-       [&](const std::string& v) { suggest = wf::cli::ParseInteger("--suggest", v, 1, 1000); }},
-      {"distance", true,
-       [&](const std::string& v) {
-         distance = wf::cli::ParseNumbers("--distance", v, 1, "a distance in meters")[0];
-         if (!(distance >= 0.35 && distance <= 5)) {
-           throw wf::InputError("--distance", "0.35 to 5 meters, got '" + v + "'");
-         }
-         distance_given = true;
-       }},
-  };
-  const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-map", kUsage, flags);
-  if (!positional) return 0;
-  if (positional->empty()) {
-    throw wf::InputError("no map file given",
-                         "wallfollow-map F [--suggest N] [--out map.png] (see --help)");
-  }
-  if (positional->size() > 1) {
-    throw wf::InputError((*positional)[1], "unexpected argument: one map file (see --help)");
-  }
-  const std::string path = wf::cli::ResolveMapPath(positional->front());
-  if (distance_given && suggest == 0) throw wf::InputError("--distance", "goes with --suggest N");
-  // The preview must not replace the map or its image.
-  wf::cli::RefuseOverwritingInputs({{"--out", out}}, {path, ImageOf(path)});
-  const auto t0 = Clock::now();
-  const wf::Map map = wf::LoadMap(path);
-  const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  const wf::WallIndex index(map);
-  const double import_s = std::chrono::duration<double>(Clock::now() - t0).count();
+// The map's facts: size, solids, surfaces, free area, the import and its visible sets.
+void PrintFacts(const wf::Map& map, const wf::WallIndex& index, double load_s, double import_s) {
   std::printf("map %s (%s)\n", map.name.c_str(), map.source.c_str());
   std::printf("size      %.2f m x %.2f m, from (%.2f, %.2f) to (%.2f, %.2f)\n",
               map.upper.x - map.lower.x, map.upper.y - map.lower.y, map.lower.x, map.lower.y,
@@ -271,11 +245,72 @@ int Run(int argc, char** argv) {
                 index.visible_set_cells(), index.visible_set_cell(), index.MeanVisibleSetSize(),
                 index.visible_set_build_s());
   }
-  PrintPoses(map);
+}
+
+// The report's robot unless --robot names another: its collision distance, bands and speeds.
+// `distance` becomes the middle of its Good band unless given (`distance_text`), then it is
+// checked: a start nearer than the collision distance (and a margin) collides at once.
+wf::EnvConfig RobotEnv(const std::string& robot, const std::string& distance_text,
+                       double& distance) {
+  wf::Config config;
+  if (!robot.empty()) wf::ApplyRobot(config, robot);
+  const double nearest = config.env.collision_distance + 0.05;
+  if (distance_text.empty()) {
+    distance = wf::TargetWallDistance(config.env.perception);
+  } else if (!(distance >= nearest && distance <= 5)) {
+    throw wf::InputError("--distance", wf::FormatRounded(nearest) + " to 5 meters" +
+                                           (robot.empty() ? "" : " for " + robot) + ", got '" +
+                                           distance_text + "'");
+  }
+  return config.env;
+}
+
+int Run(int argc, char** argv) {
+  std::string out, robot;
+  long long suggest = 0;
+  double distance = 0;
+  std::string distance_text;
+  const std::vector<wf::cli::Flag> flags = {
+      {"out", true, [&](const std::string& v) { out = v; }},
+      {"suggest", true,
+       [&](const std::string& v) { suggest = wf::cli::ParseInteger("--suggest", v, 1, 1000); }},
+      {"distance", true,
+       [&](const std::string& v) {
+         distance = wf::cli::ParseNumbers("--distance", v, 1, "a distance in meters")[0];
+         distance_text = v;
+       }},
+      {"robot", true,
+       [&](const std::string& v) {
+         wf::FindRobot(v);  // an unknown name is refused here
+         robot = v;
+       }},
+  };
+  const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-map", kUsage, flags);
+  if (!positional) return 0;
+  if (positional->empty()) {
+    throw wf::InputError("no map file given",
+                         "wallfollow-map F [--suggest N] [--out map.png] (see --help)");
+  }
+  if (positional->size() > 1) {
+    throw wf::InputError((*positional)[1], "unexpected argument: one map file (see --help)");
+  }
+  const std::string path = wf::cli::ResolveMapPath(positional->front());
+  const bool distance_given = !distance_text.empty();
+  if (distance_given && suggest == 0) throw wf::InputError("--distance", "goes with --suggest N");
+  const wf::EnvConfig env = RobotEnv(robot, distance_text, distance);
+  // The preview must not replace the map or its image.
+  wf::cli::RefuseOverwritingInputs({{"--out", out}}, {path, ImageOf(path)});
+  const auto t0 = Clock::now();
+  const wf::Map map = wf::LoadMap(path);
+  const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const wf::WallIndex index(map);
+  const double import_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  PrintFacts(map, index, load_s, import_s);
+  PrintPoses(map, env);
   std::vector<wf::Task> suggested_tasks;
   const std::vector<wf::Pose> suggested =
-      suggest > 0 ? PrintSuggestions(index, static_cast<int>(suggest), distance, distance_given,
-                                     suggested_tasks)
+      suggest > 0 ? PrintSuggestions(index, env, robot, static_cast<int>(suggest), distance,
+                                     distance_given, suggested_tasks)
                   : std::vector<wf::Pose>{};
   if (!out.empty()) {
     const wf::UnknownCells unknown = ReadUnknownCells(path, map);

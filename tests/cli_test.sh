@@ -309,7 +309,15 @@ such.yaml"; one_line_error 'no.nsuch.yaml: a readable'
     grep -q "^# [12] starts\? 0.5 m .*(wallfollow-map --suggest 2 --distance 0.5); paste into" "$tmp/out" || fail "header with --distance: $(cat "$tmp/out")"
     sed -n '/^starts:/,$p' "$tmp/out" >"$tmp/narrow-s.yaml"
     cat "$tmp/narrow.yaml" "$tmp/narrow-s.yaml" >"$tmp/narrow-mine.yaml"
-    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow-mine.yaml" ;;
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow-mine.yaml"
+    # --robot: a TurtleBot3's Good band (0.3 m from the wall) and speeds (goals at least 0.55 m
+    # away, radius 0.25 m), in the header; its smaller collision distance allows nearer starts.
+    expect_exit 0 "$bin/wallfollow-map" "$src/maps/turtlebot3_world.yaml" --suggest 2 --robot turtlebot3_burger
+    grep -q "^# 2 starts 0.3 m .*(wallfollow-map --suggest 2 --robot turtlebot3_burger)" "$tmp/out" || fail "--robot header: $(cat "$tmp/out")"
+    grep -q "^  - {name: suggested_0, .*, 0.25\], time_limit: 60}" "$tmp/out" || fail "--robot task: $(cat "$tmp/out")"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/narrow.yaml" --suggest 2 --distance 0.3; one_line_error "--distance: 0.35 to 5 meters"
+    expect_exit 0 "$bin/wallfollow-map" "$tmp/narrow.yaml" --suggest 2 --distance 0.3 --robot turtlebot3_burger
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/narrow.yaml" --robot r2d2; one_line_error "--robot" ;;
   run_script)
     # scripts/run's count is the table's: the report recipe's seed 1 times out on three courses
     # where the PD controller passes (the count once took the PD's "passed" for the table's).

@@ -21,7 +21,12 @@ struct SuggestedStart {
 // Up to `count` starts spread over the free space of `index`'s map (each as far as possible from
 // those already chosen), `distance` meters from a straight wall on the right that goes on for at
 // least a metre ahead, with no other wall nearer. Deterministic.
+// For a robot slower than the report's (config.actions), the goal is nearer in proportion: at
+// least SuggestMinGoalGap(config) from the start (2 m for the Triton), its radius 0.5 m for the
+// Triton and 0.25 m for a TurtleBot3 Burger.
 std::vector<SuggestedStart> SuggestStarts(const WallIndex& index, const EnvConfig& config,
                                           int count, double distance);
+// Meters from the start a suggested task's goal must be at least.
+double SuggestMinGoalGap(const EnvConfig& config);
 
 }  // namespace wallfollow

@@ -19,6 +19,9 @@ constexpr double kTimeFactor = 3.0;     // the task's time limit over the PD con
 constexpr double kMinSpread = 0.5;      // meters: no two suggestions nearer than this
 constexpr double kMaxSamples = 4e6;     // candidate positions: coarser on maps over 200 m wide
 
+// m/s, the report's fastest action, at which kMinGoalGap and kGoalRadius hold as they are.
+constexpr double kReferenceSpeed = 0.8;
+
 // Positions `distance` from the nearest wall, heading so that the wall is on the right, where the
 // wall goes on (at about the same distance) for kAhead. The nearest wall's direction is the
 // clearance's downhill gradient, so rough SLAM walls work as well as straight ones.
@@ -72,7 +75,17 @@ std::vector<Pose> Spread(const std::vector<Pose>& candidates, int count) {
   return chosen;
 }
 
+// The factor on kMinGoalGap and kGoalRadius for a robot slower than the report's: 1 for the
+// Triton, 0.275 for a TurtleBot3 Burger (0.22 m/s), which the PD controller takes about 1.9 m in
+// 20 s.
+double LengthScale(const EnvConfig& config) {
+  const auto& v = config.actions.linear;
+  return std::min(1.0, *std::max_element(v.begin(), v.end()) / kReferenceSpeed);
+}
+
 }  // namespace
+
+double SuggestMinGoalGap(const EnvConfig& config) { return kMinGoalGap * LengthScale(config); }
 
 std::vector<SuggestedStart> SuggestStarts(const WallIndex& index, const EnvConfig& config,
                                           int count, double distance) {
@@ -90,9 +103,10 @@ std::vector<SuggestedStart> SuggestStarts(const WallIndex& index, const EnvConfi
         "probe", p, {{index.map().upper.x + 1e3, index.map().upper.y + 1e3}, 1e-3}, kProbeTime};
     const TaskResult r = EvaluateTask(env, controller, probe);
     const Pose& end = r.trajectory.back();
-    if (!r.collided && std::hypot(end.x - p.x, end.y - p.y) >= kMinGoalGap) {
+    if (!r.collided && std::hypot(end.x - p.x, end.y - p.y) >= SuggestMinGoalGap(config)) {
       s.has_task = true;
-      s.goal = {{end.x, end.y}, kGoalRadius};
+      // At least turtlebot3_world's 0.25 m.
+      s.goal = {{end.x, end.y}, kGoalRadius * std::max(0.5, LengthScale(config))};
       s.time_limit = kTimeFactor * kProbeTime;
     }
     out.push_back(s);
