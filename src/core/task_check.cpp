@@ -3,6 +3,7 @@
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/task_check.hpp>
+#include <wallfollow/text.hpp>
 
 namespace wallfollow {
 namespace {
@@ -53,15 +54,17 @@ void CheckTask(const Map& map, const Task& task, const std::string& where) {
                                 FormatDouble(kMaxPoseValue) + " and a positive radius");
   }
   const Vec2 start{task.start.x, task.start.y};
-  // An imported grid map's bounds hold its own poses; its image is what it knows.
-  if (!Inside(map, start) || !InArea(map, start)) {
-    throw InputError(
-        where, what + "a start inside the map" + (map.area.empty() ? "'s bounds" : "'s image"));
-  }
-  if (!Inside(map, g.center) || !InArea(map, g.center)) {
-    throw InputError(
-        where, what + "a goal inside the map" + (map.area.empty() ? "'s bounds" : "'s image"));
-  }
+  // An imported grid map's bounds hold its own poses; its image is what it knows. Where the
+  // point is and where the map lies, so a typed coordinate is found at once.
+  const auto outside = [&](const char* which, const Vec2& p) {
+    return InputError(
+        where, what + which + " inside the map" + (map.area.empty() ? "'s bounds" : "'s image") +
+                   " (" + FormatRounded(map.lower.x) + ".." + FormatRounded(map.upper.x) + " x " +
+                   FormatRounded(map.lower.y) + ".." + FormatRounded(map.upper.y) + "), but (" +
+                   FormatDouble(p.x) + ", " + FormatDouble(p.y) + ") is outside it");
+  };
+  if (!Inside(map, start) || !InArea(map, start)) throw outside("a start", start);
+  if (!Inside(map, g.center) || !InArea(map, g.center)) throw outside("a goal", g.center);
   if (ClearanceBruteForce(map, start) <= 0.0) {
     throw InputError(where, what + "a start in free space, but (" + FormatDouble(start.x) + ", " +
                                 FormatDouble(start.y) + ") is inside a wall");

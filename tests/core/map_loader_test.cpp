@@ -317,6 +317,10 @@ TEST(RosMap, PosesOutsideTheImageAreRefusedWithTheirLine) {
   EXPECT_NE(error("tasks:\n  - {name: t, start: [0.25, -0.25, 0], goal: [100, 100, 0.2]}\n")
                 .find("task t: a goal inside the map's image"),
             std::string::npos);
+  // Where the goal is and where the map lies: a typed coordinate is found at once.
+  EXPECT_NE(error("tasks:\n  - {name: t, start: [0.25, -0.25, 0], goal: [100, 100, 0.2]}\n")
+                .find("), but (100, 100) is outside it"),
+            std::string::npos);
   EXPECT_EQ(error("starts:\n  - [0.25, -0.25, 0]\n"), "");
 }
 
