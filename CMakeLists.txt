@@ -110,6 +110,7 @@ wallfollow_library(learning
   src/learning/evaluate.cpp
   src/learning/learner.cpp
   src/learning/qtable.cpp
+  src/learning/repair.cpp
   src/learning/stats.cpp
   src/learning/suite.cpp
   src/learning/start_suggest.cpp

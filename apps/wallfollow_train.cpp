@@ -463,6 +463,12 @@ std::string Ending(const wf::TrainResult& r) {
          std::to_string(k.score.passed) + "/" + std::to_string(k.score.total) +
          " validation courses)";
   }
+  if (r.repair.ran) {
+    const size_t n = r.repair.changes.size();
+    s += ", repaired in " + std::to_string(n) + (n == 1 ? " state" : " states") + " (" +
+         std::to_string(r.repair.passed_before) + " -> " + std::to_string(r.repair.passed_after) +
+         "/" + std::to_string(r.repair.cases) + " training courses)";
+  }
   return s;
 }
 

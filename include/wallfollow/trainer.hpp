@@ -9,6 +9,7 @@
 #include <wallfollow/env_set.hpp>
 #include <wallfollow/learner.hpp>
 #include <wallfollow/qtable.hpp>
+#include <wallfollow/repair.hpp>
 
 namespace wallfollow {
 
@@ -91,6 +92,9 @@ struct TrainConfig {
   GuideBy guide_by = GuideBy::kPd;
   UnvisitedFallback fallback = UnvisitedFallback::kNone;
   ValidationConfig validation;
+  // Table repair after training (repair.hpp): a budgeted search over the kept table's greedy
+  // actions on the training or validation courses, under the validation checks' noise (off: 0).
+  RepairConfig repair;
   std::uint64_t seed = 1;  // fixes every random draw of the run
 };
 
@@ -209,6 +213,7 @@ struct TrainResult {
   std::vector<int> unvisited;                     // states never updated (fallback applied)
   std::vector<ValidationCheck> checks;
   int kept_check = -1;  // index into checks of the kept table (-1: the final table)
+  RepairResult repair;  // what the table repair changed in `q` (TrainOn, train.repair > 0)
 };
 
 // guide * guide_decay^k for episode k (0-based): the probability of the demonstrator's action.

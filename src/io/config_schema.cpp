@@ -1,5 +1,7 @@
 #include "config_schema.hpp"
 
+#include <wallfollow/error.hpp>
+
 namespace wallfollow::schema {
 namespace {
 
@@ -73,6 +75,35 @@ std::vector<Row> TrainRows() {
        Choice{[](const Config& c) { return std::string(FallbackName(c.train.fallback)); },
               [](Config& c, const std::string& v) { c.train.fallback = ParseFallback(v); },
               "none or nearest"}},
+  };
+}
+
+// The table repair after training (repair.hpp).
+std::vector<Row> RepairRows() {
+  using R = Range;
+  return {
+      {"train.repair", "control steps of table repair after training, 0: off",
+       Ref<std::uint64_t>{&At<&Config::train, &TrainConfig::repair, &RepairConfig::budget>}},
+      {"train.repair_window", "steps before a repair course's failure whose states are changed",
+       Ref<int>{&At<&Config::train, &TrainConfig::repair, &RepairConfig::window>, R::kPositive}},
+      {"train.repair_alternatives", "actions tried per state by the repair, best Q value first",
+       Ref<int>{&At<&Config::train, &TrainConfig::repair, &RepairConfig::alternatives>,
+                R::kNonNegative}},
+      {"train.repair_depth", "changes made together for one failing repair course",
+       Ref<int>{&At<&Config::train, &TrainConfig::repair, &RepairConfig::depth>, R::kPositive}},
+      {"train.repair_on", "train|validate|both, the courses the repair runs",
+       Choice{[](const Config& c) { return std::string(RepairSuiteName(c.train.repair.on)); },
+              [](Config& c, const std::string& v) { c.train.repair.on = ParseRepairSuite(v); },
+              "train, validate or both"}},
+      {"train.repair_noise", "checks|none, the repair's runs with the checks' noise or clean",
+       Choice{[](const Config& c) { return std::string(c.train.repair.noisy ? "checks" : "none"); },
+              [](Config& c, const std::string& v) {
+                if (v != "checks" && v != "none") throw InputError("", "checks or none");
+                c.train.repair.noisy = v == "checks";
+              },
+              "checks or none"}},
+      {"train.repair_draws", "runs per repair course, each with its own noise draw",
+       Ref<int>{&At<&Config::train, &TrainConfig::repair, &RepairConfig::draws>, R::kPositive}},
   };
 }
 
@@ -247,7 +278,8 @@ std::vector<Row> IndexRows() {
 const std::vector<Row>& Rows() {
   static const std::vector<Row> rows = [] {
     std::vector<Row> all;
-    for (const auto& part : {TrainRows(), ValidateRows(), EnvRows(), SensorRows(), IndexRows()}) {
+    for (const auto& part :
+         {TrainRows(), RepairRows(), ValidateRows(), EnvRows(), SensorRows(), IndexRows()}) {
       all.insert(all.end(), part.begin(), part.end());
     }
     return all;

@@ -19,8 +19,8 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   }
   // The default recipe (docs/training.md): the report's state and action definitions and its
   // reward plus progress and front-penalty terms, trained on generated courses with count-based
-  // exploration and validation-based selection under noisy ranges (docs/learning-study.md
-  // measures each choice).
+  // exploration, validation-based selection under noisy ranges and a table repair on the
+  // training courses after training (docs/learning-study.md measures each choice).
   Config c;
   c.train.suite = "gen:90:100000";
   c.train.map_weight = 0.2;
@@ -38,6 +38,8 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   c.train.validation.dropout = 0.05;
   c.train.min_tries = 10;
   c.train.learner.alpha_start = 1;
+  c.train.repair.budget = 50000;
+  c.train.repair.noisy = false;
   c.env.reward.progress = 300;
   c.env.reward.front_penalty = 3000;
   c.env.reward.streak_cap = 20;

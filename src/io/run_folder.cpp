@@ -112,6 +112,25 @@ nlohmann::json WorldsJson(const std::vector<WorldTally>& worlds) {
   return out;
 }
 
+// summary.json's "repair": what the table repair after training changed (train.repair).
+nlohmann::json RepairJson(const RepairResult& r, const ActionSet& actions) {
+  nlohmann::json changes = nlohmann::json::array();
+  for (const RepairChange& c : r.changes) {
+    changes.push_back({{"state", StateName(c.state)},
+                       {"from", ActionName(actions, c.from)},
+                       {"to", ActionName(actions, c.to)},
+                       {"case", c.fixed},
+                       {"gained", c.gained}});
+  }
+  return {{"cases", r.cases},
+          {"passed_before", r.passed_before},
+          {"passed_after", r.passed_after},
+          {"trials", r.trials},
+          {"steps", r.steps},
+          {"budget_spent", r.budget_spent},
+          {"changes", changes}};
+}
+
 // summary.json's "validation" (every check) and "kept_table" (which table was kept, and why).
 void AddValidation(nlohmann::json& summary, const TrainResult& result, ValidationQuality quality) {
   const bool speed = quality == ValidationQuality::kSpeed;
@@ -175,6 +194,7 @@ void WriteRunFiles(const std::filesystem::path& out, const Config& config, const
   summary["unvisited_states"] = unvisited;
   summary["fallback"] = FallbackName(config.train.fallback);
   AddValidation(summary, result, config.train.validation.quality);
+  if (result.repair.ran) summary["repair"] = RepairJson(result.repair, config.env.actions);
   if (!worlds.empty()) summary["worlds"] = WorldsJson(worlds);
   WriteFileAtomic((out / "summary.json").string(),
                   summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");

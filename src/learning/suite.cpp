@@ -316,13 +316,65 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
   return w;
 }
 
-std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
-                                                   const EnvConfig& env, const TrainConfig& train) {
-  if (train.validation.every <= 0) return nullptr;
+namespace {
+
+// The environment of the validation checks' runs (and of a table repair's): the training run's,
+// with validate.noise_stddev and validate.dropout in place of the LiDAR's own.
+EnvConfig CheckEnv(const EnvConfig& env, const TrainConfig& train) {
   EnvConfig checks = env;
   if (train.validation.noise_stddev > 0) checks.lidar.noise_stddev = train.validation.noise_stddev;
   if (train.validation.dropout > 0) checks.lidar.dropout = train.validation.dropout;
-  return std::make_unique<SuiteValidator>(worlds.validation, checks, train.seed,
+  return checks;
+}
+
+// The environment of a table repair's runs: the checks', or without range noise and dropout.
+EnvConfig RepairEnv(const EnvConfig& env, const TrainConfig& train) {
+  if (train.repair.noisy) return CheckEnv(env, train);
+  EnvConfig clean = env;
+  clean.lidar.noise_stddev = 0;
+  clean.lidar.dropout = 0;
+  return clean;
+}
+
+// Table repair's noise streams start here, apart from the episodes' and the checks'.
+constexpr std::uint64_t kRepairStream = 0x5245'5000'0000'0000ull;
+
+// The repair's cases: every task of the generated training courses and/or the validation
+// courses (never the --map worlds, which may be evaluation courses), train.repair_draws runs
+// each with fixed noise seeds, the second and later from a start jittered as env.start_jitter
+// and env.start_jitter_yaw jitter an episode's (a jittered start too near a wall is not used).
+std::vector<RepairCase> RepairCases(const TrainingWorlds& worlds, const EnvConfig& env,
+                                    const TrainConfig& train) {
+  std::vector<RepairCase> cases;
+  const auto add = [&](const Suite& suite) {
+    for (size_t m = 0; m < suite.size(); ++m) {
+      for (const Task& t : suite.map(m).tasks) {
+        for (int d = 0; d < std::max(train.repair.draws, 1); ++d) {
+          const std::uint64_t seed = DeriveSeed(train.seed, kRepairStream + cases.size());
+          RepairCase c{&suite.index(m), t, seed};
+          if (d > 0) {
+            Rng rng(DeriveSeed(seed, 1));
+            const double j = env.start_jitter, jy = env.start_jitter_yaw;
+            const Pose p{t.start.x + rng.Uniform(-j, j), t.start.y + rng.Uniform(-j, j),
+                         t.start.yaw + rng.Uniform(-jy, jy)};
+            if (suite.index(m).Clearance({p.x, p.y}) > env.collision_distance) c.task.start = p;
+          }
+          cases.push_back(std::move(c));
+        }
+      }
+    }
+  };
+  if (train.repair.on != RepairSuite::kValidate) add(worlds.generated);
+  if (train.repair.on != RepairSuite::kTrain) add(worlds.validation);
+  return cases;
+}
+
+}  // namespace
+
+std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
+                                                   const EnvConfig& env, const TrainConfig& train) {
+  if (train.validation.every <= 0) return nullptr;
+  return std::make_unique<SuiteValidator>(worlds.validation, CheckEnv(env, train), train.seed,
                                           train.validation.quality);
 }
 
@@ -330,11 +382,20 @@ TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const Tr
                     int batch, int threads, TrainOptions options) {
   const std::unique_ptr<SuiteValidator> validator = MakeSuiteValidator(worlds, env, train);
   if (validator) options.validator = validator.get();
-  if (batch > 1) return TrainBatched(worlds.worlds, env, train, batch, threads, options);
-  // A second thread runs each check while the next episodes train: the same result.
-  options.overlap_validation = threads >= 2;
-  EnvSet envs(worlds.worlds, env);
-  return Train(envs, &worlds.worlds, train, options);
+  TrainResult result;
+  if (batch > 1) {
+    result = TrainBatched(worlds.worlds, env, train, batch, threads, options);
+  } else {
+    // A second thread runs each check while the next episodes train: the same result.
+    options.overlap_validation = threads >= 2;
+    EnvSet envs(worlds.worlds, env);
+    result = Train(envs, &worlds.worlds, train, options);
+  }
+  if (train.repair.budget > 0 && !result.interrupted) {
+    result.repair =
+        RepairTable(result.q, RepairCases(worlds, env, train), RepairEnv(env, train), train.repair);
+  }
+  return result;
 }
 
 }  // namespace wallfollow

@@ -8,6 +8,7 @@
 #include <wallfollow/course_gen.hpp>
 #include <wallfollow/error.hpp>
 #include <wallfollow/map_loader.hpp>
+#include <wallfollow/repair.hpp>
 #include <wallfollow/robot_profile.hpp>
 #include <wallfollow/suite.hpp>
 
@@ -345,6 +346,91 @@ TEST(Suite, RecipeRunKeepsTheBestCheckAndDoesNotDependOnThreads) {
   // Batches of one are the serial algorithm, validation included.
   const TrainResult batch1 = TrainOn(*worlds, c.env, c.train, 1, 2, {});
   EXPECT_EQ(batch1.q.values, serial.q.values);
+}
+
+TEST(Repair, ABrokenStateOfTheRuleTableIsRepairedAndTheTableKeepsItsValues) {
+  Suite suite;
+  suite.Add(LoadMap(testing::SourcePath("maps/inside_corner.yaml")));
+  const EnvConfig env;  // the report's, noise-free
+  const Task& task = suite.map(0).tasks[0];
+  Env e(suite.index(0), env);
+  QTable rule;
+  for (int s = 0; s < kNumStates; ++s) {
+    for (int a = 0; a < kNumActions; ++a) rule.at(s, a) = a == RuleAction(s) ? 1.0 : -0.1 * a;
+  }
+  ASSERT_TRUE(EvaluateTask(e, rule, task).success);
+  // Break the rule in the state visited last that makes the run fail.
+  std::vector<int> visited;
+  const Controller record = [&](const Observation& o) {
+    visited.push_back(o.state());
+    const int a = rule.Greedy(o.state());
+    return Command{env.actions.v(a), env.actions.w(a)};
+  };
+  EvaluateTask(e, record, task, 0, false);
+  QTable broken = rule;
+  int state = -1;
+  for (auto it = visited.rbegin(); it != visited.rend() && state < 0; ++it) {
+    for (int a = 0; a < kNumActions && state < 0; ++a) {
+      QTable t = rule;
+      std::swap(t.at(*it, a), t.at(*it, RuleAction(*it)));
+      if (!EvaluateTask(e, t, task).success) {
+        broken = t;
+        state = *it;
+      }
+    }
+  }
+  ASSERT_GE(state, 0);
+  const std::vector<RepairCase> cases = {{&suite.index(0), task, 7}};
+  RepairConfig c;
+  c.budget = 20000;
+  c.window = 1000;
+  QTable repaired = broken;
+  const RepairResult r = RepairTable(repaired, cases, env, c);
+  EXPECT_TRUE(r.ran);
+  EXPECT_EQ(r.passed_before, 0);
+  EXPECT_EQ(r.passed_after, 1);
+  ASSERT_FALSE(r.changes.empty());
+  EXPECT_LE(r.steps, static_cast<std::int64_t>(c.budget) + 1000);
+  EXPECT_TRUE(EvaluateTask(e, repaired, task).success);
+  // Each changed row holds its old values, swapped: still a Q-table, whose argmax is the repair.
+  for (int s = 0; s < kNumStates; ++s) {
+    std::vector<double> before(&broken.values[s * kNumActions],
+                               &broken.values[s * kNumActions + 9]);
+    std::vector<double> after(&repaired.values[s * kNumActions],
+                              &repaired.values[s * kNumActions + 9]);
+    std::sort(before.begin(), before.end());
+    std::sort(after.begin(), after.end());
+    EXPECT_EQ(before, after) << StateName(s);
+  }
+  for (const RepairChange& ch : r.changes) EXPECT_EQ(repaired.Greedy(ch.state), ch.to);
+  // Deterministic; and a budget of 0 changes nothing.
+  QTable again = broken;
+  RepairTable(again, cases, env, c);
+  EXPECT_EQ(again.values, repaired.values);
+  c.budget = 0;
+  QTable off = broken;
+  EXPECT_FALSE(RepairTable(off, cases, env, c).ran);
+  EXPECT_EQ(off.values, broken.values);
+}
+
+TEST(Repair, ARecipeRunRepairsOnItsTrainingCoursesOnly) {
+  Config c = SmallRecipe();
+  c.train.max_total_steps = 10000;
+  c.train.repair.budget = 20000;
+  c.train.repair.draws = 2;
+  const auto worlds =
+      PrepareTraining({testing::SourcePath("maps/largemaze.yaml")}, c.train, c.index);
+  const TrainResult a = TrainOn(*worlds, c.env, c.train, 1, 1, {});
+  ASSERT_TRUE(a.repair.ran);
+  EXPECT_EQ(a.repair.cases, 2 * static_cast<int>(worlds->generated.size()));  // not largemaze
+  EXPECT_GE(a.repair.passed_after, a.repair.passed_before);
+  // The same with the checks on a second thread, and on the validation courses too.
+  c.train.repair.on = RepairSuite::kBoth;
+  const TrainResult b = TrainOn(*worlds, c.env, c.train, 1, 2, {});
+  EXPECT_EQ(b.repair.cases,
+            2 * static_cast<int>(worlds->generated.size() + worlds->validation.size()));
+  EXPECT_EQ(b.kept_check, a.kept_check);  // the same training, thread count aside
+  EXPECT_GE(b.repair.passed_after, b.repair.passed_before);
 }
 
 TEST(Suite, EveryEpisodeDrawsItsWorldFromItsSeed) {
