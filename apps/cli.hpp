@@ -19,6 +19,7 @@
 #include <vector>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
+#include <wallfollow/map_loader.hpp>
 #include <wallfollow/text.hpp>
 
 namespace wallfollow::cli {
@@ -264,6 +265,10 @@ inline std::string ShortPath(const std::string& path) {
 // benchmark or evaluation.
 inline void RefuseUnwritableFile(const std::string& flag, const std::string& path) {
   if (path.empty()) return;
+  // "-" is standard output to most programs; a file named "-" appeared instead.
+  if (path == "-") {
+    throw InputError(flag, "a file name, but '-' is not standard output here (give /dev/stdout)");
+  }
   const std::filesystem::path target = WrittenPath(path);
   std::error_code ec;
   if (std::filesystem::is_directory(target, ec)) {
@@ -281,6 +286,19 @@ inline void RefuseUnwritableFile(const std::string& flag, const std::string& pat
     throw InputError(flag, "a file name of at most " + std::to_string(name_max) + " bytes, but " +
                                ShortPath(path) + " has one of " + std::to_string(name.size()));
   }
+}
+
+// The files the maps `paths` are read from: each YAML file and a ROS map's image (an output
+// onto the image, --json m.pgm, replaced the map's picture with JSON).
+inline std::vector<std::string> MapFiles(const std::vector<std::string>& paths) {
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    if (p.empty()) continue;
+    files.push_back(p);
+    std::string image = MapImagePath(p);
+    if (!image.empty()) files.push_back(std::move(image));
+  }
+  return files;
 }
 
 // Refuses an output that would overwrite an input or another output (--json onto the --qtable

@@ -233,7 +233,8 @@ int Run(int argc, char** argv) {
   if (!parsed) return 0;
   const Options& o = *parsed;
   // Before the scenes are generated (seconds) and benched (minutes).
-  wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}}, o.maps);  // never onto a --map
+  // Never onto a --map or its image.
+  wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}}, wf::cli::MapFiles(o.maps));
   std::vector<Scene> scenes;
   for (const std::string& name : wf::BenchSceneNames()) {
     if (o.scene != "all" && o.scene != name) continue;

@@ -151,19 +151,22 @@ void CheckOptions(const Options& o) {
   if (o.time_limit_given && o.start_text.empty()) {
     throw wf::InputError("--time-limit", "goes with --start/--goal");
   }
-  std::vector<std::string> inputs = {o.qtable_path, o.config_path, o.map_path};
-  // The maps of a suite folder or list are inputs too (--json onto one of them destroyed it).
+  std::vector<std::string> inputs = {o.qtable_path, o.config_path};
+  // The maps, with their images, and those of a suite folder or list are inputs too (--json onto
+  // one of them destroyed it).
+  std::vector<std::string> maps = {o.map_path};
   if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0 &&
       o.suite_spec.rfind("bld:", 0) != 0) {
     std::error_code ec;
     if (std::filesystem::is_directory(o.suite_spec, ec)) {
       for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {
-        inputs.push_back(e.path().string());
+        maps.push_back(e.path().string());
       }
     } else {
-      for (const std::string& p : wf::Split(o.suite_spec, ',')) inputs.push_back(wf::Trim(p));
+      for (const std::string& p : wf::Split(o.suite_spec, ',')) maps.push_back(wf::Trim(p));
     }
   }
+  for (std::string& f : wf::cli::MapFiles(maps)) inputs.push_back(std::move(f));
   if (!o.qtable_path.empty()) {
     const auto dir = std::filesystem::path(o.qtable_path).parent_path();
     inputs.push_back((dir / "config.yaml").string());

@@ -84,22 +84,6 @@ void PrintPoses(const wf::Map& map, const wf::EnvConfig& env) {
   }
 }
 
-// The image a ROS map_server YAML file names (image: at the top level), beside the file; "" if
-// none is named.
-std::string ImageOf(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("image:", 0) != 0) continue;
-    std::string value = wf::Trim(line.substr(6, line.find('#') - 6));
-    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'')) {
-      value = value.substr(1, value.size() - 2);
-    }
-    return (std::filesystem::path(path).parent_path() / value).string();
-  }
-  return "";
-}
-
 // The unknown cells of a ROS map_server map, for the preview, read again from its YAML's
 // top-level keys and its image; empty (no unknown shading) for a wallfollow map or a YAML file
 // written in another style.
@@ -299,7 +283,7 @@ int Run(int argc, char** argv) {
   if (distance_given && suggest == 0) throw wf::InputError("--distance", "goes with --suggest N");
   const wf::EnvConfig env = RobotEnv(robot, distance_text, distance);
   // The preview must not replace the map or its image.
-  wf::cli::RefuseOverwritingInputs({{"--out", out}}, {path, ImageOf(path)});
+  wf::cli::RefuseOverwritingInputs({{"--out", out}}, wf::cli::MapFiles({path}));
   const auto t0 = Clock::now();
   const wf::Map map = wf::LoadMap(path);
   const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -667,13 +667,15 @@ void RefuseMapsAmongOutputs(const Options& o) {
         "curve.csv", "sweep.json", "curve.png"}) {
     outputs.emplace_back("--out", (std::filesystem::path(o.out_dir) / f).string());
   }
-  std::vector<std::string> maps = o.map_paths;
-  for (const std::string& p : wf::Split(o.eval_maps, ',')) maps.push_back(wf::Trim(p));
+  std::vector<std::string> paths = o.map_paths;
+  for (const std::string& p : wf::Split(o.eval_maps, ',')) paths.push_back(wf::Trim(p));
+  const std::vector<std::string> maps = wf::cli::MapFiles(paths);  // with their images
   for (const auto& [flag, out] : outputs) {
     for (const std::string& m : maps) {
       if (!m.empty() && wf::cli::SameFile(out, m)) {
-        throw wf::InputError("--map", m + ": a map outside the files the run writes into " +
-                                          o.out_dir + " (it would be overwritten)");
+        throw wf::InputError(
+            "--map", m + ": a map or map image outside the files the run writes into " + o.out_dir +
+                         " (it would be overwritten)");
       }
     }
   }

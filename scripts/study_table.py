@@ -6,13 +6,20 @@ import os
 import re
 import sys
 
+if len(sys.argv) != 2 or sys.argv[1].startswith("-") or not os.path.isdir(sys.argv[1]):
+    # One line, not a traceback (an IndexError without the argument).
+    sys.exit("study_table.py: usage: scripts/study_table.py DIR (the folder scripts/study wrote)"
+             + (f"; {sys.argv[1]} is not a folder" if len(sys.argv) == 2 else ""))
 out = sys.argv[1]
 RULE_NAME = "hand-written rule table (scripts/rule_table.py, not learned)"
 
 
 def load(path):
-    with open(path) as f:
-        return json.load(f)
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:  # a run of scripts/study that did not finish
+        sys.exit(f"study_table.py: {path}: a JSON file scripts/study writes ({e})")
 
 
 def by_name(tasks):

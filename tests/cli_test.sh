@@ -760,6 +760,62 @@ PY
     one_line_error "lone.yaml: a map with free space 0.3 m from every wall"
     [ -z "$(ls "$tmp" | grep -v -e '\.yaml$' -e '^train-report$' -e '^out$' -e '^err$')" ] ||
       fail "refused runs left files: $(ls "$tmp")" ;;
+  hostile_round8)
+    # An output onto a ROS map's image (an input the YAML names) is refused before the work, by
+    # every program; the image is left as it was (eval --json m.pgm replaced it with JSON).
+    printf 'P5\n20 20\n255\n' >"$tmp/m.pgm"
+    head -c 400 /dev/zero | tr '\0' '\376' >>"$tmp/m.pgm"
+    printf 'image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' >"$tmp/m.yaml"
+    cp "$tmp/m.pgm" "$tmp/m.pgm.orig"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/m.yaml" --start 1,1,0 --goal 1.5,1.5,0.2 --json "$tmp/m.pgm"
+    one_line_error "--json: a file other than the input"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/m.yaml" --start 1,1,0 --goal 1.5,1.5,0.2 --log "$tmp/./m.pgm"
+    one_line_error "--log: a file other than the input"
+    expect_exit 2 "$eval" --controller pd --suite "$tmp/m.yaml" --json "$tmp/m.pgm"
+    one_line_error "--json: a file other than the input"
+    expect_exit 2 "$bin/wallfollow-bench" --quick --scene largemaze --no-import --map "$tmp/m.yaml" --json "$tmp/m.pgm"
+    one_line_error "--json: a file other than the input"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/m.yaml" --out "$tmp/m.pgm"
+    one_line_error "--out: a file other than the input"
+    mkdir "$tmp/run"; cp "$tmp/m.pgm" "$tmp/run/summary.json"
+    sed 's/m.pgm/summary.json/' "$tmp/m.yaml" >"$tmp/run/m.yaml"
+    expect_exit 2 "$train" --map "$tmp/run/m.yaml" --out "$tmp/run" --max-episodes 1
+    one_line_error "a map or map image outside the files the run writes"
+    cmp -s "$tmp/m.pgm" "$tmp/m.pgm.orig" && cmp -s "$tmp/run/summary.json" "$tmp/m.pgm.orig" ||
+      fail "a map's image was overwritten"
+    # '-' names no file: it is standard output to most programs (a file named '-' appeared).
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json -
+    one_line_error "'-' is not standard output here"
+    expect_exit 2 "$bin/wallfollow-map" "$src/maps/u_turn.yaml" --out -
+    one_line_error "'-' is not standard output here"
+    [ ! -e ./- ] && [ ! -e "$tmp/-" ] || fail "a file named - was written"
+    # An integer beyond the field's range is named as an integer, as the file wrote it (a policy's
+    # 18446744073709551617 was quoted as 1.8446744073709552e+19, 2^63 - 1 "expected an integer").
+    expect_exit 0 "$train" --max-episodes 2 --out "$tmp/t" --no-figures --quiet
+    sed 's/"lidar.num_beams": 360/"lidar.num_beams": 18446744073709551617/' "$tmp/t/policy.json" >"$tmp/big.json"
+    expect_exit 2 "$eval" --qtable "$tmp/big.json" --map "$src/maps/u_turn.yaml"
+    one_line_error "lidar.num_beams: expected an integer from -1000000000 to 1000000000, got '18446744073709551617'"
+    sed 's/"version": 1/"version": 18446744073709551617/' "$tmp/t/policy.json" >"$tmp/big.json"
+    expect_exit 2 "$eval" --qtable "$tmp/big.json" --map "$src/maps/u_turn.yaml"
+    one_line_error "version: expected 1, found 18446744073709551617"
+    expect_exit 2 "$train" --set lidar.num_beams=9223372036854775807 --out "$tmp/o"
+    one_line_error "expected an integer from -1000000000 to 1000000000, got '9223372036854775807'"
+    # scripts/rule_table.py: a usage line, not a traceback; the table written whole through a
+    # rename, or to standard output with '-'; one line and exit 2 for a bad path, 1 for a full disk.
+    rule="$src/scripts/rule_table.py" py=/usr/bin/python3
+    [ -x "$py" ] || py=python3
+    expect_exit 2 "$py" "$rule"; one_line_error "rule_table.py: no output file: usage"
+    expect_exit 2 "$py" "$rule" "$tmp/a.csv" "$tmp/b.csv"; one_line_error "unexpected arguments"
+    expect_exit 2 "$py" "$rule" "$tmp"; one_line_error "rule_table.py: $tmp: cannot write"
+    expect_exit 2 "$py" "$rule" "$tmp/nodir/r.csv"; one_line_error "is not one"
+    expect_exit 1 "$py" "$rule" /dev/full; one_line_error "No space left on device"
+    expect_exit 0 "$py" "$rule" "$tmp/r.csv"
+    expect_exit 0 "$py" "$rule" -
+    cmp -s "$tmp/out" "$tmp/r.csv" || fail "rule_table.py - differs from the file it writes"
+    [ "$(wc -l <"$tmp/r.csv")" -eq 82 ] || fail "rule table of $(wc -l <"$tmp/r.csv") lines"
+    expect_exit 0 "$eval" --qtable "$tmp/r.csv" --map "$src/maps/u_turn.yaml"
+    expect_exit 1 "$py" "$src/scripts/study_table.py"; one_line_error "study_table.py: usage"
+    [ -z "$(ls -A "$tmp" | grep -e '\.tmp\.' -e '^-$')" ] || fail "left: $(ls -A "$tmp")" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -95,6 +95,18 @@ else
 fi
 # The six courses of the report's robot.
 "$bin/wallfollow-train" --preset report --seed 3 --out "$tmp/table" --no-figures --quiet >/dev/null
+# /use_sim_time that is not true or false (a text "off" from rosparam or a launch file, which
+# rospy takes as true) ends the node at start-up in one line naming it, exit 2.
+rosparam set /use_sim_time "'off'"
+rc=0
+timeout 30 "$py" "$src/ros/wallfollow_ros1/scripts/wallfollow_node" __name:=badclock \
+  "_qtable:=$tmp/table/qtable.npy" >"$tmp/badclock.out" 2>"$tmp/badclock.err" || rc=$?
+rosparam delete /use_sim_time
+if [ "$rc" -ne 2 ] || grep -q Traceback "$tmp/badclock.err" || ! grep -q "/use_sim_time: expected true or false" "$tmp/badclock.err"; then
+  echo "FAIL /use_sim_time 'off': exit $rc: $(cat "$tmp/badclock.err")"; fail=1
+else
+  echo "PASS /use_sim_time 'off' is one line naming it, exit 2"
+fi
 for name in i_turn inside_corner largemaze outside_corner straight u_turn; do
   course "$name" "$tmp/table"
 done

@@ -12,6 +12,11 @@ namespace wallfollow {
 // Throws InputError naming the file and line on any problem.
 Map LoadMap(const std::string& path);
 
+// The image a ROS map_server YAML file names, resolved as LoadMap resolves it (beside the YAML
+// file unless absolute); "" for a wallfollow map or a file that is not a readable map. It is an
+// input an output must not replace (--json onto a map's PGM destroyed the map).
+std::string MapImagePath(const std::string& path);
+
 // Parses a wallfollow map from YAML text; `source` names it in errors.
 Map ParseMap(const std::string& yaml_text, const std::string& source);
 

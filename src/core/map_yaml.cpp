@@ -201,4 +201,17 @@ Map LoadMap(const std::string& path) {
   return GuardYaml(path, "a well-formed map", [&] { return LoadMapFile(path); });
 }
 
+std::string MapImagePath(const std::string& path) {
+  try {
+    const YAML::Node root = LoadYaml(ReadFile(path), path);
+    if (!root.IsMap() || !root["image"] || !root["image"].IsScalar()) return "";
+    std::filesystem::path image = root["image"].Scalar();
+    if (image.empty()) return "";
+    if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
+    return image.string();
+  } catch (...) {  // NOLINT(bugprone-empty-catch): LoadMap says what is wrong with the file
+    return "";
+  }
+}
+
 }  // namespace wallfollow

@@ -37,7 +37,14 @@ struct Setter {
   }
   void operator()(const Ref<int>& r) const {
     const std::optional<std::int64_t> v = ParseInteger(value, -1000000000, 1000000000);
-    if (!v) throw InputError(where, key + ": expected an integer, got '" + value + "'");
+    if (!v) {
+      // An integer beyond the range was "expected an integer" (of 9223372036854775807).
+      const std::string t = Trim(value);
+      const bool integer = ParseDecimal(t) && t.find_first_of(".eE") == std::string::npos;
+      throw InputError(where, key + ": expected an integer" +
+                                  (integer ? " from -1000000000 to 1000000000" : "") + ", got '" +
+                                  value + "'");
+    }
     CheckRange(static_cast<double>(*v), r.range, where, key);
     r.get(config) = static_cast<int>(*v);
   }

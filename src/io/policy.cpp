@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <wallfollow/error.hpp>
@@ -19,10 +20,46 @@ const Json& Field(const Json& root, const char* key, const std::string& source) 
   return root.at(key);
 }
 
+// A number as the file wrote it. nlohmann reads an integer beyond 64 bits as the nearest double,
+// which dump() writes as 1.8446744073709552e+19: the first integer in `text` of that value is
+// quoted instead (a message naming 18446744073709551617, not a number the file does not hold).
+std::string NumberText(const Json& v, const std::string& text) {
+  if (!v.is_number_float()) return v.dump();
+  const double d = v.get<double>();
+  if (!(std::fabs(d) >= 9.2e18) || std::floor(d) != d) return v.dump();
+  for (size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (c == '"') {  // skip a string, with its escapes
+      for (++i; i < text.size() && text[i] != '"'; ++i) {
+        if (text[i] == '\\') ++i;
+      }
+      ++i;
+      continue;
+    }
+    if (c != '-' && (c < '0' || c > '9')) {
+      ++i;
+      continue;
+    }
+    size_t end = i + 1;
+    while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+    const bool integer =
+        end == text.size() || std::string(".eE").find(text[end]) == std::string::npos;
+    while (end < text.size() &&
+           std::string("0123456789.eE+-").find(text[end]) != std::string::npos) {
+      ++end;
+    }
+    const std::string token = text.substr(i, end - i);
+    if (integer && std::strtod(token.c_str(), nullptr) == d) return token;
+    i = end;
+  }
+  return v.dump();
+}
+
 // The settings object: exactly PolicyKeys(), each a number or a list of numbers, checked by the
 // configuration's own parser.
 std::vector<std::pair<std::string, std::string>> ParseSettings(const Json& s, Config& config,
-                                                               const std::string& source) {
+                                                               const std::string& source,
+                                                               const std::string& text) {
   if (!s.is_object()) throw InputError(source, "settings: an object of configuration fields");
   const std::vector<std::string> keys = PolicyKeys();
   for (const auto& item : s.items()) {
@@ -43,7 +80,7 @@ std::vector<std::pair<std::string, std::string>> ParseSettings(const Json& s, Co
     if (!numbers) {
       throw InputError(source, "settings." + key + ": expected a number or a list of numbers");
     }
-    SetConfigValue(config, key, v.dump(), source + ": settings");
+    SetConfigValue(config, key, NumberText(v, text), source + ": settings");
     out.emplace_back(key, GetConfigValue(config, key));
   }
   try {
@@ -184,7 +221,7 @@ Policy ParsePolicyJson(const std::string& text, const std::string& source) {
   if (const Json& v = Field(root, "version", source);
       !v.is_number_integer() || v != kPolicyVersion) {
     throw InputError(source, "version: expected " + std::to_string(kPolicyVersion) + ", found " +
-                                 root["version"].dump());
+                                 NumberText(root["version"], text));
   }
   Policy p;
   p.source = source;
@@ -192,7 +229,7 @@ Policy ParsePolicyJson(const std::string& text, const std::string& source) {
   if (!robot.is_string()) throw InputError(source, "robot: expected a name");
   p.robot = robot.get<std::string>();
   Config config;
-  p.settings = ParseSettings(Field(root, "settings", source), config, source);
+  p.settings = ParseSettings(Field(root, "settings", source), config, source, text);
   std::vector<std::string> states, actions;
   for (int s = 0; s < kNumStates; ++s) states.push_back(StateName(s));
   for (int a = 0; a < kNumActions; ++a) actions.push_back(ActionName(config.env.actions, a));
