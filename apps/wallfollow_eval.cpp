@@ -128,6 +128,32 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
   return o;
 }
 
+// The files the evaluation reads: the table, the configuration, the maps with their images (and
+// those of a suite folder or list), and the settings beside the table. No output may be one
+// (--json onto one of them destroyed it).
+std::vector<std::string> Inputs(const Options& o) {
+  std::vector<std::string> inputs = {o.qtable_path, o.config_path};
+  std::vector<std::string> maps = {o.map_path};
+  if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0 &&
+      o.suite_spec.rfind("bld:", 0) != 0) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.suite_spec, ec)) {
+      for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {
+        maps.push_back(e.path().string());
+      }
+    } else {
+      for (const std::string& p : wf::Split(o.suite_spec, ',')) maps.push_back(wf::Trim(p));
+    }
+  }
+  for (std::string& f : wf::cli::MapFiles(maps)) inputs.push_back(std::move(f));
+  if (!o.qtable_path.empty()) {
+    const auto dir = std::filesystem::path(o.qtable_path).parent_path();
+    inputs.push_back((dir / "config.yaml").string());
+    inputs.push_back((dir / wf::kPolicyFileName).string());
+  }
+  return inputs;
+}
+
 void CheckOptions(const Options& o) {
   if (o.qtable_path.empty() == o.controller_name.empty()) {
     throw wf::InputError("--qtable", "a Q-table file, or --controller pd (one of them)");
@@ -151,28 +177,7 @@ void CheckOptions(const Options& o) {
   if (o.time_limit_given && o.start_text.empty()) {
     throw wf::InputError("--time-limit", "goes with --start/--goal");
   }
-  std::vector<std::string> inputs = {o.qtable_path, o.config_path};
-  // The maps, with their images, and those of a suite folder or list are inputs too (--json onto
-  // one of them destroyed it).
-  std::vector<std::string> maps = {o.map_path};
-  if (!o.suite_spec.empty() && o.suite_spec.rfind("gen:", 0) != 0 &&
-      o.suite_spec.rfind("bld:", 0) != 0) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(o.suite_spec, ec)) {
-      for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {
-        maps.push_back(e.path().string());
-      }
-    } else {
-      for (const std::string& p : wf::Split(o.suite_spec, ',')) maps.push_back(wf::Trim(p));
-    }
-  }
-  for (std::string& f : wf::cli::MapFiles(maps)) inputs.push_back(std::move(f));
-  if (!o.qtable_path.empty()) {
-    const auto dir = std::filesystem::path(o.qtable_path).parent_path();
-    inputs.push_back((dir / "config.yaml").string());
-    inputs.push_back((dir / wf::kPolicyFileName).string());
-  }
-  wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}, {"--log", o.log_path}}, inputs);
+  wf::cli::RefuseOverwritingInputs({{"--json", o.json_path}, {"--log", o.log_path}}, Inputs(o));
   // --out is the folder of the figures: a --json or --log of its path failed after every task,
   // the folder made in the file's place (exit 1).
   const std::pair<const char*, std::string> files[] = {{"--json", o.json_path},
@@ -180,6 +185,28 @@ void CheckOptions(const Options& o) {
   for (const auto& [flag, path] : files) {
     if (!path.empty() && !o.out_dir.empty() && wf::cli::SameFile(path, o.out_dir)) {
       throw wf::InputError(flag, std::string("a file other than the --out folder ") + o.out_dir);
+    }
+  }
+}
+
+// A figure of --out onto an input or another output (eval_<task>.png onto the map's own image of
+// that name replaced it), known once the tasks are: before the folder is made or any task runs.
+void RefuseFiguresOntoFiles(const Options& o, const std::vector<wf::Task>& tasks) {
+  if (o.out_dir.empty()) return;
+  std::vector<std::string> files = Inputs(o);
+  files.push_back(o.json_path);
+  files.push_back(o.log_path);
+  for (const wf::Task& t : tasks) {
+    for (const char* ext : {".png", ".gif"}) {
+      if (std::string(ext) == ".gif" && !o.animate) continue;
+      const std::string figure =
+          (std::filesystem::path(o.out_dir) / ("eval_" + t.name + ext)).string();
+      for (const std::string& f : files) {
+        if (!f.empty() && wf::cli::SameFile(figure, f)) {
+          throw wf::InputError("--out", "a folder whose figure " + figure + " is not the file " +
+                                            f + " (it would be overwritten)");
+        }
+      }
     }
   }
 }
@@ -463,8 +490,6 @@ int Run(int argc, char** argv) {
   if (!parsed) return 0;
   const Options& o = *parsed;
   CheckOptions(o);
-  // The output folder first: a run that cannot draw must not leave its --json behind.
-  if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
   wf::QTable q;
   const wf::Config config = LoadConfig(o, q);
   const wf::Controller controller = o.qtable_path.empty()
@@ -476,8 +501,12 @@ int Run(int argc, char** argv) {
     return RunSuite(o.suite_spec, config, controller, compare, o.seed, o.json_path);
   }
   const wf::Map map = wf::LoadMap(wf::cli::ResolveMapPath(o.map_path));
-  if (!wf::ImportLine(map).empty()) std::fprintf(stderr, "%s\n", wf::ImportLine(map).c_str());
   const std::vector<wf::Task> tasks = SelectTasks(o, map, config);
+  RefuseFiguresOntoFiles(o, tasks);
+  if (!wf::ImportLine(map).empty()) std::fprintf(stderr, "%s\n", wf::ImportLine(map).c_str());
+  // The output folder once the inputs are read (a bad table or task left it behind, empty) and
+  // before any task runs: a run that cannot draw must not leave its --json behind.
+  if (!o.out_dir.empty()) wf::CreateFolder(o.out_dir);
   const wf::WallIndex index(map, config.index);
   wf::Env env(index, config.env);
   std::vector<wf::TaskResult> results;

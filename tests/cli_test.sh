@@ -783,6 +783,20 @@ PY
     one_line_error "a map or map image outside the files the run writes"
     cmp -s "$tmp/m.pgm" "$tmp/m.pgm.orig" && cmp -s "$tmp/run/summary.json" "$tmp/m.pgm.orig" ||
       fail "a map's image was overwritten"
+    # A figure of --out onto an input (a map whose image is eval_<task>.png, drawn into its own
+    # folder) is refused before any task; a refused evaluation leaves no --out folder (it was made
+    # before the table, map or task was read).
+    mkdir "$tmp/fig"; cp "$tmp/m.pgm" "$tmp/fig/eval_t.png"
+    sed 's/m.pgm/eval_t.png/' "$tmp/m.yaml" >"$tmp/fig/f.yaml"
+    printf 'tasks:\n  - {name: t, start: [1, 1, 0], goal: [1.5, 1.5, 0.2], time_limit: 2}\n' >>"$tmp/fig/f.yaml"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/fig/f.yaml" --out "$tmp/fig"
+    one_line_error "--out: a folder whose figure"
+    cmp -s "$tmp/fig/eval_t.png" "$tmp/m.pgm.orig" || fail "the map's image was overwritten by a figure"
+    expect_exit 2 "$eval" --qtable "$tmp/nope.csv" --map "$src/maps/u_turn.yaml" --out "$tmp/nd/sub"
+    one_line_error "nope.csv"
+    expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --task nosuch --out "$tmp/nd/sub"
+    one_line_error "--task"
+    [ ! -e "$tmp/nd" ] || fail "a refused evaluation left its --out folder"
     # '-' names no file: it is standard output to most programs (a file named '-' appeared).
     expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json -
     one_line_error "'-' is not standard output here"

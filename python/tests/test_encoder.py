@@ -97,6 +97,15 @@ def test_any_beam_layout_reads_the_same_sectors():
         ros.state(wall_right(angles_ours))
 
 
+def test_ranges_are_real_numbers_not_complex_bools_or_text():
+    # Complex ranges lost their imaginary part (a ComplexWarning), bools read as 1 m, text parsed.
+    enc = StateEncoder()
+    assert enc.state(np.ones(360)) == enc.state([1.0] * 360)
+    for ranges in (np.ones(360, dtype=complex), np.ones(360, dtype=bool), ["1.0"] * 360):
+        with pytest.raises(ValueError, match="ranges: expected real numbers"):
+            enc.state(ranges)
+
+
 def csv_header(order=range(9)):
     names = ["v%.3g_w%+.3f" % (ACTIONS_LINEAR[a // 3], ACTIONS_ANGULAR[a % 3]) for a in order]
     return "state," + ",".join(names) + "\n"

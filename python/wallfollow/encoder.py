@@ -289,7 +289,11 @@ class StateEncoder:
 
     def perceive(self, ranges: Iterable[float]) -> Observation:
         """The observation of one scan (ranges in meters, as float32 like a LaserScan)."""
-        scan = np.asarray(ranges, dtype=np.float32)
+        raw = np.asarray(ranges)
+        if raw.dtype.kind in "bcSUV":
+            # Complex ranges lost their imaginary part, bools read as 1 m, text was parsed.
+            raise ValueError(f"ranges: expected real numbers in meters, got an array of {raw.dtype}")
+        scan = np.asarray(raw, dtype=np.float32)
         if scan.shape != (self.num_beams,):
             raise ValueError(f"expected {self.num_beams} ranges, got shape {scan.shape}")
         front = self._min(scan, self.front)
