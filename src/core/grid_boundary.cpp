@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <utility>
 #include <vector>
@@ -87,6 +88,12 @@ void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& orig
 
 namespace {
 
+// Points ForChords may look at per point of a loop in the shortest-path search (see
+// SimplifyBoundary).
+constexpr size_t kChordSearchPerPoint = 64;
+// Points a greedy chord spans from which it is kept as it is (a straight wall).
+constexpr size_t kLongChord = 64;
+
 using StartIndex = std::map<std::pair<long long, long long>, std::vector<int>>;
 
 // A point of a traced loop: a cell-sized piece's midpoint or a corner.
@@ -129,6 +136,90 @@ void TraceLoop(const std::vector<Surface>& in, const StartIndex& starts, int fir
   }
 }
 
+// Whether every point of line (i, j) lies within `tolerance` of the segment from point i to j.
+bool ChordFits(const std::vector<LoopPoint>& line, size_t i, size_t j, double tolerance) {
+  const Vec2 a = line[i].p, b = line[j].p;
+  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  const double t2 = tolerance * tolerance * (1 + 1e-9);  // as hypot(., .) <= tolerance
+  for (size_t k = i + 1; k < j; ++k) {
+    const double px = line[k].p.x - a.x, py = line[k].p.y - a.y;
+    const double u = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
+    const double qx = px - u * dx, qy = py - u * dy;
+    if (qx * qx + qy * qy > t2) return false;
+  }
+  return true;
+}
+
+double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// The chords from point i of `line`, nearest end first: visit(k) for each k whose chord (i, k)
+// keeps every point between them within `tolerance` (as a segment), until visit returns false or
+// no farther chord can. The chord's directions that pass within `tolerance` of every point so far
+// form a cone at point i (each point farther than the tolerance narrows it to the tangents of its
+// circle); an end in that cone is within the tolerance of the line through it, and of the chord
+// when no point between lies farther from i than the end (else ChordFits decides). Returns the
+// points looked at.
+template <typename Visit>
+size_t ForChords(const std::vector<LoopPoint>& line, size_t i, double tolerance,
+                 const Visit& visit) {
+  const size_t m = line.size() - 1;
+  const Vec2 o = line[i].p;
+  const double t2 = tolerance * tolerance;
+  // The cone, lo to hi counter-clockwise (less than half a turn); none before a far point.
+  bool cone = false;
+  Vec2 lo{}, hi{};
+  double far2 = 0;  // the largest squared distance from i of the points between
+  size_t k = i + 1;
+  for (; k <= m; ++k) {
+    const Vec2 v{line[k].p.x - o.x, line[k].p.y - o.y};
+    const double d2 = v.x * v.x + v.y * v.y;
+    bool fits;
+    if (!cone) {
+      // Every point between lies within the tolerance of point i, so of any chord from it.
+      fits = true;
+    } else {
+      fits = d2 > t2 && Cross(lo, v) >= 0 && Cross(v, hi) >= 0 &&
+             (far2 <= d2 || ChordFits(line, i, k, tolerance));
+    }
+    if (fits && !visit(k)) return k - i;
+    if (d2 > t2) {
+      // The tangents from i to the circle of the tolerance around k (a little wider, so that an
+      // end exactly one tolerance away still fits: ChordFits has the last word when it matters).
+      const double sn = std::min(1.0, tolerance * (1 + 1e-9) / std::sqrt(d2));
+      const double cs = std::sqrt(std::max(0.0, 1 - sn * sn));
+      const Vec2 a{cs * v.x + sn * v.y, -sn * v.x + cs * v.y};
+      const Vec2 b{cs * v.x - sn * v.y, sn * v.x + cs * v.y};
+      if (!cone) {
+        lo = a, hi = b, cone = true;
+      } else {
+        // The two arcs are each under half a turn, so they meet in one arc or none.
+        const auto in = [](Vec2 from, Vec2 to, Vec2 w) {
+          return Cross(from, w) >= 0 && Cross(w, to) >= 0;
+        };
+        Vec2 nlo, nhi;
+        if (in(lo, hi, a)) {
+          nlo = a;
+        } else if (in(a, b, lo)) {
+          nlo = lo;
+        } else {
+          return k - i + 1;
+        }
+        if (in(lo, hi, b)) {
+          nhi = b;
+        } else if (in(a, b, hi)) {
+          nhi = hi;
+        } else {
+          return k - i + 1;
+        }
+        lo = nlo, hi = nhi;
+        if (Cross(lo, hi) < 0) return k - i + 1;
+      }
+    }
+    far2 = std::max(far2, d2);
+  }
+  return k - i;
+}
+
 }  // namespace
 
 std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
@@ -139,61 +230,61 @@ std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double res
   std::vector<std::uint8_t> used(in.size(), 0);
   std::vector<Surface> out;
   std::vector<LoopPoint> line;
-  std::vector<std::pair<size_t, size_t>> todo;
-  std::vector<std::uint8_t> keep;
-  const auto simplify = [&]() {
-    keep.assign(line.size(), 0);
-    keep.front() = keep.back() = 1;
-    todo.assign(1, {0, line.size() - 1});
-    while (!todo.empty()) {
-      const auto [i, j] = todo.back();
-      todo.pop_back();
-      const Vec2 a = line[i].p, b = line[j].p;
-      const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-      // The farthest point, and the farthest midpoint: a chord is split at a midpoint when there
-      // is one (a staircase's midpoints lie on a line, its corners alternate about it).
-      double far = -1, far_mid = -1;
-      size_t at = i, at_mid = i;
-      for (size_t k = i + 1; k < j; ++k) {
-        // Distance to the chord as a segment, so that the edges stay within reach of its ends.
-        const double px = line[k].p.x - a.x, py = line[k].p.y - a.y;
-        const double u = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
-        const double d = std::hypot(px - u * dx, py - u * dy);
-        if (d > far) far = d, at = k;
-        if (!line[k].corner && d > far_mid) far_mid = d, at_mid = k;
-      }
-      if (far > tolerance) {
-        if (far_mid >= 0) at = at_mid;
-        keep[at] = 1;
-        todo.push_back({i, at});
-        todo.push_back({at, j});
-      }
-    }
-    size_t last = 0;
-    for (size_t k = 1; k < line.size(); ++k) {
-      if (keep[k]) {
-        out.push_back({line[last].p, line[k].p});
-        last = k;
-      }
-    }
-  };
+  std::vector<std::int32_t> cost;
+  std::vector<size_t> from, ends, greedy;
   for (size_t n = 0; n < in.size(); ++n) {
     if (used[n]) continue;
     TraceLoop(in, starts, static_cast<int>(n), resolution, used, line);
-    // Closed: simplified as two halves, so that the far side survives.
-    line.push_back(line.front());
-    if (line.size() < 4) {
-      for (size_t k = 0; k + 1 < line.size(); ++k) out.push_back({line[k].p, line[k + 1].p});
-      continue;
+    line.push_back(line.front());  // closed
+    const size_t m = line.size() - 1;
+    // The greedy path first: each chord to the farthest end that fits.
+    greedy.clear();
+    for (size_t i = 0; greedy.push_back(i), i < m;) {
+      size_t j = i + 1;
+      ForChords(line, i, tolerance, [&](size_t k) {
+        j = k;
+        return true;
+      });
+      i = j;
     }
-    const std::vector<LoopPoint> loop = line;
-    // The halves meet at a midpoint (a corner is followed by one).
-    const size_t half =
-        std::min(loop.size() / 2 + (loop[loop.size() / 2].corner ? 1 : 0), loop.size() - 2);
-    line.assign(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(half) + 1);
-    simplify();
-    line.assign(loop.begin() + static_cast<std::ptrdiff_t>(half), loop.end());
-    simplify();
+    // Then, between the greedy chords that span kLongChord points or more (straight walls), the
+    // fewest chords: a shortest path over the chords that fit within that stretch, where it
+    // costs at most kChordSearchPerPoint points looked at per point (else the greedy ones).
+    ends.clear();
+    for (size_t g = 0; g + 1 < greedy.size();) {
+      size_t h = g + 1;
+      while (h + 1 < greedy.size() && greedy[h] - greedy[h - 1] < kLongChord &&
+             greedy[h + 1] - greedy[h] < kLongChord) {
+        ++h;
+      }
+      const size_t a = greedy[g], b = greedy[h];
+      ends.push_back(a);
+      if (h > g + 1) {
+        cost.assign(b - a + 1, std::numeric_limits<std::int32_t>::max());
+        from.assign(b - a + 1, a);
+        cost[0] = 0;
+        const size_t budget = kChordSearchPerPoint * (b - a + 1);
+        size_t looked = 0;
+        for (size_t i = a; i < b && looked <= budget; ++i) {
+          looked += ForChords(line, i, tolerance, [&](size_t k) {
+            if (k > b) return false;
+            if (cost[i - a] + 1 < cost[k - a]) cost[k - a] = cost[i - a] + 1, from[k - a] = i;
+            return true;
+          });
+        }
+        if (looked <= budget && cost[b - a] < static_cast<std::int32_t>(h - g)) {
+          const size_t at = ends.size();
+          for (size_t k = from[b - a]; k != a; k = from[k - a]) ends.push_back(k);
+          std::reverse(ends.begin() + static_cast<std::ptrdiff_t>(at), ends.end());
+        } else {
+          ends.insert(ends.end(), greedy.begin() + static_cast<std::ptrdiff_t>(g) + 1,
+                      greedy.begin() + static_cast<std::ptrdiff_t>(h));
+        }
+      }
+      g = h;
+    }
+    ends.push_back(m);
+    for (size_t c = 1; c < ends.size(); ++c) out.push_back({line[ends[c - 1]].p, line[ends[c]].p});
   }
   return out;
 }

@@ -47,13 +47,16 @@ void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& orig
 
 // Joins boundary surfaces end to start into closed loops and simplifies each: the loop's points
 // are the midpoints of its cell-sized edges and its corners, all on the cell edges, which are
-// straight between each two of them. Douglas-Peucker keeps the ends and, recursively, the point
-// farthest from the chord (a segment) while it is farther than `tolerance`. Every point of the
-// cell edges between a chord's ends is then within `tolerance` of the chord (the distance to a
-// segment is convex, so the straight pieces between the points are no farther than their ends),
-// and every point of the chord within `tolerance` of those cell edges (they run from one end of
-// the chord to the other, so each perpendicular of the chord meets them within the tolerance):
-// the result lies within `tolerance` meters of the cell edges, both ways.
+// straight between each two of them. A chord between two of its points fits when every point
+// between them lies within `tolerance` of it (as a segment); each loop becomes a path of fitting
+// chords from its first point round to it again, the fewest that a shortest-path search over the
+// fitting chords finds (between the greedy path's long chords, within a budget of points looked
+// at; else the greedy path, each chord to the farthest end that fits). Every point of the cell
+// edges between a chord's ends is then within `tolerance` of the chord (the distance to a segment
+// is convex, so the straight pieces between the points are no farther than their ends), and every
+// point of the chord within `tolerance` of those cell edges (they run from one end of the chord to
+// the other, so each perpendicular of the chord meets them within the tolerance): the result lies
+// within `tolerance` meters of the cell edges, both ways.
 std::vector<Surface> SimplifyBoundary(const std::vector<Surface>& in, double resolution,
                                       double tolerance);
 

@@ -56,6 +56,12 @@ constexpr int kBlockCells = 4;
 // 0.5 m cells, built in 0.85 s on one core of the development machine). The automatic cell is the
 // smallest of a ladder whose estimate fits; a map on which none does gets no sets.
 constexpr double kMaxEstimate = 8e6;
+// What the automatic ladder's rung may estimate, its built cells counted (kEstimatePerBuiltCell):
+// about a thousand instructions of the whole start-up per unit. With the fewest-chords import a
+// 60 m building at 5 cm (1,776 surfaces) estimates 6.99 million at 0.35 m cells, which cost
+// 6.9 G instructions on one thread (about 0.9 s of start-up on two cores), against 3.49 million
+// and 4.1 G at 0.5 m; the 100 m building 7.71 million at 0.71 m, 3.89 million at 1 m.
+constexpr double kMaxLadderEstimate = 5e6;
 constexpr double kCellLadderStep = std::numbers::sqrt2;  // each rung's cell over the previous
 // EstimateWork units that each cell of an automatic rung counts besides its candidates, if the
 // build would build it (its centre within half a diagonal of free space): its depth buffer, its
@@ -587,8 +593,9 @@ bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circl
   const int c = static_cast<int>(cols), r = static_cast<int>(rows);
   double estimate = EstimateWork(edges, circles, origin, cell, c, r, range);
   if (estimate > kMaxEstimate) return false;
-  if (ladder) estimate += kEstimatePerBuiltCell * BuiltCells(index, origin, c, r, cell);
-  return estimate <= kMaxEstimate;
+  if (!ladder) return true;
+  estimate += kEstimatePerBuiltCell * BuiltCells(index, origin, c, r, cell);
+  return estimate <= kMaxLadderEstimate;
 }
 
 // Meters, the side of a visible-set cell: the configured one, or the smallest automatic cell

@@ -483,11 +483,14 @@ TEST(VisibleSets, CellsAreTheSmallestWithinTheBuildBudget) {
 }
 
 TEST(VisibleSets, AFineGridGetsCellsBelowTheUsualSmallest) {
-  // The same kind of building at 2 cm (20 m x 20 m): the rung below 0.25 m that keeps eight grid
-  // cells (0.18 m), and its scans are the tree walk's bit for bit.
+  // The same kind of building at 2 cm (20 m x 20 m), turned 0.5 rad to the grid (its walls
+  // staircases, as olin_ac109's; drawn square to it, its 156 surfaces are too few for sets to pay
+  // at that rung): the rung below 0.25 m that keeps eight grid cells (0.18 m), and its scans are
+  // the tree walk's bit for bit.
   constexpr int kSize = 1000;
-  const Map fine = ParseRosMap("image: b.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\n",
-                               "b.yaml", kSize, kSize, GenerateSlamImage(kSize, kSize, 0.02, 11));
+  const Map fine =
+      ParseRosMap("image: b.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\n", "b.yaml", kSize,
+                  kSize, GenerateSlamImage(kSize, kSize, 0.02, 11, 0.5));
   const WallIndex index(fine);
   ASSERT_TRUE(index.has_visible_sets());
   EXPECT_NEAR(index.visible_set_cell(), kMinAutoVisibleSetCell / std::numbers::sqrt2, 1e-9);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <wallfollow/error.hpp>
 #include <wallfollow/image.hpp>
@@ -581,6 +582,27 @@ TEST(RosMap, DefaultImportKeepsEverySurfaceWithinOneCellOfTheOccupiedCells) {
   }
   const Map exact = RosMapOf(rows, "simplify: 0\n"), simple = RosMapOf(rows, "");
   EXPECT_LT(simple.surfaces.size() * 3, exact.surfaces.size());
+  ExpectWithinOf(simple, exact, 0.05);
+}
+
+// The fewest chords that fit: a room turned 0.45 rad to the grid whose inner wall faces move in
+// and out by a cell (rough faces) imports to 92 surfaces (Douglas-Peucker, which this import used
+// before, kept 169 of the 532 cell edges), every one within one cell of the occupied cells.
+TEST(RosMap, SimplifyTakesFewChordsOnRoughStaircases) {
+  std::vector<std::string> rows(160, std::string(160, '.'));
+  for (int j = 0; j < 160; ++j) {
+    for (int i = 0; i < 160; ++i) {
+      const double u = std::cos(0.45) * (i - 80) + std::sin(0.45) * (j - 80);
+      const double v = -std::sin(0.45) * (i - 80) + std::cos(0.45) * (j - 80);
+      const double m = std::max(std::abs(u), std::abs(v));
+      const std::int64_t h = ((std::int64_t{i} * 73856093) ^ (std::int64_t{j} * 19349663)) % 7;
+      const double face = 55 - (h == 0 ? 1 : 0) + (h == 1 ? 1 : 0);
+      if (m > face) rows[j][i] = '#';
+    }
+  }
+  const Map exact = RosMapOf(rows, "simplify: 0\n"), simple = RosMapOf(rows, "");
+  EXPECT_EQ(exact.surfaces.size(), 532u);
+  EXPECT_LE(simple.surfaces.size(), 92u);
   ExpectWithinOf(simple, exact, 0.05);
 }
 
