@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -67,10 +68,23 @@ class Perception {
 
   DistanceBin Bin(double range) const;
   const PerceptionConfig& config() const { return config_; }
+  // Which beams of a scan of `num_beams` beams Perceive reads (1) and ignores (0).
+  std::vector<std::uint8_t> BeamsRead(int num_beams) const;
 
  private:
+  // A sector's beams as runs of consecutive scan beams (a scan of the trained layout), in the
+  // sector's order; empty when a beam has no scan beam. Read without an index per beam.
+  struct Run {
+    int first = 0, count = 0;  // scan beams [first, first + count)
+    int at = 0;                // the run's first beam in the sector's order
+  };
+  static std::vector<Run> Runs(const std::vector<int>& beams);
+  double SectorMin(std::span<const float> scan, const std::vector<int>& beams,
+                   const std::vector<Run>& runs) const;
+
   PerceptionConfig config_;
   std::vector<int> front_, front_right_, right_, fit_;  // scan beam of each sector beam (-1: none)
+  std::vector<Run> front_runs_, front_right_runs_, right_runs_, fit_runs_;
   std::vector<double> fit_cos_, fit_sin_;
   double aligned_ = 0;   // radians
   float range_min_ = 0;  // meters; nearer readings (0, NaN) are invalid (REP 117)

@@ -36,7 +36,9 @@ Env::Env(const WallIndex& index, const EnvConfig& config)
       world_(index.map(), config.world),
       lidar_(index, config.lidar),
       perception_(config.perception, config.lidar),
-      scan_(config.lidar.num_beams) {
+      scan_(config.lidar.num_beams),
+      noisy_(config.lidar.noise_stddev > 0.0 || config.lidar.dropout > 0.0),
+      read_(perception_.BeamsRead(config.lidar.num_beams)) {
   if (index.map().import.width > 0) spawn_cells_ = index.CellsNotBelow(config.spawn_clearance);
 }
 
@@ -122,8 +124,18 @@ const Observation& Env::ResetTo(const Pose& pose, std::uint64_t noise_seed) {
 }
 
 void Env::Observe() {
-  lidar_.Scan(world_.pose(), scan_, &noise_);
+  if (noisy_) {
+    lidar_.ScanRead(world_.pose(), scan_, noise_, read_);
+    scan_finished_ = false;
+  } else {
+    lidar_.Scan(world_.pose(), scan_);
+  }
   observation_ = perception_.Perceive(scan_);
+}
+
+void Env::FinishScan() const {
+  lidar_.FinishScan(scan_, read_);
+  scan_finished_ = true;
 }
 
 StepResult Env::StepCommand(double v, double w) {

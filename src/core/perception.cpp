@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -89,6 +90,85 @@ double MinOver(std::span<const float> scan, const std::vector<int>& beams, float
   return m;
 }
 
+// MinOver over the consecutive beams [0, count) of `r`, eight at a time: the same minimum,
+// except that of equal readings another may be kept, which only a zero's sign could tell
+// (SectorMin reads a zero again in order).
+[[gnu::target_clones("avx2", "default")]] float MinRun(const float* r, int count, float range_min,
+                                                       float range_max) {
+  using Float8 = float __attribute__((vector_size(32)));
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  Float8 m = Float8{} + kInf;
+  int k = 0;
+  for (; k + 8 <= count; k += 8) {
+    Float8 v;
+    std::memcpy(&v, r + k, sizeof v);
+    m = (v >= range_min) & (v <= range_max) & (v < m) ? v : m;
+  }
+  float best = kInf;
+  for (int j = 0; j < 8; ++j) best = m[j] < best ? m[j] : best;
+  for (; k < count; ++k) {
+    const float v = r[k];
+    if (v >= range_min && v <= range_max && v < best) best = v;
+  }
+  return best;
+}
+
+// The orientation fit's sums over consecutive beams, in their order (Perceive's loop).
+struct FitSums {
+  double sxx = 0, sx = 0, sxy = 0, sy = 0;
+  int n = 0;
+};
+
+// Adds beams [0, count) of `r`, directions c[k] and s[k], to `f` as Perceive's loop does, bit for
+// bit: four beams' points at a time, each beam's terms then added in order as one vector
+// (sxx, sx, sxy, sy) of the four sums.
+[[gnu::target_clones("avx2", "default")]] void AddFitRun(const float* r, const double* c,
+                                                         const double* s, int count,
+                                                         double max_range, float range_min,
+                                                         float range_max, FitSums& f) {
+  using Float4 = float __attribute__((vector_size(16)));
+  using Double4 = double __attribute__((vector_size(32)));
+  using Mask4 = long long __attribute__((vector_size(32)));
+  const double lo = range_min, hi = range_max;
+  Double4 sums = {f.sxx, f.sx, f.sxy, f.sy};
+  Mask4 near_lanes = {};
+  int k = 0;
+  for (; k + 4 <= count; k += 4) {
+    Float4 rf;
+    Double4 cv, sv;
+    std::memcpy(&rf, r + k, sizeof rf);
+    std::memcpy(&cv, c + k, sizeof cv);
+    std::memcpy(&sv, s + k, sizeof sv);
+    const Double4 v = __builtin_convertvector(rf, Double4);
+    const Mask4 near = (v < max_range) & (v >= lo) & (v <= hi);
+    const Double4 x = near ? v * cv : Double4{}, y = near ? v * sv : Double4{};
+    const Double4 xx = x * x, xy = x * y;
+    near_lanes -= near;  // a near lane is -1
+    // Beam j's terms (xx_j, x_j, xy_j, y_j): the four vectors transposed.
+    const Double4 t0 = __builtin_shufflevector(xx, x, 0, 4, 2, 6);
+    const Double4 t1 = __builtin_shufflevector(xx, x, 1, 5, 3, 7);
+    const Double4 t2 = __builtin_shufflevector(xy, y, 0, 4, 2, 6);
+    const Double4 t3 = __builtin_shufflevector(xy, y, 1, 5, 3, 7);
+    sums += __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    sums += __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    sums += __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    sums += __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+  }
+  double sxx = sums[0], sx = sums[1], sxy = sums[2], sy = sums[3];
+  int n = f.n + static_cast<int>(near_lanes[0] + near_lanes[1] + near_lanes[2] + near_lanes[3]);
+  for (; k < count; ++k) {
+    const double v = r[k];
+    const bool near = v < max_range && v >= lo && v <= hi;
+    const double x = near ? v * c[k] : 0.0, y = near ? v * s[k] : 0.0;
+    sxx += x * x;
+    sx += x;
+    sxy += x * y;
+    sy += y;
+    n += near ? 1 : 0;
+  }
+  f = {sxx, sx, sxy, sy, n};
+}
+
 // The four sectors the perception reads, with the names its messages give them; the fit
 // sector's name is the caller's.
 struct Sector {
@@ -115,6 +195,10 @@ Perception::Perception(const PerceptionConfig& config, const LidarConfig& traine
                              BeamsIn(trained, config.front_right_from, config.front_right_to))),
       right_(ScanBeams(trained, scan, BeamsIn(trained, config.right_from, config.right_to))),
       fit_(ScanBeams(trained, scan, BeamsIn(trained, config.fit_from, config.fit_to))),
+      front_runs_(Runs(front_)),
+      front_right_runs_(Runs(front_right_)),
+      right_runs_(Runs(right_)),
+      fit_runs_(Runs(fit_)),
       aligned_(config.aligned_within * kDegToRad),
       range_min_(static_cast<float>(scan.range_min)),
       range_max_(NoReturnAbove(scan)) {
@@ -133,11 +217,45 @@ DistanceBin Perception::Bin(double range) const {
   return DistanceBin::kGood;
 }
 
+std::vector<Perception::Run> Perception::Runs(const std::vector<int>& beams) {
+  std::vector<Run> runs;
+  for (size_t k = 0; k < beams.size(); ++k) {
+    if (beams[k] < 0) return {};
+    if (!runs.empty() && beams[k] == runs.back().first + runs.back().count) {
+      ++runs.back().count;
+    } else {
+      runs.push_back({beams[k], 1, static_cast<int>(k)});
+    }
+  }
+  return runs;
+}
+
+double Perception::SectorMin(std::span<const float> scan, const std::vector<int>& beams,
+                             const std::vector<Run>& runs) const {
+  if (runs.empty()) return MinOver(scan, beams, range_min_, range_max_);
+  float m = std::numeric_limits<float>::infinity();
+  for (const Run& run : runs) {
+    m = std::min(m, MinRun(scan.data() + run.first, run.count, range_min_, range_max_));
+  }
+  // Of a +0 and a -0 reading (with range_min 0) MinOver keeps the first.
+  return m == 0.0f ? MinOver(scan, beams, range_min_, range_max_) : m;
+}
+
+std::vector<std::uint8_t> Perception::BeamsRead(int num_beams) const {
+  std::vector<std::uint8_t> read(static_cast<size_t>(std::max(num_beams, 0)), 0);
+  for (const std::vector<int>* beams : {&front_, &front_right_, &right_, &fit_}) {
+    for (int i : *beams) {
+      if (i >= 0 && i < num_beams) read[static_cast<size_t>(i)] = 1;
+    }
+  }
+  return read;
+}
+
 Observation Perception::Perceive(std::span<const float> scan) const {
   Observation o;
-  o.front = MinOver(scan, front_, range_min_, range_max_);
-  o.front_right = MinOver(scan, front_right_, range_min_, range_max_);
-  o.right = MinOver(scan, right_, range_min_, range_max_);
+  o.front = SectorMin(scan, front_, front_runs_);
+  o.front_right = SectorMin(scan, front_right_, front_right_runs_);
+  o.right = SectorMin(scan, right_, right_runs_);
   o.front_bin = Bin(o.front);
   o.front_right_bin = Bin(o.front_right);
   o.right_bin = Bin(o.right);
@@ -146,18 +264,26 @@ Observation Perception::Perceive(std::span<const float> scan) const {
   Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
   Eigen::Vector2d atb = Eigen::Vector2d::Zero();
   // Branch-free: far or missing returns add exact zeros, so the sums are those of the near ones.
-  double sxx = 0, sx = 0, sxy = 0, sy = 0;
-  int n = 0;
-  for (size_t k = 0; k < fit_.size(); ++k) {
-    const double r = fit_[k] >= 0 ? scan[fit_[k]] : std::numeric_limits<double>::infinity();
-    const bool near = r < config_.fit_max_range && r >= range_min_ && r <= range_max_;
-    const double x = near ? r * fit_cos_[k] : 0.0, y = near ? r * fit_sin_[k] : 0.0;
-    sxx += x * x;
-    sx += x;
-    sxy += x * y;
-    sy += y;
-    n += near ? 1 : 0;
+  FitSums f;
+  if (!fit_runs_.empty()) {
+    for (const Run& run : fit_runs_) {
+      AddFitRun(scan.data() + run.first, fit_cos_.data() + run.at, fit_sin_.data() + run.at,
+                run.count, config_.fit_max_range, range_min_, range_max_, f);
+    }
+  } else {
+    for (size_t k = 0; k < fit_.size(); ++k) {
+      const double r = fit_[k] >= 0 ? scan[fit_[k]] : std::numeric_limits<double>::infinity();
+      const bool near = r < config_.fit_max_range && r >= range_min_ && r <= range_max_;
+      const double x = near ? r * fit_cos_[k] : 0.0, y = near ? r * fit_sin_[k] : 0.0;
+      f.sxx += x * x;
+      f.sx += x;
+      f.sxy += x * y;
+      f.sy += y;
+      f.n += near ? 1 : 0;
+    }
   }
+  const double sxx = f.sxx, sx = f.sx, sxy = f.sxy, sy = f.sy;
+  const int n = f.n;
   ata(0, 0) = sxx;
   ata(0, 1) = sx;
   ata(1, 1) = static_cast<double>(n);

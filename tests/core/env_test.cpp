@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
 #include <wallfollow/env.hpp>
 #include <wallfollow/error.hpp>
+#include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/wall_index.hpp>
 
@@ -210,6 +212,33 @@ TEST(Env, StartsSpawnOnAMapWithoutStartsIsRandom) {
   cfg.spawn = SpawnMode::kOrigin;
   Env origin(index, cfg);
   EXPECT_THROW(origin.Reset(a), InputError);
+}
+
+// With range noise and dropout a step applies only the perceived beams' noise; scan() applies
+// the rest: the same ranges as the LiDAR's own noisy scan, whenever it is read.
+TEST(Env, ANoisyScanReadsAsTheLidarsNoisyScan) {
+  Fixture f;
+  EnvConfig c;
+  c.lidar.noise_stddev = 0.03;
+  c.lidar.dropout = 0.1;
+  Env env(f.index, c), unread(f.index, c);
+  Lidar lidar(f.index, c.lidar);
+  Rng rng(77);
+  std::vector<float> want(360);
+  env.ResetTo({0, 1.2, 0.3}, 77);
+  unread.ResetTo({0, 1.2, 0.3}, 77);
+  for (int step = 0; step < 40; ++step) {
+    lidar.Scan(env.pose(), want, &rng);
+    const auto got = env.scan();
+    ASSERT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0) << step;
+    const StepResult a = env.Step(kTurnLeftSlow), b = unread.Step(kTurnLeftSlow);
+    EXPECT_EQ(a.observation->state(), b.observation->state());
+    EXPECT_EQ(a.observation->front, b.observation->front);
+    EXPECT_EQ(a.observation->phi, b.observation->phi);
+    EXPECT_EQ(a.reward, b.reward);
+  }
+  const auto a = env.scan(), b = unread.scan();
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
 }
 
 }  // namespace

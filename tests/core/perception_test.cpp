@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <utility>
+#include <vector>
 #include <wallfollow/perception.hpp>
 #include <wallfollow/rng.hpp>
 
@@ -172,6 +175,48 @@ TEST(Perception, ScansOfAnotherLayoutReadTheTrainedDirections) {
         EXPECT_EQ(a.phi, b.phi) << l.name;
         EXPECT_EQ(a.fit_points, b.fit_points) << l.name;
       }
+    }
+  }
+}
+
+// The trained layout's sectors are runs of consecutive beams, read eight or four at a time;
+// another layout's are read beam by beam. Both give the same observation bit for bit, on
+// readings of every kind (zeros of both signs with range_min 0, NaN, infinities, values at the
+// bounds, noise).
+TEST(Perception, ConsecutiveBeamsReadAsBeamByBeam) {
+  const auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  for (const double range_min : {0.2, 0.0}) {
+    LidarConfig trained, clockwise;
+    trained.range_min = range_min;
+    clockwise = trained;
+    clockwise.angle_increment = -trained.angle_increment;  // beam i of ours is beam 360 - i
+    const Perception ours(PerceptionConfig{}, trained),
+        theirs(PerceptionConfig{}, trained, clockwise);
+    Rng rng(3);
+    const float specials[] = {0.0f, -0.0f, kInf, -kInf, std::numeric_limits<float>::quiet_NaN(),
+                              0.2f, 0.5f,  1.0f, 3.0f,  10.0f,
+                              10.5f};
+    for (int trial = 0; trial < 3000; ++trial) {
+      std::vector<float> scan(360), mirrored(360);
+      const double base = rng.Uniform(0.1, 4.0), slope = rng.Uniform(-0.02, 0.02);
+      for (int i = 0; i < 360; ++i) {
+        float v = static_cast<float>(base + slope * i + 0.02 * rng.Normal());
+        if (rng.Uniform() < 0.1) v = specials[rng.Below(std::size(specials))];
+        scan[static_cast<size_t>(i)] = v;
+      }
+      for (int i = 0; i < 360; ++i)
+        mirrored[static_cast<size_t>((360 - i) % 360)] = scan[static_cast<size_t>(i)];
+      const Observation a = ours.Perceive(scan), b = theirs.Perceive(mirrored);
+      ASSERT_EQ(bits(a.front), bits(b.front)) << trial;
+      ASSERT_EQ(bits(a.front_right), bits(b.front_right)) << trial;
+      ASSERT_EQ(bits(a.right), bits(b.right)) << trial;
+      ASSERT_EQ(bits(a.phi), bits(b.phi)) << trial;
+      ASSERT_EQ(a.fit_points, b.fit_points) << trial;
+      ASSERT_EQ(a.state(), b.state()) << trial;
     }
   }
 }
