@@ -156,6 +156,13 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
         "--scene",
         "largemaze, maze1000, scatter1000, rosgrid, slam60, all or none, got '" + o.scene + "'");
   }
+  // The recipe is timed on largemaze only: --train with another scene timed nothing, exit 0.
+  if (o.train && o.scene != "all" && o.scene != "largemaze") {
+    throw wf::InputError("--train",
+                         "goes with --scene largemaze or all (the recipe trains on "
+                         "largemaze), got --scene " +
+                             o.scene);
+  }
   return o;
 }
 

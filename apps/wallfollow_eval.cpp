@@ -138,8 +138,11 @@ std::vector<std::string> Inputs(const Options& o) {
       o.suite_spec.rfind("bld:", 0) != 0) {
     std::error_code ec;
     if (std::filesystem::is_directory(o.suite_spec, ec)) {
+      // Every file of the folder is an input; only its YAML files are read for their images (a
+      // folder of large PGMs is not read twice).
       for (const auto& e : std::filesystem::directory_iterator(o.suite_spec, ec)) {
-        maps.push_back(e.path().string());
+        const std::string ext = e.path().extension().string();
+        (ext == ".yaml" || ext == ".yml" ? maps : inputs).push_back(e.path().string());
       }
     } else {
       for (const std::string& p : wf::Split(o.suite_spec, ',')) maps.push_back(wf::Trim(p));
@@ -161,9 +164,10 @@ void CheckOptions(const Options& o) {
   if (o.map_path.empty() == o.suite_spec.empty()) {
     throw wf::InputError("--map", "a map file, or --suite SPEC (one of them)");
   }
-  if (!o.suite_spec.empty() &&
-      (!o.start_text.empty() || !o.task_name.empty() || !o.out_dir.empty())) {
-    throw wf::InputError("--suite", "no --task, --start, --goal or --out with a suite");
+  // A suite's runs are not logged: --log with --suite wrote nothing, exit 0.
+  if (!o.suite_spec.empty() && (!o.start_text.empty() || !o.task_name.empty() ||
+                                !o.out_dir.empty() || !o.log_path.empty())) {
+    throw wf::InputError("--suite", "no --task, --start, --goal, --out or --log with a suite");
   }
   if (o.start_text.empty() != o.goal_text.empty()) {
     throw wf::InputError(o.start_text.empty() ? "--start" : "--goal",

@@ -84,6 +84,7 @@ struct Options {
   bool quiet = false, progress = false, eval = false, merge = false, figures = true;
   bool list_keys = false, resume = false, validate_on_map = false, out_given = false;
   bool implicit_map = false;  // no --map: training on maps/largemaze.yaml
+  bool trains = false;        // --preset, --robot, --spawn, --threads or --validate-on-map given
   long long runs = 0, batch = 1, shard_index = 0, shard_count = 1;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
@@ -300,14 +301,20 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       o.eval = true;
     };
   };
+  // A flag only training reads (a merge refuses it).
+  const auto training = [&o](std::function<void(V)> apply) {
+    return [&o, apply](V v) {
+      apply(v);
+      o.trains = true;
+    };
+  };
   const std::vector<wf::cli::Flag> flags = {
       {"map", true, [&](V v) { o.map_paths.push_back(v); }, true},
-      {"preset", true, [&](V v) { o.config.preset = v; }},
-      {"robot", true,
-       [&](V v) {
+      {"preset", true, [&](V v) { o.config.preset = v; }},  // a merge takes it (a wrapper's)
+      {"robot", true, training([&](V v) {
          wf::FindRobot(v);
          o.config.robot = v;
-       }},
+       })},
       {"config", true, [&](V v) { o.config.file = v; }},
       {"seed", true, [&](V v) { o.config.seed = wf::cli::ParseSeed("--seed", v); }},
       {"max-episodes", true,
@@ -315,7 +322,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          o.config.max_episodes =
              static_cast<int>(wf::cli::ParseInteger("--max-episodes", v, 1, 100000000));
        }},
-      {"spawn", true, [&](V v) { o.config.spawn = v; }},
+      {"spawn", true, training([&](V v) { o.config.spawn = v; })},
       {"set", true, [&](V v) { o.config.sets.push_back(v); }, true},
       {"init-qtable", true, [&](V v) { o.init_path = v; }},
       {"out", true,
@@ -332,8 +339,9 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
          o.resume = true;
        }},
       {"runs", true, [&](V v) { o.runs = wf::cli::ParseInteger("--runs", v, 1, 1000000); }},
-      {"threads", true,
-       [&](V v) { o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024)); }},
+      {"threads", true, training([&](V v) {
+         o.threads = static_cast<int>(wf::cli::ParseInteger("--threads", v, 1, 1024));
+       })},
       {"batch-episodes", true,
        [&](V v) { o.batch = wf::cli::ParseInteger("--batch-episodes", v, 1, 4096); }},
       {"grid", true, [&](V v) { o.grid.push_back(v); }, true},
@@ -352,7 +360,7 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
       {"quiet", false, [&](V) { o.quiet = true; }},
       {"progress", false, [&](V) { o.progress = true; }},
       {"list-keys", false, [&](V) { o.list_keys = true; }},
-      {"validate-on-map", false, [&](V) { o.validate_on_map = true; }},
+      {"validate-on-map", false, training([&](V) { o.validate_on_map = true; })},
   };
   const std::string usage = Usage(argc, argv);
   const auto positional = wf::cli::ParseFlags(argc, argv, "wallfollow-train", usage.c_str(), flags);
@@ -728,7 +736,7 @@ int Run(int argc, char** argv) {
     // Merging trains nothing: a training flag would be ignored, so it is refused.
     if (o.runs > 0 || !o.grid.empty() || !o.map_paths.empty() || !o.config.sets.empty() ||
         o.config.seed || o.config.max_episodes || !o.config.file.empty() || o.eval || o.resume ||
-        o.shard_count > 1 || !o.init_path.empty() || o.batch > 1) {
+        o.shard_count > 1 || !o.init_path.empty() || o.batch > 1 || o.trains) {
       throw wf::InputError("--merge",
                            "only --out, --no-figures and the shard folders (training "
                            "flags such as --runs, --grid, --set, --eval are the "
@@ -736,6 +744,8 @@ int Run(int argc, char** argv) {
     }
     return Merge(o);
   }
+  // Which one did the user mean? --progress drew the line that --quiet asked to leave out.
+  if (o.quiet && o.progress) throw wf::InputError("--progress", "either --quiet or --progress");
   if (!o.positional.empty()) {
     throw wf::InputError(o.positional[0], "unexpected argument (see --help)");
   }

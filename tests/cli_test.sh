@@ -797,6 +797,19 @@ PY
     expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --task nosuch --out "$tmp/nd/sub"
     one_line_error "--task"
     [ ! -e "$tmp/nd" ] || fail "a refused evaluation left its --out folder"
+    # A flag the mode ignores is refused: a suite's --log (nothing was logged, exit 0), --train
+    # with a scene the recipe does not train on, a merge's training flags, --quiet with --progress.
+    expect_exit 2 "$eval" --controller pd --suite gen:1 --log "$tmp/l.csv"
+    one_line_error "no --task, --start, --goal, --out or --log with a suite"
+    expect_exit 2 "$bin/wallfollow-bench" --scene rosgrid --train --quick
+    one_line_error "--train: goes with --scene largemaze or all"
+    for f in "--threads 2" "--robot triton" "--spawn origin" --validate-on-map; do
+      # shellcheck disable=SC2086
+      expect_exit 2 "$train_default" --merge --out "$tmp/mg" $f "$tmp/t"
+      one_line_error "--merge: only --out, --no-figures"
+    done
+    expect_exit 2 "$train" --quiet --progress --out "$tmp/o"; one_line_error "either --quiet or --progress"
+    [ ! -e "$tmp/l.csv" ] && [ ! -e "$tmp/mg" ] || fail "a refused run left its output"
     # '-' names no file: it is standard output to most programs (a file named '-' appeared).
     expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json -
     one_line_error "'-' is not standard output here"
