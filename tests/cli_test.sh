@@ -810,6 +810,9 @@ PY
     done
     expect_exit 2 "$train" --quiet --progress --out "$tmp/o"; one_line_error "either --quiet or --progress"
     [ ! -e "$tmp/l.csv" ] && [ ! -e "$tmp/mg" ] || fail "a refused run left its output"
+    # A suite spec too long for a path is named by its field (it named only the path).
+    expect_exit 2 "$train" --set "train.suite=$(printf 'a/%.0s' $(seq 3000))" --out "$tmp/o"
+    one_line_error "train.suite"
     # '-' names no file: it is standard output to most programs (a file named '-' appeared).
     expect_exit 2 "$eval" --controller pd --map "$src/maps/u_turn.yaml" --json -
     one_line_error "'-' is not standard output here"

@@ -123,7 +123,10 @@ Suite Suite::Load(const std::string& spec, const std::string& where, const WallI
     return s;
   }
   std::vector<std::string> paths;
-  if (std::filesystem::is_directory(spec)) {
+  // Without an error code a spec too long for a path (ENAMETOOLONG) threw here, an error that
+  // named the spec but not its field; as a map list it is refused with both.
+  std::error_code ec;
+  if (std::filesystem::is_directory(spec, ec)) {
     for (const auto& e : std::filesystem::directory_iterator(spec)) {
       if (e.is_regular_file() && e.path().extension() == ".yaml")
         paths.push_back(e.path().string());
