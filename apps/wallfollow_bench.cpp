@@ -82,6 +82,7 @@ nlohmann::json BenchScene(const Scene& s, const wf::Config& config, const Option
   out["circles"] = static_cast<int>(s.map.circles.size());
   out["tree_nodes"] = static_cast<int>(index.nodes().size());
   out["visible_set_cells"] = index.has_visible_sets() ? index.visible_set_cells() : 0;
+  out["visible_set_cell_m"] = index.has_visible_sets() ? index.visible_set_cell() : 0.0;
   out["visible_set_mean_items"] = index.MeanVisibleSetSize();
   out["visible_set_build_s"] = index.visible_set_build_s();
   wf::bench::BenchLidar(s, index, config, o, out);
@@ -170,9 +171,9 @@ std::optional<Options> ParseOptions(int argc, char** argv) {
 void AddRatios(nlohmann::json& result) {
   if (!result.contains("scenes") || !result["scenes"].contains("largemaze")) return;
   const nlohmann::json base = result["scenes"]["largemaze"];
-  std::fprintf(stderr, "\n%-24s %12s %12s %12s %9s %9s %7s %7s %12s\n", "vs largemaze",
-               "scan ratio", "wall ratio", "steps ratio", "start_s", "index_mb", "items", "hit",
-               "ideal ratio");
+  std::fprintf(stderr, "\n%-24s %-18s %12s %12s %12s %9s %9s %7s %7s %12s\n", "vs largemaze",
+               "lidar", "scan ratio", "wall ratio", "steps ratio", "start_s", "index_mb", "items",
+               "hit", "ideal ratio");
   for (auto& [name, r] : result["scenes"].items()) {
     const double scan = base["lidar_us_per_scan"].get<double>();
     r["scan_ratio_to_largemaze"] = r["lidar_us_per_scan"].get<double>() / scan;
@@ -193,8 +194,15 @@ void AddRatios(nlohmann::json& result) {
       std::snprintf(ratio.data(), ratio.size(), "%.2f",
                     r["ideal_scan_ratio_to_largemaze"].get<double>());
     }
-    std::fprintf(stderr, "%-24s %12.2f %12.2f %12.2f %9.3f %9.1f %7.1f %7s %12s\n", name.c_str(),
-                 r["scan_ratio_to_largemaze"].get<double>(),
+    // The LiDAR's cast, chosen up front, with the visible-set cell when it has sets.
+    std::string lidar = r.value("lidar_path", std::string("-"));
+    if (r.value("visible_set_cell_m", 0.0) > 0) {
+      std::array<char, 32> cell{};
+      std::snprintf(cell.data(), cell.size(), " %.3f m", r["visible_set_cell_m"].get<double>());
+      lidar += cell.data();
+    }
+    std::fprintf(stderr, "%-24s %-18s %12.2f %12.2f %12.2f %9.3f %9.1f %7.1f %7s %12s\n",
+                 name.c_str(), lidar.c_str(), r["scan_ratio_to_largemaze"].get<double>(),
                  walls ? r["wall_scan_ratio_to_largemaze"].get<double>() : 0.0,
                  r["steps_ratio_to_largemaze"].get<double>(), r["startup_s"].get<double>(),
                  r["index_mb"].get<double>(), r["items_per_scan"].get<double>(), hit.data(),

@@ -90,6 +90,7 @@ void BenchLidar(const Scene& s, const WallIndex& index, const Config& config, co
   out["lidar_max_abs_diff_beyond_5deg_m"] = agreement.max_abs_diff_steep;
   out["lidar_max_abs_diff_to_exact_m"] = agreement.max_abs_diff_exact;
   Lidar lidar(index, lc);
+  out["lidar_path"] = lidar.path();  // the cast chosen up front (Lidar::path)
   const World world(s.map, config.env.world);
   std::vector<float> ours(lc.num_beams), theirs(lc.num_beams);
   std::vector<double> ours_us, box2d_us;

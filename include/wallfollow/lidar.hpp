@@ -55,6 +55,12 @@ class Lidar {
 
   const LidarConfig& config() const { return config_; }
 
+  // Which cast this Lidar's scans take on its map, chosen at construction from the map's size and
+  // index, never after work: "whole list" (at most 64 items), "visible sets" (the cell's set; a
+  // pose off the set grid or nearer than range_min to a solid walks the tree), "list" (no sets,
+  // at most WallIndex::list_cast_up_to items) or "tree".
+  const char* path() const { return path_; }
+
   // Writes num_beams ranges (meters; +infinity for no return) for a sensor at `pose` into `out`.
   // `noise` is used only when noise_stddev > 0 or dropout > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
@@ -100,6 +106,7 @@ class Lidar {
 
   const WallIndex& index_;
   LidarConfig config_;
+  const char* path_ = "tree";
   double inv_increment_ = 0;
   double period_ = 0;             // beams per full turn (2 pi / angle_increment)
   double pad_ = 0;                // beams of padding around each computed window

@@ -58,6 +58,13 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
     // in 56 against the walk's 30 us: the default stays below that crossover.
     all_ = index.AllItems();
   }
+  if (items <= kCastWhole) {
+    path_ = "whole list";
+  } else if (index.has_visible_sets() && config.range_max <= index.visible_set_range()) {
+    path_ = "visible sets";
+  } else if (!all_.empty()) {
+    path_ = "list";
+  }
   // The scratch table: a row per edge of the longest list cast, plus eight rows' slack (the first
   // pass writes whole groups of four or eight).
   rows_cap_ = std::max({static_cast<int>(whole_.size()), static_cast<int>(all_.size()),

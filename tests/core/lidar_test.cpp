@@ -560,6 +560,32 @@ TEST(Lidar, AgreesWithBox2DRayCastOnASlamLikeMap) {
 // within a cell of our surfaces, and a beam returns in both casts or in neither, apart from
 // beams that pass within a cell of a corner or through a gap of a few cells, which the one-cell
 // tolerance may narrow or widen (0.2 % of the beams here).
+// The cast is chosen up front from the map and its index, and says which it is (the bench
+// reports it per map).
+TEST(Lidar, SaysWhichCastItChoseUpFront) {
+  const Map small = ParseMap(kWallAndPost, "inline");
+  const WallIndex small_index(small);
+  EXPECT_STREQ(Lidar(small_index, LidarConfig{}).path(), "whole list");
+  const Map m = SlamLikeMap();
+  const WallIndex with_sets(m);
+  ASSERT_TRUE(with_sets.has_visible_sets());
+  EXPECT_STREQ(Lidar(with_sets, LidarConfig{}).path(), "visible sets");
+  // A range beyond what the sets serve: the tree.
+  LidarConfig far;
+  far.range_max = with_sets.visible_set_range() + 1;
+  EXPECT_STREQ(Lidar(with_sets, far).path(), "tree");
+  // Without sets: one list of at most list_cast_up_to items, else the tree.
+  WallIndexConfig no_sets;
+  no_sets.visible_sets_from = 0;
+  ASSERT_LE(with_sets.edges().size() + m.circles.size(),
+            static_cast<std::size_t>(no_sets.list_cast_up_to));
+  const WallIndex list(m, no_sets);
+  EXPECT_STREQ(Lidar(list, LidarConfig{}).path(), "list");
+  no_sets.list_cast_up_to = 0;
+  const WallIndex tree(m, no_sets);
+  EXPECT_STREQ(Lidar(tree, LidarConfig{}).path(), "tree");
+}
+
 TEST(Lidar, AgreesWithBox2DWithinOneCellOnTheDefaultImport) {
   const Map m = SlamLikeMap();
   ASSERT_EQ(m.import.simplify, 0.05);
