@@ -95,6 +95,7 @@ wallfollow_library(core
   src/core/vec_env.cpp
   src/core/visible_sets.cpp
   src/core/wall_index.cpp
+  src/core/ziggurat.cpp
   src/core/world.cpp
 )
 # The caster's entry points start on a cache line, so that where the linker puts them does not move

@@ -70,13 +70,7 @@ class Env {
   StepResult StepCommand(double v, double w);
 
   Pose pose() const { return world_.pose(); }
-  // The last scan's ranges, noise included. With noise, a step draws every beam's noise but
-  // applies only that of the beams the perception reads; the first call after it applies the
-  // rest (Lidar::ScanRead): the same ranges as a scan with all of it, bit for bit.
-  std::span<const float> scan() const {
-    if (!scan_finished_) FinishScan();
-    return {scan_.data(), scan_.size()};
-  }
+  std::span<const float> scan() const { return {scan_.data(), scan_.size()}; }
   const Observation& observation() const { return observation_; }
   int steps() const { return steps_; }
   const EnvConfig& config() const { return config_; }
@@ -93,7 +87,6 @@ class Env {
 
  private:
   void Observe();
-  void FinishScan() const;
   Pose Jitter(const Pose& pose, Rng& rng) const;
 
   const WallIndex& index_;
@@ -101,11 +94,7 @@ class Env {
   World world_;
   Lidar lidar_;
   Perception perception_;
-  // The last scan; beams the perception does not read lack their noise until FinishScan.
-  mutable std::vector<float> scan_;
-  mutable bool scan_finished_ = true;
-  bool noisy_ = false;              // the LiDAR adds range noise or dropout
-  std::vector<std::uint8_t> read_;  // the beams the perception reads (Perception::BeamsRead)
+  std::vector<float> scan_;
   Observation observation_;
   Rng noise_;
   int steps_ = 0;

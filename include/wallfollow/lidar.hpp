@@ -65,18 +65,6 @@ class Lidar {
   // `noise` is used only when noise_stddev > 0 or dropout > 0. Allocation-free.
   void Scan(const Pose& pose, std::span<float> out, Rng* noise = nullptr);
 
-  // Scan() for a reader of only the beams that `read` flags (1 per beam, num_beams of them; as
-  // Perception::BeamsRead gives): those beams read as Scan's, and the noise stream ends in
-  // Scan's state, but the noise of the other beams, drawn in its order all the same, is only
-  // kept (not its logarithm and square root: the most of a noisy scan's cost, and a reader of the
-  // state reads about a third of the beams); FinishScan(out, read) then applies it, and `out`
-  // holds Scan's ranges bit for bit. Allocation-free.
-  void ScanRead(const Pose& pose, std::span<float> out, Rng& noise,
-                std::span<const std::uint8_t> read);
-  // The unread beams' kept noise of the last ScanRead on `out` (unchanged since, `read` the
-  // same). Allocation-free.
-  void FinishScan(std::span<float> out, std::span<const std::uint8_t> read) const;
-
   // Writes the ranges of a scan that sees only `items` (ascending, numbered as in
   // WallIndex::items()), cast exactly as Scan casts them, without noise. For benchmarks: given
   // the items a scan hits, it measures a caster that knew them in advance. Allocation-free.
@@ -95,12 +83,9 @@ class Lidar {
   // Clears the scan buffer and the work counters, and returns the cast's view of the tables
   // and `pose` (src/core/lidar.cpp).
   LidarCaster Caster(const Pose& pose);
-  // Range noise, then dropout, from `noise`; with `read` (kRead), on the flagged beams only,
-  // the others' draws kept in deferred_*.
-  template <bool kRead>
-  void AddNoise(float* out, Rng& noise, const std::uint8_t* read);
-  // Whether a Uniform() draw below config_.dropout drops a beam, as a bound on Next() >> 11.
-  std::uint64_t DropBelow() const;
+  // Range noise (a ziggurat normal), then dropout (geometric gaps between dropped beams),
+  // from `noise`.
+  void AddNoise(float* out, Rng& noise) const;
 
   static constexpr int kGroup = 8;  // beams per vector group
 
@@ -126,10 +111,6 @@ class Lidar {
   std::vector<float> rows_f_;
   std::vector<std::int32_t> rows_i_;
   Work work_;
-  // ScanRead's draws for the unread beams: the polar point (u, s) of a finite beam's range
-  // noise, and whether the beam is dropped.
-  std::vector<double> deferred_u_, deferred_s_;
-  std::vector<std::uint8_t> deferred_drop_;
 };
 
 // atan2 in [0, 2 pi) from a 257-knot table over the quadrant (max error about 1e-5 rad): one

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -68,8 +67,6 @@ class Perception {
 
   DistanceBin Bin(double range) const;
   const PerceptionConfig& config() const { return config_; }
-  // Which beams of a scan of `num_beams` beams Perceive reads (1) and ignores (0).
-  std::vector<std::uint8_t> BeamsRead(int num_beams) const;
 
  private:
   // A sector's beams as runs of consecutive scan beams (a scan of the trained layout), in the

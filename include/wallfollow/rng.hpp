@@ -65,32 +65,20 @@ class Rng {
 
   // Standard normal by the polar Box-Muller method (no cached spare: the state is the stream).
   double Normal();
-  // Normal() in two halves: PolarPoint draws the point (u, s = u^2 + v^2) that Normal() accepts,
-  // taking the same numbers from the stream, and PolarNormal(u, s) is the value Normal() returns
-  // for it, bit for bit. For a caller that may not need the value (the log is most of its cost).
-  void PolarPoint(double& u, double& s);
-  static double PolarNormal(double u, double s) {
-    return u * __builtin_sqrt(-2.0 * __builtin_log(s) / s);
-  }
 
  private:
   static constexpr std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
 };
 
-inline void Rng::PolarPoint(double& u, double& s) {
-  double v;
+inline double Rng::Normal() {
+  double u, v, s;
   do {
     u = Uniform(-1.0, 1.0);
     v = Uniform(-1.0, 1.0);
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-}
-
-inline double Rng::Normal() {
-  double u, s;
-  PolarPoint(u, s);
-  return PolarNormal(u, s);
+  return u * __builtin_sqrt(-2.0 * __builtin_log(s) / s);
 }
 
 }  // namespace wallfollow

@@ -36,9 +36,7 @@ Env::Env(const WallIndex& index, const EnvConfig& config)
       world_(index.map(), config.world),
       lidar_(index, config.lidar),
       perception_(config.perception, config.lidar),
-      scan_(config.lidar.num_beams),
-      noisy_(config.lidar.noise_stddev > 0.0 || config.lidar.dropout > 0.0),
-      read_(perception_.BeamsRead(config.lidar.num_beams)) {
+      scan_(config.lidar.num_beams) {
   if (index.map().import.width > 0) spawn_cells_ = index.CellsNotBelow(config.spawn_clearance);
 }
 
@@ -124,18 +122,8 @@ const Observation& Env::ResetTo(const Pose& pose, std::uint64_t noise_seed) {
 }
 
 void Env::Observe() {
-  if (noisy_) {
-    lidar_.ScanRead(world_.pose(), scan_, noise_, read_);
-    scan_finished_ = false;
-  } else {
-    lidar_.Scan(world_.pose(), scan_);
-  }
+  lidar_.Scan(world_.pose(), scan_, &noise_);
   observation_ = perception_.Perceive(scan_);
-}
-
-void Env::FinishScan() const {
-  lidar_.FinishScan(scan_, read_);
-  scan_finished_ = true;
 }
 
 StepResult Env::StepCommand(double v, double w) {

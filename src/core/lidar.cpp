@@ -8,6 +8,7 @@
 #include <wallfollow/lidar.hpp>
 
 #include "lidar_caster.hpp"
+#include "ziggurat.hpp"
 
 namespace wallfollow {
 namespace {
@@ -72,11 +73,6 @@ Lidar::Lidar(const WallIndex& index, const LidarConfig& config) : index_(index),
               8;
   rows_f_.assign(static_cast<size_t>(rows_cap_) * 7, 0.0f);
   rows_i_.assign(static_cast<size_t>(rows_cap_) * 2, 0);
-  if (config.noise_stddev > 0.0) {
-    deferred_u_.assign(static_cast<size_t>(config.num_beams), 0.0);
-    deferred_s_.assign(static_cast<size_t>(config.num_beams), 0.0);
-  }
-  if (config.dropout > 0.0) deferred_drop_.assign(static_cast<size_t>(config.num_beams), 0);
 }
 
 namespace {
@@ -93,65 +89,27 @@ namespace {
 
 }  // namespace
 
-std::uint64_t Lidar::DropBelow() const {
-  // Uniform() is k * 2^-53 for k = Next() >> 11, exactly: k * 2^-53 < dropout holds exactly
-  // when k < dropout * 2^53 (exact too), that is when k < ceil(dropout * 2^53).
-  return config_.dropout >= 1.0 ? std::uint64_t{1} << 53
-                                : static_cast<std::uint64_t>(std::ceil(config_.dropout * 0x1.0p53));
-}
-
-template <bool kRead>
-void Lidar::AddNoise(float* r, Rng& noise, const std::uint8_t* read) {
+void Lidar::AddNoise(float* r, Rng& noise) const {
   const int n = config_.num_beams;
   // The stream in a local, so that its state stays in registers across the loops.
   Rng g = noise;
   if (config_.noise_stddev > 0.0) {
+    const ZigguratLayers& z = Ziggurat();
     const double sd = config_.noise_stddev, lo = config_.range_min, hi = config_.range_max;
     for (int i = 0; i < n; ++i) {
       if (!std::isfinite(r[i])) continue;
-      double u, s;
-      g.PolarPoint(u, s);
-      if (kRead && read[i] == 0) {
-        deferred_u_[i] = u;
-        deferred_s_[i] = s;
-        continue;
-      }
-      const double v = r[i] + sd * Rng::PolarNormal(u, s);
+      const double v = r[i] + sd * ZigguratNormal(g, z);
       r[i] = static_cast<float>(std::clamp(v, lo, hi));
     }
   }
   if (config_.dropout > 0.0) {
     const float dropped = config_.dropout_value == DropoutValue::kZero ? 0.0f : kNoReturn;
-    const std::uint64_t below = DropBelow();
-    for (int i = 0; i < n; ++i) {
-      const bool drop = (g.Next() >> 11) < below;
-      if (kRead && read[i] == 0) {
-        deferred_drop_[i] = drop ? 1 : 0;
-      } else if (drop) {
-        r[i] = dropped;
-      }
-    }
+    // The gaps between dropped beams are geometric: one draw per dropped beam, not per beam.
+    const double scale = 1.0 / std::log1p(-config_.dropout);  // -0 at dropout 1: no gaps
+    const auto gap = [&] { return std::floor(std::log(1.0 - g.Uniform()) * scale); };
+    for (double i = gap(); i < n; i += 1.0 + gap()) r[static_cast<int>(i)] = dropped;
   }
   noise = g;
-}
-
-void Lidar::FinishScan(std::span<float> out, std::span<const std::uint8_t> read) const {
-  const int n = config_.num_beams;
-  assert(static_cast<int>(out.size()) >= n && static_cast<int>(read.size()) >= n);
-  if (config_.noise_stddev > 0.0) {
-    const double sd = config_.noise_stddev, lo = config_.range_min, hi = config_.range_max;
-    for (int i = 0; i < n; ++i) {
-      if (read[i] != 0 || !std::isfinite(out[i])) continue;
-      const double v = out[i] + sd * Rng::PolarNormal(deferred_u_[i], deferred_s_[i]);
-      out[i] = static_cast<float>(std::clamp(v, lo, hi));
-    }
-  }
-  if (config_.dropout > 0.0) {
-    const float dropped = config_.dropout_value == DropoutValue::kZero ? 0.0f : kNoReturn;
-    for (int i = 0; i < n; ++i) {
-      if (read[i] == 0 && deferred_drop_[i] != 0) out[i] = dropped;
-    }
-  }
 }
 
 LidarCaster Lidar::Caster(const Pose& pose) {
@@ -221,16 +179,7 @@ void Lidar::Scan(const Pose& pose, std::span<float> out, Rng* noise) {
   }
   float* r = std::copy(buffer_.data(), buffer_.data() + n, out.data()) - n;
   if (noise != nullptr && (config_.noise_stddev > 0.0 || config_.dropout > 0.0)) {
-    AddNoise<false>(r, *noise, nullptr);
-  }
-}
-
-void Lidar::ScanRead(const Pose& pose, std::span<float> out, Rng& noise,
-                     std::span<const std::uint8_t> read) {
-  assert(static_cast<int>(read.size()) >= config_.num_beams);
-  Scan(pose, out, nullptr);
-  if (config_.noise_stddev > 0.0 || config_.dropout > 0.0) {
-    AddNoise<true>(out.data(), noise, read.data());
+    AddNoise(r, *noise);
   }
 }
 

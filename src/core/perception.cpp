@@ -241,16 +241,6 @@ double Perception::SectorMin(std::span<const float> scan, const std::vector<int>
   return m == 0.0f ? MinOver(scan, beams, range_min_, range_max_) : m;
 }
 
-std::vector<std::uint8_t> Perception::BeamsRead(int num_beams) const {
-  std::vector<std::uint8_t> read(static_cast<size_t>(std::max(num_beams, 0)), 0);
-  for (const std::vector<int>* beams : {&front_, &front_right_, &right_, &fit_}) {
-    for (int i : *beams) {
-      if (i >= 0 && i < num_beams) read[static_cast<size_t>(i)] = 1;
-    }
-  }
-  return read;
-}
-
 Observation Perception::Perceive(std::span<const float> scan) const {
   Observation o;
   o.front = SectorMin(scan, front_, front_runs_);

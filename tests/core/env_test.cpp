@@ -214,8 +214,8 @@ TEST(Env, StartsSpawnOnAMapWithoutStartsIsRandom) {
   EXPECT_THROW(origin.Reset(a), InputError);
 }
 
-// With range noise and dropout a step applies only the perceived beams' noise; scan() applies
-// the rest: the same ranges as the LiDAR's own noisy scan, whenever it is read.
+// With range noise and dropout, an environment's scans are its LiDAR's noisy scans from the
+// stream ResetTo seeds, whether or not they are read.
 TEST(Env, ANoisyScanReadsAsTheLidarsNoisyScan) {
   Fixture f;
   EnvConfig c;

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
-#include <tuple>
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/reference_caster.hpp>
@@ -87,40 +87,6 @@ TEST(Lidar, NoiseIsSeededAndBounded) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a[270], 0.95f);
   EXPECT_NEAR(a[270], 0.95, 0.06);
-}
-
-// A reader of a third of the beams (ScanRead) sees Scan's ranges on them, and FinishScan gives
-// every other beam Scan's range too, with the noise stream left where Scan leaves it.
-TEST(Lidar, ScanReadThenFinishScanIsScanBitForBit) {
-  const Map m = ParseMap(kWallAndPost, "inline");
-  const WallIndex index(m);
-  std::vector<std::uint8_t> read(360, 0);
-  for (int i = 225; i <= 330; ++i) read[static_cast<size_t>(i)] = 1;
-  for (int i : {0, 5, 15, 345, 359}) read[static_cast<size_t>(i)] = 1;
-  for (const auto& [noise, dropout, zero] :
-       {std::tuple{0.02, 0.05, false}, std::tuple{0.05, 0.0, false}, std::tuple{0.0, 0.2, true},
-        std::tuple{0.01, 0.5, true}, std::tuple{0.03, 1.0, false}}) {
-    LidarConfig cfg;
-    cfg.noise_stddev = noise;
-    cfg.dropout = dropout;
-    cfg.dropout_value = zero ? DropoutValue::kZero : DropoutValue::kInfinity;
-    Lidar whole(index, cfg), reader(index, cfg);
-    Rng r1(11), r2(11);
-    for (const Pose& p : {Pose{0, 1, 0}, Pose{-2, 0.6, 2.0}, Pose{3, 1.6, -1.2}, Pose{1, -2, 1}}) {
-      std::vector<float> a(360), b(360);
-      whole.Scan(p, a, &r1);
-      reader.ScanRead(p, b, r2, read);
-      for (int i = 0; i < 360; ++i) {
-        if (read[static_cast<size_t>(i)] != 0) {
-          EXPECT_EQ(std::memcmp(&a[i], &b[i], sizeof(float)), 0) << "beam " << i;
-        }
-      }
-      reader.FinishScan(b, read);
-      EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0)
-          << "noise " << noise << ", dropout " << dropout;
-      EXPECT_EQ(r1.Next(), r2.Next());
-    }
-  }
 }
 
 TEST(Lidar, FastAtan2IsAccurate) {
