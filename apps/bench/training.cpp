@@ -104,14 +104,15 @@ void BenchTraining(const WallIndex& index, const Config& config, const Options& 
 namespace {
 
 struct RecipeRun {
-  double load_s = 0, wall_s = 0, validation_s = 0;
+  double load_s = 0, wall_s = 0, validation_s = 0, repair_s = 0;
   TrainResult result;
   std::int64_t runs = 0, recalled = 0;
 };
 
 // What wallfollow-train --seed 3 --threads T does: load the map and generate the courses, then
 // time TrainOn (its environments, the episodes with the figures' recording, and the validation
-// checks, on a second thread when T >= 2), here with the checks' own time measured apart.
+// checks, on a second thread when T >= 2, and the table repair after it), here with the checks'
+// and the repair's own time measured apart.
 RecipeRun RunRecipe(const std::string& map_path, const Config& config, int threads) {
   RecipeRun run;
   const auto t0 = Clock::now();
@@ -130,6 +131,9 @@ RecipeRun RunRecipe(const std::string& map_path, const Config& config, int threa
   const auto t1 = Clock::now();
   EnvSet envs(worlds->worlds, config.env);
   run.result = Train(envs, &worlds->worlds, config.train, options);
+  const auto t2 = Clock::now();
+  RepairTrained(*worlds, config.env, config.train, &run.result);
+  run.repair_s = Seconds(t2);
   run.wall_s = Seconds(t1);
   run.validation_s = timed.seconds;
   run.runs = validator->runs();
@@ -149,6 +153,7 @@ nlohmann::json RecipeJson(const std::vector<RecipeRun>& runs, double env_steps_p
           {"train_wall_s", best->wall_s},
           {"validation_s", best->validation_s},
           {"validation_share", best->validation_s / best->wall_s},
+          {"repair_s", best->repair_s},
           {"validation_checks", static_cast<int>(best->result.checks.size())},
           {"validation_runs", best->runs},
           {"validation_runs_recalled", best->recalled},
@@ -178,13 +183,14 @@ void BenchRecipe(const std::string& map_path, double env_steps_per_s, const Opti
   if (!overlapped.empty()) j["validation_overlapped"] = RecipeJson(overlapped, env_steps_per_s);
   for (const auto& [name, r] : j.items()) {
     if (!r.is_object()) continue;
-    std::fprintf(stderr,
-                 "default recipe, seed %d, %s: %.0f steps in %.3f s = %.0f steps/s, %.0f%% of the "
-                 "raw env's %.0f steps/s (validation %.3f s); courses loaded in %.3f s\n",
-                 kRecipeSeed, name.c_str(), r["steps"].get<double>(),
-                 r["train_wall_s"].get<double>(), r["steps_per_s"].get<double>(),
-                 100.0 * r["ratio_to_env"].get<double>(), env_steps_per_s,
-                 r["validation_s"].get<double>(), r["load_s"].get<double>());
+    std::fprintf(
+        stderr,
+        "default recipe, seed %d, %s: %.0f steps in %.3f s = %.0f steps/s, %.0f%% of the "
+        "raw env's %.0f steps/s (validation %.3f s, repair %.3f s); courses loaded in "
+        "%.3f s\n",
+        kRecipeSeed, name.c_str(), r["steps"].get<double>(), r["train_wall_s"].get<double>(),
+        r["steps_per_s"].get<double>(), 100.0 * r["ratio_to_env"].get<double>(), env_steps_per_s,
+        r["validation_s"].get<double>(), r["repair_s"].get<double>(), r["load_s"].get<double>());
   }
 }
 

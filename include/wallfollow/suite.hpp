@@ -155,6 +155,12 @@ std::unique_ptr<TrainingWorlds> PrepareTraining(const std::vector<std::string>& 
 std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
                                                    const EnvConfig& env, const TrainConfig& train);
 
+// The table repair that `TrainOn` runs after training (train.repair > 0 and `result` not
+// interrupted): repairs `result->q` in place on the repair's courses of `worlds` and records what
+// it changed in `result->repair`. Otherwise leaves `result` as it is.
+void RepairTrained(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
+                   TrainResult* result);
+
 // Trains one learner of `config` on `worlds` (serially, or batched over threads when batch > 1),
 // with validation when configured. `options.validator` is filled in here; with threads >= 2 a
 // serial run's checks run on a second thread, overlapped with training (the same result).

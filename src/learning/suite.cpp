@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cassert>
 #include <filesystem>
 #include <limits>
 #include <numeric>
@@ -381,6 +382,14 @@ std::unique_ptr<SuiteValidator> MakeSuiteValidator(const TrainingWorlds& worlds,
                                           train.validation.quality);
 }
 
+void RepairTrained(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
+                   TrainResult* result) {
+  assert(result != nullptr);
+  if (train.repair.budget <= 0 || result->interrupted) return;
+  result->repair =
+      RepairTable(result->q, RepairCases(worlds, env, train), RepairEnv(env, train), train.repair);
+}
+
 TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const TrainConfig& train,
                     int batch, int threads, TrainOptions options) {
   const std::unique_ptr<SuiteValidator> validator = MakeSuiteValidator(worlds, env, train);
@@ -394,10 +403,7 @@ TrainResult TrainOn(const TrainingWorlds& worlds, const EnvConfig& env, const Tr
     EnvSet envs(worlds.worlds, env);
     result = Train(envs, &worlds.worlds, train, options);
   }
-  if (train.repair.budget > 0 && !result.interrupted) {
-    result.repair =
-        RepairTable(result.q, RepairCases(worlds, env, train), RepairEnv(env, train), train.repair);
-  }
+  RepairTrained(worlds, env, train, &result);
   return result;
 }
 
