@@ -205,10 +205,8 @@ std::string MapImagePath(const std::string& path) {
   try {
     const YAML::Node root = LoadYaml(ReadFile(path), path);
     if (!root.IsMap() || !root["image"] || !root["image"].IsScalar()) return "";
-    std::filesystem::path image = root["image"].Scalar();
-    if (image.empty()) return "";
-    if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
-    return image.string();
+    const std::string& image = root["image"].Scalar();
+    return image.empty() ? "" : RosImagePath(path, image);
   } catch (...) {  // NOLINT(bugprone-empty-catch): LoadMap says what is wrong with the file
     return "";
   }

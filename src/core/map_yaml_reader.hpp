@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -140,6 +141,13 @@ void ParsePoses(const YAML::Node& root, const MapReader& r, Map& map);
 // Passes every task through the one task check (wallfollow/task_check.hpp), naming its line, and
 // refuses a task name given twice. Run once the bounds are known.
 void CheckParsedTasks(const YAML::Node& root, const MapReader& r, const Map& map);
+
+// The file a ROS map's `image` field names: as written when absolute, else beside the YAML file
+// `yaml_path` (map_server's rule).
+inline std::string RosImagePath(const std::string& yaml_path, const std::string& image) {
+  const std::filesystem::path p = image;
+  return p.is_relative() ? (std::filesystem::path(yaml_path).parent_path() / p).string() : image;
+}
 
 // Imports the ROS map_server map whose YAML file `path` holds `root` (it has an `image` key):
 // reads the image beside it and turns its occupancy grid into geometry.

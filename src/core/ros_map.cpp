@@ -164,12 +164,11 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
 
 Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& path) {
   const RosMapInfo info = ParseRosInfo(root, r);
-  std::filesystem::path image = info.image;
-  if (image.is_relative()) image = std::filesystem::path(path).parent_path() / image;
+  const std::string image = RosImagePath(path, info.image);
   int width = 0, height = 0;
   std::vector<std::uint8_t> gray;
   try {
-    ReadGrayImage(image.string(), width, height, gray);
+    ReadGrayImage(image, width, height, gray);
   } catch (const InputError& e) {
     // The image's own error names the image; the YAML line says which map asked for it.
     throw InputError(path, root["image"].Mark().line + 1, "image: " + std::string(e.what()));
