@@ -453,9 +453,10 @@ std::vector<std::string> DrawTrajectories(const std::string& dir, const wf::Map&
 }
 
 // A whole suite: one line per family and the overall pass rate.
-// The PD reference scaled for the robot of the settings (the report's robot: the report's PD).
+// The PD reference scaled for the robot of the settings (the report's robot: the report's PD),
+// with the robot's bands, not those a table was trained with.
 wf::PdConfig PdFor(const wf::Config& config) {
-  return wf::PdConfigFor(config.env.perception, config.env.actions);
+  return wf::PdConfigFor(wf::ProfileBands(config), config.env.actions);
 }
 
 int RunSuite(const std::string& given, const wf::Config& config, const wf::Controller& controller,

@@ -427,6 +427,21 @@ PY
     grep -q '"fallback": "nearest"' "$tmp/d/summary.json" || fail "fallback"
     grep -q '"total": 6' "$tmp/d/eval.json" || fail "six shipped courses"
     grep -q "suite: gen:90:100000" "$tmp/d/config.yaml" || fail "training suite in config.yaml"
+    # Its policy.json alone carries the recipe's Close band (0.35 m, not the report's 0.5 m), and
+    # the evaluation perceives with it: 0.41 m from the wall on the right and 0.48 m ahead right
+    # read Good/Good (state 67, Far/Good/Good/aligned), Close/Close (55) with the report's bands.
+    grep -q '"perception.close_below": 0.35,' "$tmp/d/policy.json" || fail "policy: close_below"
+    mkdir "$tmp/p" "$tmp/b" && cp "$tmp/d/policy.json" "$tmp/p/" && cp "$tmp/d/qtable.npy" "$tmp/b/"
+    near="--map $src/maps/straight.yaml --start 1,0.45,0 --goal 6,0.75,0.3 --time-limit 0.1"
+    # shellcheck disable=SC2086
+    expect_exit 0 "$eval" --qtable "$tmp/p/policy.json" $near --log "$tmp/p/log.csv"
+    [ "$(sed -n 2p "$tmp/p/log.csv" | cut -d, -f12)" = 67 ] || fail "policy's band: $(sed -n 2p "$tmp/p/log.csv")"
+    # shellcheck disable=SC2086
+    expect_exit 0 "$eval" --qtable "$tmp/b/qtable.npy" $near --log "$tmp/b/log.csv"
+    [ "$(sed -n 2p "$tmp/b/log.csv" | cut -d, -f12)" = 55 ] || fail "report's band: $(sed -n 2p "$tmp/b/log.csv")"
+    expect_exit 2 "$eval" --qtable "$tmp/p/policy.json" --map "$src/maps/u_turn.yaml" \
+      --set perception.close_below=0.5
+    one_line_error "perception.close_below: the table was trained with 0.35"
     # Its config.yaml repeats it bit for bit, also under the other preset's flag.
     expect_exit 0 "$train" --config "$tmp/d/config.yaml" --out "$tmp/d2" --quiet --no-figures
     cmp -s "$tmp/d/qtable.npy" "$tmp/d2/qtable.npy" || fail "rerun from config.yaml differs"

@@ -32,7 +32,9 @@ std::vector<std::string> RobotNames();
 const RobotProfile& FindRobot(const std::string& name, const std::string& where = "--robot");
 
 // Applies profile `name` to `config` (a preset's): scales the recipe's lengths and generated
-// suites by its length_scale, then sets its fields. Throws InputError naming `where`.
+// suites by its length_scale, then sets its fields; a distance band that the preset sets to other
+// than the report's is scaled as the profile scales the report's (the Triton keeps it). Throws
+// InputError naming `where`.
 void ApplyRobot(Config& config, const std::string& name, const std::string& where = "--robot");
 
 // The suite spec `spec` with its generated courses scaled by `scale`: "gen:N" becomes
@@ -40,7 +42,14 @@ void ApplyRobot(Config& config, const std::string& name, const std::string& wher
 // returned as it is.
 std::string ScaledSuiteSpec(const std::string& spec, double scale);
 
-// The name of the first profile whose fields all equal `config`'s, or "custom".
+// The name of the first profile whose fields all equal `config`'s, or "custom". The distance
+// bands (perception.close_below, far_above, fit_max_range) are the recipe's and are not compared:
+// the default recipe's bands are not the report's.
 std::string MatchingRobot(const Config& config);
+
+// `config`'s perception with the distance bands of its robot's profile (the report's, scaled to
+// the robot) in place of the recipe's; a custom robot's own. The PD reference follows these, so
+// that it is the same controller whatever bands a table was trained with.
+PerceptionConfig ProfileBands(const Config& config);
 
 }  // namespace wallfollow

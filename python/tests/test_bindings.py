@@ -110,7 +110,9 @@ def test_robot_profiles_are_exposed_with_their_settings():
     assert tb["actions.linear"] == [0.05, 0.13, 0.22] and tb["world.robot_radius"] == 0.105
     assert wallfollow.robot_profiles()["turtlebot3_burger"]["length_scale"] == 0.4
     cfg = wallfollow.resolve_config("default", "turtlebot3_burger")
-    assert cfg["perception.close_below"] == "0.2" and cfg["train.suite"] == "gen:90:100000:0.4"
+    # The default recipe's Close band (0.35 m) scaled with the robot, as the report's 0.5 m is to 0.2 m.
+    assert cfg["perception.close_below"] == "0.14" and cfg["train.suite"] == "gen:90:100000:0.4"
+    assert wallfollow.resolve_config("report", "turtlebot3_burger")["perception.close_below"] == "0.2"
     env = wallfollow.Env(wallfollow.load_map(wallfollow.map_path("turtlebot3_world")),
                          robot="turtlebot3_burger")
     obs, _ = env.reset(seed=0)

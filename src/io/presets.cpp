@@ -17,10 +17,10 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   if (name != "default") {
     throw InputError(where, "expected a preset name (report or default), got '" + name + "'");
   }
-  // The default recipe (docs/training.md): the report's state and action definitions and its
-  // reward plus progress and front-penalty terms, trained on generated courses with count-based
-  // exploration, validation-based selection under noisy ranges and a table repair on the
-  // training courses after training (docs/learning-study.md measures each choice).
+  // The default recipe (docs/training.md): the report's state and action definitions (with a
+  // narrower Close band) and its reward plus progress and front-penalty terms, trained on generated
+  // courses with count-based exploration, validation-based selection under noisy ranges and a table
+  // repair on the training courses after training (docs/learning-study.md measures each choice).
   Config c;
   c.train.suite = "gen:90:100000";
   c.train.map_weight = 0.2;
@@ -40,6 +40,10 @@ void ApplyPreset(Config& config, const std::string& name, const std::string& whe
   c.train.learner.alpha_start = 1;
   c.train.repair.budget = 50000;
   c.train.repair.noisy = false;
+  // A sector's minimum is Close below 0.35 m instead of the report's 0.5 m (0.05 m beyond the
+  // collision distance): the Good band the tables follow a wall in reaches nearer it
+  // (docs/learning-study.md, eleventh round).
+  c.env.perception.close_below = 0.35;
   c.env.reward.progress = 300;
   c.env.reward.front_penalty = 3000;
   c.env.reward.streak_cap = 20;

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/robot_profile.hpp>
@@ -84,20 +85,56 @@ std::string ScaledSuiteSpec(const std::string& spec, double scale) {
          ":" + FormatDouble(scale);
 }
 
+namespace {
+
+// The profile fields that are the recipe's distance bands (a profile lists the report's, scaled
+// to its size), not the robot's own body, sensor or speeds.
+struct Band {
+  const char* key;
+  double PerceptionConfig::*field;
+};
+constexpr Band kBands[] = {{"perception.close_below", &PerceptionConfig::close_below},
+                           {"perception.far_above", &PerceptionConfig::far_above},
+                           {"perception.fit_max_range", &PerceptionConfig::fit_max_range}};
+
+const Band* FindBand(const std::string& key) {
+  for (const Band& b : kBands) {
+    if (key == b.key) return &b;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 void ApplyRobot(Config& config, const std::string& name, const std::string& where) {
   const RobotProfile& p = FindRobot(name, where);
   config.env.start_jitter *= p.length_scale;
   config.env.spawn_clearance *= p.length_scale;
   config.train.suite = ScaledSuiteSpec(config.train.suite, p.length_scale);
   config.train.validation.suite = ScaledSuiteSpec(config.train.validation.suite, p.length_scale);
-  for (const auto& [key, value] : p.settings)
+  const PerceptionConfig report;
+  for (const auto& [key, value] : p.settings) {
+    const Band* band = FindBand(key);
+    double* v = band != nullptr ? &(config.env.perception.*band->field) : nullptr;
+    if (v != nullptr && *v != report.*band->field) {
+      // A band of the preset's own (the default recipe's close_below) is scaled with the robot
+      // as the profile scales the report's, to the micrometer (0.35 m: 0.14 m for the
+      // TurtleBot, not 0.13999999999999999); unchanged by the Triton's.
+      Config profile;
+      SetConfigValue(profile, key, value, where + " " + name);
+      const double scale = profile.env.perception.*band->field / report.*band->field;
+      if (scale != 1.0) *v = std::round(*v * scale * 1e6) / 1e6;
+      continue;
+    }
     SetConfigValue(config, key, value, where + " " + name);
+  }
 }
 
 std::string MatchingRobot(const Config& config) {
   for (const auto& p : RobotProfiles()) {
     bool all = true;
     for (const auto& [key, value] : p.settings) {
+      if (FindBand(key) != nullptr) continue;  // the recipe's bands, not the robot's
       Config expected = config;
       SetConfigValue(expected, key, value, "robot");
       all = all && GetConfigValue(expected, key) == GetConfigValue(config, key);
@@ -105,6 +142,16 @@ std::string MatchingRobot(const Config& config) {
     if (all) return p.name;
   }
   return "custom";
+}
+
+PerceptionConfig ProfileBands(const Config& config) {
+  PerceptionConfig out = config.env.perception;
+  const std::string robot = MatchingRobot(config);
+  if (robot == "custom") return out;
+  Config profile;
+  ApplyRobot(profile, robot, "robot");
+  for (const Band& b : kBands) out.*b.field = profile.env.perception.*b.field;
+  return out;
 }
 
 }  // namespace wallfollow

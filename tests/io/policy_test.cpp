@@ -55,10 +55,11 @@ TEST(Policy, ContradictingSettingsAreRefusedAndAgreeingOnesKept) {
   Config user;
   ApplySetting(user, "perception.close_below=0.3");
   const std::string e = ErrorOf([&] { ApplyPolicy(p, user, {"perception.close_below"}); });
-  EXPECT_NE(e.find("perception.close_below: the table was trained with 0.2"), std::string::npos)
+  // The default recipe's band (0.35 m) scaled for the TurtleBot.
+  EXPECT_NE(e.find("perception.close_below: the table was trained with 0.14"), std::string::npos)
       << e;
   Config agreeing;
-  ApplySetting(agreeing, "perception.close_below=0.2");
+  ApplySetting(agreeing, "perception.close_below=0.14");
   ApplySetting(agreeing, "lidar.noise_stddev=0.02");  // not a policy setting: kept
   ApplyPolicy(p, agreeing, {"perception.close_below", "lidar.noise_stddev"});
   EXPECT_DOUBLE_EQ(agreeing.env.lidar.noise_stddev, 0.02);

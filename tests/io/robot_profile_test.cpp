@@ -30,7 +30,7 @@ TEST(RobotProfile, TurtleBotSetsItsBodySensorSpeedsAndBands) {
   EXPECT_DOUBLE_EQ(c.env.lidar.range_max, 3.5);
   EXPECT_DOUBLE_EQ(c.env.actions.linear[0], 0.05);
   EXPECT_DOUBLE_EQ(c.env.actions.linear[2], 0.22);
-  EXPECT_DOUBLE_EQ(c.env.perception.close_below, 0.2);
+  EXPECT_EQ(c.env.perception.close_below, 0.14);  // the default's band, scaled (to the um)
   EXPECT_DOUBLE_EQ(c.env.perception.far_above, 0.4);
   EXPECT_DOUBLE_EQ(c.env.collision_distance, 0.12);
   // The recipe's own lengths and its generated courses are scaled with it.
@@ -47,7 +47,26 @@ TEST(RobotProfile, FileAndSetStillOverrideIt) {
   s.sets = {"perception.far_above=0.5"};
   const Config c = ResolveConfig(s);
   EXPECT_DOUBLE_EQ(c.env.perception.far_above, 0.5);
-  EXPECT_EQ(MatchingRobot(c), "custom");
+  // The bands are the recipe's: still the TurtleBot, whose PD reference keeps its own bands.
+  EXPECT_EQ(MatchingRobot(c), "turtlebot3_burger");
+  EXPECT_DOUBLE_EQ(ProfileBands(c).far_above, 0.4);
+  s.sets = {"world.robot_radius=0.12"};
+  EXPECT_EQ(MatchingRobot(ResolveConfig(s)), "custom");
+}
+
+TEST(RobotProfile, ThePresetsOwnBandsAreScaledWithTheRobot) {
+  const Config d = Resolved("default", "");
+  const Config report = Resolved("report", "");
+  ASSERT_NE(d.env.perception.close_below, report.env.perception.close_below);
+  // The TurtleBot scales the default's band as it scales the report's (0.5 -> 0.2).
+  const Config tb = Resolved("default", "turtlebot3_burger");
+  EXPECT_NEAR(tb.env.perception.close_below, d.env.perception.close_below * 0.4, 1e-6);
+  EXPECT_DOUBLE_EQ(tb.env.perception.far_above, 0.4);
+  EXPECT_DOUBLE_EQ(Resolved("report", "turtlebot3_burger").env.perception.close_below, 0.2);
+  // The PD reference's bands are the robot's whatever the recipe's.
+  EXPECT_DOUBLE_EQ(ProfileBands(d).close_below, 0.5);
+  EXPECT_DOUBLE_EQ(ProfileBands(tb).close_below, 0.2);
+  EXPECT_DOUBLE_EQ(ProfileBands(tb).fit_max_range, 1.2);
 }
 
 TEST(RobotProfile, UnknownNamesAreRefusedWithTheChoices) {

@@ -299,6 +299,9 @@ Config SmallRecipe() {
   c.train.validation.suite = "gen:9:200000";
   c.train.validation.every = 10;
   c.train.max_total_steps = 30000;
+  // The report's Close band: the tests below need a table of 30,000 steps that fails some of the
+  // nine validation courses, which with the default's 0.35 m band passes them all.
+  c.env.perception.close_below = 0.5;
   return c;
 }
 
