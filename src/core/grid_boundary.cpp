@@ -31,9 +31,10 @@ OccupancyImage Transposed(const OccupancyImage& grid) {
 }
 
 // The surfaces along the horizontal lines of `grid` (its transpose's vertical lines with `flip`),
-// line by line from the bottom and along each from the left.
+// line by line from the bottom and along each from the left; without the grid's first and last
+// lines unless `open` (see AddBoundary).
 void AddLineBoundaries(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
-                       Map& map) {
+                       bool open, Map& map) {
   const int lines = grid.height, length = grid.width;
   const auto add = [&](int u0, int u1, int v) {
     const auto corner = [&](int u) {
@@ -48,7 +49,7 @@ void AddLineBoundaries(const OccupancyImage& grid, double resolution, const Pose
                ? free.data()
                : grid.cells.data() + static_cast<std::ptrdiff_t>(lines - 1 - j) * length;
   };
-  for (int v = 0; v <= lines; ++v) {
+  for (int v = open ? 0 : 1; v <= (open ? lines : lines - 1); ++v) {
     // `below` is the row on the line's lower side.
     const std::uint8_t *below = row(v - 1), *above = row(v);
     for (int u = 0; u < length;) {
@@ -78,11 +79,11 @@ void AddLineBoundaries(const OccupancyImage& grid, double resolution, const Pose
 }  // namespace
 
 void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
-                 Map& map) {
+                 bool open, Map& map) {
   if (flip) {
-    AddLineBoundaries(Transposed(grid), resolution, origin, true, map);
+    AddLineBoundaries(Transposed(grid), resolution, origin, true, open, map);
   } else {
-    AddLineBoundaries(grid, resolution, origin, false, map);
+    AddLineBoundaries(grid, resolution, origin, false, open, map);
   }
 }
 

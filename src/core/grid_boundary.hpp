@@ -41,9 +41,12 @@ class Cells {
 };
 
 // Boundary surfaces, merged along each grid line; free space on the left of a -> b. `flip`
-// traces the vertical grid lines (i and j swapped).
+// traces the vertical grid lines (i and j swapped). Beyond the grid is free, so its solid cells
+// on the grid's edge face out: with `open` they get surfaces there too; without, beyond the grid
+// is out of reach (a wall, as map_server's unknown beyond an image whose unknown is a wall) and
+// the grid's outermost lines hold no surface.
 void AddBoundary(const OccupancyImage& grid, double resolution, const Pose& origin, bool flip,
-                 Map& map);
+                 bool open, Map& map);
 
 // Joins boundary surfaces end to start into closed loops and simplifies each: the loop's points
 // are the midpoints of its cell-sized edges and its corners, all on the cell edges, which are

@@ -117,8 +117,12 @@ Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
     corner = {c.x, c.y, origin.yaw};
   }
   AddOccupiedBoxes(grid, resolution, corner, map);
-  AddBoundary(grid, resolution, corner, false, map);
-  AddBoundary(grid, resolution, corner, true, map);
+  // Unknown as a wall: nothing beyond the image (or the frame round it) is reachable, so the
+  // outer faces of its edge cells are never seen (a map inside a wide unknown border had 4 of
+  // them around its whole image, and its visible sets the cells of the whole image to pay for).
+  const bool open = !options.wall_beyond_image;
+  AddBoundary(grid, resolution, corner, false, open, map);
+  AddBoundary(grid, resolution, corner, true, open, map);
   map.import.traced_surfaces = static_cast<int>(map.surfaces.size());
   if (options.simplify > 0.0) {
     map.surfaces = SimplifyBoundary(map.surfaces, resolution, options.simplify);

@@ -579,15 +579,44 @@ double BuiltCells(const WallIndex& index, Vec2 origin, int cols, int rows, doubl
   return built;
 }
 
+// The extent of the items (meters, the lower left and upper right corners of their bounding box).
+struct Extent {
+  Vec2 lo, hi;
+};
+
+Extent ItemExtent(const std::vector<WallIndex::Edge>& edges, const std::vector<Circle>& circles) {
+  Extent x{{kInf, kInf}, {-kInf, -kInf}};
+  const auto add = [&](double px, double py, double r) {
+    x.lo = {std::min(x.lo.x, px - r), std::min(x.lo.y, py - r)};
+    x.hi = {std::max(x.hi.x, px + r), std::max(x.hi.y, py + r)};
+  };
+  for (const WallIndex::Edge& g : edges) {
+    add(g.a.x, g.a.y, 0);
+    add(g.a.x + g.e.x, g.a.y + g.e.y, 0);
+  }
+  for (const Circle& c : circles) add(c.center.x, c.center.y, c.radius);
+  return x;
+}
+
 // Whether a grid of `cell`-meter cells over the map is worth building: not too many cells, not
-// too sparse a map for sets to pay, and an estimated build within budget. The automatic ladder
-// (`ladder`) also counts kEstimatePerBuiltCell for each cell the build would build.
+// too sparse a map for sets to pay (counting the cells over the items' extent: a map in a wide
+// border of unknown, which the import makes solid, is as dense as without it), and an estimated
+// build within budget. The automatic ladder (`ladder`) also counts kEstimatePerBuiltCell for each
+// cell the build would build.
 bool CellFits(const std::vector<WallIndex::Edge>& edges, const std::vector<Circle>& circles,
-              const WallIndex& index, Vec2 origin, double width, double height, double cell,
-              double range, bool ladder) {
+              const WallIndex& index, Vec2 origin, double width, double height,
+              const Extent& extent, double cell, double range, bool ladder) {
   const double cols = std::ceil(width / cell), rows = std::ceil(height / cell);
   const double items = static_cast<double>(edges.size() + circles.size());
-  if (cols * rows > kMaxCells || cols * rows > std::max(kMinCellCap, kCellsPerItem * items)) {
+  // The grid's cells that the items' extent overlaps.
+  const auto span = [&](double lo, double hi, double o, double n) {
+    const double a = std::clamp(std::floor((lo - o) / cell), 0.0, n);
+    const double b = std::clamp(std::ceil((hi - o) / cell), 0.0, n);
+    return std::max(b - a, 1.0);
+  };
+  const double dense = span(extent.lo.x, extent.hi.x, origin.x, cols) *
+                       span(extent.lo.y, extent.hi.y, origin.y, rows);
+  if (cols * rows > kMaxCells || dense > std::max(kMinCellCap, kCellsPerItem * items)) {
     return false;
   }
   const int c = static_cast<int>(cols), r = static_cast<int>(rows);
@@ -610,9 +639,10 @@ double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Ed
                   const std::vector<Circle>& circles, const WallIndex& index, Vec2 origin,
                   double width, double height, double resolution) {
   const double range = config.visible_set_range;
+  const Extent extent = ItemExtent(edges, circles);
   if (config.visible_set_cell > 0) {
-    return CellFits(edges, circles, index, origin, width, height, config.visible_set_cell, range,
-                    false)
+    return CellFits(edges, circles, index, origin, width, height, extent, config.visible_set_cell,
+                    range, false)
                ? config.visible_set_cell
                : 0.0;
   }
@@ -620,7 +650,9 @@ double ChooseCell(const WallIndexConfig& config, const std::vector<WallIndex::Ed
   const double finest = std::max(kMinGridVisibleSetCell, kGridCellsPerVisibleSetCell * resolution);
   while (resolution > 0 && first / kCellLadderStep >= finest * (1 - 1e-9)) first /= kCellLadderStep;
   for (double cell = first; cell <= kMaxAutoVisibleSetCell * (1 + 1e-9); cell *= kCellLadderStep) {
-    if (CellFits(edges, circles, index, origin, width, height, cell, range, true)) return cell;
+    if (CellFits(edges, circles, index, origin, width, height, extent, cell, range, true)) {
+      return cell;
+    }
   }
   return 0.0;
 }

@@ -500,6 +500,47 @@ TEST(VisibleSets, AFineGridGetsCellsBelowTheUsualSmallest) {
   // At 5 cm the ladder starts at kMinAutoVisibleSetCell (CellsAreTheSmallestWithinTheBuildBudget).
 }
 
+// A ROS map in a wide border of unknown (a SLAM grid allocated far larger than what was seen),
+// which the import makes solid: no surface on the image's edge (no one inside sees it), the
+// cells it gets without the border (sets pay as densely where its items are), the same ranges.
+TEST(VisibleSets, AMapInAWideUnknownBorderGetsTheCellsItGetsWithoutIt) {
+  constexpr int kSize = 400;
+  const std::vector<std::uint8_t> building = GenerateSlamImage(kSize, kSize, 0.05, 11);
+  const auto padded = [&](int pad) {
+    const int side = kSize + 2 * pad;
+    std::vector<std::uint8_t> gray(static_cast<std::size_t>(side) * side, 205);
+    for (int r = 0; r < kSize; ++r) {
+      std::copy_n(building.begin() + static_cast<std::ptrdiff_t>(r) * kSize, kSize,
+                  gray.begin() + static_cast<std::ptrdiff_t>(r + pad) * side + pad);
+    }
+    const std::string origin = std::to_string(-pad * 0.05);
+    return ParseRosMap(
+        "image: b.pgm\nresolution: 0.05\norigin: [" + origin + ", " + origin + ", 0.0]\n", "b.yaml",
+        side, side, gray);
+  };
+  const Map near = padded(2), wide = padded(400);  // 20.2 m and 60 m across
+  ASSERT_EQ(near.import.edge_cells, 0);
+  EXPECT_EQ(near.surfaces.size(), wide.surfaces.size());
+  for (const Surface& s : wide.surfaces) {
+    for (const Vec2 p : {s.a, s.b}) {
+      ASSERT_GT(std::min({p.x - wide.lower.x, p.y - wide.lower.y, wide.upper.x - p.x,
+                          wide.upper.y - p.y}),
+                1.0);
+    }
+  }
+  const WallIndex a(near), b(wide);
+  ASSERT_TRUE(a.has_visible_sets());
+  EXPECT_EQ(a.visible_set_cell(), kMinAutoVisibleSetCell);
+  EXPECT_EQ(b.visible_set_cell(), a.visible_set_cell());
+  Lidar la(a, LidarConfig{}), lb(b, LidarConfig{});
+  std::vector<float> ra(360), rb(360);
+  for (const Pose& p : FreePoses(near, a, 200, 0.2, 5)) {
+    la.Scan(p, ra);
+    lb.Scan(p, rb);
+    ASSERT_EQ(ra, rb);
+  }
+}
+
 TEST(VisibleSets, AreSkippedWhereTheyCannotPay) {
   // 80 short walls spread over 400 m x 400 m: even at the largest automatic cell (2 m) a grid of
   // 40,000 cells for almost nothing in each (a fuzz finding, as a ROS map rotated into a huge

@@ -586,8 +586,9 @@ TEST(RosMap, DefaultImportKeepsEverySurfaceWithinOneCellOfTheOccupiedCells) {
 }
 
 // The fewest chords that fit: a room turned 0.45 rad to the grid whose inner wall faces move in
-// and out by a cell (rough faces) imports to 92 surfaces (Douglas-Peucker, which this import used
-// before, kept 169 of the 532 cell edges), every one within one cell of the occupied cells.
+// and out by a cell (rough faces) imports to 88 surfaces (Douglas-Peucker, which this import used
+// before, kept 169 of the 532 cell edges, 528 without the 4 on the image's outer edge, which no
+// one inside can see), every one within one cell of the occupied cells.
 TEST(RosMap, SimplifyTakesFewChordsOnRoughStaircases) {
   std::vector<std::string> rows(160, std::string(160, '.'));
   for (int j = 0; j < 160; ++j) {
@@ -601,8 +602,8 @@ TEST(RosMap, SimplifyTakesFewChordsOnRoughStaircases) {
     }
   }
   const Map exact = RosMapOf(rows, "simplify: 0\n"), simple = RosMapOf(rows, "");
-  EXPECT_EQ(exact.surfaces.size(), 532u);
-  EXPECT_LE(simple.surfaces.size(), 92u);
+  EXPECT_EQ(exact.surfaces.size(), 528u);
+  EXPECT_LE(simple.surfaces.size(), 88u);
   ExpectWithinOf(simple, exact, 0.05);
 }
 
@@ -617,7 +618,7 @@ TEST(RosMap, FreeCellsOnTheImageEdgeAreWalledOffBeyondIt) {
   // Row 2 of the image is j = 2 from the bottom: y in [0.10, 0.15]; beyond x = 0 is now a wall.
   EXPECT_LT(ClearanceBruteForce(closed, {-0.025, 0.125}), 0.0);
   EXPECT_GT(ClearanceBruteForce(closed, {0.025, 0.125}), 0.0);
-  EXPECT_DOUBLE_EQ(closed.lower.x, -0.05);
+  EXPECT_DOUBLE_EQ(closed.lower.x, 0.0);  // the bounds are the image's; the wall lies beyond
   // The LiDAR sees the new wall at x = 0 across the doorway (free on its right, +x).
   const auto at_edge = std::count_if(closed.surfaces.begin(), closed.surfaces.end(), [](auto& s) {
     return std::abs(s.a.x) < 1e-9 && std::abs(s.b.x) < 1e-9 && std::abs(s.a.y - 0.15) < 1e-9 &&
@@ -631,13 +632,14 @@ TEST(RosMap, FreeCellsOnTheImageEdgeAreWalledOffBeyondIt) {
   EXPECT_EQ(open.import.edge_cells, 0);
   EXPECT_GT(ClearanceBruteForce(open, {-0.025, 0.125}), 0.0);
   EXPECT_DOUBLE_EQ(open.lower.x, 0.0);
-  // A map closed within its image is imported as before: same boxes, same surfaces, same bounds.
+  // A map closed within its image is imported as before: same boxes, same surfaces, same bounds,
+  // but for the outer faces of the image's edge, which only unknown as free can reach.
   std::vector<std::string> inner = rows;
   inner[2][0] = '#';
   const Map a = RosMapOf(inner, ""), b = RosMapOf(inner, "unknown: free\n");
   EXPECT_EQ(a.import.edge_cells, 0);
   EXPECT_EQ(a.boxes.size(), b.boxes.size());
-  EXPECT_EQ(a.surfaces.size(), b.surfaces.size());
+  EXPECT_EQ(a.surfaces.size() + 4, b.surfaces.size());
   EXPECT_DOUBLE_EQ(a.lower.x, b.lower.x);
   EXPECT_EQ(ImportLine(a).find("walled"), std::string::npos);
 }
