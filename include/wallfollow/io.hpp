@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <wallfollow/error.hpp>
 
@@ -36,9 +37,16 @@ constexpr int kPendingPathBytes = 4096;
 // with _exit, so that an interrupted write leaves no temporary behind.
 void RemovePendingFiles();
 
-// Reads a whole regular file of at most 1 GiB. Throws InputError naming the resolved path and the
-// reason otherwise (missing, a folder, a device or pipe, too large, unreadable).
-std::string ReadFile(const std::string& path);
+// The largest files read: a text file (YAML, JSON, CSV: yaml-cpp held about 60 bytes per byte, a
+// 15 MB configuration of a million keys took 970 MB and 8 s, a 9 MB map of 200,000 walls 960 MB;
+// the shipped maps and a run's files are below 100 kB), and a map image or a run's episodes.csv
+// (a 16384 x 16384 raster of 256 MB and its header; read whole beside its decoded levels).
+constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{4} << 20;      // 4 MiB
+constexpr std::uintmax_t kMaxBinaryFileBytes = std::uintmax_t{512} << 20;  // 512 MiB
+
+// Reads a whole regular file of at most `max_bytes`. Throws InputError naming the resolved path
+// and the reason otherwise (missing, a folder, a device or pipe, too large, unreadable).
+std::string ReadFile(const std::string& path, std::uintmax_t max_bytes = kMaxTextFileBytes);
 
 // Creates `path` and its parents if missing. Throws InputError naming it otherwise.
 void CreateFolder(const std::string& path);

@@ -77,10 +77,18 @@ OccupancyImage ClassifyOccupancy(const RosMapInfo& info, int width, int height,
 // (4-connected, not touching the border) of fewer than `min_cells` cells. Counts what it changed.
 void Despeckle(OccupancyImage& grid, int min_cells, int* speckle_cells, int* hole_cells);
 
+// The most an occupancy grid may hold for an import to stay within seconds and a few hundred MB
+// (a 2048 x 2048 image of random noise, 1 M runs and 0.69 M boxes, took 9.5 s and 620 MB; the
+// limit of cells alone let a noisy 16384 x 16384 image run for many minutes into tens of GB). A
+// 500 m x 500 m generated building at 5 cm has 1.2 M runs and 0.21 M boxes.
+constexpr size_t kMaxGridRuns = 4000000;  // runs of occupied cells along the rows
+constexpr size_t kMaxGridBoxes = 400000;  // solid boxes after despeckling
+
 // Turns an occupancy grid into merged solid boxes and traced boundary surfaces (collinear runs
 // merged; with options.simplify > 0, staircases within that tolerance become single surfaces).
 // With options.wall_beyond_image and free cells on the image's edge, the grid is first framed by
-// a ring of solid cells (so the boxes and bounds reach one cell beyond the image).
+// a ring of solid cells (so the boxes and bounds reach one cell beyond the image). Throws
+// InputError, named "image", for a grid of more than kMaxGridRuns runs or kMaxGridBoxes boxes.
 Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
                      const ImportOptions& options = {});
 

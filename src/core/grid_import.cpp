@@ -1,6 +1,7 @@
 // An occupancy grid turned into a map: solid boxes for the physics, boundary surfaces for the
 // LiDAR, and the line that says how.
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -14,6 +15,33 @@ namespace wallfollow {
 namespace {
 
 constexpr std::uint64_t kSolidWord = 0x0101010101010101ULL;  // eight cells of 1
+
+// The runs of solid cells along the rows, counted eight cells at a time (a run starts at a solid
+// cell whose left neighbour is free), up to just past `limit`.
+size_t SolidRuns(const OccupancyImage& grid, size_t limit) {
+  const int w = grid.width;
+  size_t runs = 0;
+  for (int j = 0; j < grid.height && runs <= limit; ++j) {
+    const std::uint8_t* row = grid.cells.data() + static_cast<std::ptrdiff_t>(j) * w;
+    std::uint64_t carry = 0;  // the previous cell, in the lowest byte
+    int i = 0;
+    for (; i + 8 <= w; i += 8) {
+      const std::uint64_t x = CellWord(row + i);
+      runs += static_cast<size_t>(std::popcount(x & ~((x << 8) | carry)));
+      carry = x >> 56;
+    }
+    for (; i < w; ++i) {
+      runs += row[i] != 0 && (i == 0 || row[i - 1] == 0);
+    }
+  }
+  return runs;
+}
+
+std::string Thousands(size_t n) {
+  std::string s = std::to_string(n);
+  for (int k = static_cast<int>(s.size()) - 3; k > 0; k -= 3) s.insert(static_cast<size_t>(k), ",");
+  return s;
+}
 
 // Greedy rectangles: horizontal runs, extended upwards while the next row has the same run.
 // Runs of a row and the open rectangles are both sorted by their first cell, so one merge walk
@@ -32,6 +60,11 @@ void AddOccupiedBoxes(const OccupancyImage& grid, double resolution, const Pose&
     box.half_length = 0.5 * (r.i1 - r.i0) * resolution;
     box.half_width = 0.5 * (j1 - r.j0) * resolution;
     box.angle = origin.yaw;
+    if (map.boxes.size() == kMaxGridBoxes) {
+      throw InputError("image", "an occupancy grid of at most " + Thousands(kMaxGridBoxes) +
+                                    " solid boxes once despeckled, but it needs more (is it noise, "
+                                    "or a scan whose cells were never thresholded?)");
+    }
     map.boxes.push_back(box);
   };
   for (int j = 0; j <= h; ++j) {
@@ -108,6 +141,13 @@ Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
   map.import.resolution = resolution;
   map.import.despeckle = options.despeckle;
   map.import.simplify = options.simplify;
+  // Before despeckling, whose labels cost memory per run: a noisy image of the largest size
+  // would need gigabytes there.
+  if (const size_t runs = SolidRuns(grid, kMaxGridRuns); runs > kMaxGridRuns) {
+    throw InputError("image", "an occupancy grid of at most " + Thousands(kMaxGridRuns) +
+                                  " runs of occupied cells along its rows, but it has more (is it "
+                                  "noise, or a scan whose cells were never thresholded?)");
+  }
   Despeckle(grid, options.despeckle, &map.import.speckle_cells, &map.import.hole_cells);
   Pose corner = origin;
   if (options.wall_beyond_image) map.import.edge_cells = FreeEdgeCells(grid);

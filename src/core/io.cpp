@@ -2,6 +2,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -13,10 +14,6 @@
 #include <wallfollow/io.hpp>
 
 namespace wallfollow {
-namespace {
-constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;  // 1 GiB
-}  // namespace
-
 namespace {
 
 // The registered paths: a slot is free (0), being filled (1) or holds a path (2).
@@ -131,7 +128,14 @@ void WriteFileAtomic(const std::string& requested, const std::string& content) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
+namespace {
+// "512 MiB (536870912 bytes)": a size just above a limit of whole MiB is seen to be above it.
+std::string Bytes(std::uintmax_t bytes) {
+  return std::to_string(bytes >> 20) + " MiB (" + std::to_string(bytes) + " bytes)";
+}
+}  // namespace
+
+std::string ReadFile(const std::string& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const auto absolute = std::filesystem::absolute(path, ec).lexically_normal().string();
   if (std::filesystem::is_directory(path, ec)) {
@@ -142,9 +146,9 @@ std::string ReadFile(const std::string& path) {
     throw InputError(path, "a regular file, but " + absolute + " is not one");
   }
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxInputBytes) {
-    throw InputError(path, "a file of at most " + std::to_string(kMaxInputBytes >> 20) +
-                               " MiB, but it has " + std::to_string(size >> 20) + " MiB");
+  if (!ec && size > max_bytes) {
+    throw InputError(path, "a file of at most " + Bytes(max_bytes) + ", but it has " +
+                               std::to_string(size) + " bytes");
   }
   // Non-blocking, and checked again on what was opened: a file swapped for a FIFO after the
   // checks above would block the open, or the reads, for ever.
@@ -160,6 +164,8 @@ std::string ReadFile(const std::string& path) {
   // Read to the end, but never past the cap: a file that grows while it is read (a log being
   // appended to) would otherwise be read without bound.
   std::string text;
+  // Its size up front: grown by appending, the string held up to twice the file.
+  text.reserve(static_cast<size_t>(std::min<std::uintmax_t>(st.st_size, max_bytes) + 1));
   char buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -171,10 +177,10 @@ std::string ReadFile(const std::string& path) {
     }
     if (n == 0) break;
     text.append(buf, static_cast<size_t>(n));
-    if (text.size() > kMaxInputBytes) {
+    if (text.size() > max_bytes) {
       ::close(fd);
-      throw InputError(path, "a file of at most " + std::to_string(kMaxInputBytes >> 20) +
-                                 " MiB, but it grew beyond that while it was read");
+      throw InputError(path, "a file of at most " + Bytes(max_bytes) +
+                                 ", but it grew beyond that while it was read");
     }
   }
   ::close(fd);

@@ -17,6 +17,10 @@ namespace wallfollow {
 namespace {
 
 constexpr size_t kMaxImageCells = size_t{1} << 28;  // cells; a 16384 x 16384 map
+// Bytes of samples a decoder holds at once besides the levels: a 16384 x 16384 8-bit gray
+// raster. A 16-bit or colour one of as many pixels (512 MB to 1.5 GB, read whole) took the import
+// past 1 GB; PNG rows are decoded one at a time, so only an interlaced PNG is held whole.
+constexpr size_t kMaxRasterBytes = size_t{1} << 28;
 
 // A sample above maxval is a malformed file, not a level to guess.
 InputError SampleAboveMaxval(const std::string& path, const char* kind, long maxval, size_t i,
@@ -66,6 +70,14 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
     throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
   }
   const size_t channels = colour ? 3 : 1;
+  const size_t sample_bytes = maxval > 255 ? 2 : 1;
+  if (n * channels * sample_bytes > kMaxRasterBytes) {
+    throw InputError(path, std::string(kind) + " raster of at most " +
+                               std::to_string(kMaxRasterBytes) + " bytes, but " +
+                               std::to_string(w) + " x " + std::to_string(h) + " pixels of " +
+                               std::to_string(channels * sample_bytes) + " bytes take " +
+                               std::to_string(n * channels * sample_bytes));
+  }
   // The mean of the samples of one pixel, scaled to 0..255 and rounded.
   auto level = [&](long sum) {
     const long den = maxval * static_cast<long>(channels);
@@ -78,6 +90,14 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
   if (binary ? left < n * channels * (maxval > 255 ? 2 : 1) : left + 2 < 2 * n * channels) {
     throw InputError(path, std::string(kind) + " raster of " + std::to_string(w) + " x " +
                                std::to_string(h) + " pixels (the file is truncated)");
+  }
+  if (binary && !std::isspace(static_cast<unsigned char>(data[pos]))) {
+    // "255.0", or "255" glued to the raster, was read as a maxval of 255 with the raster starting
+    // a byte or two late: every row shifted.
+    char got[8];
+    std::snprintf(got, sizeof got, "\\x%02x", static_cast<unsigned char>(data[pos]));
+    throw InputError(path, std::string(kind) + " maxval followed by one whitespace byte, got " +
+                               got + " after " + std::to_string(maxval));
   }
   gray.resize(n);
   if (binary) {
@@ -136,7 +156,7 @@ void PngOnWarning(png_structp, png_const_charp) {}
 // The header, with the transforms to 8-bit gray, gray+alpha, RGB or RGBA samples set. Only
 // trivially destructible locals here: libpng's errors longjmp out of this frame.
 bool PngReadHeader(png_structp png, png_infop info, png_uint_32& width, png_uint_32& height,
-                   size_t& raw_bytes) {
+                   size_t& raw_bytes, int& passes) {
   if (setjmp(png_jmpbuf(png)) != 0) return false;
   png_read_info(png, info);
   width = png_get_image_width(png, info);
@@ -145,7 +165,7 @@ bool PngReadHeader(png_structp png, png_infop info, png_uint_32& width, png_uint
   png_set_scale_16(png);
   png_set_palette_to_rgb(png);
   png_set_expand_gray_1_2_4_to_8(png);
-  png_set_interlace_handling(png);
+  passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
   return true;
 }
@@ -153,6 +173,28 @@ bool PngReadHeader(png_structp png, png_infop info, png_uint_32& width, png_uint
 bool PngReadRows(png_structp png, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png)) != 0) return false;
   png_read_image(png, rows);
+  return true;
+}
+
+// One row of samples to levels: a colour pixel's is the mean of its R, G and B.
+void PngRowToGray(const std::uint8_t* row, size_t width, size_t channels, std::uint8_t* gray) {
+  const size_t colours = channels >= 3 ? 3 : 1;  // alpha left out, as map_server does
+  for (size_t i = 0; i < width; ++i) {
+    const std::uint8_t* px = row + i * channels;
+    int sum = 0;
+    for (size_t c = 0; c < colours; ++c) sum += px[c];
+    gray[i] = static_cast<std::uint8_t>(colours == 3 ? (sum + 1) / 3 : sum);
+  }
+}
+
+// A non-interlaced image row by row into `gray`, through the one-row buffer `row`.
+bool PngReadGrayRows(png_structp png, size_t width, size_t height, size_t channels,
+                     std::uint8_t* row, std::uint8_t* gray) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  for (size_t j = 0; j < height; ++j) {
+    png_read_row(png, row, nullptr);
+    PngRowToGray(row, width, channels, gray + j * width);
+  }
   return true;
 }
 
@@ -178,7 +220,8 @@ void ReadMapPng(const std::string& path, const std::string& data, int& width, in
   };
   png_uint_32 w = 0, h = 0;
   size_t raw_bytes = 0;
-  if (!PngReadHeader(png, info, w, h, raw_bytes)) {
+  int passes = 1;
+  if (!PngReadHeader(png, info, w, h, raw_bytes, passes)) {
     fail(std::string("a readable PNG image (") + src.message + ")");
   }
   if (static_cast<size_t>(w) * h > kMaxImageCells) {
@@ -190,23 +233,32 @@ void ReadMapPng(const std::string& path, const std::string& data, int& width, in
   }
   const size_t channels = png_get_channels(png, info);
   const size_t row_bytes = png_get_rowbytes(png, info);
-  const size_t colours = channels >= 3 ? 3 : 1;  // alpha left out, as map_server does
-  std::vector<std::uint8_t> pixels(row_bytes * h);
-  std::vector<png_bytep> rows(h);
-  for (png_uint_32 j = 0; j < h; ++j) rows[j] = pixels.data() + j * row_bytes;
-  if (!PngReadRows(png, rows.data())) {
+  if (passes > 1 && row_bytes * h > kMaxRasterBytes) {
+    fail("an interlaced PNG of at most " + std::to_string(kMaxRasterBytes) +
+         " bytes of samples, but " + std::to_string(w) + " x " + std::to_string(h) + " take " +
+         std::to_string(row_bytes * h) + " (save it without interlacing)");
+  }
+  gray.assign(static_cast<size_t>(w) * h, 0);
+  bool read = false;
+  if (passes > 1) {
+    std::vector<std::uint8_t> pixels(row_bytes * h);
+    std::vector<png_bytep> rows(h);
+    for (png_uint_32 j = 0; j < h; ++j) rows[j] = pixels.data() + j * row_bytes;
+    read = PngReadRows(png, rows.data());
+    for (png_uint_32 j = 0; read && j < h; ++j) {
+      PngRowToGray(rows[j], w, channels, gray.data() + static_cast<size_t>(j) * w);
+    }
+  } else {
+    std::vector<std::uint8_t> row(row_bytes);
+    read = PngReadGrayRows(png, w, h, channels, row.data(), gray.data());
+  }
+  if (!read) {
+    gray.clear();
     fail(std::string("a readable PNG image (") + src.message + ")");
   }
   png_destroy_read_struct(&png, &info, nullptr);
   width = static_cast<int>(w);
   height = static_cast<int>(h);
-  gray.resize(static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < gray.size(); ++i) {
-    const std::uint8_t* px = pixels.data() + (i / w) * row_bytes + (i % w) * channels;
-    int sum = 0;
-    for (size_t c = 0; c < colours; ++c) sum += px[c];
-    gray[i] = static_cast<std::uint8_t>(colours == 3 ? (sum + 1) / 3 : sum);
-  }
 }
 
 }  // namespace
@@ -214,7 +266,7 @@ void ReadMapPng(const std::string& path, const std::string& data, int& width, in
 void ReadGrayImage(const std::string& path, int& width, int& height,
                    std::vector<std::uint8_t>& gray) {
   // Read as a file first: ReadFile refuses what is not a regular file (a FIFO would block).
-  const std::string data = ReadFile(path);
+  const std::string data = ReadFile(path, kMaxBinaryFileBytes);
   if (data.size() >= 3 && data[0] == 'P' &&
       std::string("2356").find(data[1]) != std::string::npos &&
       std::isspace(static_cast<unsigned char>(data[2]))) {

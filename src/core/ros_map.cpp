@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <utility>
 #include <wallfollow/error.hpp>
 #include <wallfollow/io.hpp>
 #include <wallfollow/map_loader.hpp>
@@ -130,8 +131,9 @@ std::string ResolutionWarning(double resolution, int width, int height) {
   return "";
 }
 
+// `gray` by value: its levels are let go once classified (a 16384 x 16384 image holds 256 MB).
 Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo& info, int width,
-                   int height, const std::vector<std::uint8_t>& gray, const std::string& path) {
+                   int height, std::vector<std::uint8_t> gray, const std::string& path) {
   const double extent = std::max(std::abs(info.origin.x), std::abs(info.origin.y)) +
                         std::max(width, height) * info.resolution;
   if (extent > kMaxCoordinate) {
@@ -140,8 +142,18 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
                FormatDouble(extent) + " m");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  Map map = MapFromOccupancy(ClassifyOccupancy(info, width, height, gray), info.resolution,
-                             info.origin, {info.despeckle, info.simplify, info.unknown_is_wall});
+  Map map;
+  try {
+    OccupancyImage grid = ClassifyOccupancy(info, width, height, gray);
+    std::vector<std::uint8_t>().swap(gray);
+    map = MapFromOccupancy(std::move(grid), info.resolution, info.origin,
+                           {info.despeckle, info.simplify, info.unknown_is_wall});
+  } catch (const InputError& e) {
+    // What the grid holds is the image's: named by the YAML line that gives it.
+    if (e.where() != "image") throw;
+    throw InputError(path, root["image"].Mark().line + 1,
+                     "image: " + info.image + ": " + std::string(e.what()).substr(7));
+  }
   map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.source = path;
   map.name =
@@ -173,7 +185,7 @@ Map LoadRosMap(const YAML::Node& root, const MapReader& r, const std::string& pa
     // The image's own error names the image; the YAML line says which map asked for it.
     throw InputError(path, root["image"].Mark().line + 1, "image: " + std::string(e.what()));
   }
-  return RosMapFromNode(root, r, info, width, height, gray, path);
+  return RosMapFromNode(root, r, info, width, height, std::move(gray), path);
 }
 
 Map ParseRosMap(const std::string& yaml_text, const std::string& source, int width, int height,

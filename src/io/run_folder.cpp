@@ -333,7 +333,7 @@ RunRecord ReadRunRecord(const std::string& dir) {
   RunRecord r;
   ReadRunJson(path, r);
   const std::string episodes = (in / "episodes.csv").string();
-  std::istringstream lines(ReadFile(episodes));
+  std::istringstream lines(ReadFile(episodes, kMaxBinaryFileBytes));
   std::string line;
   int line_no = 0;
   while (std::getline(lines, line)) {

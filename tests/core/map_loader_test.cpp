@@ -712,6 +712,83 @@ TEST(RosMap, ReadsEveryImageMapServerReads) {
   EXPECT_THROW(ReadGrayImage(dir / "short.ppm", w, h, gray), InputError);
 }
 
+// What would make an import run for minutes into gigabytes is refused by the image, before the
+// labels of despeckling (runs of occupied cells) or the physics' bodies (boxes) are made: a noisy
+// 2048 x 2048 image took 9.5 s and 620 MB, a noisy 16384 x 16384 one would have needed tens of GB.
+TEST(RosMap, AGridOfMoreRunsOrBoxesThanAnImportHoldsIsRefusedByItsImage) {
+  const std::string yaml = "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  const auto error = [&](int w, int h, const std::vector<std::uint8_t>& gray) {
+    try {
+      ParseRosMap(yaml, "m.yaml", w, h, gray);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Every other column occupied: 2048 runs a row, 4,194,304 in all.
+  std::vector<std::uint8_t> stripes(4096 * 2048);
+  for (size_t i = 0; i < stripes.size(); ++i) stripes[i] = i % 2 == 0 ? 0 : 254;
+  EXPECT_EQ(error(4096, 2048, stripes)
+                .rfind("m.yaml:1: image: m.pgm: an occupancy grid of at most 4,000,000 runs", 0),
+            0u);
+  // Without despeckling, every other cell of every other row occupied: 640 x 640 lone cells, a
+  // box each, 409,600 in all; 160 x 160 of them import.
+  const std::string bare = yaml + "despeckle: 0\n";
+  const auto dots = [](int n) {
+    std::vector<std::uint8_t> g(static_cast<size_t>(n) * n, 254);
+    for (int y = 0; y < n; y += 2) {
+      for (int x = 0; x < n; x += 2) g[static_cast<size_t>(y) * n + x] = 0;
+    }
+    return g;
+  };
+  try {
+    ParseRosMap(bare, "m.yaml", 1280, 1280, dots(1280));
+    ADD_FAILURE() << "imported";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "m.yaml:1: image: m.pgm: an occupancy grid of at most 400,000 solid boxes", 0),
+              0u)
+        << e.what();
+  }
+  const size_t boxes = ParseRosMap(bare, "m.yaml", 320, 320, dots(320)).boxes.size();
+  EXPECT_GE(boxes, 25600u);
+  EXPECT_LT(boxes, kMaxGridBoxes);
+}
+
+// A raster of more than 256 MB of samples (16-bit or colour at the largest size; read whole, it
+// took the import past 1 GB) is refused from its header, and a binary maxval must be followed by
+// one whitespace byte ("255.0" was read as 255, the raster starting two bytes late).
+TEST(RosMap, ARasterBeyondTheBudgetOrAMaxvalGluedToItIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "wf_raster_budget";
+  std::filesystem::create_directories(dir);
+  const auto error = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> gray;
+    try {
+      ReadGrayImage(dir / name, w, h, gray);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("m16.pgm", std::string("P5\n16384 16384\n65535\n") + std::string(2, '\0'))
+                .find("a PGM raster of at most 268435456 bytes, but 16384 x 16384 pixels of 2 "
+                      "bytes take 536870912"),
+            std::string::npos);
+  EXPECT_NE(error("m6.ppm", std::string("P6\n16384 16384\n255\n") + std::string(3, '\0'))
+                .find("a PPM raster of at most 268435456 bytes"),
+            std::string::npos);
+  EXPECT_NE(error("mf.pgm", std::string("P5\n2 1\n255.0\n") + std::string(2, '\xfe'))
+                .find("a PGM maxval followed by one whitespace byte, got \\x2e after 255"),
+            std::string::npos);
+  EXPECT_NE(error("mg.pgm", std::string("P5\n2 1\n255") + std::string(3, '\xfe'))
+                .find("got \\xfe after 255"),
+            std::string::npos);
+  EXPECT_EQ(error("ok.pgm", std::string("P5\n2 1\n255\n") + std::string(2, '\xfe')), "");
+  std::filesystem::remove_all(dir);
+}
+
 // The map is the image: a start beside a lone wall, inside the image but far from the wall's
 // bounds, is inside the map.
 TEST(RosMap, BoundsAreTheImageExtent) {

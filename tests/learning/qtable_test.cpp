@@ -188,6 +188,27 @@ TEST(Io, AFileIsReadToItsEndNotToTheSizeItReports) {
   EXPECT_NE(ReadFile("/proc/self/status").find("Name:"), std::string::npos);
 }
 
+// A text file beyond 4 MiB is refused before a parser sees it (yaml-cpp held about 60 bytes a
+// byte: a 15 MB configuration took 970 MB), naming both sizes in bytes; binary files (map images)
+// may be larger.
+TEST(Io, ATextFileBeyondItsCapIsRefusedBeforeParsing) {
+  const auto dir = std::filesystem::temp_directory_path() / "wf_text_cap";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "big.yaml").string();
+  std::ofstream(path, std::ios::binary) << std::string(kMaxTextFileBytes + 1, '#');
+  try {
+    ReadFile(path);
+    ADD_FAILURE() << "read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a file of at most 4 MiB (4194304 bytes), but it has "
+                                         "4194305 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(ReadFile(path, kMaxBinaryFileBytes).size(), kMaxTextFileBytes + 1);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Io, PendingFilesAreWhatASignalHandlerRemoves) {
   testing::TempDir dir;
   std::ofstream(dir / "tmp") << "half";
