@@ -30,7 +30,8 @@ Options:
                        SLAM-like building pieces with up to eight tasks each), N courses of it
   --building M         instead, one SLAM-like building of M x M meters (10 to 500) at 5 cm (the bench's
                        slam60 scene is --building 60): building.yaml and building.pgm, no task
-  --resolution R       the building's meters per cell (0.01 to 0.2) [0.05]
+  --resolution R       the building's meters per cell (0.01 to 0.2, at most 10000 cells a
+                       side) [0.05]
   --rotate DEG         the building drawn turned by DEG degrees (-90 to 90), walls as staircases [0]
   --help, --version
 The same spec given to wallfollow-eval --suite or train.suite generates the same courses.
@@ -116,7 +117,21 @@ int Run(int argc, char** argv) {
     throw wf::InputError(shape_flag, "goes with --building M");
   }
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
-  if (building > 0) return WriteBuilding(out_dir, building, resolution, degrees);
+  if (building > 0) {
+    // A side of more cells took minutes and gigabytes (500 m at 0.01 m, 50,000 cells, ended in an
+    // internal error; 200 m at 0.01 m ran past a minute into 1.2 GB and wrote 400 MB that
+    // wallfollow-map refuses); 10,000 cells (500 m at 0.05 m) take about 25 s and 300 MB.
+    constexpr double kMaxBuildingCells = 10000;
+    if (std::lround(building / resolution) > kMaxBuildingCells) {
+      throw wf::InputError("--resolution", "at most " + wf::FormatDouble(kMaxBuildingCells) +
+                                               " cells a side, so at least " +
+                                               wf::FormatDouble(building / kMaxBuildingCells) +
+                                               " m for a " + wf::FormatDouble(building) +
+                                               " m building, got '" + wf::FormatDouble(resolution) +
+                                               "'");
+    }
+    return WriteBuilding(out_dir, building, resolution, degrees);
+  }
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED] or bld:N[:SEED], got '" + spec + "'");
   if (gen->scale != 1.0) {

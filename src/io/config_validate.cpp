@@ -104,6 +104,11 @@ void ValidateConfig(const Config& c) {
     fail("lidar.angle_increment", "at least 1e-5 radians");
   }
   if (c.env.world.substeps > 1000) fail("world.substeps", "at most 1000");
+  // The repair holds a case per course and draw and a ring of window states: train.repair_draws
+  // 1000000000 ended in std::bad_alloc, 1000000 ran for minutes making cases, and
+  // train.repair_window 1000000000 took 1.9 GB.
+  if (c.train.repair.draws > 1000) fail("train.repair_draws", "at most 1000 runs per course");
+  if (c.train.repair.window > 100000) fail("train.repair_window", "at most 100000 steps");
   for (double v : c.env.actions.linear) {
     if (v < 0) fail("actions.linear", "non-negative speeds");
   }

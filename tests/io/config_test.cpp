@@ -56,6 +56,22 @@ TEST(Config, AKeySetTwiceOrAValueInAnotherNotationIsRefused) {
   EXPECT_DOUBLE_EQ(c.train.learner.alpha, 0.3);
 }
 
+// The repair holds a case per course and draw and a ring of window states: 1e9 draws ended in
+// std::bad_alloc, a window of 1e9 steps took 1.9 GB.
+TEST(Config, TheRepairsCountsThatAllocateAreBounded) {
+  for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
+           {"train.repair_draws=1001", "train.repair_draws: expected at most 1000 runs per course"},
+           {"train.repair_window=100001", "train.repair_window: expected at most 100000 steps"}}) {
+    Config c;
+    ApplySetting(c, set);
+    EXPECT_NE(ErrorOf([&] { ValidateConfig(c); }).find(message), std::string::npos) << set;
+  }
+  Config c;
+  ApplySetting(c, "train.repair_draws=1000");
+  ApplySetting(c, "train.repair_window=100000");
+  EXPECT_NO_THROW(ValidateConfig(c));
+}
+
 TEST(Config, RejectsUnknownKeysAndNonsenseValues) {
   Config c;
   EXPECT_EQ(
