@@ -18,7 +18,7 @@ def load(path):
     try:
         with open(path, encoding="utf-8") as f:
             return json.load(f)
-    except (OSError, ValueError) as e:  # a run of scripts/study that did not finish
+    except (OSError, ValueError, RecursionError) as e:  # a run of scripts/study that did not finish, or nested deep
         sys.exit(f"study_table.py: {path}: a JSON file scripts/study writes ({e})")
 
 

@@ -133,6 +133,14 @@ def test_qtable_loading_is_as_strict_as_the_trainers(tmp_path, loader):
         write_csv(tmp_path / name, q, **kw)
         with pytest.raises(ValueError, match=name + ":"):
             load(str(tmp_path / name))
+    # As the C++ reader (hostile pass nine): quotes are characters, digits and white space ASCII.
+    good_row = state_name(0) + "," + ",".join(repr(float(v)) for v in q[0])
+    for name, cell in {"quoted.csv": '"0.0"', "fullwidth.csv": "\uff10", "nbsp.csv": "\u00a00.0"}.items():
+        write_csv(tmp_path / name, q)
+        text = (tmp_path / name).read_text(encoding="utf-8").replace(good_row, state_name(0) + "," + cell + good_row[len(state_name(0)) + 4:], 1)
+        (tmp_path / name).write_text(text, encoding="utf-8")
+        with pytest.raises(ValueError, match=name + ":"):
+            load(str(tmp_path / name))
     nan = q.copy()
     nan[3, 4] = np.nan
     write_csv(tmp_path / "nan.csv", nan)
@@ -196,6 +204,25 @@ def test_qtables_load_from_npy_and_csv(tmp_path):
     np.save(tmp_path / "bad.npy", np.zeros((80, 9)))
     with pytest.raises(ValueError, match="found"):
         load_qtable(str(tmp_path / "bad.npy"))
+    # The header is checked before any data is read, as the C++ reader does (hostile pass nine):
+    # np.load made an array of the declared shape (67 GiB for (10**9, 9)), took the last of a key
+    # given twice and ignored data beyond the table.
+    def npy(header, data):
+        h = header.encode("latin1")
+        h += b" " * ((64 - (10 + len(h) + 1) % 64) % 64) + b"\n"
+        return b"\x93NUMPY\x01\x00" + len(h).to_bytes(2, "little") + h + data
+    table = np.zeros(81 * 9).tobytes()
+    for name, header, data, message in [
+            ("huge.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (1000000000, 9), }", table[:800], "shape"),
+            ("dup.npy", "{'descr': '<f8', 'descr': '<f4', 'fortran_order': False, 'shape': (81, 9), }", table, "fields"),
+            ("extra.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (81, 9), }", table + bytes(8), "values after the header"),
+            ("short.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (81, 9), }", table[:-8], "values after the header")]:
+        (tmp_path / name).write_bytes(npy(header, data))
+        with pytest.raises(ValueError, match=message):
+            _load_qtable_python(str(tmp_path / name), ACTIONS_LINEAR, ACTIONS_ANGULAR)
+    (tmp_path / "f.npy").write_bytes(npy("{'descr': '<f8', 'fortran_order': True, 'shape': (81, 9), }",
+                                         np.asfortranarray(q).tobytes(order="F")))
+    assert np.array_equal(_load_qtable_python(str(tmp_path / "f.npy"), ACTIONS_LINEAR, ACTIONS_ANGULAR), q)
 
 
 def _f32(x):

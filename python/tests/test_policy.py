@@ -80,6 +80,10 @@ def test_a_table_that_does_not_fit_its_settings_is_refused():
         parse_policy(text.replace('"robot":', '"robot": "x", "robot":', 1), "p.json")
     with pytest.raises(ValueError, match="nested too deeply"):
         parse_policy("[" * 100000 + "]" * 100000, "p.json")
+    # An escaped lone surrogate is no character (the C++ reader refuses it; json made one that
+    # cannot be written as UTF-8).
+    with pytest.raises(ValueError, match="lone UTF-16 surrogate"):
+        parse_policy(text.replace('"triton"', '"tri\\ud800ton"', 1), "p.json")
 
 
 def scan(ranges, range_min):

@@ -342,7 +342,42 @@ def _action_name(linear, angular, action: int) -> str:
     return "v%.3g_w%+.3f" % (linear[action // 3], angular[action % 3])
 
 
-_DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
+# ASCII digits only: \d of a str pattern also takes full-width and other Unicode digits.
+_DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z", re.ASCII)
+# The white space the C++ readers trim around a field (str.strip() also takes U+00A0 and others).
+_ASCII_SPACE = " \t\r\n\f\v"
+
+
+def _npy_header(path: str, f):
+    """The header of an NPY file, checked as the C++ reader checks it before a byte of data is
+    read: np.load made an array of the shape the header declares (a 100-byte file of shape
+    (10**9, 9) asked for 67 GiB), took the last of a key given twice and ignored data beyond the
+    table."""
+    import ast
+    from numpy.lib import format as npy_format
+    version = npy_format.read_magic(f)
+    if version not in ((1, 0), (2, 0), (3, 0)):
+        raise ValueError(f"an NPY file of format version 1.0, 2.0 or 3.0, found {version[0]}.{version[1]}")
+    start = f.tell()
+    header_len_size = 2 if version == (1, 0) else 4
+    raw_len = f.read(header_len_size)
+    if len(raw_len) != header_len_size:
+        raise ValueError("the file ends in its header")
+    header_len = int.from_bytes(raw_len, "little")
+    text = f.read(header_len)
+    if len(text) != header_len:
+        raise ValueError("the file ends in its header")
+    tree = ast.parse(text.decode("latin1").strip(), mode="eval").body
+    if not isinstance(tree, ast.Dict):
+        raise ValueError("a header dictionary")
+    keys = [k.value if isinstance(k, ast.Constant) else None for k in tree.keys]
+    if sorted(map(str, keys)) != ["descr", "fortran_order", "shape"]:
+        raise ValueError(f"header fields descr, fortran_order and shape only, found {len(keys)} fields")
+    f.seek(start)
+    if version == (1, 0):
+        return npy_format.read_array_header_1_0(f)
+    return npy_format.read_array_header_2_0(f)
+
 
 
 def _double_holds(x: float) -> bool:
@@ -381,28 +416,35 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
     path = str(path)
     if path.endswith(".npy"):
         try:
-            q = np.load(path, allow_pickle=False)
-        except MemoryError:
-            raise
+            with open(path, "rb") as f:
+                shape, fortran, dtype = _npy_header(path, f)
+                if dtype not in (np.float64, np.float32):
+                    raise ValueError(f"header field descr: '<f8' or '<f4', found {dtype}")
+                if shape != (NUM_STATES, NUM_ACTIONS):
+                    raise ValueError(f"header field shape: (81, 9), found {shape}")
+                data = f.read()
+        except OSError as e:
+            raise ValueError(f"{path}: a readable file ({e.strerror})") from None
         except Exception as e:  # numpy's header parser also raises TypeError, OverflowError, TokenError
             raise ValueError(f"{path}: expected an NPY table ({type(e).__name__}: {e})") from None
-        if q.dtype not in (np.float64, np.float32):
-            raise ValueError(f"{path}: header field descr: '<f8' or '<f4', found {q.dtype}")
-        if q.shape != (NUM_STATES, NUM_ACTIONS):
-            raise ValueError(f"{path}: header field shape: (81, 9), found {q.shape}")
-        q = q.astype(np.float64)
+        want = NUM_STATES * NUM_ACTIONS * dtype.itemsize
+        if len(data) != want:
+            raise ValueError(f"{path}: 81 * 9 values after the header, found {len(data) / dtype.itemsize:g}")
+        q = np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C").astype(np.float64)
     elif path.endswith(".csv"):
         text = read_text(path)
-        rows = [(n, r) for n, r in enumerate(csv.reader(io.StringIO(text, newline="")), 1) if any(c.strip() for c in r)]
+        # Quotes are characters, as the C++ reader takes them: '"1"' is not the number 1.
+        reader = csv.reader(io.StringIO(text, newline=""), quoting=csv.QUOTE_NONE)
+        rows = [(n, r) for n, r in enumerate(reader, 1) if any(c.strip(_ASCII_SPACE) for c in r)]
         if not rows:
             raise ValueError(f"{path}:1: a header 'state' followed by 9 action columns")
         n, header = rows[0]
-        if len(header) != 1 + NUM_ACTIONS or header[0].strip() != "state":
+        if len(header) != 1 + NUM_ACTIONS or header[0].strip(_ASCII_SPACE) != "state":
             raise ValueError(f"{path}:{n}: a header 'state' followed by 9 action columns")
         for a in range(NUM_ACTIONS):
             want = _action_name(linear, angular, a)
-            if header[1 + a].strip() != want:
-                raise ValueError(f"{path}:{n}: column {a + 2} of the header: action '{want}', found '{header[1 + a].strip()}'")
+            if header[1 + a].strip(_ASCII_SPACE) != want:
+                raise ValueError(f"{path}:{n}: column {a + 2} of the header: action '{want}', found '{header[1 + a].strip(_ASCII_SPACE)}'")
         body = rows[1:]
         if len(body) != NUM_STATES:
             line = body[NUM_STATES][0] if len(body) > NUM_STATES else (body[-1][0] if body else n)
@@ -411,10 +453,10 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
         for s, (n, row) in enumerate(body):
             if len(row) != 1 + NUM_ACTIONS:
                 raise ValueError(f"{path}:{n}: a state name and 9 values, found {len(row)} columns")
-            if row[0].strip() != state_name(s):
+            if row[0].strip(_ASCII_SPACE) != state_name(s):
                 raise ValueError(f"{path}:{n}: expected state '{state_name(s)}' in row {s}, found '{row[0]}'")
             for a in range(NUM_ACTIONS):
-                cell = row[1 + a].strip()
+                cell = row[1 + a].strip(_ASCII_SPACE)
                 try:
                     # The C++ reader's decimal notation: float() alone also takes 1_000 and 'infinity'.
                     if not _DECIMAL.match(cell) or not _double_holds(float(cell)):

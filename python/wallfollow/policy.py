@@ -182,10 +182,26 @@ def _check_simulator_bounds(s: Dict[str, object], source: str) -> None:
 _COUNTS = {"lidar.num_beams": 100000, "perception.fit_min_points": 100000}
 
 
+def _no_lone_surrogate(text: str) -> str:
+    """A JSON string as the C++ reader takes it: an escaped lone surrogate (\\uD800 without its
+    pair) is no character, which json turns into one that cannot be written as UTF-8."""
+    for c in text:
+        if 0xD800 <= ord(c) <= 0xDFFF:
+            raise ValueError(f"text without a lone UTF-16 surrogate (\\u{ord(c):04X}), found {text.encode('utf-8', 'backslashreplace').decode()!r}")
+    return text
+
+
 def _unique_keys(pairs):
     """A JSON object's pairs as a dict; a key given twice is refused (json keeps the last)."""
     out = {}
     for key, value in pairs:
+        _no_lone_surrogate(key)
+        if isinstance(value, str):
+            _no_lone_surrogate(value)
+        elif isinstance(value, list):
+            for v in value:
+                if isinstance(v, str):
+                    _no_lone_surrogate(v)
         if key in out:
             raise ValueError(f"each key once in an object, but '{key}' is given again")
         out[key] = value
