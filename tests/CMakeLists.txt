@@ -57,7 +57,7 @@ set(WALLFOLLOW_CLI_CASES help version train_and_eval bad_flag bad_seed unknown_s
     figures_without_osmesa default_recipe gen_suite map_preview flag_typos map_suggest run_script per_world
     map_bounded resume_after_kill output_folders robot_profile policy_file hostile_paths
     hostile_specs hostile_outputs interrupts unreadable_inputs hostile_round3 hostile_round4
-    hostile_round7 hostile_round8)
+    hostile_round7 hostile_round8 hostile_round9)
 foreach(case IN LISTS WALLFOLLOW_CLI_CASES)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE_DIR:wallfollow-train>

@@ -861,6 +861,57 @@ PY
     expect_exit 0 "$eval" --qtable "$tmp/r.csv" --map "$src/maps/u_turn.yaml"
     expect_exit 1 "$py" "$src/scripts/study_table.py"; one_line_error "study_table.py: usage"
     [ -z "$(ls -A "$tmp" | grep -e '\.tmp\.' -e '^-$')" ] || fail "left: $(ls -A "$tmp")" ;;
+  hostile_round9)
+    py=/usr/bin/python3
+    [ -x "$py" ] || py=python3
+    ros='resolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n'
+    # A grid whose content would make the import run for minutes into gigabytes is refused by its
+    # image: more runs of occupied cells than despeckling may label (a noisy 16384 x 16384 image
+    # needed tens of GB), or more boxes than the physics may hold (2048 x 2048 of noise took 9.5 s
+    # and 620 MB, 4096 x 4096 over a minute).
+    "$py" -c "
+import sys
+open(sys.argv[1], 'wb').write(b'P5\n4096 2048\n255\n' + b'\x00\xfe' * (2048 * 2048))
+open(sys.argv[2], 'wb').write(b'P5\n2600 2600\n255\n' + ((b'\x00\x00\x00\xfe' * 650) * 3 + b'\xfe' * 2600) * 650)
+" "$tmp/stripes.pgm" "$tmp/blocks.pgm"
+    printf "image: stripes.pgm\n$ros" >"$tmp/stripes.yaml"
+    printf "image: blocks.pgm\n$ros" >"$tmp/blocks.yaml"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/stripes.yaml"
+    one_line_error "stripes.yaml:1: image: stripes.pgm: an occupancy grid of at most 4,000,000 runs"
+    expect_exit 2 "$eval" --controller pd --map "$tmp/blocks.yaml" --start 0.1,0.1,0 --goal 1,1,0.2
+    one_line_error "blocks.yaml:1: image: blocks.pgm: an occupancy grid of at most 400,000 solid boxes"
+    # A raster beyond 256 MB of samples (16-bit or colour at the largest size, read whole, took the
+    # import past 1 GB) is refused from its header; so is a maxval glued to the raster or
+    # followed by more digits ("255.0" was read as 255 with every row shifted by two bytes).
+    printf 'P5\n16384 16384\n65535\n\0\0' >"$tmp/m16.pgm"; printf "image: m16.pgm\n$ros" >"$tmp/m16.yaml"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/m16.yaml"
+    one_line_error "m16.pgm: a PGM raster of at most 268435456 bytes, but 16384 x 16384 pixels of 2 bytes"
+    { printf 'P5\n20 20\n255.0\n'; head -c 400 /dev/zero | tr '\0' '\376'; } >"$tmp/mf.pgm"
+    printf "image: mf.pgm\n$ros" >"$tmp/mf.yaml"
+    expect_exit 2 "$bin/wallfollow-map" "$tmp/mf.yaml"
+    one_line_error "mf.pgm: a PGM maxval followed by one whitespace byte, got .x2e after 255"
+    # A text file (YAML, JSON, CSV) beyond 4 MiB is refused before it is parsed (yaml-cpp held
+    # about 60 bytes a byte: a 15 MB configuration took 970 MB).
+    { printf 'train:\n  alpha: 0.3\n'; head -c 4200000 /dev/zero | tr '\0' '#'; echo; } >"$tmp/big.yaml"
+    expect_exit 2 "$train" --config "$tmp/big.yaml" --out "$tmp/o"
+    one_line_error "big.yaml: a file of at most 4 MiB (4194304 bytes), but it has 4200021 bytes"
+    # Counts that allocate per unit are bounded: train.repair_draws 1e9 ended in std::bad_alloc,
+    # train.repair_window 1e9 took 1.9 GB; a building of more than 10,000 cells a side (500 m at
+    # 0.01 m was an internal error, 200 m at 0.01 m over a minute and 1.2 GB).
+    expect_exit 2 "$train" --set train.repair_draws=1000000 --out "$tmp/o"
+    one_line_error "train.repair_draws: expected at most 1000 runs per course"
+    expect_exit 2 "$train" --set train.repair_window=1000000000 --out "$tmp/o"
+    one_line_error "train.repair_window: expected at most 100000 steps"
+    expect_exit 2 "$bin/wallfollow-gen" --out "$tmp/g" --building 500 --resolution 0.01
+    one_line_error "--resolution: at most 10000 cells a side, so at least 0.05 m for a 500 m building"
+    [ ! -e "$tmp/o" ] && [ ! -e "$tmp/g" ] || fail "a refused run left its output"
+    # scripts/real-maps-table: JSON nested deeper than Python recurses is one line, not a
+    # traceback; --help is its usage, not a file name.
+    "$py" -c "import sys; open(sys.argv[1], 'w').write('[' * 100000 + ']' * 100000)" "$tmp/deep.json"
+    expect_exit 2 "$py" "$src/scripts/real-maps-table" "$tmp/deep.json"
+    one_line_error "real-maps-table: $tmp/deep.json: a wallfollow-bench JSON"
+    expect_exit 0 "$py" "$src/scripts/real-maps-table" --help
+    [ -z "$(ls -A "$tmp" | grep -e '\.tmp\.')" ] || fail "left: $(ls -A "$tmp")" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"
