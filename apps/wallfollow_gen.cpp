@@ -61,6 +61,17 @@ double InRange(const char* flag, const std::string& text, double lo, double hi) 
 
 // A SLAM-like building as a map_server map (the seed of the bench's slam60 scene).
 int WriteBuilding(const std::string& dir, double meters, double resolution, double degrees) {
+  // A side of more cells took minutes and gigabytes (500 m at 0.01 m, 50,000 cells, ended in an
+  // internal error; 200 m at 0.01 m ran past a minute into 1.2 GB and wrote 400 MB that
+  // wallfollow-map refuses); 10,000 cells (500 m at 0.05 m) take about 25 s and 300 MB.
+  constexpr double kMaxBuildingCells = 10000;
+  if (std::lround(meters / resolution) > kMaxBuildingCells) {
+    throw wf::InputError(
+        "--resolution",
+        "at most " + wf::FormatDouble(kMaxBuildingCells) + " cells a side, so at least " +
+            wf::FormatDouble(meters / kMaxBuildingCells) + " m for a " + wf::FormatDouble(meters) +
+            " m building, got '" + wf::FormatDouble(resolution) + "'");
+  }
   const int cells = static_cast<int>(std::lround(meters / resolution));
   wf::CreateFolder(dir);
   wf::WriteSlamBuilding(dir, "building", cells, 60, resolution, degrees * std::numbers::pi / 180);
@@ -117,21 +128,7 @@ int Run(int argc, char** argv) {
     throw wf::InputError(shape_flag, "goes with --building M");
   }
   if (out_dir.empty()) throw wf::InputError("--out", "a folder for the generated maps (required)");
-  if (building > 0) {
-    // A side of more cells took minutes and gigabytes (500 m at 0.01 m, 50,000 cells, ended in an
-    // internal error; 200 m at 0.01 m ran past a minute into 1.2 GB and wrote 400 MB that
-    // wallfollow-map refuses); 10,000 cells (500 m at 0.05 m) take about 25 s and 300 MB.
-    constexpr double kMaxBuildingCells = 10000;
-    if (std::lround(building / resolution) > kMaxBuildingCells) {
-      throw wf::InputError("--resolution", "at most " + wf::FormatDouble(kMaxBuildingCells) +
-                                               " cells a side, so at least " +
-                                               wf::FormatDouble(building / kMaxBuildingCells) +
-                                               " m for a " + wf::FormatDouble(building) +
-                                               " m building, got '" + wf::FormatDouble(resolution) +
-                                               "'");
-    }
-    return WriteBuilding(out_dir, building, resolution, degrees);
-  }
+  if (building > 0) return WriteBuilding(out_dir, building, resolution, degrees);
   const auto gen = wf::ParseGenSpec(spec, "--suite");
   if (!gen) throw wf::InputError("--suite", "gen:N[:SEED] or bld:N[:SEED], got '" + spec + "'");
   if (gen->scale != 1.0) {

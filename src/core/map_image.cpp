@@ -31,6 +31,43 @@ InputError SampleAboveMaxval(const std::string& path, const char* kind, long max
                               std::to_string(i / w) + ")");
 }
 
+// What a netpbm header declares must fit the limits and the file before a buffer is made.
+struct NetpbmSize {
+  long w, h, maxval;
+};
+void CheckNetpbmRaster(const std::string& path, const std::string& data, const char* kind,
+                       NetpbmSize size, size_t channels, bool binary, size_t pos) {
+  const long w = size.w, h = size.h, maxval = size.maxval;
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  if (n > kMaxImageCells) {
+    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
+  }
+  const size_t sample_bytes = maxval > 255 ? 2 : 1;
+  if (n * channels * sample_bytes > kMaxRasterBytes) {
+    throw InputError(path, std::string(kind) + " raster of at most " +
+                               std::to_string(kMaxRasterBytes) + " bytes, but " +
+                               std::to_string(w) + " x " + std::to_string(h) + " pixels of " +
+                               std::to_string(channels * sample_bytes) + " bytes take " +
+                               std::to_string(n * channels * sample_bytes));
+  }
+  // The raster must fit in what is left of the file before a buffer of its size is made (a
+  // 30-byte header declaring 16000 x 16000 pixels would allocate 256 MB): binary samples take 1 or
+  // 2 bytes each, text samples at least a digit and a separator.
+  const size_t left = data.size() - std::min(data.size(), pos + 1);
+  if (binary ? left < n * channels * (maxval > 255 ? 2 : 1) : left + 2 < 2 * n * channels) {
+    throw InputError(path, std::string(kind) + " raster of " + std::to_string(w) + " x " +
+                               std::to_string(h) + " pixels (the file is truncated)");
+  }
+  if (binary && !std::isspace(static_cast<unsigned char>(data[pos]))) {
+    // "255.0", or "255" glued to the raster, was read as a maxval of 255 with the raster starting
+    // a byte or two late: every row shifted.
+    char got[8];
+    std::snprintf(got, sizeof got, "\\x%02x", static_cast<unsigned char>(data[pos]));
+    throw InputError(path, std::string(kind) + " maxval followed by one whitespace byte, got " +
+                               got + " after " + std::to_string(maxval));
+  }
+}
+
 // A netpbm image: P2/P5 (gray) or P3/P6 (RGB), text or binary, 8 or 16 bits per sample.
 void ReadNetpbm(const std::string& path, const std::string& data, int& width, int& height,
                 std::vector<std::uint8_t>& gray) {
@@ -66,39 +103,13 @@ void ReadNetpbm(const std::string& path, const std::string& data, int& width, in
   width = static_cast<int>(w);
   height = static_cast<int>(h);
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
-  if (n > kMaxImageCells) {
-    throw InputError(path, "an image of at most " + std::to_string(kMaxImageCells) + " cells");
-  }
   const size_t channels = colour ? 3 : 1;
-  const size_t sample_bytes = maxval > 255 ? 2 : 1;
-  if (n * channels * sample_bytes > kMaxRasterBytes) {
-    throw InputError(path, std::string(kind) + " raster of at most " +
-                               std::to_string(kMaxRasterBytes) + " bytes, but " +
-                               std::to_string(w) + " x " + std::to_string(h) + " pixels of " +
-                               std::to_string(channels * sample_bytes) + " bytes take " +
-                               std::to_string(n * channels * sample_bytes));
-  }
+  CheckNetpbmRaster(path, data, kind, {w, h, maxval}, channels, binary, pos);
   // The mean of the samples of one pixel, scaled to 0..255 and rounded.
   auto level = [&](long sum) {
     const long den = maxval * static_cast<long>(channels);
     return static_cast<std::uint8_t>((sum * 255 + den / 2) / den);
   };
-  // The raster must fit in what is left of the file before a buffer of its size is made (a
-  // 30-byte header declaring 16000 x 16000 pixels would allocate 256 MB): binary samples take 1 or
-  // 2 bytes each, text samples at least a digit and a separator.
-  const size_t left = data.size() - std::min(data.size(), pos + 1);
-  if (binary ? left < n * channels * (maxval > 255 ? 2 : 1) : left + 2 < 2 * n * channels) {
-    throw InputError(path, std::string(kind) + " raster of " + std::to_string(w) + " x " +
-                               std::to_string(h) + " pixels (the file is truncated)");
-  }
-  if (binary && !std::isspace(static_cast<unsigned char>(data[pos]))) {
-    // "255.0", or "255" glued to the raster, was read as a maxval of 255 with the raster starting
-    // a byte or two late: every row shifted.
-    char got[8];
-    std::snprintf(got, sizeof got, "\\x%02x", static_cast<unsigned char>(data[pos]));
-    throw InputError(path, std::string(kind) + " maxval followed by one whitespace byte, got " +
-                               got + " after " + std::to_string(maxval));
-  }
   gray.resize(n);
   if (binary) {
     ++pos;  // exactly one whitespace byte separates the header from the raster
