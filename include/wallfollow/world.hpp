@@ -33,8 +33,14 @@ class World {
   // independent of what the previous one did (no contact or warm-start history).
   void Reset(const Pose& pose);
 
-  // Applies (v, w) for one control period. v in m/s along the heading, w in rad/s.
-  void Step(double v, double w);
+  // Applies (v, w) for one control period. v in m/s along the heading, w in rad/s. `clearance`
+  // (meters) is a lower bound on the distance from the robot's centre to every wall now, if the
+  // caller knows one: while |v| times the period stays short of it less the robot's radius and
+  // Box2D's skin and slop, no wall can be met within the period, and Box2D's continuous
+  // collision (a time of impact against every wall fixture near the robot, each sub-step: a fifth
+  // of a step on a map of thousands of small boxes) is skipped. It would move nothing: the pose is
+  // the same bit for bit.
+  void Step(double v, double w, double clearance = 0.0);
 
   Pose pose() const;
   // Whether Box2D reports a touching contact between the robot and any wall.

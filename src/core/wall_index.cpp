@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 #include <tuple>
+#include <utility>
 #include <wallfollow/wall_index.hpp>
 
 #include "box_frame.hpp"
@@ -372,14 +373,19 @@ void WallIndex::PruneClearanceLists() {
       }
       solid_start_[k] = out;
       double lower = margin_;
+      std::int32_t front = -1;  // where the solid nearest the cell's centre goes (kept if any is)
       for (std::int32_t n = first; n < last; ++n) {
         const std::int32_t id = solid_items_[n];
         const double least = centre[n - first] - half_diagonal;
         if (least <= reach + kClearanceSlack) {
+          if (n == nearest) front = out;
           solid_items_[out++] = id;
           lower = std::min(lower, least);
         }
       }
+      // That one first: ClearanceLess stops at the first solid nearer than asked, most often
+      // this one (the order changes no distance, nor their minimum).
+      if (front >= 0) std::swap(solid_items_[solid_start_[k]], solid_items_[front]);
       // Rounded down: "every point of the cell is at least this far from the solids it lists".
       solid_lower_[k] = std::nextafter(static_cast<float>(lower - kClearanceSlack),
                                        -std::numeric_limits<float>::infinity());
@@ -433,7 +439,12 @@ bool WallIndex::ClearanceLess(Vec2 p, double clearance) const {
   // next to them, without a distance.
   if (k >= 0 && solid_lower_[k] >= clearance) return false;
   if (k >= 0 && solid_upper_[k] < clearance) return true;
-  return ClearanceInCell(k, p) < clearance;
+  if (k < 0 || margin_ < clearance) return ClearanceInCell(k, p) < clearance;
+  // min(margin, distances) < clearance: some distance is, the first found decides.
+  for (std::int32_t n = solid_start_[k]; n < solid_start_[k + 1]; ++n) {
+    if (SolidDistance(solid_items_[n], p) < clearance) return true;
+  }
+  return false;
 }
 
 double WallIndex::ClearanceInCell(int k, Vec2 p) const {

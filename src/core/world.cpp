@@ -56,7 +56,11 @@ void World::Reset(const Pose& pose) {
   robot_->CreateFixture(&fixture);
 }
 
-void World::Step(double v, double w) {
+void World::Step(double v, double w, double clearance) {
+  // Box2D's polygon skin (b2_polygonRadius, 0.01 m) and its linear slop (0.005 m), with margin.
+  constexpr double kTouchSlack = 0.02;  // meters
+  world_->SetContinuousPhysics(std::abs(v) * config_.control_period >=
+                               clearance - config_.robot_radius - kTouchSlack);
   const float dt = static_cast<float>(config_.control_period / config_.substeps);
   for (int k = 0; k < config_.substeps; ++k) {
     const float yaw = robot_->GetAngle();

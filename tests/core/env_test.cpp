@@ -9,6 +9,7 @@
 #include <wallfollow/lidar.hpp>
 #include <wallfollow/map_loader.hpp>
 #include <wallfollow/wall_index.hpp>
+#include <wallfollow/world.hpp>
 
 #include "test_util.hpp"
 
@@ -65,6 +66,29 @@ TEST(Env, DrivesAtTheCommandedVelocity) {
   EXPECT_NEAR(fine.pose().x, x, 1e-5);
   EXPECT_NEAR(fine.pose().y, y, 1e-5);
   EXPECT_EQ(fine.steps(), 10);
+}
+
+// Where no wall is within reach of a step, World::Step skips Box2D's continuous collision: the
+// robot moves exactly as with it, and where one is (a wall ahead) it still stops there.
+TEST(World, StepsOutOfReachOfTheWallsMoveAsWithContinuousCollision) {
+  const Map m = LoadMap(testing::SourcePath("maps/largemaze.yaml"));
+  World a(m, WorldConfig{}), b(m, WorldConfig{});
+  const Pose start{0.0, -3.25, 0.0};  // 0.71 m from the bottom wall
+  a.Reset(start);
+  b.Reset(start);
+  for (int k = 0; k < 40; ++k) {
+    const double v = 0.3, w = 0.4 * std::sin(0.3 * k);
+    a.Step(v, w);
+    b.Step(v, w, 0.5);
+    const Pose pa = a.pose(), pb = b.pose();
+    EXPECT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0) << k;
+  }
+  // Driven at the right wall (its face at x = 3.96) from 0.3 m at 4 m/s, 0.4 m in the period:
+  // within reach, so the time of impact stops the robot at the face instead of inside the wall.
+  World c(m, WorldConfig{});
+  c.Reset({3.66, -3.0, 0.0});
+  c.Step(4.0, 0.0, 0.3);
+  EXPECT_LT(c.pose().x, 3.96 - 0.09);
 }
 
 TEST(Env, CollidesWhenTheCentreComesWithinThirtyCentimetres) {
