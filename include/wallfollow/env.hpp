@@ -101,7 +101,7 @@ class Env {
   int streak_ = 0;
   // Meters: a lower bound on the robot's clearance now (collision_distance when it does not
   // collide, else 0), which lets World::Step skip Box2D's continuous collision.
-  double clear_ = 0.0;
+  double clearance_bound_ = 0.0;
   // Grid maps: the clearance cells a random spawn is drawn in (WallIndex::CellsNotBelow).
   std::vector<std::int32_t> spawn_cells_;
 };

@@ -87,7 +87,8 @@ constexpr size_t kMaxGridBoxes = 400000;  // solid boxes after despeckling
 // Turns an occupancy grid into merged solid boxes and traced boundary surfaces (collinear runs
 // merged; with options.simplify > 0, staircases within that tolerance become single surfaces).
 // With options.wall_beyond_image and free cells on the image's edge, the grid is first framed by
-// a ring of solid cells (so the boxes and bounds reach one cell beyond the image). Throws
+// a ring of solid cells (so the boxes reach one cell beyond the image; the bounds stay the
+// image's). Throws
 // InputError, named "image", for a grid of more than kMaxGridRuns runs or kMaxGridBoxes boxes.
 Map MapFromOccupancy(OccupancyImage grid, double resolution, const Pose& origin,
                      const ImportOptions& options = {});

@@ -220,6 +220,10 @@ def test_qtables_load_from_npy_and_csv(tmp_path):
         (tmp_path / name).write_bytes(npy(header, data))
         with pytest.raises(ValueError, match=message):
             _load_qtable_python(str(tmp_path / name), ACTIONS_LINEAR, ACTIONS_ANGULAR)
+    # A text table beyond the C++ readers' 4 MiB is refused before it is parsed, as they do.
+    (tmp_path / "big.csv").write_bytes(b"#" * ((4 << 20) + 1))
+    with pytest.raises(ValueError, match="at most 4 MiB"):
+        _load_qtable_python(str(tmp_path / "big.csv"), ACTIONS_LINEAR, ACTIONS_ANGULAR)
     (tmp_path / "f.npy").write_bytes(npy("{'descr': '<f8', 'fortran_order': True, 'shape': (81, 9), }",
                                          np.asfortranarray(q).tobytes(order="F")))
     assert np.array_equal(_load_qtable_python(str(tmp_path / "f.npy"), ACTIONS_LINEAR, ACTIONS_ANGULAR), q)

@@ -390,12 +390,18 @@ def _double_holds(x: float) -> bool:
     return math.isfinite(x) and (x == 0 or abs(x) >= sys.float_info.min)
 
 
+# What the C++ readers take of a text file (include/wallfollow/io.hpp, kMaxTextFileBytes).
+MAX_TEXT_FILE_BYTES = 4 << 20
+
+
 def read_text(path: str) -> str:
     """A UTF-8 text file as the C++ readers take it (src/core/text.cpp, TextEncodingProblem): a
     UTF-8 byte-order mark is dropped; UTF-16 or UTF-32 text, a NUL byte or bytes that are not
     UTF-8 raise ValueError naming the file (not a UnicodeDecodeError from deep in a parser)."""
     with open(path, "rb") as f:
-        data = f.read()
+        data = f.read(MAX_TEXT_FILE_BYTES + 1)
+    if len(data) > MAX_TEXT_FILE_BYTES:
+        raise ValueError(f"{path}: a file of at most 4 MiB ({MAX_TEXT_FILE_BYTES} bytes), but it has more")
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
     if data[:2] in (b"\xff\xfe", b"\xfe\xff") or data[:4] == b"\x00\x00\xfe\xff" or b"\x00" in data[:4]:
@@ -422,14 +428,16 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
                     raise ValueError(f"header field descr: '<f8' or '<f4', found {dtype}")
                 if shape != (NUM_STATES, NUM_ACTIONS):
                     raise ValueError(f"header field shape: (81, 9), found {shape}")
-                data = f.read()
+                # One byte past the table tells data beyond it without reading it all.
+                data = f.read(NUM_STATES * NUM_ACTIONS * dtype.itemsize + 1)
         except OSError as e:
             raise ValueError(f"{path}: a readable file ({e.strerror})") from None
         except Exception as e:  # numpy's header parser also raises TypeError, OverflowError, TokenError
             raise ValueError(f"{path}: expected an NPY table ({type(e).__name__}: {e})") from None
         want = NUM_STATES * NUM_ACTIONS * dtype.itemsize
         if len(data) != want:
-            raise ValueError(f"{path}: 81 * 9 values after the header, found {len(data) / dtype.itemsize:g}")
+            found = "more" if len(data) > want else f"{len(data) / dtype.itemsize:g}"
+            raise ValueError(f"{path}: 81 * 9 values after the header, found {found}")
         q = np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C").astype(np.float64)
     elif path.endswith(".csv"):
         text = read_text(path)

@@ -114,7 +114,7 @@ const Observation& Env::Reset(Rng& rng) {
 
 const Observation& Env::ResetTo(const Pose& pose, std::uint64_t noise_seed) {
   world_.Reset(pose);
-  clear_ = Collides({pose.x, pose.y}) ? 0.0 : config_.collision_distance;
+  clearance_bound_ = Collides({pose.x, pose.y}) ? 0.0 : config_.collision_distance;
   noise_.Seed(noise_seed);
   steps_ = 0;
   streak_ = 0;
@@ -131,12 +131,13 @@ StepResult Env::StepCommand(double v, double w) {
   const double commanded = v;
   if (config_.v_noise > 0.0) v *= std::max(0.0, 1.0 + config_.v_noise * noise_.Normal());
   if (config_.w_noise > 0.0) w += config_.w_noise * noise_.Normal();
-  world_.Step(v, w, clear_);
+  world_.Step(v, w, clearance_bound_);
   ++steps_;
   Observe();
   const Pose p = world_.pose();
   const bool collided = Collides({p.x, p.y}) || world_.InContact();
-  clear_ = collided ? 0.0 : config_.collision_distance;
+  // Exactly what Collides() certified: at least collision_distance from every wall, else no bound.
+  clearance_bound_ = collided ? 0.0 : config_.collision_distance;
   streak_ = NextStreak(observation_, streak_);
   StepResult r;
   r.observation = &observation_;

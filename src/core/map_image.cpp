@@ -48,7 +48,7 @@ void CheckNetpbmRaster(const std::string& path, const std::string& data, const c
                                std::to_string(kMaxRasterBytes) + " bytes, but " +
                                std::to_string(w) + " x " + std::to_string(h) + " pixels of " +
                                std::to_string(channels * sample_bytes) + " bytes take " +
-                               std::to_string(n * channels * sample_bytes));
+                               std::to_string(n * channels * sample_bytes) + " bytes");
   }
   // The raster must fit in what is left of the file before a buffer of its size is made (a
   // 30-byte header declaring 16000 x 16000 pixels would allocate 256 MB): binary samples take 1 or
@@ -247,7 +247,7 @@ void ReadMapPng(const std::string& path, const std::string& data, int& width, in
   if (passes > 1 && row_bytes * h > kMaxRasterBytes) {
     fail("an interlaced PNG of at most " + std::to_string(kMaxRasterBytes) +
          " bytes of samples, but " + std::to_string(w) + " x " + std::to_string(h) + " take " +
-         std::to_string(row_bytes * h) + " (save it without interlacing)");
+         std::to_string(row_bytes * h) + " bytes (save it without interlacing)");
   }
   gray.assign(static_cast<size_t>(w) * h, 0);
   bool read = false;

@@ -151,8 +151,9 @@ Map RosMapFromNode(const YAML::Node& root, const MapReader& r, const RosMapInfo&
   } catch (const InputError& e) {
     // What the grid holds is the image's: named by the YAML line that gives it.
     if (e.where() != "image") throw;
-    throw InputError(path, root["image"].Mark().line + 1,
-                     "image: " + info.image + ": " + std::string(e.what()).substr(7));
+    throw InputError(
+        path, root["image"].Mark().line + 1,
+        "image: " + info.image + ": " + std::string(e.what()).substr(e.where().size() + 2));
   }
   map.import.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.source = path;

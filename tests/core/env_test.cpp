@@ -78,6 +78,8 @@ TEST(World, StepsOutOfReachOfTheWallsMoveAsWithContinuousCollision) {
   b.Reset(start);
   for (int k = 0; k < 40; ++k) {
     const double v = 0.3, w = 0.4 * std::sin(0.3 * k);
+    // The bound passed must hold: the robot is at least 0.5 m from every wall before the step.
+    ASSERT_GE(ClearanceBruteForce(m, {b.pose().x, b.pose().y}), 0.5) << k;
     a.Step(v, w);
     b.Step(v, w, 0.5);
     const Pose pa = a.pose(), pb = b.pose();

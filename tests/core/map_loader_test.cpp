@@ -759,8 +759,7 @@ TEST(RosMap, AGridOfMoreRunsOrBoxesThanAnImportHoldsIsRefusedByItsImage) {
 // took the import past 1 GB) is refused from its header, and a binary maxval must be followed by
 // one whitespace byte ("255.0" was read as 255, the raster starting two bytes late).
 TEST(RosMap, ARasterBeyondTheBudgetOrAMaxvalGluedToItIsRefused) {
-  const auto dir = std::filesystem::temp_directory_path() / "wf_raster_budget";
-  std::filesystem::create_directories(dir);
+  testing::TempDir dir;
   const auto error = [&](const std::string& name, const std::string& bytes) {
     std::ofstream(dir / name, std::ios::binary) << bytes;
     int w = 0, h = 0;
@@ -774,7 +773,7 @@ TEST(RosMap, ARasterBeyondTheBudgetOrAMaxvalGluedToItIsRefused) {
   };
   EXPECT_NE(error("m16.pgm", std::string("P5\n16384 16384\n65535\n") + std::string(2, '\0'))
                 .find("a PGM raster of at most 268435456 bytes, but 16384 x 16384 pixels of 2 "
-                      "bytes take 536870912"),
+                      "bytes take 536870912 bytes"),
             std::string::npos);
   EXPECT_NE(error("m6.ppm", std::string("P6\n16384 16384\n255\n") + std::string(3, '\0'))
                 .find("a PPM raster of at most 268435456 bytes"),
@@ -786,7 +785,6 @@ TEST(RosMap, ARasterBeyondTheBudgetOrAMaxvalGluedToItIsRefused) {
                 .find("got \\xfe after 255"),
             std::string::npos);
   EXPECT_EQ(error("ok.pgm", std::string("P5\n2 1\n255\n") + std::string(2, '\xfe')), "");
-  std::filesystem::remove_all(dir);
 }
 
 // The map is the image: a start beside a lone wall, inside the image but far from the wall's

@@ -192,9 +192,8 @@ TEST(Io, AFileIsReadToItsEndNotToTheSizeItReports) {
 // byte: a 15 MB configuration took 970 MB), naming both sizes in bytes; binary files (map images)
 // may be larger.
 TEST(Io, ATextFileBeyondItsCapIsRefusedBeforeParsing) {
-  const auto dir = std::filesystem::temp_directory_path() / "wf_text_cap";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / "big.yaml").string();
+  testing::TempDir dir;
+  const std::string path = dir / "big.yaml";
   std::ofstream(path, std::ios::binary) << std::string(kMaxTextFileBytes + 1, '#');
   try {
     ReadFile(path);
@@ -206,7 +205,6 @@ TEST(Io, ATextFileBeyondItsCapIsRefusedBeforeParsing) {
         << e.what();
   }
   EXPECT_EQ(ReadFile(path, kMaxBinaryFileBytes).size(), kMaxTextFileBytes + 1);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Io, PendingFilesAreWhatASignalHandlerRemoves) {
