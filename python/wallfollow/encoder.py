@@ -428,13 +428,13 @@ def _load_qtable_python(path: str, linear, angular) -> np.ndarray:
                     raise ValueError(f"header field descr: '<f8' or '<f4', found {dtype}")
                 if shape != (NUM_STATES, NUM_ACTIONS):
                     raise ValueError(f"header field shape: (81, 9), found {shape}")
+                want = NUM_STATES * NUM_ACTIONS * dtype.itemsize
                 # One byte past the table tells data beyond it without reading it all.
-                data = f.read(NUM_STATES * NUM_ACTIONS * dtype.itemsize + 1)
+                data = f.read(want + 1)
         except OSError as e:
             raise ValueError(f"{path}: a readable file ({e.strerror})") from None
         except Exception as e:  # numpy's header parser also raises TypeError, OverflowError, TokenError
             raise ValueError(f"{path}: expected an NPY table ({type(e).__name__}: {e})") from None
-        want = NUM_STATES * NUM_ACTIONS * dtype.itemsize
         if len(data) != want:
             found = "more" if len(data) > want else f"{len(data) / dtype.itemsize:g}"
             raise ValueError(f"{path}: 81 * 9 values after the header, found {found}")
